@@ -1,0 +1,129 @@
+cmake_minimum_required(VERSION 3.22)
+project(furrow VERSION 0.1.0
+  DESCRIPTION "Real-time co-simulation of agricultural robot vehicles"
+  LANGUAGES CXX)
+
+# FURROW_CONTROL_ONLY builds just furrow::core and furrow::control (the
+# embedded controller library) and needs only Eigen: the proof that the
+# deployable library carries none of the simulator's dependencies.
+option(FURROW_CONTROL_ONLY "Build only the embedded controller library" OFF)
+include(CMakeDependentOption)
+cmake_dependent_option(FURROW_BUILD_TESTS "Build the tests" ON
+  "NOT FURROW_CONTROL_ONLY" OFF)
+cmake_dependent_option(FURROW_BUILD_APPS "Build the executables" ON
+  "NOT FURROW_CONTROL_ONLY" OFF)
+option(FURROW_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(FurrowHelpers)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# ---- dependencies ----------------------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(NOT FURROW_CONTROL_ONLY)
+  find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
+  find_package(Ceres REQUIRED QUIET)
+  find_package(NLopt CONFIG REQUIRED
+    PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
+  find_package(urdfdom REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(LCM REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(Threads REQUIRED)
+endif()
+
+# ---- layer: core (Eigen) ---------------------------------------------------
+furrow_add_library(core
+  SOURCES src/core/error.cc src/core/geometry.cc
+  PUBLIC_LINKS Eigen3::Eigen)
+
+# ---- layer: control + estimation (core) ------------------------------------
+furrow_add_library(control
+  SOURCES src/control/route_manager.cc src/control/heading_error_tracker.cc
+  PUBLIC_LINKS furrow::core)
+
+install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/furrow/core include/furrow/control
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
+install(EXPORT furrowControlTargets NAMESPACE furrow::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+
+if(NOT FURROW_CONTROL_ONLY)
+  # ---- layer: plant, world, sensors (core) ---------------------------------
+  furrow_add_library(plant
+    SOURCES src/plant/kinematic_bicycle.cc src/sensors/pose_sensor.cc
+    PUBLIC_LINKS furrow::core)
+
+  # ---- layer: sim (the above, SUNDIALS) ------------------------------------
+  furrow_add_library(sim
+    SOURCES src/sim/scheduler.cc src/sim/cvode_integrator.cc
+            src/sim/cosimulator.cc src/sim/metrics.cc src/sim/lego_tractor.cc
+    PUBLIC_LINKS furrow::control furrow::plant
+    PRIVATE_LINKS SUNDIALS::cvode SUNDIALS::nvecserial
+                  SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+
+  # ---- layer: dse (sim, NLopt) ---------------------------------------------
+  furrow_add_library(dse
+    SOURCES src/dse/parameter_range.cc
+    PUBLIC_LINKS furrow::sim
+    PRIVATE_LINKS NLopt::nlopt_cxx)
+
+  # ---- layer: io (sim, dse, yaml-cpp, urdfdom) -----------------------------
+  furrow_add_library(io
+    SOURCES src/io/yaml_reader.cc src/io/scenario_loader.cc
+            src/io/urdf_vehicle.cc src/io/outputs.cc
+    PUBLIC_LINKS furrow::sim furrow::dse
+    PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
+
+  # ---- LCM message types and layer: lcm (core, LCM) ------------------------
+  furrow_lcm_types(furrow_lcmtypes lcmtypes/vehicle_state_t.lcm)
+  furrow_add_library(lcm
+    SOURCES src/lcm/lcm_bridge.cc
+    PUBLIC_LINKS furrow::core furrow_lcmtypes
+    PRIVATE_LINKS LCM::lcm)
+
+  install(TARGETS furrow_plant furrow_sim furrow_dse furrow_io
+    EXPORT furrowSimTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY include/furrow/plant include/furrow/sensors
+                    include/furrow/sim include/furrow/dse include/furrow/io
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
+  install(EXPORT furrowSimTargets NAMESPACE furrow::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+endif()
+
+configure_package_config_file(cmake/furrowConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/furrowConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/furrowConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/furrowConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/furrowConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+
+if(FURROW_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(FURROW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+if(FURROW_BUILD_BENCHMARKS AND NOT FURROW_CONTROL_ONLY)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

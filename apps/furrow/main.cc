@@ -1,0 +1,224 @@
+// furrow: the command-line simulator. A thin layer over the library:
+//   furrow run SCENARIO.yaml [--out DIR] [--duration S] [--seed N] [--lcm [URL]]
+//   furrow validate SCENARIO.yaml
+// Exit codes: 0 success, 1 the simulation failed, 2 bad input.
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "furrow/core/error.h"
+#include "furrow/io/outputs.h"
+#include "furrow/io/scenario_loader.h"
+#include "furrow/lcm/lcm_bridge.h"
+#include "furrow/sim/lego_tractor.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitSimFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// Publishes the true vehicle state and the commands on LCM.
+class LcmStateObserver final : public furrow::ObserverTask {
+ public:
+  LcmStateObserver(furrow::LcmBridge* bridge, std::string channel,
+                   const furrow::Polyline& route)
+      : bridge_(bridge), channel_(std::move(channel)), xte_(route) {}
+  void Observe(const furrow::Snapshot& s) override {
+    const furrow::PlantOutputs& y = *s.truth;
+    std::size_t seg = 0;
+    msg_.utime = s.t_ns / 1000;
+    msg_.x_m = y.x_m;
+    msg_.y_m = y.y_m;
+    msg_.yaw_rad = y.yaw_rad;
+    msg_.speed_mps = y.speed_mps;
+    msg_.steer_rad = y.steer_rad;
+    msg_.xte_m = xte_.Update(furrow::Vec2(y.x_m, y.y_m), &seg);
+    msg_.speed_cmd_mps = s.controlled->speed_cmd_mps;
+    msg_.steer_cmd_rad = s.controlled->steer_cmd_rad;
+    msg_.segment = static_cast<int32_t>(seg);
+    bridge_->Publish(channel_, msg_);
+  }
+
+ private:
+  furrow::LcmBridge* bridge_;
+  std::string channel_;
+  furrow::CrossTrackTracker xte_;
+  furrow_lcm::vehicle_state_t msg_{};
+};
+
+int Validate(const std::string& path) {
+  try {
+    const furrow::LoadedScenario s = furrow::LoadScenario(path);
+    // Build the route and models once so that their checks run too.
+    const furrow::Polyline route(s.scenario.waypoints);
+    std::printf("%s: ok (scenario '%s', vehicle '%s', %zu waypoints, %.3f m)\n",
+                path.c_str(), s.scenario.name.c_str(), s.urdf.name.c_str(),
+                s.scenario.waypoints.size(), route.length_m());
+    return kExitOk;
+  } catch (const furrow::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const furrow::ArgumentError& e) {
+    std::fprintf(stderr, "error: %s: %s\n", path.c_str(), e.what());
+    return kExitBadInput;
+  }
+}
+
+struct RunArgs {
+  std::string scenario;
+  std::string out_dir = "out";
+  std::optional<double> duration_s;
+  std::optional<unsigned long long> seed;
+  std::optional<std::string> lcm_url;
+  std::optional<double> lcm_rate_hz;
+  bool quiet = false;
+};
+
+int Run(const RunArgs& a) {
+  furrow::LoadedScenario loaded;
+  try {
+    loaded = furrow::LoadScenario(a.scenario);
+    if (a.duration_s) {
+      if (!(*a.duration_s > 0.0) || !std::isfinite(*a.duration_s) ||
+          *a.duration_s > 1e7) {
+        std::fprintf(stderr,
+                     "error: --duration %g: expected a number of seconds in "
+                     "(0, 1e7]\n",
+                     *a.duration_s);
+        return kExitBadInput;
+      }
+      loaded.scenario.sim.duration_ns = furrow::FromSeconds(*a.duration_s);
+    }
+    if (a.seed) loaded.scenario.seed = *a.seed;
+    if (a.lcm_rate_hz && !(*a.lcm_rate_hz > 0.0 && *a.lcm_rate_hz <= 10000.0)) {
+      std::fprintf(stderr, "error: --lcm-rate %g: expected a rate in (0, 10000] Hz\n",
+                   *a.lcm_rate_hz);
+      return kExitBadInput;
+    }
+  } catch (const furrow::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "error: --out %s: cannot create the directory: %s\n",
+                 a.out_dir.c_str(), ec.message().c_str());
+    return kExitBadInput;
+  }
+
+  std::unique_ptr<furrow::LcmBridge> bridge;
+  std::unique_ptr<furrow::Polyline> route;
+  std::vector<furrow::ExtraObserver> extra;
+  if (a.lcm_url) {
+    try {
+      bridge = std::make_unique<furrow::LcmBridge>(*a.lcm_url);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: --lcm: %s\n", e.what());
+      return kExitBadInput;
+    }
+    route = std::make_unique<furrow::Polyline>(loaded.scenario.waypoints);
+    const double rate = a.lcm_rate_hz.value_or(loaded.lcm.rate_hz);
+    extra.push_back({"lcm_state_publisher", furrow::FromSeconds(1.0 / rate),
+                     std::make_unique<LcmStateObserver>(
+                         bridge.get(), loaded.lcm.channel, *route)});
+  }
+
+  furrow::LegoTractorResult result;
+  try {
+    result = furrow::RunLegoTractor(loaded.scenario, std::move(extra));
+  } catch (const furrow::ArgumentError& e) {
+    std::fprintf(stderr, "error: %s: %s\n", a.scenario.c_str(), e.what());
+    return kExitBadInput;
+  }
+
+  const std::string trace = (std::filesystem::path(a.out_dir) / "trace.csv").string();
+  const std::string summary =
+      (std::filesystem::path(a.out_dir) / "summary.json").string();
+  try {
+    furrow::WriteTraceCsv(trace, result);
+    furrow::WriteSummaryJson(summary, loaded, result);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitSimFailed;
+  }
+  if (!a.quiet) {
+    std::fputs(furrow::HumanSummary(loaded, result).c_str(), stdout);
+    if (bridge) {
+      std::printf("lcm           %ld messages on %s via %s (%ld send failures)\n",
+                  bridge->published(), loaded.lcm.channel.c_str(),
+                  bridge->url().c_str(), bridge->send_failures());
+    }
+    std::printf("outputs       %s, %s\n", trace.c_str(), summary.c_str());
+  }
+  if (!result.run.ok()) {
+    std::fprintf(stderr, "error: simulation failed: %s\n",
+                 result.run.message.c_str());
+    return kExitSimFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"furrow: co-simulation of agricultural robot vehicles"};
+  app.set_version_flag("--version", std::string("furrow ") + FURROW_VERSION);
+  app.require_subcommand(1);
+
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "Run a scenario");
+  run->add_option("scenario", run_args.scenario, "Scenario YAML file")
+      ->required();
+  run->add_option("--out", run_args.out_dir,
+                  "Output directory for trace.csv and summary.json")
+      ->capture_default_str();
+  run->add_option("--duration", run_args.duration_s,
+                  "Override the simulated duration, seconds");
+  run->add_option("--seed", run_args.seed, "Override the random seed");
+  std::string lcm_url;
+  CLI::Option* lcm_opt =
+      run->add_option("--lcm", lcm_url,
+                      std::string("Publish the vehicle state on LCM; the "
+                                  "provider URL defaults to ") +
+                          furrow::kDefaultLcmUrl)
+          ->expected(0, 1);
+  run->add_option("--lcm-rate", run_args.lcm_rate_hz,
+                  "LCM publishing rate, Hz (default from the scenario)");
+  run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
+
+  std::string validate_path;
+  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file");
+  validate->add_option("scenario", validate_path, "Scenario YAML file")
+      ->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitBadInput;
+  }
+
+  if (lcm_opt->count() > 0) {
+    run_args.lcm_url = lcm_url.empty() ? std::string(furrow::kDefaultLcmUrl)
+                                       : lcm_url;
+  }
+  try {
+    if (*run) return Run(run_args);
+    if (*validate) return Validate(validate_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitSimFailed;
+  }
+  return kExitBadInput;
+}

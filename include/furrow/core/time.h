@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// Simulation time. Furrow keeps time as a signed 64-bit count of
+/// nanoseconds so that periodic events land on exact instants
+/// (`offset + k * period`) with no accumulated floating-point error.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace furrow {
+
+/// Time in integer nanoseconds since the start of a run.
+using TimeNs = std::int64_t;
+
+/// One second in nanoseconds.
+inline constexpr TimeNs kNsPerSec = 1'000'000'000;
+
+/// "Never": larger than any reachable time (292 years).
+inline constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
+
+/// Converts nanoseconds to seconds (double).
+constexpr double ToSeconds(TimeNs t_ns) {
+  return static_cast<double>(t_ns) * 1e-9;
+}
+
+/// Converts seconds to the nearest nanosecond. Throws std::invalid_argument
+/// for a non-finite value or one outside +/- 9.2e9 s.
+inline TimeNs FromSeconds(double t_sec) {
+  if (!std::isfinite(t_sec) || std::fabs(t_sec) > 9.2e9) {
+    throw std::invalid_argument("time " + std::to_string(t_sec) +
+                                " s is not finite or out of range");
+  }
+  return static_cast<TimeNs>(std::llround(t_sec * 1e9));
+}
+
+}  // namespace furrow

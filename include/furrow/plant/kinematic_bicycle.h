@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// Kinematic bicycle (the LEGO micro-tractor's plant), rear-axle reference,
+/// front-wheel steering, with first-order drive and steering actuators.
+///
+/// States x = [x_m, y_m, yaw_rad, steer_rad, speed_mps, distance_m]:
+///   x'     = u cos(yaw)
+///   y'     = u sin(yaw)
+///   yaw'   = u tan(steer) / L
+///   steer' = clamp((clamp(steer_cmd, -steer_max, steer_max) - steer) / tau_s,
+///                  -steer_rate_max, steer_rate_max)
+///   u'     = (clamp(speed_cmd, -speed_max, speed_max) - u) / tau_d
+///   s'     = |u|
+/// where u is the rear-axle speed and L the wheelbase (thesis, LEGO case:
+/// x' = cos(psi) u, y' = sin(psi) u, psi' = tan(delta_f) u / L).
+/// Inputs: Controlled::speed_cmd_mps, Controlled::steer_cmd_rad.
+
+#include <cmath>
+#include <string>
+
+#include "furrow/core/angles.h"
+#include "furrow/core/geometry.h"
+#include "furrow/plant/plant.h"
+
+namespace furrow {
+
+/// Parameters of KinematicBicycle (an immutable model).
+struct KinematicBicycleParams {
+  double wheelbase_m = 0.18;              ///< L, > 0.
+  double steer_max_rad = DegToRad(30.0);  ///< Steer angle limit, in (0, pi/2).
+  double steer_rate_max_radps = DegToRad(120.0);  ///< Steer rate limit, > 0.
+  double steer_time_constant_s = 0.05;    ///< Steering servo lag, > 0.
+  double speed_max_mps = 1.0;             ///< Speed demand limit, > 0.
+  double drive_time_constant_s = 0.1;     ///< Drive lag, > 0.
+  Pose2 initial_pose;                     ///< Initial rear-axle pose.
+  double initial_speed_mps = 0.0;         ///< Initial speed.
+  double initial_steer_rad = 0.0;         ///< Initial steer angle.
+
+  /// False with a message naming the field, value and range if invalid.
+  bool IsValid(std::string* error) const;
+};
+
+/// The kinematic bicycle plant; see the file comment for its equations.
+class KinematicBicycle final : public Plant {
+ public:
+  enum StateIndex { kX = 0, kY, kYaw, kSteer, kSpeed, kDistance, kNumStates };
+
+  /// Throws ArgumentError if params are invalid.
+  explicit KinematicBicycle(const KinematicBicycleParams& params);
+
+  int num_states() const override { return kNumStates; }
+  void InitialState(double* x) const override;
+  void SetInputs(const Controlled& u) override { u_ = u; }
+  void Derivatives(double t_s, const double* x, double* xdot) const override;
+  void Outputs(double t_s, const double* x, PlantOutputs* y) const override;
+
+  const KinematicBicycleParams& params() const { return p_; }
+
+ private:
+  KinematicBicycleParams p_;
+  Controlled u_;
+};
+
+}  // namespace furrow

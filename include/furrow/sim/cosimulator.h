@@ -1,0 +1,173 @@
+#pragma once
+/// @file
+/// The co-simulator: a continuous-time plant integrated by CVODE, and
+/// discrete-event tasks scheduled at fixed periods, sharing only the
+/// contract (Controlled, Monitored).
+///
+/// Step semantics at one instant t (pinned by test/sim/cosimulator_test.cc):
+///   1. The plant is integrated up to t with CVodeSetStopTime(t), never past.
+///   2. Its outputs y(t) are sampled once.
+///   3. The tasks due at t run in scheduler order: sensors (read y, write
+///      Monitored), estimators and controllers (read Monitored, write
+///      Controlled), publishers/observers (read everything, write nothing).
+///      Ties break by priority (higher first), then declaration order. A task
+///      sees what earlier tasks wrote at the same instant.
+///   4. If Controlled changed, the plant takes the new values (held until
+///      written again) and CVODE is re-initialised at t.
+/// State events: when a plant root function changes sign, CVODE locates the
+/// crossing; the state-event handlers run at that instant (time rounded to
+/// the nanosecond) with the outputs there, then integration resumes.
+/// After Initialize() the loop allocates no heap memory.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "furrow/core/contract.h"
+#include "furrow/core/time.h"
+#include "furrow/plant/plant.h"
+#include "furrow/sim/cvode_integrator.h"
+#include "furrow/sim/scheduler.h"
+
+namespace furrow {
+
+/// Samples plant outputs into monitored variables.
+class SensorTask {
+ public:
+  virtual ~SensorTask() = default;
+  virtual void Sample(TimeNs t_ns, const PlantOutputs& truth, Monitored* m) = 0;
+};
+
+/// Estimators and controllers: read monitored values, write commands.
+class ControllerTask {
+ public:
+  virtual ~ControllerTask() = default;
+  virtual void Step(TimeNs t_ns, const Monitored& m, Controlled* c) = 0;
+  /// True when the task's mission is over (for example, route complete).
+  virtual bool done() const { return false; }
+};
+
+/// What an observer sees at one instant.
+struct Snapshot {
+  TimeNs t_ns = 0;
+  const PlantOutputs* truth = nullptr;
+  const Monitored* monitored = nullptr;
+  const Controlled* controlled = nullptr;
+};
+
+/// Publishers, loggers and metrics: read everything, write nothing shared.
+class ObserverTask {
+ public:
+  virtual ~ObserverTask() = default;
+  virtual void Observe(const Snapshot& s) = 0;
+};
+
+/// Handles a located state event (a root of the plant's root functions).
+class StateEventHandler {
+ public:
+  virtual ~StateEventHandler() = default;
+  /// root: index of the root function; direction: +1 rising, -1 falling.
+  virtual void OnStateEvent(TimeNs t_ns, int root, int direction,
+                            const PlantOutputs& truth, Monitored* m) = 0;
+};
+
+/// Options of a co-simulation run.
+struct CoSimOptions {
+  TimeNs duration_ns = 60 * kNsPerSec;  ///< Run length, > 0.
+  IntegratorOptions integrator;         ///< CVODE settings.
+  /// Stop early, at the end of the instant, once every controller is done().
+  bool stop_when_controllers_done = true;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// How a run ended.
+enum class RunStatus {
+  kCompleted,        ///< Reached the duration.
+  kControllersDone,  ///< Every controller reported done().
+  kFailed,           ///< The integrator failed; see RunSummary::message.
+};
+
+/// "completed", "controllers_done" or "failed".
+const char* RunStatusName(RunStatus s);
+
+/// Counters and outcome of a run.
+struct RunSummary {
+  RunStatus status = RunStatus::kCompleted;
+  std::string message;           ///< Failure message (time and CVODE's text).
+  TimeNs end_time_ns = 0;        ///< Simulated time reached.
+  double wall_time_s = 0.0;      ///< Wall-clock time of Run().
+  IntegratorStats integrator;    ///< CVODE counters.
+  long instants = 0;             ///< Instants at which tasks ran.
+  long firings = 0;              ///< Task firings.
+  long input_changes = 0;        ///< Instants where Controlled changed.
+  long state_events = 0;         ///< State events handled.
+
+  bool ok() const { return status != RunStatus::kFailed; }
+  /// Realtime factor: simulated seconds per wall-clock second.
+  double realtime_factor() const {
+    return wall_time_s > 0.0 ? ToSeconds(end_time_ns) / wall_time_s : 0.0;
+  }
+  /// One line: status, times, counters.
+  std::string BriefReport() const;
+};
+
+/// Runs one co-simulation. Add the tasks, then Run() once.
+class CoSimulator {
+ public:
+  /// Takes ownership of the plant. Throws ArgumentError for invalid options.
+  CoSimulator(std::unique_ptr<Plant> plant, const CoSimOptions& options);
+  ~CoSimulator();
+  CoSimulator(const CoSimulator&) = delete;
+  CoSimulator& operator=(const CoSimulator&) = delete;
+
+  /// Adds a sensor task (stage kSensor). Returns the task; this keeps it.
+  SensorTask* AddSensor(std::string name, std::unique_ptr<SensorTask> task,
+                        TimeNs period_ns, TimeNs offset_ns = 0,
+                        int priority = 0);
+  /// Adds an estimator (stage kEstimator) or controller (kController).
+  ControllerTask* AddController(std::string name,
+                                std::unique_ptr<ControllerTask> task,
+                                TimeNs period_ns, TimeNs offset_ns = 0,
+                                int priority = 0,
+                                Stage stage = Stage::kController);
+  /// Adds a publisher, logger or metric (stage kPublisher).
+  ObserverTask* AddObserver(std::string name,
+                            std::unique_ptr<ObserverTask> task,
+                            TimeNs period_ns, TimeNs offset_ns = 0,
+                            int priority = 0);
+  /// Adds a handler of the plant's state events.
+  StateEventHandler* AddStateEventHandler(
+      std::unique_ptr<StateEventHandler> handler);
+
+  /// Runs from t = 0 to the duration (or until controllers are done, or the
+  /// integrator fails). Never throws for a solver failure: the summary says.
+  RunSummary Run();
+
+  const Plant& plant() const { return *plant_; }
+  const Scheduler& scheduler() const { return scheduler_; }
+  const Controlled& controlled() const { return controlled_; }
+  const Monitored& monitored() const { return monitored_; }
+
+ private:
+  struct TaskRef {
+    Stage stage;
+    int index;  // into sensors_, controllers_ or observers_
+  };
+  class PlantOde;
+  std::unique_ptr<Plant> plant_;
+  CoSimOptions options_;
+  Scheduler scheduler_;
+  std::vector<TaskRef> tasks_;  // by scheduler id
+  std::vector<std::unique_ptr<SensorTask>> sensors_;
+  std::vector<std::unique_ptr<ControllerTask>> controllers_;
+  std::vector<std::unique_ptr<ObserverTask>> observers_;
+  std::vector<std::unique_ptr<StateEventHandler>> event_handlers_;
+  Controlled controlled_;
+  Monitored monitored_;
+  bool ran_ = false;
+};
+
+}  // namespace furrow

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Run metrics: cross-track error statistics of the true path against the
+/// planned route, and the trace of one row per logging period.
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "furrow/core/geometry.h"
+#include "furrow/core/time.h"
+#include "furrow/sim/cosimulator.h"
+
+namespace furrow {
+
+/// Running statistics of |xte|: mean, root mean square and maximum over the
+/// samples given (one per logging period).
+struct XteStats {
+  long samples = 0;
+  double sum_abs_m = 0.0;
+  double sum_sq_m2 = 0.0;
+  double max_abs_m = 0.0;
+
+  void Add(double xte_m);
+  double mean_m() const { return samples > 0 ? sum_abs_m / static_cast<double>(samples) : 0.0; }
+  double rms_m() const;
+};
+
+/// One row of the trace (SI units).
+struct TraceRow {
+  double t_s;
+  double x_m;
+  double y_m;
+  double yaw_rad;
+  double speed_mps;
+  double steer_rad;
+  double xte_m;          ///< Signed, + left of the route.
+  double speed_cmd_mps;
+  double steer_cmd_rad;
+  double distance_m;
+  long segment;          ///< Route segment the xte is measured against.
+};
+
+/// Observer computing the cross-track error of the true reference point
+/// against the route (by projection onto its segments, following progress;
+/// see CrossTrackTracker) and recording a TraceRow per firing. The trace is
+/// preallocated for `expected_rows` so the loop does not allocate.
+class TrackingRecorder final : public ObserverTask {
+ public:
+  TrackingRecorder(const Polyline& route, std::size_t expected_rows);
+  void Observe(const Snapshot& s) override;
+
+  const XteStats& xte() const { return stats_; }
+  const std::vector<TraceRow>& trace() const { return trace_; }
+  /// Distance travelled at the last sample, m.
+  double distance_m() const { return distance_m_; }
+
+ private:
+  CrossTrackTracker xte_;
+  XteStats stats_;
+  std::vector<TraceRow> trace_;
+  double distance_m_ = 0.0;
+};
+
+}  // namespace furrow

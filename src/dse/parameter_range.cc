@@ -1,0 +1,64 @@
+#include "furrow/dse/parameter_range.h"
+
+#include <cmath>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+
+bool ParameterRange::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!std::isfinite(min) || !std::isfinite(max)) {
+    return fail("min and max must be finite");
+  }
+  if (!(step > 0.0) || !std::isfinite(step)) {
+    return fail("step = " + std::to_string(step) + ", expected > 0");
+  }
+  if (max < min) {
+    return fail("max = " + std::to_string(max) + ", expected >= min = " +
+                std::to_string(min));
+  }
+  if ((max - min) / step > 1e7) {
+    return fail("(max - min) / step = " + std::to_string((max - min) / step) +
+                ", expected at most 1e7 values");
+  }
+  return true;
+}
+
+std::size_t ParameterRange::size() const {
+  std::string why;
+  if (!IsValid(&why)) throw ArgumentError("parameter range: " + why);
+  return static_cast<std::size_t>(std::floor((max - min) / step + 1e-9)) + 1;
+}
+
+std::vector<double> ParameterRange::Values() const {
+  const std::size_t n = size();
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = min + static_cast<double>(i) * step;
+  }
+  if (std::fabs(v.back() - max) <= 1e-9 * step) v.back() = max;
+  return v;
+}
+
+std::vector<std::vector<double>> CartesianProduct(
+    const std::vector<std::vector<double>>& lists) {
+  std::vector<std::vector<double>> out(1);
+  for (const auto& list : lists) {
+    std::vector<std::vector<double>> next;
+    next.reserve(out.size() * list.size());
+    for (const auto& prefix : out) {
+      for (double v : list) {
+        next.push_back(prefix);
+        next.back().push_back(v);
+      }
+    }
+    out = std::move(next);
+  }
+  return out;
+}
+
+}  // namespace furrow

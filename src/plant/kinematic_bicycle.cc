@@ -1,0 +1,84 @@
+#include "furrow/plant/kinematic_bicycle.h"
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+
+bool KinematicBicycleParams::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& field, double v,
+                      const std::string& expected) {
+    if (error != nullptr) {
+      *error = field + " = " + std::to_string(v) + ", expected " + expected;
+    }
+    return false;
+  };
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!(wheelbase_m > 0.0) || !finite(wheelbase_m))
+    return fail("wheelbase_m", wheelbase_m, "> 0");
+  if (!(steer_max_rad > 0.0 && steer_max_rad < kPi / 2))
+    return fail("steer_max_rad", steer_max_rad, "in (0, pi/2)");
+  if (!(steer_rate_max_radps > 0.0) || !finite(steer_rate_max_radps))
+    return fail("steer_rate_max_radps", steer_rate_max_radps, "> 0");
+  if (!(steer_time_constant_s > 0.0) || !finite(steer_time_constant_s))
+    return fail("steer_time_constant_s", steer_time_constant_s, "> 0");
+  if (!(speed_max_mps > 0.0) || !finite(speed_max_mps))
+    return fail("speed_max_mps", speed_max_mps, "> 0");
+  if (!(drive_time_constant_s > 0.0) || !finite(drive_time_constant_s))
+    return fail("drive_time_constant_s", drive_time_constant_s, "> 0");
+  if (!finite(initial_pose.x_m) || !finite(initial_pose.y_m) ||
+      !finite(initial_pose.yaw_rad))
+    return fail("initial_pose", initial_pose.x_m, "finite values");
+  if (!(std::fabs(initial_steer_rad) <= steer_max_rad))
+    return fail("initial_steer_rad", initial_steer_rad,
+                "within +/- steer_max_rad");
+  if (!finite(initial_speed_mps))
+    return fail("initial_speed_mps", initial_speed_mps, "finite");
+  return true;
+}
+
+KinematicBicycle::KinematicBicycle(const KinematicBicycleParams& params)
+    : p_(params) {
+  std::string why;
+  if (!p_.IsValid(&why)) throw ArgumentError("kinematic bicycle: " + why);
+}
+
+void KinematicBicycle::InitialState(double* x) const {
+  x[kX] = p_.initial_pose.x_m;
+  x[kY] = p_.initial_pose.y_m;
+  x[kYaw] = p_.initial_pose.yaw_rad;
+  x[kSteer] = p_.initial_steer_rad;
+  x[kSpeed] = p_.initial_speed_mps;
+  x[kDistance] = 0.0;
+}
+
+void KinematicBicycle::Derivatives(double /*t_s*/, const double* x,
+                                   double* xdot) const {
+  const double u = x[kSpeed];
+  const double yaw = x[kYaw];
+  const double steer = x[kSteer];
+  xdot[kX] = u * std::cos(yaw);
+  xdot[kY] = u * std::sin(yaw);
+  xdot[kYaw] = u * std::tan(steer) / p_.wheelbase_m;
+  const double steer_target =
+      Clamp(u_.steer_cmd_rad, -p_.steer_max_rad, p_.steer_max_rad);
+  xdot[kSteer] = Clamp((steer_target - steer) / p_.steer_time_constant_s,
+                       -p_.steer_rate_max_radps, p_.steer_rate_max_radps);
+  const double speed_target =
+      Clamp(u_.speed_cmd_mps, -p_.speed_max_mps, p_.speed_max_mps);
+  xdot[kSpeed] = (speed_target - u) / p_.drive_time_constant_s;
+  xdot[kDistance] = std::fabs(u);
+}
+
+void KinematicBicycle::Outputs(double t_s, const double* x,
+                               PlantOutputs* y) const {
+  y->t_s = t_s;
+  y->x_m = x[kX];
+  y->y_m = x[kY];
+  y->yaw_rad = WrapToPi(x[kYaw]);
+  y->speed_mps = x[kSpeed];
+  y->steer_rad = x[kSteer];
+  y->yaw_rate_radps = x[kSpeed] * std::tan(x[kSteer]) / p_.wheelbase_m;
+  y->distance_m = x[kDistance];
+}
+
+}  // namespace furrow

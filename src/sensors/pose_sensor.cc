@@ -1,0 +1,41 @@
+#include "furrow/sensors/pose_sensor.h"
+
+#include <cmath>
+
+#include "furrow/core/angles.h"
+#include "furrow/core/error.h"
+
+namespace furrow {
+
+bool PoseSensorParams::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& field, double v, const char* exp) {
+    if (error != nullptr) {
+      *error = field + " = " + std::to_string(v) + ", expected " + exp;
+    }
+    return false;
+  };
+  if (!(period_s > 0.0) || !std::isfinite(period_s))
+    return fail("period_s", period_s, "> 0");
+  if (!(position_noise_m >= 0.0) || !std::isfinite(position_noise_m))
+    return fail("position_noise_m", position_noise_m, ">= 0");
+  if (!(yaw_noise_rad >= 0.0) || !std::isfinite(yaw_noise_rad))
+    return fail("yaw_noise_rad", yaw_noise_rad, ">= 0");
+  return true;
+}
+
+PoseSensor::PoseSensor(const PoseSensorParams& params, std::uint64_t seed)
+    : p_(params), rng_(seed) {
+  std::string why;
+  if (!p_.IsValid(&why)) throw ArgumentError("pose sensor: " + why);
+}
+
+void PoseSensor::Sample(TimeNs t_ns, const PlantOutputs& truth,
+                        PoseMeasurement* out) {
+  out->stamp_ns = t_ns;
+  out->valid = true;
+  out->x_m = rng_.Normal(truth.x_m, p_.position_noise_m);
+  out->y_m = rng_.Normal(truth.y_m, p_.position_noise_m);
+  out->yaw_rad = WrapToPi(rng_.Normal(truth.yaw_rad, p_.yaw_noise_rad));
+}
+
+}  // namespace furrow

@@ -1,0 +1,43 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# furrow_add_test(<name> <source> LIBS ...): one GoogleTest executable,
+# registered test by test with ctest.
+function(furrow_add_test name source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FURROW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FURROW_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FURROW_CLI="$<TARGET_FILE:furrow>")
+  furrow_set_warnings(${name})
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+furrow_add_test(core_geometry_test core/geometry_test.cc LIBS furrow::core)
+furrow_add_test(core_time_test core/time_test.cc LIBS furrow::core)
+furrow_add_test(control_heading_error_tracker_test
+  control/heading_error_tracker_test.cc LIBS furrow::control)
+furrow_add_test(plant_kinematic_bicycle_test plant/kinematic_bicycle_test.cc
+  LIBS furrow::sim)
+furrow_add_test(sim_scheduler_test sim/scheduler_test.cc LIBS furrow::sim)
+furrow_add_test(sim_cvode_integrator_test sim/cvode_integrator_test.cc
+  LIBS furrow::sim)
+furrow_add_test(sim_cosimulator_test sim/cosimulator_test.cc LIBS furrow::sim)
+furrow_add_test(dse_parameter_range_test dse/parameter_range_test.cc
+  LIBS furrow::dse)
+furrow_add_test(io_scenario_loader_test io/scenario_loader_test.cc
+  LIBS furrow::io)
+furrow_add_test(lcm_lcm_bridge_test lcm/lcm_bridge_test.cc LIBS furrow::lcm)
+furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
+add_dependencies(apps_furrow_cli_test furrow)
+
+# The installed package: an outside project finds furrow and links
+# furrow::control (test/cmake/consumer).
+add_test(NAME cmake_find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer_test.cmake)
+set_tests_properties(cmake_find_package_consumer PROPERTIES TIMEOUT 600)
