@@ -34,7 +34,6 @@ if(NOT FURROW_CONTROL_ONLY)
   find_package(yaml-cpp REQUIRED)
   find_package(LCM REQUIRED)
   find_package(CLI11 REQUIRED)
-  find_package(Threads REQUIRED)
 endif()
 
 # ---- layer: core (Eigen) ---------------------------------------------------

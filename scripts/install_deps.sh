@@ -11,8 +11,9 @@ PACKAGES=(
   libnlopt-cxx-dev
   liburdfdom-dev
   libyaml-cpp-dev
-  liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
+  liblcm-dev liblcm-bin liblcm-java
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
+  libjchart2d-java default-jre-headless
   python3
 )
 

@@ -35,6 +35,17 @@ HeadingErrorTracker::HeadingErrorTracker(
   if (!p_.IsValid(&why)) throw ArgumentError("heading-error tracker: " + why);
 }
 
+bool HeadingErrorTracker::Passed(const Vec2& p) const {
+  const auto& w = route_.waypoints();
+  const std::size_t i = route_.index();
+  if (i == 0) {
+    // Already along the first segment: the start point is behind.
+    return (p - w[0]).dot(w[1] - w[0]) > 0.0;
+  }
+  const Vec2 seg = w[i] - w[i - 1];
+  return (p - w[i - 1]).dot(seg) >= seg.squaredNorm();
+}
+
 void HeadingErrorTracker::Step(const Monitored& m, Controlled* out) {
   if (done_ || !m.pose.valid) {
     out->speed_cmd_mps = 0.0;
@@ -42,7 +53,8 @@ void HeadingErrorTracker::Step(const Monitored& m, Controlled* out) {
     return;
   }
   const Vec2 p(m.pose.x_m, m.pose.y_m);
-  while (!route_.is_last() && (route_.target() - p).norm() < p_.lookahead_m) {
+  while (!route_.is_last() &&
+         ((route_.target() - p).norm() < p_.lookahead_m || Passed(p))) {
     route_.Advance();
   }
   const Vec2 d = route_.target() - p;

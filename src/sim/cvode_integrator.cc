@@ -6,7 +6,9 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <exception>
 #include <sstream>
@@ -55,6 +57,7 @@ struct CvodeIntegrator::Impl {
   std::string error;           // message of the last failure
   std::string callback_error;  // exception text from Rhs/Roots
   IntegratorStats base;        // counters from before the last re-init
+  long dq_rhs_evals = 0;       // evaluations for the Jacobian (all time)
 
   ~Impl() {
     if (mem != nullptr) CVodeFree(&mem);
@@ -87,6 +90,42 @@ struct CvodeIntegrator::Impl {
       self->callback_error = "right-hand side threw an unknown exception";
       return -1;
     }
+  }
+
+  // Dense Jacobian by forward differences, column by column, into CVODE's
+  // matrix. CVODE's own difference-quotient Jacobian clones an N_Vector on
+  // every call; this one uses the work vectors CVODE hands in, so the step
+  // loop allocates nothing. Increment per column: sqrt(eps) * max(|x_j|,
+  // abs_tol / rel_tol), the tolerances' notion of a state's scale.
+  static int JacTrampoline(realtype t, N_Vector y, N_Vector fy, SUNMatrix J,
+                           void* ud, N_Vector tmp1, N_Vector tmp2,
+                           N_Vector /*tmp3*/) {
+    auto* self = static_cast<Impl*>(ud);
+    const double* x = N_VGetArrayPointer(y);
+    const double* f0 = N_VGetArrayPointer(fy);
+    double* xp = N_VGetArrayPointer(tmp1);
+    double* f1 = N_VGetArrayPointer(tmp2);
+    const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+    const double scale = self->options.abs_tol / self->options.rel_tol;
+    for (int i = 0; i < self->n; ++i) xp[i] = x[i];
+    try {
+      for (int j = 0; j < self->n; ++j) {
+        const double inc = srur * std::max(std::fabs(x[j]), scale);
+        xp[j] = x[j] + inc;
+        self->system->Rhs(t, xp, f1);
+        ++self->dq_rhs_evals;
+        xp[j] = x[j];
+        double* col = SUNDenseMatrix_Column(J, j);
+        for (int i = 0; i < self->n; ++i) {
+          col[i] = (f1[i] - f0[i]) / inc;
+          if (!std::isfinite(col[i])) return 1;
+        }
+      }
+    } catch (const std::exception& e) {
+      self->callback_error = std::string("right-hand side threw: ") + e.what();
+      return -1;
+    }
+    return 0;
   }
 
   static int RootTrampoline(realtype t, N_Vector y, realtype* g, void* ud) {
@@ -123,9 +162,6 @@ struct CvodeIntegrator::Impl {
     CVodeGetNumErrTestFails(mem, &s.error_test_failures);
     CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_conv_failures);
     if (nroots > 0) CVodeGetNumGEvals(mem, &s.root_evals);
-    long ls_rhs = 0;
-    CVodeGetNumLinRhsEvals(mem, &ls_rhs);
-    s.rhs_evals += ls_rhs;  // evaluations for the difference-quotient Jacobian
     return s;
   }
 
@@ -193,6 +229,7 @@ void CvodeIntegrator::Initialize(double t0_sec, const double* x0) {
     throw std::runtime_error("CVODE dense linear solver allocation failed");
   }
   m.Check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
+  m.Check(CVodeSetJacFn(m.mem, &Impl::JacTrampoline), "CVodeSetJacFn");
   m.Check(CVodeSetMaxNumSteps(m.mem, m.options.max_num_steps),
           "CVodeSetMaxNumSteps");
   if (m.options.max_step_s > 0.0) {
@@ -270,7 +307,7 @@ IntegratorStats CvodeIntegrator::stats() const {
   IntegratorStats s = impl_->base;
   IntegratorStats c = impl_->Current();
   s.steps += c.steps;
-  s.rhs_evals += c.rhs_evals;
+  s.rhs_evals += c.rhs_evals + impl_->dq_rhs_evals;
   s.jac_evals += c.jac_evals;
   s.error_test_failures += c.error_test_failures;
   s.nonlinear_conv_failures += c.nonlinear_conv_failures;

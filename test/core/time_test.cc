@@ -1,2 +1,30 @@
+// Time conversions: nanosecond rounding and rejection of bad values.
+#include "furrow/core/time.h"
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Compiles) { SUCCEED(); }
+
+#include <cmath>
+#include <limits>
+
+namespace furrow {
+namespace {
+
+TEST(TimeTest, SecondsRoundTripToNearestNanosecond) {
+  EXPECT_EQ(FromSeconds(0.05), 50'000'000);
+  EXPECT_EQ(FromSeconds(0.1), 100'000'000);
+  EXPECT_EQ(FromSeconds(1e-9), 1);
+  EXPECT_EQ(FromSeconds(0.4e-9), 0);
+  EXPECT_EQ(FromSeconds(-2.5), -2'500'000'000);
+  EXPECT_EQ(FromSeconds(3600.0), 3600 * kNsPerSec);
+  EXPECT_DOUBLE_EQ(ToSeconds(1'500'000'000), 1.5);
+}
+
+TEST(TimeTest, RejectsNonFiniteAndHugeValues) {
+  EXPECT_THROW(FromSeconds(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(FromSeconds(std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+  EXPECT_THROW(FromSeconds(1e10), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace furrow

@@ -1,2 +1,60 @@
+// LCM: a published state comes back over memq:// and decodes to the same
+// values.
+#include "furrow/lcm/lcm_bridge.h"
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Compiles) { SUCCEED(); }
+
+#include <stdexcept>
+#include <vector>
+
+namespace furrow {
+namespace {
+
+TEST(LcmBridgeTest, StateRoundTripsOverMemq) {
+  LcmBridge bridge("memq://");
+  std::vector<furrow_lcm::vehicle_state_t> got;
+  bridge.Subscribe(kStateChannel,
+                   [&got](const furrow_lcm::vehicle_state_t& m) { got.push_back(m); });
+  furrow_lcm::vehicle_state_t msg{};
+  msg.utime = 123456789;
+  msg.x_m = 1.25;
+  msg.y_m = -0.5;
+  msg.yaw_rad = 3.0;
+  msg.speed_mps = 0.2;
+  msg.steer_rad = -0.1;
+  msg.xte_m = 0.0123456789;
+  msg.speed_cmd_mps = 0.25;
+  msg.steer_cmd_rad = 0.05;
+  msg.segment = 42;
+  ASSERT_TRUE(bridge.Publish(kStateChannel, msg));
+  // Another channel is not delivered to this subscriber.
+  ASSERT_TRUE(bridge.Publish("OTHER", msg));
+  while (bridge.Handle(100) > 0) {
+  }
+  ASSERT_EQ(got.size(), 1u);
+  const auto& r = got[0];
+  EXPECT_EQ(r.utime, msg.utime);
+  EXPECT_EQ(r.x_m, msg.x_m);
+  EXPECT_EQ(r.y_m, msg.y_m);
+  EXPECT_EQ(r.yaw_rad, msg.yaw_rad);
+  EXPECT_EQ(r.speed_mps, msg.speed_mps);
+  EXPECT_EQ(r.steer_rad, msg.steer_rad);
+  EXPECT_EQ(r.xte_m, msg.xte_m);
+  EXPECT_EQ(r.speed_cmd_mps, msg.speed_cmd_mps);
+  EXPECT_EQ(r.steer_cmd_rad, msg.steer_cmd_rad);
+  EXPECT_EQ(r.segment, msg.segment);
+  EXPECT_EQ(bridge.published(), 2);
+}
+
+TEST(LcmBridgeTest, BadUrlIsAClearError) {
+  try {
+    LcmBridge bridge("nosuchprovider://x");
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("nosuchprovider://x"),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace furrow

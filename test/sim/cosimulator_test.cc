@@ -1,2 +1,311 @@
+// Pins the co-simulator's step semantics (DESIGN.md section 2): order within
+// an instant, zero-order hold with re-initialisation, state events located by
+// root finding, failure as a status, early stop, determinism, and no heap
+// allocation in the step loop.
+#include "furrow/sim/cosimulator.h"
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Compiles) { SUCCEED(); }
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "furrow/core/error.h"
+#include "furrow/sim/lego_tractor.h"
+
+// ---- allocation counting (operator new and malloc) -------------------------
+namespace {
+std::atomic<long> g_allocs{0};
+}
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void __libc_free(void*);
+extern "C" void* malloc(std::size_t n) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+void* operator new(std::size_t n) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  void* p = __libc_malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+
+namespace furrow {
+namespace {
+
+constexpr TimeNs kMs = 1'000'000;
+
+// x' = u (speed_cmd), a single integrator with optional root x - threshold.
+class Integrator1 final : public Plant {
+ public:
+  explicit Integrator1(double threshold = -1.0) : threshold_(threshold) {}
+  int num_states() const override { return 1; }
+  void InitialState(double* x) const override { x[0] = 0.0; }
+  void SetInputs(const Controlled& u) override { u_ = u.speed_cmd_mps; }
+  void Derivatives(double, const double*, double* xd) const override {
+    xd[0] = u_;
+  }
+  void Outputs(double t, const double* x, PlantOutputs* y) const override {
+    y->t_s = t;
+    y->x_m = x[0];
+  }
+  int num_roots() const override { return threshold_ > 0 ? 1 : 0; }
+  void Roots(double, const double* x, double* g) const override {
+    g[0] = x[0] - threshold_;
+  }
+
+ private:
+  double threshold_;
+  double u_ = 0.0;
+};
+
+struct Log {
+  std::vector<std::string> entries;
+};
+
+class CopySensor final : public SensorTask {
+ public:
+  CopySensor(Log* log) : log_(log) {}
+  void Sample(TimeNs t, const PlantOutputs& y, Monitored* m) override {
+    m->pose.valid = true;
+    m->pose.stamp_ns = t;
+    m->pose.x_m = y.x_m;
+    log_->entries.push_back("sensor@" + std::to_string(t / kMs));
+  }
+  Log* log_;
+};
+
+// Commands speed 1 until 1 s, then 0.5; records what it saw.
+class StepController final : public ControllerTask {
+ public:
+  StepController(Log* log) : log_(log) {}
+  void Step(TimeNs t, const Monitored& m, Controlled* c) override {
+    seen_stamp = m.pose.stamp_ns;
+    c->speed_cmd_mps = t < kNsPerSec ? 1.0 : 0.5;
+    log_->entries.push_back("controller@" + std::to_string(t / kMs));
+  }
+  TimeNs seen_stamp = -1;
+  Log* log_;
+};
+
+class RecordingObserver final : public ObserverTask {
+ public:
+  RecordingObserver(Log* log) : log_(log) {}
+  void Observe(const Snapshot& s) override {
+    xs.push_back(s.truth->x_m);
+    cmds.push_back(s.controlled->speed_cmd_mps);
+    if (log_ != nullptr) {
+      log_->entries.push_back("observer@" + std::to_string(s.t_ns / kMs));
+    }
+  }
+  std::vector<double> xs, cmds;
+  Log* log_;
+};
+
+CoSimOptions Options(double duration_s) {
+  CoSimOptions o;
+  o.duration_ns = FromSeconds(duration_s);
+  o.integrator.rel_tol = 1e-10;
+  o.integrator.abs_tol = 1e-12;
+  o.stop_when_controllers_done = false;
+  return o;
+}
+
+// Within one instant: sensor, then controller (which sees that sample), then
+// observer (which sees the command written at the same instant), whatever
+// the declaration order.
+TEST(CoSimulatorTest, OrderWithinAnInstant) {
+  Log log;
+  CoSimulator sim(std::make_unique<Integrator1>(), Options(0.2));
+  auto* obs = static_cast<RecordingObserver*>(sim.AddObserver(
+      "obs", std::make_unique<RecordingObserver>(&log), 100 * kMs));
+  auto* ctl = static_cast<StepController*>(sim.AddController(
+      "ctl", std::make_unique<StepController>(&log), 100 * kMs));
+  sim.AddSensor("sen", std::make_unique<CopySensor>(&log), 100 * kMs);
+  const RunSummary s = sim.Run();
+  ASSERT_TRUE(s.ok()) << s.message;
+  const std::vector<std::string> expected = {
+      "sensor@0",   "controller@0",   "observer@0",
+      "sensor@100", "controller@100", "observer@100",
+      "sensor@200", "controller@200", "observer@200"};
+  EXPECT_EQ(log.entries, expected);
+  EXPECT_EQ(ctl->seen_stamp, 200 * kMs);
+  EXPECT_DOUBLE_EQ(obs->cmds.front(), 1.0);
+}
+
+// Zero-order hold: x' = u with u = 1 until 1 s, 0.5 after, so x(t) is exact
+// piecewise linear; CVODE is re-initialised once, where u changed.
+TEST(CoSimulatorTest, ZeroOrderHoldAndReinitialisation) {
+  CoSimulator sim(std::make_unique<Integrator1>(), Options(2.0));
+  Log log;
+  sim.AddController("ctl", std::make_unique<StepController>(&log), 100 * kMs);
+  auto* obs = static_cast<RecordingObserver*>(sim.AddObserver(
+      "obs", std::make_unique<RecordingObserver>(nullptr), 250 * kMs));
+  const RunSummary s = sim.Run();
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(s.end_time_ns, 2 * kNsPerSec);
+  ASSERT_EQ(obs->xs.size(), 9u);  // 0, 0.25, ..., 2.0
+  for (std::size_t i = 0; i < obs->xs.size(); ++i) {
+    const double t = 0.25 * static_cast<double>(i);
+    const double exact = t <= 1.0 ? t : 1.0 + 0.5 * (t - 1.0);
+    EXPECT_NEAR(obs->xs[i], exact, 1e-9) << "t = " << t;
+  }
+  EXPECT_EQ(s.input_changes, 2);  // 0 -> 1 at t = 0, 1 -> 0.5 at t = 1 s
+  EXPECT_EQ(s.integrator.reinits, 2);
+}
+
+// A state event: x' = 1 crosses 0.35 at t = 0.35 s, between the 100 ms
+// controller instants; the handler runs there with the located state.
+class EventRecorder final : public StateEventHandler {
+ public:
+  void OnStateEvent(TimeNs t, int root, int dir, const PlantOutputs& y,
+                    Monitored*) override {
+    times.push_back(t);
+    roots.push_back(root);
+    dirs.push_back(dir);
+    xs.push_back(y.x_m);
+  }
+  std::vector<TimeNs> times;
+  std::vector<int> roots, dirs;
+  std::vector<double> xs;
+};
+
+class ConstantSpeed final : public ControllerTask {
+ public:
+  void Step(TimeNs, const Monitored&, Controlled* c) override {
+    c->speed_cmd_mps = 1.0;
+  }
+};
+
+TEST(CoSimulatorTest, StateEventsAreLocatedByRootFinding) {
+  CoSimulator sim(std::make_unique<Integrator1>(0.35), Options(1.0));
+  sim.AddController("ctl", std::make_unique<ConstantSpeed>(), 100 * kMs);
+  auto* ev = static_cast<EventRecorder*>(
+      sim.AddStateEventHandler(std::make_unique<EventRecorder>()));
+  const RunSummary s = sim.Run();
+  ASSERT_TRUE(s.ok()) << s.message;
+  ASSERT_EQ(ev->times.size(), 1u);
+  EXPECT_NEAR(static_cast<double>(ev->times[0]), 350.0 * kMs, 2.0);
+  EXPECT_EQ(ev->roots[0], 0);
+  EXPECT_EQ(ev->dirs[0], 1);
+  EXPECT_NEAR(ev->xs[0], 0.35, 1e-9);
+  EXPECT_EQ(s.state_events, 1);
+}
+
+// A plant whose state blows up (x' = x^2): the run ends with status failed,
+// the time and CVODE's message, and what was recorded is kept.
+class BlowUpPlant final : public Plant {
+ public:
+  int num_states() const override { return 1; }
+  void InitialState(double* x) const override { x[0] = 1.0; }
+  void SetInputs(const Controlled&) override {}
+  void Derivatives(double, const double* x, double* xd) const override {
+    xd[0] = x[0] * x[0];
+  }
+  void Outputs(double t, const double* x, PlantOutputs* y) const override {
+    y->t_s = t;
+    y->x_m = x[0];
+  }
+};
+
+TEST(CoSimulatorTest, SolverFailureIsARunStatus) {
+  CoSimOptions o = Options(5.0);
+  o.integrator.max_num_steps = 2000;
+  CoSimulator sim(std::make_unique<BlowUpPlant>(), o);
+  auto* obs = static_cast<RecordingObserver*>(sim.AddObserver(
+      "obs", std::make_unique<RecordingObserver>(nullptr), 100 * kMs));
+  const RunSummary s = sim.Run();
+  EXPECT_EQ(s.status, RunStatus::kFailed);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message.find("integrator failed at t = "), std::string::npos)
+      << s.message;
+  EXPECT_LT(s.end_time_ns, kNsPerSec);
+  EXPECT_EQ(obs->xs.size(), 10u);  // samples at 0 .. 0.9 s are kept
+}
+
+class FinishesAt final : public ControllerTask {
+ public:
+  explicit FinishesAt(TimeNs t) : t_(t) {}
+  void Step(TimeNs t, const Monitored&, Controlled*) override {
+    done_ = t >= t_;
+  }
+  bool done() const override { return done_; }
+
+ private:
+  TimeNs t_;
+  bool done_ = false;
+};
+
+TEST(CoSimulatorTest, StopsWhenControllersAreDone) {
+  CoSimOptions o = Options(10.0);
+  o.stop_when_controllers_done = true;
+  CoSimulator sim(std::make_unique<Integrator1>(), o);
+  sim.AddController("a", std::make_unique<FinishesAt>(3 * kNsPerSec), 500 * kMs);
+  sim.AddController("b", std::make_unique<FinishesAt>(4 * kNsPerSec), 500 * kMs);
+  const RunSummary s = sim.Run();
+  EXPECT_EQ(s.status, RunStatus::kControllersDone);
+  EXPECT_EQ(s.end_time_ns, 4 * kNsPerSec);
+}
+
+TEST(CoSimulatorTest, RejectsBadOptions) {
+  CoSimOptions o;
+  o.duration_ns = 0;
+  EXPECT_THROW(CoSimulator(std::make_unique<Integrator1>(), o), ArgumentError);
+}
+
+LegoTractorScenario SmallScenario(double duration_s) {
+  LegoTractorScenario sc;
+  sc.waypoints = {Vec2(0, 0), Vec2(3, 0), Vec2(3.5, 0.5), Vec2(3, 1),
+                  Vec2(0, 1)};
+  sc.pose_sensor.position_noise_m = 0.005;  // exercise the random stream
+  sc.pose_sensor.yaw_noise_rad = 0.01;
+  sc.sim.duration_ns = FromSeconds(duration_s);
+  sc.sim.stop_when_controllers_done = false;
+  sc.sim.integrator.max_step_s = 0.05;
+  return sc;
+}
+
+// After initialisation the step loop allocates nothing: a 30 s run makes
+// exactly as many allocations as a 10 s run (set-up only).
+TEST(CoSimulatorTest, StepLoopDoesNotAllocate) {
+  auto count = [](double duration) {
+    const LegoTractorScenario sc = SmallScenario(duration);
+    const long before = g_allocs.load();
+    const LegoTractorResult r = RunLegoTractor(sc);
+    const long after = g_allocs.load();
+    EXPECT_TRUE(r.run.ok()) << r.run.message;
+    EXPECT_GT(r.run.instants, 100);
+    return after - before;
+  };
+  const long short_run = count(10.0);
+  const long long_run = count(30.0);
+  EXPECT_GT(short_run, 0);  // the counter does count
+  EXPECT_EQ(long_run, short_run);
+}
+
+// Same scenario and seed: bit-identical traces; another seed differs.
+TEST(CoSimulatorTest, SameSeedSameTrace) {
+  auto run = [](std::uint64_t seed) {
+    LegoTractorScenario sc = SmallScenario(20.0);
+    sc.seed = seed;
+    return RunLegoTractor(sc).trace;
+  };
+  const auto a = run(7), b = run(7), c = run(8);
+  ASSERT_EQ(a.size(), b.size());
+  bool same = true, differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    same = same && a[i].x_m == b[i].x_m && a[i].y_m == b[i].y_m &&
+           a[i].yaw_rad == b[i].yaw_rad && a[i].steer_cmd_rad == b[i].steer_cmd_rad;
+    differs = differs || (i < c.size() && a[i].steer_cmd_rad != c[i].steer_cmd_rad);
+  }
+  EXPECT_TRUE(same);
+  EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace furrow

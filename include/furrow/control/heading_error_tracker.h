@@ -4,9 +4,12 @@
 /// single waypoint with look-ahead distance l_d.
 ///
 /// Control law, at each control period with the measured pose (x, y, yaw):
-///   1. While the target waypoint w is within l_d of (x, y) and is not the
-///      last one, advance to the next waypoint (l_d decides when the
-///      vehicle moves on to the next waypoint).
+///   1. While the target waypoint w is not the last one and is within l_d
+///      of (x, y), or has been passed (the position projects beyond w along
+///      the segment leading to it; for the first waypoint, onto the first
+///      segment), advance to the next waypoint. l_d decides when the vehicle
+///      moves on; the passing rule keeps a missed waypoint from turning the
+///      vehicle back.
 ///   2. Heading error e = wrap(atan2(w_y - y, w_x - x) - yaw).
 ///   3. Steer command delta = clamp(K * e, -delta_max, delta_max).
 ///   4. Speed command = cruise speed; once the last waypoint is within the
@@ -55,6 +58,8 @@ class HeadingErrorTracker {
   const HeadingErrorTrackerParams& params() const { return p_; }
 
  private:
+  bool Passed(const Vec2& p) const;
+
   HeadingErrorTrackerParams p_;
   RouteManager route_;
   bool done_ = false;

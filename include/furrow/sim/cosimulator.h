@@ -17,7 +17,8 @@
 /// State events: when a plant root function changes sign, CVODE locates the
 /// crossing; the state-event handlers run at that instant (time rounded to
 /// the nanosecond) with the outputs there, then integration resumes.
-/// After Initialize() the loop allocates no heap memory.
+/// After its set-up at the start of Run() the loop allocates no heap memory
+/// (pinned by CoSimulatorTest.StepLoopDoesNotAllocate).
 
 #include <chrono>
 #include <cstdint>

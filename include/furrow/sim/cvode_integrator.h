@@ -58,8 +58,10 @@ struct IntegratorOptions {
 /// Counters accumulated over the integrator's life (across re-inits).
 struct IntegratorStats {
   long steps = 0;                    ///< Internal steps taken.
-  long rhs_evals = 0;                ///< Right-hand-side evaluations.
-  long jac_evals = 0;                ///< Jacobian evaluations (dense, by DQ).
+  long rhs_evals = 0;                ///< Right-hand-side evaluations, those
+                                     ///< for the Jacobian included.
+  long jac_evals = 0;                ///< Dense Jacobians formed (by forward
+                                     ///< differences).
   long error_test_failures = 0;      ///< Local error test failures.
   long nonlinear_conv_failures = 0;  ///< Nonlinear solver convergence fails.
   long root_evals = 0;               ///< Root function evaluations.
