@@ -32,6 +32,7 @@ furrow_add_test(dse_parameter_range_test dse/parameter_range_test.cc
 furrow_add_test(io_scenario_loader_test io/scenario_loader_test.cc
   LIBS furrow::io)
 furrow_add_test(lcm_lcm_bridge_test lcm/lcm_bridge_test.cc LIBS furrow::lcm)
+add_dependencies(lcm_lcm_bridge_test furrow)
 furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_cli_test furrow)
 

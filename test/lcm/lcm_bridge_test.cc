@@ -58,3 +58,51 @@ TEST(LcmBridgeTest, BadUrlIsAClearError) {
 
 }  // namespace
 }  // namespace furrow
+
+// End to end: `furrow run --lcm file://...` writes an LCM log of the state at
+// the requested rate; every event decodes, in time order, on FURROW_STATE.
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace furrow {
+namespace {
+
+TEST(LcmBridgeTest, CliPublishesStateToAnLcmLog) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "furrow_lcm_log_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string log = (dir / "state.lcmlog").string();
+  const std::string cmd =
+      std::string(FURROW_CLI) + " run " FURROW_SOURCE_DIR
+      "/config/scenarios/lego_tractor.yaml --duration 10 --quiet --out " +
+      (dir / "out").string() + " --lcm-rate 10 --lcm 'file://" + log +
+      "?mode=w'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+
+  ::lcm::LogFile file(log, "r");
+  ASSERT_TRUE(file.good());
+  long n = 0;
+  std::int64_t last_utime = -1;
+  double last_x = -1.0;
+  while (const ::lcm::LogEvent* ev = file.readNextEvent()) {
+    ASSERT_EQ(ev->channel, std::string(kStateChannel));
+    furrow_lcm::vehicle_state_t msg;
+    ASSERT_GE(msg.decode(ev->data, 0, ev->datalen), 0);
+    // 10 Hz: utime = 100 ms steps from 0.
+    EXPECT_EQ(msg.utime, n * 100'000);
+    EXPECT_GT(msg.utime, last_utime);
+    EXPECT_GE(msg.x_m, last_x);  // the first pass runs east
+    last_utime = msg.utime;
+    last_x = msg.x_m;
+    ++n;
+  }
+  EXPECT_EQ(n, 101);  // t = 0, 0.1, ..., 10 s
+  EXPECT_NEAR(last_x, 10.0 * 0.2, 0.05);  // 0.2 m/s for 10 s, less the lag
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace furrow
