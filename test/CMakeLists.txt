@@ -13,6 +13,7 @@ function(furrow_add_test name source)
     FURROW_CLI="$<TARGET_FILE:furrow>")
   furrow_set_warnings(${name})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    TEST_PREFIX "${name}."
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

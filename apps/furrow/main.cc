@@ -58,7 +58,8 @@ class LcmStateObserver final : public furrow::ObserverTask {
 int Validate(const std::string& path) {
   try {
     const furrow::LoadedScenario s = furrow::LoadScenario(path);
-    // Build the route and models once so that their checks run too.
+    // Build the route and every model once so that their checks run too.
+    furrow::CheckLegoTractorScenario(s.scenario);
     const furrow::Polyline route(s.scenario.waypoints);
     std::printf("%s: ok (scenario '%s', vehicle '%s', %zu waypoints, %.3f m)\n",
                 path.c_str(), s.scenario.name.c_str(), s.urdf.name.c_str(),
@@ -99,6 +100,10 @@ int Run(const RunArgs& a) {
       loaded.scenario.sim.duration_ns = furrow::FromSeconds(*a.duration_s);
     }
     if (a.seed) loaded.scenario.seed = *a.seed;
+    if (a.lcm_rate_hz && !a.lcm_url) {
+      std::fprintf(stderr, "error: --lcm-rate needs --lcm\n");
+      return kExitBadInput;
+    }
     if (a.lcm_rate_hz && !(*a.lcm_rate_hz > 0.0 && *a.lcm_rate_hz <= 10000.0)) {
       std::fprintf(stderr, "error: --lcm-rate %g: expected a rate in (0, 10000] Hz\n",
                    *a.lcm_rate_hz);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
@@ -16,6 +17,17 @@ using io::Range;
 using io::Value;
 namespace fs = std::filesystem;
 
+// Periods from 1 microsecond to 1 hour: finer than any sensor or controller
+// of a ground vehicle, and safely above the 1 ns time resolution.
+const Range kPeriodRange = Range::Closed(1e-6, 3600.0);
+
+std::string Fmt(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
 std::string Resolve(const std::string& base_file, const std::string& rel) {
   fs::path p(rel);
   if (p.is_absolute()) return p.string();
@@ -24,8 +36,7 @@ std::string Resolve(const std::string& base_file, const std::string& rel) {
 
 // The vehicle section: a mapping, from the scenario or its own file.
 void ReadVehicle(const Value& v, LoadedScenario* out) {
-  MapReader m(v);
-  out->scenario.vehicle.wheelbase_m = 0.0;
+  MapReader m(v, {"name", "model", "urdf", "steering", "drive"});
   m.String("name", "");
   const Value model = m.Required("model");
   model.AsEnum({"kinematic_bicycle"});
@@ -35,20 +46,20 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
     out->urdf = LoadUrdfVehicle(out->urdf_path);
   } catch (const InputError& e) {
     // Say which file named the URDF, then what is wrong with it.
-    urdf.Fail("URDF '" + out->urdf_path + "': " + e.what());
+    urdf.Fail(std::string("the URDF it names is not usable: ") + e.what());
   }
   KinematicBicycleParams& p = out->scenario.vehicle;
   p.wheelbase_m = out->urdf.wheelbase_m;
   p.steer_max_rad = out->urdf.steer_max_rad;
   if (!(p.steer_max_rad < kPi / 2)) {
-    urdf.Fail("steer limit from the URDF is " +
-              std::to_string(p.steer_max_rad) + " rad; expected < pi/2");
+    urdf.Fail("steer limit from the URDF is " + Fmt(p.steer_max_rad) +
+              " rad; expected < pi/2");
   }
   out->scenario.wheel_radius_m = out->urdf.rear_wheel_radius_m;
   out->scenario.mass_kg = out->urdf.mass_kg;
 
   if (auto s = m.Optional("steering")) {
-    MapReader sm(*s);
+    MapReader sm(*s, {"time_constant_s", "max_angle_deg", "max_rate_deg_s"});
     p.steer_time_constant_s =
         sm.Double("time_constant_s", Range::Positive(), p.steer_time_constant_s);
     if (auto a = sm.Optional("max_angle_deg")) {
@@ -62,7 +73,6 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
       s->Fail("no steering rate limit: give max_rate_deg_s here or a "
               "velocity limit on the URDF steering joint");
     }
-    sm.Finish();
   } else if (out->urdf.steer_rate_max_radps > 0.0) {
     p.steer_rate_max_radps = out->urdf.steer_rate_max_radps;
   } else {
@@ -70,17 +80,16 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
            "joint gives no velocity limit)");
   }
   if (auto d = m.Optional("drive")) {
-    MapReader dm(*d);
+    MapReader dm(*d, {"time_constant_s", "max_speed_mps"});
     p.drive_time_constant_s =
         dm.Double("time_constant_s", Range::Positive(), p.drive_time_constant_s);
     p.speed_max_mps = dm.Double("max_speed_mps", Range::Positive(), p.speed_max_mps);
-    dm.Finish();
   }
-  m.Finish();
 }
 
 void ReadIntegrator(const Value& v, IntegratorOptions* o) {
-  MapReader m(v);
+  MapReader m(v, {"method", "rel_tol", "abs_tol", "max_step_s",
+                  "max_num_steps"});
   if (auto meth = m.Optional("method")) {
     o->method = meth->AsEnum({"bdf", "adams"}) == "bdf"
                     ? IntegratorOptions::Method::kBdf
@@ -92,7 +101,6 @@ void ReadIntegrator(const Value& v, IntegratorOptions* o) {
   if (auto n = m.Optional("max_num_steps")) {
     o->max_num_steps = static_cast<long>(n->AsInt(1, 1000000000));
   }
-  m.Finish();
 }
 
 }  // namespace
@@ -101,7 +109,9 @@ LoadedScenario LoadScenario(const std::string& path) {
   LoadedScenario out;
   out.scenario_path = path;
   const Value root = io::LoadYamlFile(path);
-  MapReader m(root);
+  MapReader m(root, {"name", "description", "vehicle", "initial_pose",
+                     "initial_speed_mps", "pose_sensor", "controller",
+                     "route", "simulation", "lcm"});
   LegoTractorScenario& sc = out.scenario;
 
   sc.name = m.String("name");
@@ -125,31 +135,31 @@ LoadedScenario LoadScenario(const std::string& path) {
   }
 
   if (auto ip = m.Optional("initial_pose")) {
-    MapReader pm(*ip);
+    MapReader pm(*ip, {"x_m", "y_m", "yaw_deg"});
     sc.vehicle.initial_pose.x_m = pm.Double("x_m", Range::Any(), 0.0);
     sc.vehicle.initial_pose.y_m = pm.Double("y_m", Range::Any(), 0.0);
     sc.vehicle.initial_pose.yaw_rad =
         DegToRad(pm.Double("yaw_deg", Range::Closed(-360.0, 360.0), 0.0));
-    pm.Finish();
   }
   sc.vehicle.initial_speed_mps =
       m.Double("initial_speed_mps", Range::Any(), 0.0);
 
   {
-    MapReader sm(m.Required("pose_sensor"));
-    sc.pose_sensor.period_s = sm.Double("period_s", Range::OpenClosed(0.0, 3600.0));
+    MapReader sm(m.Required("pose_sensor"),
+                 {"period_s", "position_noise_m", "yaw_noise_deg"});
+    sc.pose_sensor.period_s = sm.Double("period_s", kPeriodRange);
     sc.pose_sensor.position_noise_m =
         sm.Double("position_noise_m", Range::NonNegative(), 0.0);
     sc.pose_sensor.yaw_noise_rad =
         DegToRad(sm.Double("yaw_noise_deg", Range::NonNegative(), 0.0));
-    sm.Finish();
   }
 
   {
     const Value cv = m.Required("controller");
-    MapReader cm(cv);
+    MapReader cm(cv, {"type", "period_s", "lookahead_m", "heading_gain",
+                      "cruise_speed_mps", "goal_tolerance_m"});
     cm.Required("type").AsEnum({"heading_error"});
-    sc.control_period_s = cm.Double("period_s", Range::OpenClosed(0.0, 3600.0));
+    sc.control_period_s = cm.Double("period_s", kPeriodRange);
     HeadingErrorTrackerParams& t = sc.tracker;
     t.lookahead_m = cm.Double("lookahead_m", Range::Positive());
     t.heading_gain = cm.Double("heading_gain", Range::Positive());
@@ -159,16 +169,16 @@ LoadedScenario LoadScenario(const std::string& path) {
     t.steer_max_rad = sc.vehicle.steer_max_rad;
     if (t.cruise_speed_mps > sc.vehicle.speed_max_mps) {
       cm.Required("cruise_speed_mps")
-          .Fail("value " + std::to_string(t.cruise_speed_mps) +
-                " exceeds the vehicle's max_speed_mps " +
-                std::to_string(sc.vehicle.speed_max_mps));
+          .Fail("value " + Fmt(t.cruise_speed_mps) +
+                " exceeds the vehicle's drive.max_speed_mps " +
+                Fmt(sc.vehicle.speed_max_mps) + "; expected <= " +
+                Fmt(sc.vehicle.speed_max_mps));
     }
-    cm.Finish();
   }
 
   {
     const Value rv = m.Required("route");
-    MapReader rm(rv);
+    MapReader rm(rv, {"waypoints"});
     const Value wps = rm.Required("waypoints");
     const auto list = wps.AsSequence(2);
     sc.waypoints.clear();
@@ -182,33 +192,31 @@ LoadedScenario LoadScenario(const std::string& path) {
                "must differ");
       }
     }
-    rm.Finish();
   }
 
   {
-    MapReader sm(m.Required("simulation"));
+    MapReader sm(m.Required("simulation"),
+                 {"duration_s", "seed", "stop_at_route_end", "log_period_s",
+                  "integrator"});
     sc.sim.duration_ns =
-        FromSeconds(sm.Double("duration_s", Range::OpenClosed(0.0, 1e7)));
+        FromSeconds(sm.Double("duration_s", Range::Closed(1e-6, 1e7)));
     if (auto s = sm.Optional("seed")) {
       sc.seed = static_cast<std::uint64_t>(
           s->AsInt(0, std::numeric_limits<long long>::max()));
     }
     sc.sim.stop_when_controllers_done =
         sm.Bool("stop_at_route_end", sc.sim.stop_when_controllers_done);
-    sc.log_period_s = sm.Double("log_period_s", Range::OpenClosed(0.0, 3600.0),
+    sc.log_period_s = sm.Double("log_period_s", kPeriodRange,
                                 sc.control_period_s);
     if (auto iv = sm.Optional("integrator")) ReadIntegrator(*iv, &sc.sim.integrator);
-    sm.Finish();
   }
 
   if (auto lv = m.Optional("lcm")) {
-    MapReader lm(*lv);
+    MapReader lm(*lv, {"channel", "rate_hz"});
     out.lcm.channel = lm.String("channel", out.lcm.channel);
     out.lcm.rate_hz = lm.Double("rate_hz", Range::OpenClosed(0.0, 10000.0),
                                 out.lcm.rate_hz);
-    lm.Finish();
   }
-  m.Finish();
 
   // Cross-field checks the model constructors would otherwise reject with
   // less context.

@@ -1,6 +1,9 @@
 #include "yaml_reader.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <stdexcept>
 #include <fstream>
 #include <sstream>
 
@@ -69,6 +72,10 @@ double Value::AsDouble(const Range& range) const {
          range.Describe());
   }
   const std::string& s = node_.Scalar();
+  if (node_.Tag() == "!") {
+    Fail("value \"" + s + "\" is a quoted string; expected a number " +
+         range.Describe() + " (write it without quotes)");
+  }
   double v = 0.0;
   std::size_t used = 0;
   try {
@@ -90,6 +97,10 @@ long long Value::AsInt(long long lo, long long hi) const {
     Fail("value " + Render() + " is not an integer");
   }
   const std::string& s = node_.Scalar();
+  if (node_.Tag() == "!") {
+    Fail("value \"" + s + "\" is a quoted string; expected an integer "
+         "(write it without quotes)");
+  }
   long long v = 0;
   std::size_t used = 0;
   try {
@@ -155,7 +166,25 @@ std::vector<Value> Value::AsSequence(std::size_t min_len,
   return out;
 }
 
-MapReader::MapReader(const Value& v) : v_(v) {
+namespace {
+// Levenshtein distance, for "did you mean" suggestions.
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+MapReader::MapReader(const Value& v, std::vector<std::string> allowed)
+    : v_(v), allowed_(std::move(allowed)) {
   if (!v.node().IsMap()) {
     v.Fail("value " + v.Render() + " is not a mapping of keys to values");
   }
@@ -164,10 +193,35 @@ MapReader::MapReader(const Value& v) : v_(v) {
     Value key(kv.first, v.file(), v.path());
     if (!kv.first.IsScalar()) key.Fail("a key is not a plain word");
     const std::string& k = kv.first.Scalar();
+    const std::string path = v.path().empty() ? k : v.path() + "." + k;
     if (!seen.insert(k).second) {
-      Value(kv.first, v.file(), v.path().empty() ? k : v.path() + "." + k)
-          .Fail("duplicate key '" + k + "'");
+      Value(kv.first, v.file(), path).Fail("duplicate key '" + k + "'");
     }
+    if (std::find(allowed_.begin(), allowed_.end(), k) == allowed_.end()) {
+      std::string best;
+      std::size_t best_d = SIZE_MAX;
+      for (const auto& a : allowed_) {
+        const std::size_t d = EditDistance(k, a);
+        if (d < best_d) {
+          best_d = d;
+          best = a;
+        }
+      }
+      std::string hint;
+      if (!best.empty() && best_d <= std::max<std::size_t>(2, k.size() / 3)) {
+        hint = "did you mean '" + best + "'? ";
+      }
+      Value(kv.first, v.file(), path)
+          .Fail("unknown key '" + k + "'; " + hint + "allowed keys here: " +
+                Join(allowed_));
+    }
+  }
+}
+
+void MapReader::CheckAllowed(const std::string& key) const {
+  if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
+    throw std::logic_error("MapReader: key '" + key +
+                           "' read but not declared as allowed");
   }
 }
 
@@ -176,7 +230,7 @@ Value MapReader::Child(const std::string& key, const YAML::Node& n) const {
 }
 
 std::optional<Value> MapReader::Optional(const std::string& key) {
-  asked_.insert(key);
+  CheckAllowed(key);
   for (const auto& kv : v_.node()) {
     if (kv.first.Scalar() == key) return Child(key, kv.second);
   }
@@ -216,18 +270,12 @@ bool MapReader::Bool(const std::string& key, bool fallback) {
   return v ? v->AsBool() : fallback;
 }
 
-void MapReader::Finish() const {
-  for (const auto& kv : v_.node()) {
-    const std::string& k = kv.first.Scalar();
-    if (asked_.count(k) == 0) {
-      std::vector<std::string> known(asked_.begin(), asked_.end());
-      Value(kv.first, v_.file(), v_.path().empty() ? k : v_.path() + "." + k)
-          .Fail("unknown key '" + k + "'; known keys here: " + Join(known));
-    }
-  }
-}
-
 Value LoadYamlFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(SourceLocation{path, 0, 0}, "",
+                     "is a directory; expected a YAML file");
+  }
   std::ifstream in(path);
   if (!in) {
     throw InputError(SourceLocation{path, 0, 0}, "",

@@ -2,9 +2,11 @@
 // Strict YAML reading with located errors (private to furrow_io: yaml-cpp
 // stays out of the public headers).
 //
-// Every value is read through a MapReader, which records the keys it was
-// asked for; Finish() rejects any other key. Numbers are range-checked on
-// read. Errors throw InputError naming file:line:column, the dotted field
+// Every mapping is read through a MapReader constructed with the keys it
+// allows; any other key is rejected at once (with the nearest allowed key
+// as a suggestion), before a missing required key is reported, so that a
+// misspelt key is named as such. Numbers are range-checked on read, and a
+// quoted scalar is a string, never a number. Errors throw InputError naming file:line:column, the dotted field
 // path, the value and what was expected.
 
 #include <yaml-cpp/yaml.h>
@@ -73,8 +75,9 @@ class Value {
 /// Reads the keys of one mapping, rejecting unknown and duplicate keys.
 class MapReader {
  public:
-  /// Throws InputError if v is not a mapping or has a duplicate key.
-  explicit MapReader(const Value& v);
+  /// Throws InputError if v is not a mapping, has a duplicate key or a key
+  /// not in `allowed`.
+  MapReader(const Value& v, std::vector<std::string> allowed);
 
   /// The value of a required key.
   Value Required(const std::string& key);
@@ -87,16 +90,13 @@ class MapReader {
   std::string String(const std::string& key, const std::string& fallback);
   bool Bool(const std::string& key, bool fallback);
 
-  /// Throws InputError for the first key not asked for, listing the known
-  /// keys of this mapping.
-  void Finish() const;
-
   const Value& value() const { return v_; }
 
  private:
   Value Child(const std::string& key, const YAML::Node& n) const;
+  void CheckAllowed(const std::string& key) const;
   Value v_;
-  std::set<std::string> asked_;
+  std::vector<std::string> allowed_;
 };
 
 /// Parses a YAML file; throws InputError naming the file (and the line and

@@ -63,6 +63,18 @@ DesignParameters LegoTractorScenario::design_parameters() const {
   return d;
 }
 
+void CheckLegoTractorScenario(const LegoTractorScenario& sc) {
+  const Polyline route(sc.waypoints);
+  PeriodNs(sc.control_period_s, "control_period_s");
+  PeriodNs(sc.log_period_s, "log_period_s");
+  PeriodNs(sc.pose_sensor.period_s, "pose period_s");
+  const KinematicBicycle plant(sc.vehicle);
+  const PoseSensor sensor(sc.pose_sensor, 0);
+  const HeadingErrorTracker tracker(sc.tracker, sc.waypoints);
+  std::string why;
+  if (!sc.sim.IsValid(&why)) throw ArgumentError("simulation: " + why);
+}
+
 LegoTractorResult RunLegoTractor(const LegoTractorScenario& sc,
                                  std::vector<ExtraObserver> extra) {
   const Polyline route(sc.waypoints);

@@ -1,2 +1,518 @@
+// Tests of the `furrow` executable (FURROW_CLI): exit codes (0 ok, 1 the
+// simulation failed, 2 bad input), what it prints, and the files `run`
+// writes. Each test runs the program through /bin/sh with stdout and stderr
+// redirected to files in its own temporary directory.
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
-TEST(Placeholder, Compiles) { SUCCEED(); }
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::ContainsRegex;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const std::string kSourceDir = FURROW_SOURCE_DIR;
+const std::string kDefaultScenario =
+    kSourceDir + "/config/scenarios/lego_tractor.yaml";
+const std::string kLegoVehicleYaml =
+    kSourceDir + "/config/vehicles/lego_nxt.yaml";
+constexpr double kControlPeriodS = 0.05;  // controller.period_s, log_period_s
+
+// A small valid scenario (3 waypoints, 30 s); tests replace single lines.
+//   1 name: probe
+//   2 vehicle: <source>/config/vehicles/lego_nxt.yaml
+//   3 pose_sensor:
+//   4   period_s: 0.05
+//   5 controller:
+//   6   type: heading_error
+//   7   period_s: 0.05
+//   8   lookahead_m: 0.2
+//   9   heading_gain: 1.5
+//  10   cruise_speed_mps: 0.2
+//  11 route:
+//  12   waypoints:
+//  13     - [0.0, 0.0]
+//  14     - [1.0, 0.0]
+//  15     - [2.0, 0.5]
+//  16 simulation:
+//  17   duration_s: 30
+//  18   seed: 7
+std::vector<std::string> BaseLines() {
+  return {
+      "name: probe",
+      "vehicle: " + kLegoVehicleYaml,
+      "pose_sensor:",
+      "  period_s: 0.05",
+      "controller:",
+      "  type: heading_error",
+      "  period_s: 0.05",
+      "  lookahead_m: 0.2",
+      "  heading_gain: 1.5",
+      "  cruise_speed_mps: 0.2",
+      "route:",
+      "  waypoints:",
+      "    - [0.0, 0.0]",
+      "    - [1.0, 0.0]",
+      "    - [2.0, 0.5]",
+      "simulation:",
+      "  duration_s: 30",
+      "  seed: 7",
+  };
+}
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+// BaseLines() with 1-based line `line` replaced by `text`.
+std::string BaseWithLine(std::size_t line, const std::string& text) {
+  auto lines = BaseLines();
+  lines.at(line - 1) = text;
+  return Join(lines);
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// The number after "key": in a JSON text (a crude reader: no JSON library
+// is available). Records a failure and returns NaN if the key is absent.
+double JsonNumber(const std::string& json, const std::string& key) {
+  std::smatch m;
+  const std::regex re("\"" + key + "\"\\s*:\\s*(-?[0-9][0-9.eE+-]*)");
+  if (!std::regex_search(json, m, re)) {
+    ADD_FAILURE() << "summary.json has no number for key \"" << key
+                  << "\":\n"
+                  << json;
+    return std::nan("");
+  }
+  return std::stod(m[1].str());
+}
+
+// A word in single quotes for /bin/sh.
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+class FurrowCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "_" +
+                       info->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';  // parameterized test names
+    }
+    dir_ = fs::temp_directory_path() /
+           ("furrow_cli_test_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  // Runs `furrow args...` and returns its exit status and output. A process
+  // killed by a signal (a crash) is a test failure.
+  CliResult Cli(const std::vector<std::string>& args) {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    std::string cmd = "exec " + ShellQuote(FURROW_CLI);
+    for (const auto& a : args) cmd += " " + ShellQuote(a);
+    cmd += " <" + ShellQuote("/dev/null") + " >" + ShellQuote(out.string()) +
+           " 2>" + ShellQuote(err.string());
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.out = ReadFile(out);
+    r.err = ReadFile(err);
+    if (status == -1) {
+      ADD_FAILURE() << "could not run: " << cmd;
+    } else if (!WIFEXITED(status)) {
+      ADD_FAILURE() << "furrow did not exit normally (signal "
+                    << (WIFSIGNALED(status) ? WTERMSIG(status) : -1)
+                    << "): " << cmd << "\nstderr:\n"
+                    << r.err;
+    } else {
+      r.exit_code = WEXITSTATUS(status);
+    }
+    return r;
+  }
+
+  std::string Write(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    std::ofstream f(p, std::ios::binary);
+    f << text;
+    return p.string();
+  }
+  std::string Path(const std::string& name) const {
+    return (dir_ / name).string();
+  }
+
+  fs::path dir_;
+};
+
+// ---------------------------------------------------------------------------
+// Information options.
+
+// Pins the version string and exit code 0.
+TEST_F(FurrowCliTest, VersionPrintsVersion) {
+  const CliResult r = Cli({"--version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, "furrow 0.1.0\n");
+  EXPECT_EQ(r.err, "");
+}
+
+// Pins that --help lists both subcommands and exits 0.
+TEST_F(FurrowCliTest, HelpListsSubcommands) {
+  const CliResult r = Cli({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("Usage:"));
+  EXPECT_THAT(r.out, ContainsRegex("\n +run +Run a scenario"));
+  EXPECT_THAT(r.out, ContainsRegex("\n +validate +Check a scenario file"));
+  EXPECT_THAT(r.out, HasSubstr("--version"));
+}
+
+// Pins that `run --help` lists the run options and exits 0.
+TEST_F(FurrowCliTest, RunHelpListsOptions) {
+  const CliResult r = Cli({"run", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* opt :
+       {"--out", "--duration", "--seed", "--lcm", "--quiet"}) {
+    EXPECT_THAT(r.out, HasSubstr(opt));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// validate and run on good input.
+
+// Pins that the default scenario validates, with its waypoint count.
+TEST_F(FurrowCliTest, ValidateDefaultScenario) {
+  const CliResult r = Cli({"validate", kDefaultScenario});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr(kDefaultScenario + ": ok"));
+  EXPECT_THAT(r.out, HasSubstr("scenario 'lego_tractor'"));
+  EXPECT_THAT(r.out, HasSubstr("vehicle 'lego_nxt_tractor'"));
+  EXPECT_THAT(r.out, HasSubstr("110 waypoints"));
+  EXPECT_EQ(r.err, "");
+}
+
+// Pins the outputs of a full run of the default scenario: trace.csv has the
+// documented header and one row per control period from t = 0 to the end
+// time in summary.json, and summary.json has the documented keys.
+TEST_F(FurrowCliTest, RunDefaultScenarioWritesTraceAndSummary) {
+  const std::string out = Path("out");
+  const CliResult r = Cli({"run", kDefaultScenario, "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("status        ok"));
+  EXPECT_THAT(r.out, HasSubstr(out + "/trace.csv"));
+  EXPECT_THAT(r.out, HasSubstr(out + "/summary.json"));
+
+  ASSERT_TRUE(fs::exists(fs::path(out) / "summary.json"));
+  const std::string json = ReadFile(fs::path(out) / "summary.json");
+  EXPECT_THAT(json, ContainsRegex("\"status\": *\"ok\""));
+  const double sim_time_s = JsonNumber(json, "sim_time_s");
+  EXPECT_GT(JsonNumber(json, "wall_time_s"), 0.0);
+  EXPECT_GT(JsonNumber(json, "realtime_factor"), 0.0);
+  const double distance_m = JsonNumber(json, "distance_m");
+  const double route_length_m = JsonNumber(json, "route_length_m");
+  const double xte_mean_m = JsonNumber(json, "xte_mean_m");
+  const double xte_rms_m = JsonNumber(json, "xte_rms_m");
+  const double xte_max_m = JsonNumber(json, "xte_max_m");
+  EXPECT_THAT(json, ContainsRegex("\"integrator\": *\\{[^}]*\"steps\": *[0-9]+"
+                                  "[^}]*\"rhs_evals\": *[0-9]+"));
+  const double steps = JsonNumber(json, "steps");
+  const double rhs_evals = JsonNumber(json, "rhs_evals");
+
+  // The shipped route is meant to be driven to its end well within 600 s.
+  EXPECT_THAT(json, ContainsRegex("\"route_complete\": *true"));
+  EXPECT_GT(sim_time_s, 0.0);
+  EXPECT_LT(sim_time_s, 600.0);
+  EXPECT_NEAR(route_length_m, 71.38, 0.01);  // as in the scenario's comment
+  EXPECT_GT(distance_m, 0.9 * route_length_m);
+  EXPECT_LE(xte_mean_m, xte_rms_m);
+  EXPECT_LE(xte_rms_m, xte_max_m);
+  EXPECT_GT(steps, 0.0);
+  EXPECT_GE(rhs_evals, steps);
+
+  ASSERT_TRUE(fs::exists(fs::path(out) / "trace.csv"));
+  const std::vector<std::string> lines =
+      SplitLines(ReadFile(fs::path(out) / "trace.csv"));
+  ASSERT_FALSE(lines.empty());
+  EXPECT_THAT(lines[0], StartsWith("t,x,y,yaw,speed,steer,xte"));
+  const long rows = static_cast<long>(lines.size()) - 1;
+  EXPECT_EQ(rows, std::lround(sim_time_s / kControlPeriodS) + 1);
+  // Row k is at t = k * 0.05 s, and every row has as many columns as the
+  // header.
+  const auto columns = [](const std::string& l) {
+    return std::count(l.begin(), l.end(), ',') + 1;
+  };
+  for (long k = 0; k < rows; ++k) {
+    const std::string& row = lines[static_cast<std::size_t>(k) + 1];
+    ASSERT_EQ(columns(row), columns(lines[0])) << "row " << k << ": " << row;
+    EXPECT_NEAR(std::stod(row.substr(0, row.find(','))),
+                static_cast<double>(k) * kControlPeriodS, 1e-9)
+        << "row " << k;
+  }
+}
+
+// Pins that --duration overrides the scenario's duration.
+TEST_F(FurrowCliTest, DurationOverrideSetsSimTime) {
+  const std::string out = Path("out");
+  const CliResult r =
+      Cli({"run", kDefaultScenario, "--out", out, "--duration", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = ReadFile(fs::path(out) / "summary.json");
+  EXPECT_EQ(JsonNumber(json, "sim_time_s"), 5.0);
+  EXPECT_THAT(json, ContainsRegex("\"route_complete\": *false"));
+  const auto lines = SplitLines(ReadFile(fs::path(out) / "trace.csv"));
+  EXPECT_EQ(lines.size(), 1u + 101u);  // header + rows at 0, 0.05, ..., 5 s
+}
+
+// Pins that --quiet prints nothing on success but still writes the outputs.
+TEST_F(FurrowCliTest, QuietPrintsNothing) {
+  const std::string out = Path("out");
+  const CliResult r = Cli(
+      {"run", kDefaultScenario, "--out", out, "--duration", "1", "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(fs::exists(fs::path(out) / "trace.csv"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "summary.json"));
+}
+
+// Pins reproducibility: the same --seed gives a byte-identical trace, and
+// the seed is used (a different one changes a noisy run). The scenario has
+// pose-sensor noise so that the seed matters.
+TEST_F(FurrowCliTest, SameSeedGivesIdenticalTrace) {
+  auto lines = BaseLines();
+  lines.insert(lines.begin() + 4, {"  position_noise_m: 0.01",
+                                   "  yaw_noise_deg: 1.0"});
+  const std::string scenario = Write("noisy.yaml", Join(lines));
+  auto run = [&](const std::string& out, const std::string& seed) {
+    const CliResult r = Cli({"run", scenario, "--out", Path(out), "--seed",
+                             seed, "--duration", "10", "--quiet"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return ReadFile(fs::path(Path(out)) / "trace.csv");
+  };
+  const std::string a = run("a", "42");
+  const std::string b = run("b", "42");
+  const std::string c = run("c", "43");
+  ASSERT_FALSE(a.empty());
+  EXPECT_TRUE(a == b) << "two runs with --seed 42 differ";
+  EXPECT_FALSE(a == c) << "--seed 42 and --seed 43 gave the same trace";
+  EXPECT_EQ(JsonNumber(ReadFile(fs::path(Path("a")) / "summary.json"), "seed"),
+            42.0);
+}
+
+// Pins that the default scenario's own seed also reproduces exactly.
+TEST_F(FurrowCliTest, DefaultScenarioIsReproducible) {
+  auto run = [&](const std::string& out) {
+    const CliResult r = Cli({"run", kDefaultScenario, "--out", Path(out),
+                             "--seed", "1", "--duration", "20", "--quiet"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return ReadFile(fs::path(Path(out)) / "trace.csv");
+  };
+  const std::string a = run("a");
+  ASSERT_FALSE(a.empty());
+  EXPECT_TRUE(a == run("b"));
+}
+
+// ---------------------------------------------------------------------------
+// Bad input: exit code 2 and a located message on stderr.
+
+struct MalformedCase {
+  const char* name;
+  std::string (*text)();
+  int line;           // 1-based line the message must name
+  const char* field;  // field the message must name ("" for none)
+  const char* problem;
+};
+
+// Names the case in test listings (instead of a byte dump).
+void PrintTo(const MalformedCase& c, std::ostream* os) { *os << c.name; }
+
+std::string BrokenYaml() { return BaseWithLine(8, "  lookahead_m: 0.2: 3"); }
+std::string UnknownKey() {
+  auto lines = BaseLines();
+  lines.insert(lines.begin() + 8, "  lookahead_mm: 0.2");  // new line 9
+  return Join(lines);
+}
+std::string WrongType() { return BaseWithLine(8, "  lookahead_m: fast"); }
+std::string NegativeValue() { return BaseWithLine(8, "  lookahead_m: -0.2"); }
+std::string EmptyRoute() {
+  auto lines = BaseLines();
+  lines.erase(lines.begin() + 12, lines.begin() + 15);  // lines 13-15
+  lines[11] = "  waypoints: []";
+  return Join(lines);
+}
+
+const MalformedCase kMalformedCases[] = {
+    {"BrokenYaml", BrokenYaml, 8, "", "YAML syntax error"},
+    {"UnknownKey", UnknownKey, 9, "controller.lookahead_mm",
+     "unknown key 'lookahead_mm'"},
+    {"WrongType", WrongType, 8, "controller.lookahead_m",
+     "value 'fast' is not a number"},
+    {"NegativeValue", NegativeValue, 8, "controller.lookahead_m",
+     "value -0.2 is out of range; expected > 0"},
+    {"EmptyRoute", EmptyRoute, 12, "route.waypoints",
+     "sequence has 0 entries; expected at least 2"},
+};
+
+class FurrowCliMalformedTest
+    : public FurrowCliTest,
+      public ::testing::WithParamInterface<MalformedCase> {
+ protected:
+  // Checks exit code 2 and "error: <file>:<line>:<col>: field '<field>': "
+  // followed by the problem on stderr.
+  void ExpectBadInput(const CliResult& r, const std::string& path) {
+    const MalformedCase& c = GetParam();
+    EXPECT_EQ(r.exit_code, 2);
+    std::string prefix = "error: " + path + ":" + std::to_string(c.line) + ":";
+    EXPECT_THAT(r.err, HasSubstr(prefix)) << "stderr:\n" << r.err;
+    if (*c.field != '\0') {
+      EXPECT_THAT(r.err, HasSubstr(std::string("field '") + c.field + "': "));
+    }
+    EXPECT_THAT(r.err, HasSubstr(c.problem));
+  }
+};
+
+// Pins that `run` rejects the malformed scenario with exit code 2, names the
+// file and line on stderr, and writes no outputs.
+TEST_P(FurrowCliMalformedTest, RunExitsTwoNamingFileAndLine) {
+  const std::string path = Write("bad.yaml", GetParam().text());
+  const std::string out = Path("out");
+  const CliResult r = Cli({"run", path, "--out", out});
+  ExpectBadInput(r, path);
+  EXPECT_FALSE(fs::exists(out)) << "outputs written for bad input";
+}
+
+// Pins the same for `validate`.
+TEST_P(FurrowCliMalformedTest, ValidateExitsTwoNamingFileAndLine) {
+  const std::string path = Write("bad.yaml", GetParam().text());
+  const CliResult r = Cli({"validate", path});
+  ExpectBadInput(r, path);
+  EXPECT_EQ(r.out, "");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, FurrowCliMalformedTest, ::testing::ValuesIn(kMalformedCases),
+    [](const ::testing::TestParamInfo<MalformedCase>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// Pins that a scenario path that does not exist is bad input (exit 2).
+TEST_F(FurrowCliTest, NonexistentScenarioExitsTwo) {
+  const std::string path = Path("no/such/scenario.yaml");
+  const std::string message =
+      "error: " + path + ": cannot open the file for reading";
+  const CliResult run = Cli({"run", path, "--out", Path("out")});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr(message));
+  const CliResult validate = Cli({"validate", path});
+  EXPECT_EQ(validate.exit_code, 2);
+  EXPECT_THAT(validate.err, HasSubstr(message));
+}
+
+// Pins that an unknown option is a usage error (exit 2), at the top level
+// and after a subcommand, and that it writes no outputs.
+TEST_F(FurrowCliTest, UnknownOptionExitsTwo) {
+  EXPECT_EQ(Cli({"--bogus"}).exit_code, 2);
+  const std::string out = Path("out");
+  const CliResult r = Cli({"run", kDefaultScenario, "--out", out, "--bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--bogus"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Pins that a missing or unknown subcommand is a usage error (exit 2).
+TEST_F(FurrowCliTest, MissingOrUnknownSubcommandExitsTwo) {
+  const CliResult none = Cli({});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("subcommand"));
+  EXPECT_EQ(Cli({"frobnicate"}).exit_code, 2);
+}
+
+// Pins that `run` and `validate` need a scenario argument (exit 2).
+TEST_F(FurrowCliTest, MissingScenarioArgumentExitsTwo) {
+  const CliResult run = Cli({"run"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("scenario is required"));
+  EXPECT_EQ(Cli({"validate"}).exit_code, 2);
+}
+
+// Pins that out-of-range or non-numeric --duration values are bad input.
+TEST_F(FurrowCliTest, BadDurationExitsTwo) {
+  for (const char* d : {"0", "-1", "1e9", "abc"}) {
+    const std::string out = Path(std::string("out_") + d);
+    const CliResult r =
+        Cli({"run", kDefaultScenario, "--out", out, "--duration", d});
+    EXPECT_EQ(r.exit_code, 2) << "--duration " << d;
+    EXPECT_THAT(r.err, HasSubstr("--duration")) << "--duration " << d;
+    EXPECT_FALSE(fs::exists(out)) << "--duration " << d;
+  }
+}
+
+// Pins that an --out path that cannot be a directory is bad input.
+TEST_F(FurrowCliTest, OutThatIsAFileExitsTwo) {
+  const std::string file = Write("not_a_dir", "x");
+  const CliResult r = Cli({"run", kDefaultScenario, "--out", file});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--out " + file));
+}
+
+// `validate` should reject everything `run` rejects as bad input.
+TEST_F(FurrowCliTest, ValidateRejectsWhatRunRejects) {
+  const std::string path =
+      Write("tiny.yaml", BaseWithLine(7, "  period_s: 1.0e-10"));
+  const CliResult v = Cli({"validate", path});
+  EXPECT_EQ(v.exit_code, 2);
+  const CliResult r = Cli({"run", path, "--out", Path("out")});
+  EXPECT_EQ(r.exit_code, 2);
+  for (const CliResult* x : {&v, &r}) {
+    EXPECT_THAT(x->err, HasSubstr("error: " + path + ":7:13: field "
+                                  "'controller.period_s': "));
+  }
+}
+
+}  // namespace

@@ -515,8 +515,9 @@ TEST_F(ScenarioLoaderTest, UnknownTopLevelKeyIsNamed) {
   const InputError e = ScenarioError(path);
   EXPECT_LOCATED(e, path, 11, 1, "colour");
   EXPECT_THAT(e.what(),
-              ContainsRegex("unknown key 'colour'; known keys here: "
-                            "controller, description, .*route, simulation"));
+              ContainsRegex("unknown key 'colour'; allowed keys here: "
+                            "name, description, vehicle, .*route, "
+                            "simulation, lcm$"));
 }
 
 // Pins that an unknown nested key is named by its dotted field.
@@ -525,8 +526,9 @@ TEST_F(ScenarioLoaderTest, UnknownNestedKeyIsNamedWithDottedField) {
       WriteScenario(Lines().InsertAfter(8, "  lookahead_mm: 0.2"));
   const InputError e = ScenarioError(path);
   EXPECT_LOCATED(e, path, 9, 3, "controller.lookahead_mm");
-  EXPECT_THAT(e.what(), ContainsRegex("unknown key 'lookahead_mm'; known keys "
-                                      "here: .*lookahead_m, period_s, type"));
+  EXPECT_THAT(e.what(), ContainsRegex("unknown key 'lookahead_mm'; did you "
+                                      "mean 'lookahead_m'\\? allowed keys "
+                                      "here: type, period_s, lookahead_m, "));
 }
 
 // Pins the dotted field of an unknown key two levels down.
@@ -552,14 +554,7 @@ TEST_F(ScenarioLoaderTest, UnknownKeyInVehicleFileNamesVehicleFile) {
 }
 
 // A misspelt *required* key should be reported as the unknown key it is.
-// BUG: MapReader asks for required keys before Finish() checks unknown ones,
-// so `lookahead_mm: 0.2` in place of `lookahead_m: 0.2` is reported as
-// "scenario.yaml:6:3: field 'controller': missing required key
-// 'lookahead_m'", which points at the controller mapping's first line and
-// never names the misspelt key the user wrote on line 8.
 TEST_F(ScenarioLoaderTest, MisspeltRequiredKeyIsNamed) {
-  GTEST_SKIP() << "Known loader bug: a misspelt required key is reported as "
-                  "missing, without naming the key written (see comment).";
   const std::string path =
       WriteScenario(Lines().Replace(8, "  lookahead_mm: 0.2"));
   const InputError e = ScenarioError(path);
@@ -643,17 +638,12 @@ TEST_F(ScenarioLoaderTest, MissingUrdfIsReportedInVehicleFile) {
       WriteScenario(Lines().Replace(2, "vehicle: " + vehicle));
   const InputError e = ScenarioError(path);
   EXPECT_LOCATED(e, vehicle, 3, 7, "urdf");
-  EXPECT_THAT(e.what(), HasSubstr("URDF '" + Path("missing.urdf") + "'"));
+  EXPECT_THAT(e.what(), HasSubstr("the URDF it names is not usable: " + Path("missing.urdf") + ": "));
   EXPECT_THAT(e.what(), HasSubstr("cannot open the URDF file for reading"));
 }
 
 // A directory given as the scenario should say it cannot be read.
-// BUG: LoadYamlFile opens a directory with std::ifstream (which succeeds on
-// Linux), reads nothing and reports "<dir>: the file is empty; expected a
-// YAML mapping" instead of saying the path is a directory / cannot be read.
 TEST_F(ScenarioLoaderTest, DirectoryIsNotReportedAsEmptyFile) {
-  GTEST_SKIP() << "Known loader bug: a directory is reported as an empty "
-                  "file (see comment).";
   const std::string path = dir_.string();
   const InputError e = ScenarioError(path);
   EXPECT_EQ(e.where().file, path);
@@ -730,12 +720,7 @@ TEST_F(ScenarioLoaderTest, NonBooleanFlagIsRejected) {
 
 // A quoted value is a YAML string, so "0.2" where a number is expected
 // should be a type error like 'fast' is.
-// BUG (strictness): Value::AsDouble parses any scalar with std::stod and
-// ignores the YAML tag, so `lookahead_m: "0.2"` loads as 0.2 although the
-// header promises that wrong types are errors.
 TEST_F(ScenarioLoaderTest, QuotedNumberIsRejectedAsString) {
-  GTEST_SKIP() << "Known loader gap: quoted numbers are accepted as numbers "
-                  "(see comment).";
   const std::string path =
       WriteScenario(Lines().Replace(8, "  lookahead_m: \"0.2\""));
   const InputError e = ScenarioError(path);
@@ -753,13 +738,13 @@ TEST_F(ScenarioLoaderTest, NegativeLookaheadIsRejected) {
               ContainsRegex("value -0\\.2 is out of range; expected > 0$"));
 }
 
-// Pins that zero is rejected where a period (> 0) is required.
+// Pins that zero is rejected where a period (1 us to 1 h) is required.
 TEST_F(ScenarioLoaderTest, ZeroPeriodIsRejected) {
   const std::string path = WriteScenario(Lines().Replace(7, "  period_s: 0"));
   const InputError e = ScenarioError(path);
   EXPECT_LOCATED(e, path, 7, 13, "controller.period_s");
   EXPECT_THAT(e.what(), HasSubstr("value 0 is out of range; expected in "
-                                  "(0, 3600]"));
+                                  "[1e-06, 3600]"));
 }
 
 // Pins that a negative noise (>= 0 required) is rejected.
@@ -786,8 +771,9 @@ TEST_F(ScenarioLoaderTest, CruiseSpeedAboveVehicleLimitIsRejected) {
       WriteScenario(Lines().Replace(10, "  cruise_speed_mps: 0.5"));
   const InputError e = ScenarioError(path);
   EXPECT_LOCATED(e, path, 10, 21, "controller.cruise_speed_mps");
-  EXPECT_THAT(e.what(), ContainsRegex("value 0\\.5[0-9]* exceeds the "
-                                      "vehicle's max_speed_mps 0\\.4"));
+  EXPECT_THAT(e.what(), ContainsRegex("value 0\\.5 exceeds the vehicle's "
+                                      "drive\\.max_speed_mps 0\\.4; "
+                                      "expected <= 0\\.4$"));
 }
 
 // Pins that a URDF whose front axle is behind the rear one (negative
@@ -800,21 +786,14 @@ TEST_F(ScenarioLoaderTest, NegativeWheelbaseFromInlineUrdfIsRejected) {
       2, "vehicle: {model: kinematic_bicycle, urdf: " + urdf + "}"));
   const InputError e = ScenarioError(path);
   EXPECT_LOCATED(e, path, 2, 43, "vehicle.urdf");
-  EXPECT_THAT(e.what(), HasSubstr("URDF '" + urdf + "'"));
+  EXPECT_THAT(e.what(), HasSubstr("the URDF it names is not usable: " + urdf + ": "));
   EXPECT_THAT(e.what(), ContainsRegex("wheelbase from the wheel joints is "
                                       "-0\\.4[0-9]* m; expected > 0"));
 }
 
 // A period shorter than the 1 ns time step should be rejected by the loader
 // with its location (the library's time is int64 nanoseconds).
-// BUG: controller.period_s (and pose_sensor.period_s, simulation.log_period_s,
-// simulation.duration_s) are only checked to be in (0, 3600], so
-// `period_s: 1.0e-10` loads; RunLegoTractor later throws ArgumentError
-// "control_period_s = 0.000000 s is shorter than 1 ns" with no file, line or
-// scenario field name (and `furrow validate` reports the file as ok).
 TEST_F(ScenarioLoaderTest, SubNanosecondPeriodIsRejectedWithLocation) {
-  GTEST_SKIP() << "Known loader bug: sub-nanosecond periods load and fail "
-                  "later without a location (see comment).";
   const std::string path =
       WriteScenario(Lines().Replace(7, "  period_s: 1.0e-10"));
   const InputError e = ScenarioError(path);

@@ -55,6 +55,10 @@ struct ExtraObserver {
   std::unique_ptr<ObserverTask> task;
 };
 
+/// Builds every model of the co-model without running it, so that their
+/// checks run; throws ArgumentError naming what is invalid.
+void CheckLegoTractorScenario(const LegoTractorScenario& scenario);
+
 /// Builds and runs the co-model. Throws ArgumentError for an invalid
 /// scenario; a solver failure is reported in the result, with the trace up
 /// to the failure kept.
