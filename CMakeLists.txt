@@ -58,13 +58,17 @@ install(EXPORT furrowControlTargets NAMESPACE furrow::
 if(NOT FURROW_CONTROL_ONLY)
   # ---- layer: plant, world, sensors (core) ---------------------------------
   furrow_add_library(plant
-    SOURCES src/plant/kinematic_bicycle.cc src/sensors/pose_sensor.cc
+    SOURCES src/plant/kinematic_bicycle.cc src/plant/dynamic_bicycle.cc
+            src/plant/four_wheel_vehicle.cc src/plant/differential_drive.cc
+            src/plant/actuators.cc src/plant/terrain.cc src/plant/vehicle.cc
+            src/sensors/pose_sensor.cc
     PUBLIC_LINKS furrow::core)
 
   # ---- layer: sim (the above, SUNDIALS) ------------------------------------
   furrow_add_library(sim
     SOURCES src/sim/scheduler.cc src/sim/cvode_integrator.cc
-            src/sim/cosimulator.cc src/sim/metrics.cc src/sim/lego_tractor.cc
+            src/sim/cosimulator.cc src/sim/metrics.cc src/sim/scenario_runner.cc
+            src/sim/path_comparison.cc
     PUBLIC_LINKS furrow::control furrow::plant
     PRIVATE_LINKS SUNDIALS::cvode SUNDIALS::nvecserial
                   SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
@@ -79,6 +83,7 @@ if(NOT FURROW_CONTROL_ONLY)
   furrow_add_library(io
     SOURCES src/io/yaml_reader.cc src/io/scenario_loader.cc
             src/io/urdf_vehicle.cc src/io/outputs.cc
+            src/io/csv_table.cc
     PUBLIC_LINKS furrow::sim furrow::dse
     PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
 

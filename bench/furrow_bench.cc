@@ -8,7 +8,7 @@
 
 #include "furrow/io/scenario_loader.h"
 #include "furrow/plant/kinematic_bicycle.h"
-#include "furrow/sim/lego_tractor.h"
+#include "furrow/sim/scenario_runner.h"
 #include "furrow/sim/scheduler.h"
 
 namespace furrow {
@@ -21,7 +21,7 @@ void BM_DefaultScenario(benchmark::State& state) {
   double sim_s = 0.0;
   long steps = 0;
   for (auto _ : state) {
-    LegoTractorResult r = RunLegoTractor(loaded.scenario);
+    ScenarioResult r = RunScenario(loaded.scenario);
     sim_s += ToSeconds(r.run.end_time_ns);
     steps += r.run.integrator.steps;
     benchmark::DoNotOptimize(r.xte.max_abs_m);

@@ -27,7 +27,7 @@ furrow_add_test(sim_scheduler_test sim/scheduler_test.cc LIBS furrow::sim)
 furrow_add_test(sim_cvode_integrator_test sim/cvode_integrator_test.cc
   LIBS furrow::sim)
 furrow_add_test(sim_cosimulator_test sim/cosimulator_test.cc LIBS furrow::sim)
-furrow_add_test(sim_lego_tractor_test sim/lego_tractor_test.cc LIBS furrow::io)
+furrow_add_test(sim_scenario_runner_test sim/scenario_runner_test.cc LIBS furrow::io)
 furrow_add_test(dse_parameter_range_test dse/parameter_range_test.cc
   LIBS furrow::dse)
 furrow_add_test(io_scenario_loader_test io/scenario_loader_test.cc
@@ -51,3 +51,6 @@ add_test(NAME cmake_control_only_build
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/control_only_test.cmake)
 set_tests_properties(cmake_control_only_build PROPERTIES TIMEOUT 600)
+furrow_add_test(io_csv_table_test io/csv_table_test.cc LIBS furrow::io)
+furrow_add_test(sim_path_comparison_test sim/path_comparison_test.cc
+  LIBS furrow::sim)

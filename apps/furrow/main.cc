@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -18,7 +19,7 @@
 #include "furrow/io/outputs.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/lcm/lcm_bridge.h"
-#include "furrow/sim/lego_tractor.h"
+#include "furrow/sim/scenario_runner.h"
 
 namespace {
 
@@ -30,8 +31,10 @@ constexpr int kExitBadInput = 2;
 class LcmStateObserver final : public furrow::ObserverTask {
  public:
   LcmStateObserver(furrow::LcmBridge* bridge, std::string channel,
-                   const furrow::Polyline& route)
-      : bridge_(bridge), channel_(std::move(channel)), xte_(route) {}
+                   const furrow::Polyline* route)
+      : bridge_(bridge), channel_(std::move(channel)) {
+    if (route != nullptr) xte_.emplace(*route);
+  }
   void Observe(const furrow::Snapshot& s) override {
     const furrow::PlantOutputs& y = *s.truth;
     std::size_t seg = 0;
@@ -41,7 +44,8 @@ class LcmStateObserver final : public furrow::ObserverTask {
     msg_.yaw_rad = y.yaw_rad;
     msg_.speed_mps = y.speed_mps;
     msg_.steer_rad = y.steer_rad;
-    msg_.xte_m = xte_.Update(furrow::Vec2(y.x_m, y.y_m), &seg);
+    msg_.xte_m = xte_ ? xte_->Update(furrow::Vec2(y.x_m, y.y_m), &seg)
+                      : std::numeric_limits<double>::quiet_NaN();
     msg_.speed_cmd_mps = s.controlled->speed_cmd_mps;
     msg_.steer_cmd_rad = s.controlled->steer_cmd_rad;
     msg_.segment = static_cast<int32_t>(seg);
@@ -51,7 +55,7 @@ class LcmStateObserver final : public furrow::ObserverTask {
  private:
   furrow::LcmBridge* bridge_;
   std::string channel_;
-  furrow::CrossTrackTracker xte_;
+  std::optional<furrow::CrossTrackTracker> xte_;
   furrow_lcm::vehicle_state_t msg_{};
 };
 
@@ -59,11 +63,17 @@ int Validate(const std::string& path) {
   try {
     const furrow::LoadedScenario s = furrow::LoadScenario(path);
     // Build the route and every model once so that their checks run too.
-    furrow::CheckLegoTractorScenario(s.scenario);
-    const furrow::Polyline route(s.scenario.waypoints);
-    std::printf("%s: ok (scenario '%s', vehicle '%s', %zu waypoints, %.3f m)\n",
-                path.c_str(), s.scenario.name.c_str(), s.urdf.name.c_str(),
-                s.scenario.waypoints.size(), route.length_m());
+    furrow::CheckScenario(s.scenario);
+    const double length =
+        s.scenario.waypoints.size() >= 2
+            ? furrow::Polyline(s.scenario.waypoints).length_m()
+            : 0.0;
+    std::printf("%s: ok (scenario '%s', vehicle '%s' [%s], %zu waypoints, "
+                "%.3f m)\n",
+                path.c_str(), s.scenario.name.c_str(),
+                s.scenario.vehicle.name.c_str(),
+                furrow::VehicleModelName(s.scenario.vehicle.model),
+                s.scenario.waypoints.size(), length);
     return kExitOk;
   } catch (const furrow::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -132,16 +142,18 @@ int Run(const RunArgs& a) {
       std::fprintf(stderr, "error: --lcm: %s\n", e.what());
       return kExitBadInput;
     }
-    route = std::make_unique<furrow::Polyline>(loaded.scenario.waypoints);
+    if (loaded.scenario.waypoints.size() >= 2) {
+      route = std::make_unique<furrow::Polyline>(loaded.scenario.waypoints);
+    }
     const double rate = a.lcm_rate_hz.value_or(loaded.lcm.rate_hz);
     extra.push_back({"lcm_state_publisher", furrow::FromSeconds(1.0 / rate),
                      std::make_unique<LcmStateObserver>(
-                         bridge.get(), loaded.lcm.channel, *route)});
+                         bridge.get(), loaded.lcm.channel, route.get())});
   }
 
-  furrow::LegoTractorResult result;
+  furrow::ScenarioResult result;
   try {
-    result = furrow::RunLegoTractor(loaded.scenario, std::move(extra));
+    result = furrow::RunScenario(loaded.scenario, std::move(extra));
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", a.scenario.c_str(), e.what());
     return kExitBadInput;
@@ -150,15 +162,20 @@ int Run(const RunArgs& a) {
   const std::string trace = (std::filesystem::path(a.out_dir) / "trace.csv").string();
   const std::string summary =
       (std::filesystem::path(a.out_dir) / "summary.json").string();
+  std::optional<furrow::PathComparison> validation;
+  if (loaded.recorded_path && !result.trace.empty()) {
+    validation = furrow::ComparePaths(result.trace, *loaded.recorded_path);
+  }
+  const furrow::PathComparison* val = validation ? &*validation : nullptr;
   try {
     furrow::WriteTraceCsv(trace, result);
-    furrow::WriteSummaryJson(summary, loaded, result);
+    furrow::WriteSummaryJson(summary, loaded, result, val);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitSimFailed;
   }
   if (!a.quiet) {
-    std::fputs(furrow::HumanSummary(loaded, result).c_str(), stdout);
+    std::fputs(furrow::HumanSummary(loaded, result, val).c_str(), stdout);
     if (bridge) {
       std::printf("lcm           %ld messages on %s via %s (%ld send failures)\n",
                   bridge->published(), loaded.lcm.channel.c_str(),

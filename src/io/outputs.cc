@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -50,25 +51,47 @@ void WriteFile(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-void WriteTraceCsv(const std::string& path, const LegoTractorResult& r) {
+void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
   std::string out = kTraceHeader;
   out += '\n';
   out.reserve(r.trace.size() * 200 + 100);
-  char buf[512];
+  auto num = [&out](double v) {
+    char b[32];
+    if (std::isfinite(v)) {
+      std::snprintf(b, sizeof(b), "%.17g,", v);
+    } else {
+      std::snprintf(b, sizeof(b), "nan,");
+    }
+    out += b;
+  };
   for (const TraceRow& row : r.trace) {
-    std::snprintf(buf, sizeof(buf),
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                  "%.17g,%ld\n",
-                  row.t_s, row.x_m, row.y_m, row.yaw_rad, row.speed_mps,
-                  row.steer_rad, row.xte_m, row.speed_cmd_mps,
-                  row.steer_cmd_rad, row.distance_m, row.segment);
-    out += buf;
+    num(row.t_s);
+    num(row.x_m);
+    num(row.y_m);
+    num(row.yaw_rad);
+    num(row.speed_mps);
+    num(row.steer_rad);
+    num(row.xte_m);
+    num(row.speed_cmd_mps);
+    num(row.steer_cmd_rad);
+    num(row.distance_m);
+    out += std::to_string(row.segment) + ",";
+    num(row.lateral_speed_mps);
+    num(row.yaw_rate_radps);
+    num(row.roll_rad);
+    num(row.mass_kg);
+    num(row.payload_kg);
+    num(row.rear_left_wheel_rad);
+    num(row.rear_right_wheel_rad);
+    num(row.rear_left_radius_m);
+    num(row.rear_right_radius_m);
+    out.back() = '\n';
   }
   WriteFile(path, out);
 }
 
 void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
-                      const LegoTractorResult& r) {
+                      const ScenarioResult& r, const PathComparison* val) {
   const RunSummary& s = r.run;
   std::ostringstream j;
   j << "{\n";
@@ -78,6 +101,16 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   j << "  \"scenario\": " << Quote(loaded.scenario.name) << ",\n";
   j << "  \"scenario_file\": " << Quote(loaded.scenario_path) << ",\n";
   j << "  \"seed\": " << loaded.scenario.seed << ",\n";
+  j << "  \"vehicle\": " << Quote(loaded.scenario.vehicle.name) << ",\n";
+  j << "  \"model\": "
+    << Quote(VehicleModelName(loaded.scenario.vehicle.model)) << ",\n";
+  j << "  \"reference_point\": "
+    << Quote(loaded.scenario.vehicle.reference_point()) << ",\n";
+  j << "  \"controller\": "
+    << Quote(loaded.scenario.controller == ControllerKind::kHeadingError
+                 ? "heading_error"
+                 : "playback")
+    << ",\n";
   j << "  \"sim_time_s\": " << Num(ToSeconds(s.end_time_ns)) << ",\n";
   j << "  \"wall_time_s\": " << Num(s.wall_time_s) << ",\n";
   j << "  \"realtime_factor\": " << Num(s.realtime_factor()) << ",\n";
@@ -85,10 +118,31 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   j << "  \"route_length_m\": " << Num(r.route_length_m) << ",\n";
   j << "  \"route_complete\": " << (r.route_complete ? "true" : "false")
     << ",\n";
+  j << "  \"has_route\": " << (r.has_route ? "true" : "false") << ",\n";
   j << "  \"xte_samples\": " << r.xte.samples << ",\n";
-  j << "  \"xte_mean_m\": " << Num(r.xte.mean_m()) << ",\n";
-  j << "  \"xte_rms_m\": " << Num(r.xte.rms_m()) << ",\n";
-  j << "  \"xte_max_m\": " << Num(r.xte.max_abs_m) << ",\n";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  j << "  \"xte_mean_m\": " << Num(r.has_route ? r.xte.mean_m() : nan) << ",\n";
+  j << "  \"xte_rms_m\": " << Num(r.has_route ? r.xte.rms_m() : nan) << ",\n";
+  j << "  \"xte_max_m\": " << Num(r.has_route ? r.xte.max_abs_m : nan) << ",\n";
+  if (!r.trace.empty()) {
+    const TraceRow& last = r.trace.back();
+    j << "  \"final_pose\": {\"x_m\": " << Num(last.x_m) << ", \"y_m\": "
+      << Num(last.y_m) << ", \"yaw_rad\": " << Num(last.yaw_rad) << "},\n";
+    j << "  \"final_payload_kg\": " << Num(last.payload_kg) << ",\n";
+  }
+  if (val != nullptr) {
+    j << "  \"validation\": {\n";
+    j << "    \"recorded_path\": " << Quote(loaded.recorded_path_file) << ",\n";
+    j << "    \"samples\": " << val->samples << ",\n";
+    j << "    \"skipped\": " << val->skipped << ",\n";
+    j << "    \"position_error_mean_m\": " << Num(val->mean_position_error_m) << ",\n";
+    j << "    \"position_error_rms_m\": " << Num(val->rms_position_error_m) << ",\n";
+    j << "    \"position_error_max_m\": " << Num(val->max_position_error_m) << ",\n";
+    j << "    \"max_error_time_s\": " << Num(val->max_error_time_s) << ",\n";
+    j << "    \"final_heading_error_rad\": "
+      << Num(val->has_heading ? val->final_heading_error_rad : nan) << "\n";
+    j << "  },\n";
+  }
   j << "  \"instants\": " << s.instants << ",\n";
   j << "  \"task_firings\": " << s.firings << ",\n";
   j << "  \"input_changes\": " << s.input_changes << ",\n";
@@ -118,7 +172,7 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
 }
 
 std::string HumanSummary(const LoadedScenario& loaded,
-                         const LegoTractorResult& r) {
+                         const ScenarioResult& r, const PathComparison* val) {
   const RunSummary& s = r.run;
   char buf[1024];
   std::snprintf(
@@ -126,6 +180,7 @@ std::string HumanSummary(const LoadedScenario& loaded,
       "scenario      %s (seed %llu)\n"
       "status        %s (%s)%s%s\n"
       "simulated     %.3f s in %.3f s wall (real-time factor %.1f)\n"
+      "vehicle       %s (%s, x/y at the %s)\n"
       "route         %s, %.3f m driven of %.3f m planned\n"
       "cross-track   mean %.4f m, rms %.4f m, max %.4f m over %ld samples\n"
       "integrator    %ld steps, %ld rhs evals, %ld re-inits, %ld error-test "
@@ -135,11 +190,27 @@ std::string HumanSummary(const LoadedScenario& loaded,
       s.ok() ? "ok" : "FAILED", RunStatusName(s.status),
       s.message.empty() ? "" : ": ", s.message.c_str(),
       ToSeconds(s.end_time_ns), s.wall_time_s, s.realtime_factor(),
-      r.route_complete ? "complete" : "not complete", r.distance_m,
+      loaded.scenario.vehicle.name.c_str(),
+      VehicleModelName(loaded.scenario.vehicle.model),
+      loaded.scenario.vehicle.reference_point(),
+      !r.has_route ? "none (open loop)" : r.route_complete ? "complete" : "not complete", r.distance_m,
       r.route_length_m, r.xte.mean_m(), r.xte.rms_m(), r.xte.max_abs_m,
       r.xte.samples, s.integrator.steps, s.integrator.rhs_evals,
       s.integrator.reinits, s.integrator.error_test_failures);
-  return buf;
+  std::string out = buf;
+  if (val != nullptr) {
+    std::snprintf(buf, sizeof(buf),
+                  "validation    position error vs recording: mean %.4f m, "
+                  "rms %.4f m, max %.4f m (t = %.2f s) over %ld points; "
+                  "final heading error %.4f rad\n",
+                  val->mean_position_error_m, val->rms_position_error_m,
+                  val->max_position_error_m, val->max_error_time_s,
+                  val->samples,
+                  val->has_heading ? val->final_heading_error_rad
+                                   : std::numeric_limits<double>::quiet_NaN());
+    out += buf;
+  }
+  return out;
 }
 
 }  // namespace furrow

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/io/csv_table.h"
 #include "yaml_reader.h"
 
 namespace furrow {
@@ -34,12 +36,33 @@ std::string Resolve(const std::string& base_file, const std::string& rel) {
   return (fs::path(base_file).parent_path() / p).lexically_normal().string();
 }
 
+void ReadTyre(const Value& v, TyreParams* t) {
+  MapReader m(v, {"cornering_stiffness_n_per_rad", "vertical_stiffness_n_per_m"});
+  t->cornering_stiffness_n_per_rad =
+      m.Double("cornering_stiffness_n_per_rad", Range::Positive());
+  t->vertical_stiffness_n_per_m =
+      m.Double("vertical_stiffness_n_per_m", Range::Positive());
+}
+
+// What the model needs from the URDF, with an error at the urdf key.
+void NeedSteering(const Value& urdf, const UrdfVehicle& u, const char* model) {
+  if (u.num_steer_joints == 0) {
+    urdf.Fail(std::string("model ") + model +
+              " needs a steering joint, but the URDF has none (a revolute "
+              "joint with a vertical axis and a <limit>)");
+  }
+}
+
 // The vehicle section: a mapping, from the scenario or its own file.
 void ReadVehicle(const Value& v, LoadedScenario* out) {
-  MapReader m(v, {"name", "model", "urdf", "steering", "drive"});
-  m.String("name", "");
-  const Value model = m.Required("model");
-  model.AsEnum({"kinematic_bicycle"});
+  MapReader m(v, {"name", "model", "urdf", "steering", "drive", "tyres",
+                  "roll", "payload", "skid"});
+  VehicleSpec& spec = out->scenario.vehicle;
+  spec.name = m.String("name", "");
+  const Value model_v = m.Required("model");
+  const std::string model = model_v.AsEnum(
+      {"kinematic_bicycle", "dynamic_bicycle", "four_wheel",
+       "differential_drive"});
   const Value urdf = m.Required("urdf");
   out->urdf_path = Resolve(v.file(), urdf.AsString());
   try {
@@ -48,43 +71,238 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
     // Say which file named the URDF, then what is wrong with it.
     urdf.Fail(std::string("the URDF it names is not usable: ") + e.what());
   }
-  KinematicBicycleParams& p = out->scenario.vehicle;
-  p.wheelbase_m = out->urdf.wheelbase_m;
-  p.steer_max_rad = out->urdf.steer_max_rad;
-  if (!(p.steer_max_rad < kPi / 2)) {
-    urdf.Fail("steer limit from the URDF is " + Fmt(p.steer_max_rad) +
-              " rad; expected < pi/2");
-  }
-  out->scenario.wheel_radius_m = out->urdf.rear_wheel_radius_m;
-  out->scenario.mass_kg = out->urdf.mass_kg;
+  const UrdfVehicle& u = out->urdf;
+  if (spec.name.empty()) spec.name = u.name;
+  const double ground_z = [&] {
+    double z = 0.0;
+    int n = 0;
+    for (const auto& w : u.wheels) {
+      if (!w.steered) {
+        z += w.z_m - w.radius_m;
+        ++n;
+      }
+    }
+    return n > 0 ? z / n : 0.0;
+  }();
+  const double cg_height = u.cg_z_m - ground_z;
+  const double cg_ahead_of_rear = u.cg_x_m - u.rear_axle_x_m;
 
-  if (auto s = m.Optional("steering")) {
-    MapReader sm(*s, {"time_constant_s", "max_angle_deg", "max_rate_deg_s"});
-    p.steer_time_constant_s =
-        sm.Double("time_constant_s", Range::Positive(), p.steer_time_constant_s);
-    if (auto a = sm.Optional("max_angle_deg")) {
-      p.steer_max_rad = DegToRad(a->AsDouble(Range::Open(0.0, 90.0)));
+  // Sections per model: which are allowed and required.
+  const bool kin = model == "kinematic_bicycle";
+  const bool dyn = model == "dynamic_bicycle";
+  const bool four = model == "four_wheel";
+  const bool diff = model == "differential_drive";
+  spec.model = kin    ? VehicleModel::kKinematicBicycle
+               : dyn  ? VehicleModel::kDynamicBicycle
+               : four ? VehicleModel::kFourWheel
+                      : VehicleModel::kDifferentialDrive;
+  auto forbid = [&](const char* key, const char* why) {
+    if (auto x = m.Optional(key)) {
+      x->Fail(std::string("section '") + key + "' does not apply to model " +
+              model + "; " + why);
     }
-    if (auto r = sm.Optional("max_rate_deg_s")) {
-      p.steer_rate_max_radps = DegToRad(r->AsDouble(Range::Positive()));
-    } else if (out->urdf.steer_rate_max_radps > 0.0) {
-      p.steer_rate_max_radps = out->urdf.steer_rate_max_radps;
+  };
+
+  // Steering.
+  SteeringParams steering;
+  SteerAxle axle = SteerAxle::kFront;
+  bool ackermann = false;
+  if (!diff) {
+    NeedSteering(urdf, u, model.c_str());
+    steering.max_angle_rad = u.steer_max_rad;
+    steering.max_rate_radps = u.steer_rate_max_radps;
+    std::optional<Value> sv_opt = m.Optional("steering");
+    if (!sv_opt) {
+      if (!(u.steer_rate_max_radps > 0.0)) {
+        v.Fail("missing key 'steering' with max_rate_deg_s (the URDF "
+               "steering joint gives no velocity limit)");
+      }
     } else {
-      s->Fail("no steering rate limit: give max_rate_deg_s here or a "
-              "velocity limit on the URDF steering joint");
+      const Value& sv = *sv_opt;
+      MapReader sm(sv, {"axle", "time_constant_s", "max_angle_deg",
+                        "max_rate_deg_s", "dead_time_s", "ackermann"});
+      if (auto a = sm.Optional("axle")) {
+        axle = a->AsEnum({"front", "rear"}) == "front" ? SteerAxle::kFront
+                                                       : SteerAxle::kRear;
+        if (four && axle == SteerAxle::kRear) {
+          a->Fail("model four_wheel steers the front axle; expected 'front'");
+        }
+      }
+      steering.time_constant_s = sm.Double("time_constant_s", Range::Positive(),
+                                           steering.time_constant_s);
+      if (auto a = sm.Optional("max_angle_deg")) {
+        steering.max_angle_rad = DegToRad(a->AsDouble(Range::Open(0.0, 90.0)));
+      }
+      if (auto r = sm.Optional("max_rate_deg_s")) {
+        steering.max_rate_radps = DegToRad(r->AsDouble(Range::Positive()));
+      } else if (!(u.steer_rate_max_radps > 0.0)) {
+        sv.Fail("no steering rate limit: give max_rate_deg_s here or a "
+                "velocity limit on the URDF steering joint");
+      }
+      spec.steer_dead_time_ns =
+          FromSeconds(sm.Double("dead_time_s", Range::Closed(0.0, 10.0), 0.0));
+      if (auto a = sm.Optional("ackermann")) {
+        if (!four) a->Fail("ackermann applies to model four_wheel only");
+        ackermann = a->AsBool();
+      }
     }
-  } else if (out->urdf.steer_rate_max_radps > 0.0) {
-    p.steer_rate_max_radps = out->urdf.steer_rate_max_radps;
+    if (!(steering.max_angle_rad < kPi / 2)) {
+      urdf.Fail("steer limit from the URDF is " + Fmt(steering.max_angle_rad) +
+                " rad; expected < pi/2 (or give steering.max_angle_deg)");
+    }
   } else {
-    v.Fail("missing key 'steering' with max_rate_deg_s (the URDF steering "
-           "joint gives no velocity limit)");
+    forbid("steering", "a differential drive steers with its wheel speeds");
   }
-  if (auto d = m.Optional("drive")) {
-    MapReader dm(*d, {"time_constant_s", "max_speed_mps"});
-    p.drive_time_constant_s =
-        dm.Double("time_constant_s", Range::Positive(), p.drive_time_constant_s);
-    p.speed_max_mps = dm.Double("max_speed_mps", Range::Positive(), p.speed_max_mps);
+
+  // Drive (optional: a 0.1 s lag and 1 m/s by default).
+  DriveParams drive;
+  drive.max_speed_mps = 1.0;
+  drive.time_constant_s = 0.1;
+  if (auto dv = m.Optional("drive")) {
+    MapReader dm(*dv, {"time_constant_s", "max_speed_mps", "max_accel_mps2",
+                       "dead_time_s"});
+    drive.time_constant_s =
+        dm.Double("time_constant_s", Range::Positive(), drive.time_constant_s);
+    drive.max_speed_mps =
+        dm.Double("max_speed_mps", Range::Positive(), drive.max_speed_mps);
+    drive.max_accel_mps2 =
+        dm.Double("max_accel_mps2", Range::Positive(), drive.max_accel_mps2);
+    spec.drive_dead_time_ns =
+        FromSeconds(dm.Double("dead_time_s", Range::Closed(0.0, 10.0), 0.0));
   }
+
+  // Tyres.
+  TyreParams front, rear;
+  TyreModel tyre_model = TyreModel::kFiala;
+  double mu = 0.7;
+  if (!kin) {
+    const Value tv = m.Required("tyres");
+    MapReader tm(tv, {"friction", "model", "front", "rear"});
+    mu = tm.Double("friction", Range::OpenClosed(0.0, 2.0), mu);
+    if (auto tmod = tm.Optional("model")) {
+      tyre_model = tmod->AsEnum({"fiala", "linear"}) == "fiala"
+                       ? TyreModel::kFiala
+                       : TyreModel::kLinear;
+    }
+    ReadTyre(tm.Required("front"), &front);
+    ReadTyre(tm.Required("rear"), &rear);
+    front.unloaded_radius_m =
+        u.front_wheel_radius_m > 0 ? u.front_wheel_radius_m : u.rear_wheel_radius_m;
+    rear.unloaded_radius_m = u.rear_wheel_radius_m;
+  } else {
+    forbid("tyres", "the kinematic bicycle has no tyre forces");
+  }
+
+  if (kin) {
+    KinematicBicycleParams& p = spec.kinematic;
+    p.steer_axle = axle;
+    p.wheelbase_m = u.wheelbase_m;
+    p.steer_max_rad = steering.max_angle_rad;
+    p.steer_rate_max_radps = steering.max_rate_radps;
+    p.steer_time_constant_s = steering.time_constant_s;
+    p.speed_max_mps = drive.max_speed_mps;
+    p.drive_time_constant_s = drive.time_constant_s;
+    out->wheel_radius_m = u.rear_wheel_radius_m;
+  }
+  if (dyn) {
+    DynamicBicycleParams& p = spec.dynamic;
+    p.steer_axle = axle;
+    p.mass_kg = u.mass_kg;
+    p.yaw_inertia_kg_m2 = u.yaw_inertia_kg_m2;
+    p.wheelbase_m = u.wheelbase_m;
+    p.cg_to_front_m = u.wheelbase_m - cg_ahead_of_rear;
+    p.cg_height_m = cg_height;
+    p.front_tyre = front;
+    p.rear_tyre = rear;
+    p.tyres_per_axle = u.num_rear_wheels >= 2 ? 2 : 1;
+    p.tyre_model = tyre_model;
+    p.terrain = FrictionMap(mu);
+    p.steering = steering;
+    p.drive = drive;
+    if (!(p.cg_to_front_m > 0.0 && p.cg_to_front_m < p.wheelbase_m)) {
+      urdf.Fail("the URDF's CG is " + Fmt(cg_ahead_of_rear) +
+                " m ahead of the rear axle; expected between the axles (0, " +
+                Fmt(u.wheelbase_m) + ")");
+    }
+  }
+  if (four) {
+    FourWheelParams& p = spec.four_wheel;
+    if (u.num_front_wheels != 2 || u.num_rear_wheels != 2) {
+      urdf.Fail("model four_wheel needs 2 steered and 2 rear wheels; the URDF "
+                "has " + std::to_string(u.num_front_wheels) + " and " +
+                std::to_string(u.num_rear_wheels));
+    }
+    p.mass_kg = u.mass_kg;
+    p.cg_x_m = cg_ahead_of_rear;
+    p.cg_height_m = cg_height;
+    p.yaw_inertia_kg_m2 = u.yaw_inertia_kg_m2;
+    p.roll_inertia_kg_m2 = u.roll_inertia_kg_m2;
+    p.wheelbase_m = u.wheelbase_m;
+    p.front_track_m = u.front_track_m;
+    p.rear_track_m = u.track_m;
+    p.front_tyre = front;
+    p.rear_tyre = rear;
+    p.tyre_model = tyre_model;
+    p.terrain = FrictionMap(mu);
+    p.ackermann = ackermann;
+    p.steering = steering;
+    p.drive = drive;
+    const Value rv = m.Required("roll");
+    MapReader rm(rv, {"stiffness_nm_per_rad", "damping_nms_per_rad"});
+    p.roll_stiffness_nm_per_rad =
+        rm.Double("stiffness_nm_per_rad", Range::Positive());
+    p.roll_damping_nms_per_rad =
+        rm.Double("damping_nms_per_rad", Range::NonNegative());
+    const Value pv = m.Required("payload");
+    MapReader pm(pv, {"max_mass_kg", "cg_x_m", "cg_z_m", "initial_mass_kg"});
+    p.payload_max_kg = pm.Double("max_mass_kg", Range::NonNegative());
+    const Value px = pm.Required("cg_x_m");
+    p.payload_cg_x_m = px.AsDouble(Range::Any()) - u.rear_axle_x_m;
+    if (!(p.payload_cg_x_m > 0.0 && p.payload_cg_x_m < p.wheelbase_m)) {
+      px.Fail("payload CG is " + Fmt(p.payload_cg_x_m) +
+              " m ahead of the rear axle; expected between the axles");
+    }
+    p.payload_cg_z_m = pm.Double("cg_z_m", Range::NonNegative());
+    const Value pi = pm.Required("initial_mass_kg");
+    p.payload_initial_kg = pi.AsDouble(Range::Closed(0.0, p.payload_max_kg));
+    if (!(cg_ahead_of_rear > 0.0 && cg_ahead_of_rear < u.wheelbase_m)) {
+      urdf.Fail("the URDF's CG is " + Fmt(cg_ahead_of_rear) +
+                " m ahead of the rear axle; expected between the axles");
+    }
+  } else {
+    forbid("roll", "only model four_wheel has roll");
+    forbid("payload", "only model four_wheel carries a payload");
+  }
+  if (diff) {
+    DifferentialDriveParams& p = spec.differential;
+    p.mass_kg = u.mass_kg;
+    p.yaw_inertia_kg_m2 = u.yaw_inertia_kg_m2;
+    p.track_m = u.track_m;
+    if (!(p.track_m > 0.0)) {
+      urdf.Fail("model differential_drive needs wheels on both sides; the "
+                "URDF's wheels give a track of " + Fmt(p.track_m) + " m");
+    }
+    p.wheel_x_m.clear();
+    for (const auto& w : u.wheels) {
+      if (w.y_m > 0.0) p.wheel_x_m.push_back(w.x_m - u.cg_x_m);
+    }
+    p.wheel_radius_m = u.rear_wheel_radius_m;
+    p.terrain = FrictionMap(mu);
+    p.drive = drive;
+    const Value kv = m.Required("skid");
+    MapReader km(kv, {"lateral_friction", "slip_speed_mps"});
+    p.lateral_friction = km.Double("lateral_friction", Range::NonNegative());
+    p.slip_speed_mps =
+        km.Double("slip_speed_mps", Range::Positive(), p.slip_speed_mps);
+    p.speed_steer_commands = true;  // until a controller commands the sides
+    p.virtual_wheelbase_m = std::max(0.5 * p.track_m, 0.1);
+  } else {
+    forbid("skid", "only model differential_drive skids to turn");
+  }
+  out->wheel_radius_m = u.rear_wheel_radius_m;
+  out->mass_kg = u.mass_kg;
+  std::string why;
+  if (!spec.IsValid(&why)) v.Fail("vehicle: " + why);
 }
 
 void ReadIntegrator(const Value& v, IntegratorOptions* o) {
@@ -105,14 +323,109 @@ void ReadIntegrator(const Value& v, IntegratorOptions* o) {
 
 }  // namespace
 
+namespace {
+
+std::vector<Vec2> ReadPoints(const Value& v, std::size_t min_len,
+                             bool distinct_consecutive) {
+  std::vector<Vec2> pts;
+  for (const Value& w : v.AsSequence(min_len)) {
+    const auto xy = w.AsSequence(2, 2);
+    pts.emplace_back(xy[0].AsDouble(), xy[1].AsDouble());
+    if (distinct_consecutive && pts.size() >= 2 &&
+        (pts.back() - pts[pts.size() - 2]).norm() <= 0.0) {
+      w.Fail("waypoint repeats the previous one; consecutive waypoints "
+             "must differ");
+    }
+  }
+  return pts;
+}
+
+// Recorded commands: t plus any of the command columns.
+CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
+                             VehicleModel model, bool* has_sides) {
+  const CsvTable t = LoadCsvTable(
+      path, {}, {"speed", "steer", "left_speed", "right_speed", "dispense_rate"});
+  if (t.columns.size() < 2) {
+    file_v.Fail("command file '" + path +
+                "' has only a t column; expected at least one of speed, "
+                "steer, left_speed, right_speed, dispense_rate");
+  }
+  const bool sides = t.Column("left_speed") >= 0 || t.Column("right_speed") >= 0;
+  *has_sides = sides;
+  if (sides && model != VehicleModel::kDifferentialDrive) {
+    file_v.Fail("command file '" + path +
+                "' has left_speed/right_speed columns, which only a "
+                "differential_drive vehicle takes");
+  }
+  CommandPlayback p;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    Controlled c;
+    for (std::size_t k = 1; k < t.columns.size(); ++k) {
+      const std::string& col = t.columns[k];
+      const double val = t.rows[r][k];
+      if (col == "speed") c.speed_cmd_mps = val;
+      if (col == "steer") c.steer_cmd_rad = val;
+      if (col == "left_speed") c.left_speed_cmd_mps = val;
+      if (col == "right_speed") c.right_speed_cmd_mps = val;
+      if (col == "dispense_rate") {
+        if (val < 0.0) {
+          throw InputError(SourceLocation{path, t.lines[r], 0}, "dispense_rate",
+                           "value " + Fmt(val) + " is out of range; expected >= 0");
+        }
+        c.dispense_rate_kgps = val;
+      }
+    }
+    p.times_ns.push_back(FromSeconds(t.rows[r][0]));
+    p.commands.push_back(c);
+    if (p.times_ns.size() >= 2 &&
+        p.times_ns.back() <= p.times_ns[p.times_ns.size() - 2]) {
+      throw InputError(SourceLocation{path, t.lines[r], 1}, "t",
+                       "value " + Fmt(t.rows[r][0]) +
+                           " is within 1 ns of the previous row; expected "
+                           "strictly increasing times");
+    }
+  }
+  return p;
+}
+
+RecordedPath ReadRecordedPath(const std::string& path) {
+  const CsvTable t = LoadCsvTable(path, {"x", "y"}, {"yaw"});
+  RecordedPath r;
+  const int cx = t.Column("x"), cy = t.Column("y"), cyaw = t.Column("yaw");
+  for (const auto& row : t.rows) {
+    r.t_s.push_back(row[0]);
+    r.x_m.push_back(row[static_cast<std::size_t>(cx)]);
+    r.y_m.push_back(row[static_cast<std::size_t>(cy)]);
+    if (cyaw >= 0) r.yaw_rad.push_back(row[static_cast<std::size_t>(cyaw)]);
+  }
+  return r;
+}
+
+void SetTerrain(VehicleSpec* v, const FrictionMap& map) {
+  v->dynamic.terrain = map;
+  v->four_wheel.terrain = map;
+  v->differential.terrain = map;
+}
+
+FrictionMap CurrentTerrain(const VehicleSpec& v) {
+  switch (v.model) {
+    case VehicleModel::kDynamicBicycle: return v.dynamic.terrain;
+    case VehicleModel::kFourWheel: return v.four_wheel.terrain;
+    case VehicleModel::kDifferentialDrive: return v.differential.terrain;
+    default: return FrictionMap(0.7);
+  }
+}
+
+}  // namespace
+
 LoadedScenario LoadScenario(const std::string& path) {
   LoadedScenario out;
   out.scenario_path = path;
   const Value root = io::LoadYamlFile(path);
   MapReader m(root, {"name", "description", "vehicle", "initial_pose",
-                     "initial_speed_mps", "pose_sensor", "controller",
-                     "route", "simulation", "lcm"});
-  LegoTractorScenario& sc = out.scenario;
+                     "initial_speed_mps", "payload", "terrain", "pose_sensor",
+                     "controller", "route", "simulation", "validation", "lcm"});
+  Scenario& sc = out.scenario;
 
   sc.name = m.String("name");
   m.String("description", "");
@@ -133,16 +446,61 @@ LoadedScenario LoadScenario(const std::string& path) {
   } else {
     ReadVehicle(veh, &out);
   }
+  VehicleSpec& vs = sc.vehicle;
 
+  Pose2 pose;
   if (auto ip = m.Optional("initial_pose")) {
     MapReader pm(*ip, {"x_m", "y_m", "yaw_deg"});
-    sc.vehicle.initial_pose.x_m = pm.Double("x_m", Range::Any(), 0.0);
-    sc.vehicle.initial_pose.y_m = pm.Double("y_m", Range::Any(), 0.0);
-    sc.vehicle.initial_pose.yaw_rad =
+    pose.x_m = pm.Double("x_m", Range::Any(), 0.0);
+    pose.y_m = pm.Double("y_m", Range::Any(), 0.0);
+    pose.yaw_rad =
         DegToRad(pm.Double("yaw_deg", Range::Closed(-360.0, 360.0), 0.0));
   }
-  sc.vehicle.initial_speed_mps =
-      m.Double("initial_speed_mps", Range::Any(), 0.0);
+  const Value* speed_v = nullptr;
+  std::optional<Value> speed_opt = m.Optional("initial_speed_mps");
+  const double speed = speed_opt ? speed_opt->AsDouble(Range::Any()) : 0.0;
+  if (speed_opt) speed_v = &*speed_opt;
+  if (speed_v != nullptr && std::fabs(speed) > vs.max_speed_mps()) {
+    speed_v->Fail("value " + Fmt(speed) + " exceeds the vehicle's "
+                  "drive.max_speed_mps " + Fmt(vs.max_speed_mps()));
+  }
+  vs.SetInitial(pose, speed);
+
+  if (auto pv = m.Optional("payload")) {
+    if (vs.model != VehicleModel::kFourWheel) {
+      pv->Fail("a payload needs a vehicle of model four_wheel, not " +
+               std::string(VehicleModelName(vs.model)));
+    }
+    MapReader pm(*pv, {"initial_mass_kg"});
+    vs.four_wheel.payload_initial_kg = pm.Double(
+        "initial_mass_kg", Range::Closed(0.0, vs.four_wheel.payload_max_kg));
+  }
+
+  if (auto tv = m.Optional("terrain")) {
+    if (vs.model == VehicleModel::kKinematicBicycle) {
+      tv->Fail("terrain friction needs a model with tyre forces; the "
+               "kinematic bicycle has none");
+    }
+    MapReader tm(*tv, {"default_friction", "regions"});
+    FrictionMap map(tm.Double("default_friction", Range::OpenClosed(0.0, 2.0),
+                              CurrentTerrain(vs).default_mu()));
+    if (auto rv = tm.Optional("regions")) {
+      for (const Value& r : rv->AsSequence()) {
+        MapReader rm(r, {"name", "friction", "polygon"});
+        FrictionRegion region;
+        region.name = rm.String("name", "region");
+        region.mu = rm.Double("friction", Range::OpenClosed(0.0, 2.0));
+        const Value poly = rm.Required("polygon");
+        region.polygon = ReadPoints(poly, 3, false);
+        try {
+          map.AddRegion(region);
+        } catch (const ArgumentError& e) {
+          poly.Fail(e.what());
+        }
+      }
+    }
+    SetTerrain(&vs, map);
+  }
 
   {
     MapReader sm(m.Required("pose_sensor"),
@@ -157,41 +515,63 @@ LoadedScenario LoadScenario(const std::string& path) {
   {
     const Value cv = m.Required("controller");
     MapReader cm(cv, {"type", "period_s", "lookahead_m", "heading_gain",
-                      "cruise_speed_mps", "goal_tolerance_m"});
-    cm.Required("type").AsEnum({"heading_error"});
-    sc.control_period_s = cm.Double("period_s", kPeriodRange);
-    HeadingErrorTrackerParams& t = sc.tracker;
-    t.lookahead_m = cm.Double("lookahead_m", Range::Positive());
-    t.heading_gain = cm.Double("heading_gain", Range::Positive());
-    t.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
-    t.goal_tolerance_m =
-        cm.Double("goal_tolerance_m", Range::Positive(), t.goal_tolerance_m);
-    t.steer_max_rad = sc.vehicle.steer_max_rad;
-    if (t.cruise_speed_mps > sc.vehicle.speed_max_mps) {
-      cm.Required("cruise_speed_mps")
-          .Fail("value " + Fmt(t.cruise_speed_mps) +
-                " exceeds the vehicle's drive.max_speed_mps " +
-                Fmt(sc.vehicle.speed_max_mps) + "; expected <= " +
-                Fmt(sc.vehicle.speed_max_mps));
+                      "cruise_speed_mps", "goal_tolerance_m", "commands"});
+    const std::string type =
+        cm.Required("type").AsEnum({"heading_error", "playback"});
+    if (type == "heading_error") {
+      sc.controller = ControllerKind::kHeadingError;
+      sc.control_period_s = cm.Double("period_s", kPeriodRange);
+      HeadingErrorTrackerParams& t = sc.tracker;
+      t.lookahead_m = cm.Double("lookahead_m", Range::Positive());
+      t.heading_gain = cm.Double("heading_gain", Range::Positive());
+      t.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
+      t.goal_tolerance_m =
+          cm.Double("goal_tolerance_m", Range::Positive(), t.goal_tolerance_m);
+      if (vs.model == VehicleModel::kDifferentialDrive) {
+        // The tracker's steer command becomes a yaw-rate demand through the
+        // plant's virtual wheelbase; allow a generous virtual angle.
+        t.steer_max_rad = DegToRad(60.0);
+      } else {
+        t.steer_max_rad = vs.max_steer_rad();
+      }
+      if (t.cruise_speed_mps > vs.max_speed_mps()) {
+        cm.Required("cruise_speed_mps")
+            .Fail("value " + Fmt(t.cruise_speed_mps) +
+                  " exceeds the vehicle's drive.max_speed_mps " +
+                  Fmt(vs.max_speed_mps()) + "; expected <= " +
+                  Fmt(vs.max_speed_mps()));
+      }
+      if (auto c = cm.Optional("commands")) {
+        c->Fail("commands apply to controller type playback");
+      }
+    } else {
+      sc.controller = ControllerKind::kPlayback;
+      for (const char* k : {"lookahead_m", "heading_gain", "cruise_speed_mps",
+                            "goal_tolerance_m"}) {
+        if (auto x = cm.Optional(k)) {
+          x->Fail(std::string(k) + " applies to controller type heading_error");
+        }
+      }
+      sc.control_period_s = cm.Double("period_s", kPeriodRange, 0.05);
+      const Value f = cm.Required("commands");
+      const std::string cmd_path = Resolve(path, f.AsString());
+      bool sides = false;
+      sc.playback = ReadPlayback(f, cmd_path, vs.model, &sides);
+      // A differential drive takes the side speeds when the file has them,
+      // else speed and steer through its virtual wheelbase.
+      if (vs.model == VehicleModel::kDifferentialDrive) {
+        vs.differential.speed_steer_commands = !sides;
+      }
+      out.commands_path = cmd_path;
     }
   }
 
-  {
-    const Value rv = m.Required("route");
-    MapReader rm(rv, {"waypoints"});
-    const Value wps = rm.Required("waypoints");
-    const auto list = wps.AsSequence(2);
-    sc.waypoints.clear();
-    for (const Value& w : list) {
-      const auto xy = w.AsSequence(2, 2);
-      sc.waypoints.emplace_back(xy[0].AsDouble(), xy[1].AsDouble());
-      if (sc.waypoints.size() >= 2 &&
-          (sc.waypoints.back() - sc.waypoints[sc.waypoints.size() - 2])
-                  .norm() <= 0.0) {
-        w.Fail("waypoint repeats the previous one; consecutive waypoints "
-               "must differ");
-      }
-    }
+  if (auto rv = m.Optional("route")) {
+    MapReader rm(*rv, {"waypoints"});
+    sc.waypoints = ReadPoints(rm.Required("waypoints"), 2, true);
+  } else if (sc.controller == ControllerKind::kHeadingError) {
+    root.Fail("missing required key 'route' (the heading_error controller "
+              "follows a route)");
   }
 
   {
@@ -211,6 +591,13 @@ LoadedScenario LoadScenario(const std::string& path) {
     if (auto iv = sm.Optional("integrator")) ReadIntegrator(*iv, &sc.sim.integrator);
   }
 
+  if (auto vv = m.Optional("validation")) {
+    MapReader vm(*vv, {"recorded_path"});
+    const Value f = vm.Required("recorded_path");
+    out.recorded_path_file = Resolve(path, f.AsString());
+    out.recorded_path = ReadRecordedPath(out.recorded_path_file);
+  }
+
   if (auto lv = m.Optional("lcm")) {
     MapReader lm(*lv, {"channel", "rate_hz"});
     out.lcm.channel = lm.String("channel", out.lcm.channel);
@@ -221,7 +608,7 @@ LoadedScenario LoadScenario(const std::string& path) {
   // Cross-field checks the model constructors would otherwise reject with
   // less context.
   std::string why;
-  if (!sc.vehicle.IsValid(&why)) veh.Fail("vehicle: " + why);
+  if (!vs.IsValid(&why)) veh.Fail("vehicle: " + why);
   return out;
 }
 

@@ -92,8 +92,15 @@ UrdfVehicle LoadUrdfVehicle(const std::string& path) {
   link_tf[root->name] = Eigen::Isometry3d::Identity();
   below_steer[root->name] = false;
 
-  std::vector<double> front_x, rear_x, rear_y;
-  std::vector<std::string> rear_links;
+  std::vector<double> front_x, front_y, rear_x, rear_y;
+  std::vector<std::string> rear_links, front_links;
+  // Mass properties: per link mass, CG (root frame) and inertia (root axes).
+  struct LinkMass {
+    double m;
+    Eigen::Vector3d c;
+    Eigen::Matrix3d I;
+  };
+  std::vector<LinkMass> masses;
   double steer_max = -1.0, steer_rate = -1.0;
 
   while (!stack.empty()) {
@@ -105,8 +112,14 @@ UrdfVehicle LoadUrdfVehicle(const std::string& path) {
                        std::to_string(link->inertial->mass) +
                        " is invalid; expected >= 0");
       v.mass_kg += link->inertial->mass;
+      const Eigen::Isometry3d it = link_tf[link->name] * ToIso(link->inertial->origin);
+      const auto& in = *link->inertial;
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      masses.push_back(
+          {in.mass, it.translation(), it.linear() * I * it.linear().transpose()});
     }
-    const Eigen::Isometry3d& parent_tf = link_tf[link->name];
+    const Eigen::Isometry3d parent_tf = link_tf[link->name];
     for (const urdf::JointSharedPtr& j : link->child_joints) {
       const Eigen::Isometry3d jt =
           parent_tf * ToIso(j->parent_to_joint_origin_transform);
@@ -132,8 +145,22 @@ UrdfVehicle LoadUrdfVehicle(const std::string& path) {
                          std::fabs(axis.y()) > 0.9;
       const bool downstream = below_steer[link->name] || steer;
       if (wheel) {
+        UrdfWheel w;
+        w.joint = j->name;
+        w.x_m = jt.translation().x();
+        w.y_m = jt.translation().y();
+        w.z_m = jt.translation().z();
+        w.steered = downstream;
+        urdf::LinkConstSharedPtr wl = model->getLink(j->child_link_name);
+        if (wl && wl->collision) w.radius_m = GeometryRadius(wl->collision->geometry);
+        if (w.radius_m <= 0.0 && wl && wl->visual) {
+          w.radius_m = GeometryRadius(wl->visual->geometry);
+        }
+        v.wheels.push_back(w);
         if (downstream) {
           front_x.push_back(jt.translation().x());
+          front_y.push_back(jt.translation().y());
+          front_links.push_back(j->child_link_name);
           ++v.num_front_wheels;
         } else {
           rear_x.push_back(jt.translation().x());
@@ -149,26 +176,35 @@ UrdfVehicle LoadUrdfVehicle(const std::string& path) {
     }
   }
 
-  if (v.num_steer_joints == 0) {
-    Fail(path, "no steering joint found: expected a revolute joint with a "
-               "vertical axis");
-  }
-  if (front_x.empty() || rear_x.empty()) {
-    Fail(path, "found " + std::to_string(front_x.size()) + " front and " +
-                   std::to_string(rear_x.size()) +
-                   " rear wheel joints; expected at least one of each "
-                   "(continuous joints with a lateral axis)");
+  if (rear_x.empty()) {
+    Fail(path, "found no unsteered wheel joint: expected continuous joints "
+               "with a lateral axis (y) that are not below a steering joint");
   }
   auto mean = [](const std::vector<double>& a) {
     double s = 0.0;
     for (double x : a) s += x;
     return s / static_cast<double>(a.size());
   };
-  v.wheelbase_m = mean(front_x) - mean(rear_x);
-  if (!(v.wheelbase_m > 0.0)) {
-    Fail(path, "wheelbase from the wheel joints is " +
-                   std::to_string(v.wheelbase_m) +
-                   " m; expected > 0 (front wheels ahead of the rear ones)");
+  v.rear_axle_x_m = mean(rear_x);
+  if (v.num_steer_joints > 0) {
+    if (front_x.empty()) {
+      Fail(path, "found " + std::to_string(v.num_steer_joints) +
+                     " steering joints but no wheel joint below them");
+    }
+    v.wheelbase_m = mean(front_x) - mean(rear_x);
+    if (!(v.wheelbase_m > 0.0)) {
+      Fail(path, "wheelbase from the wheel joints is " +
+                     std::to_string(v.wheelbase_m) +
+                     " m; expected > 0 (front wheels ahead of the rear ones)");
+    }
+    v.front_track_m = *std::max_element(front_y.begin(), front_y.end()) -
+                      *std::min_element(front_y.begin(), front_y.end());
+    for (const auto& w : v.wheels) {
+      if (w.steered && w.radius_m > 0.0) {
+        v.front_wheel_radius_m = w.radius_m;
+        break;
+      }
+    }
   }
   v.track_m = *std::max_element(rear_y.begin(), rear_y.end()) -
               *std::min_element(rear_y.begin(), rear_y.end());
@@ -187,12 +223,28 @@ UrdfVehicle LoadUrdfVehicle(const std::string& path) {
     Fail(path, "total link mass is " + std::to_string(v.mass_kg) +
                    " kg; expected > 0 (give links <inertial><mass>)");
   }
-  v.steer_max_rad = steer_max;
-  if (!(v.steer_max_rad > 0.0)) {
+  v.steer_max_rad = v.num_steer_joints > 0 ? steer_max : 0.0;
+  if (v.num_steer_joints > 0 && !(v.steer_max_rad > 0.0)) {
     Fail(path, "steering joint limits give a steer limit of " +
                    std::to_string(steer_max) + " rad; expected > 0");
   }
   v.steer_rate_max_radps = steer_rate > 0.0 ? steer_rate : 0.0;
+
+  // Combined CG and inertia about it.
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& lm : masses) c += lm.m * lm.c;
+  c /= v.mass_kg;
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+  for (const auto& lm : masses) {
+    const Eigen::Vector3d d = lm.c - c;
+    I += lm.I + lm.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
+                        d * d.transpose());
+  }
+  v.cg_x_m = c.x();
+  v.cg_y_m = c.y();
+  v.cg_z_m = c.z();
+  v.yaw_inertia_kg_m2 = I(2, 2);
+  v.roll_inertia_kg_m2 = I(0, 0);
   return v;
 }
 

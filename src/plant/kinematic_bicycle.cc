@@ -1,5 +1,7 @@
 #include "furrow/plant/kinematic_bicycle.h"
 
+#include <limits>
+
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -58,7 +60,8 @@ void KinematicBicycle::Derivatives(double /*t_s*/, const double* x,
   const double steer = x[kSteer];
   xdot[kX] = u * std::cos(yaw);
   xdot[kY] = u * std::sin(yaw);
-  xdot[kYaw] = u * std::tan(steer) / p_.wheelbase_m;
+  const double sign = p_.steer_axle == SteerAxle::kFront ? 1.0 : -1.0;
+  xdot[kYaw] = sign * u * std::tan(steer) / p_.wheelbase_m;
   const double steer_target =
       Clamp(u_.steer_cmd_rad, -p_.steer_max_rad, p_.steer_max_rad);
   xdot[kSteer] = Clamp((steer_target - steer) / p_.steer_time_constant_s,
@@ -77,8 +80,16 @@ void KinematicBicycle::Outputs(double t_s, const double* x,
   y->yaw_rad = WrapToPi(x[kYaw]);
   y->speed_mps = x[kSpeed];
   y->steer_rad = x[kSteer];
-  y->yaw_rate_radps = x[kSpeed] * std::tan(x[kSteer]) / p_.wheelbase_m;
+  const double sign = p_.steer_axle == SteerAxle::kFront ? 1.0 : -1.0;
+  y->yaw_rate_radps =
+      sign * x[kSpeed] * std::tan(x[kSteer]) / p_.wheelbase_m;
   y->distance_m = x[kDistance];
+  y->lateral_speed_mps = 0.0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  y->wheel_angle_rad.fill(nan);
+  y->wheel_load_n.fill(nan);
+  y->wheel_radius_m.fill(nan);
+  y->wheel_mu.fill(nan);
 }
 
 }  // namespace furrow

@@ -1,5 +1,6 @@
 #include "furrow/sim/cosimulator.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <utility>
 
@@ -8,6 +9,15 @@
 namespace furrow {
 
 bool CoSimOptions::IsValid(std::string* error) const {
+  if (steer_dead_time_ns < 0 || drive_dead_time_ns < 0) {
+    if (error != nullptr) {
+      *error = "dead time = " +
+               std::to_string(ToSeconds(std::min(steer_dead_time_ns,
+                                                 drive_dead_time_ns))) +
+               " s, expected >= 0";
+    }
+    return false;
+  }
   if (duration_ns <= 0) {
     if (error != nullptr) {
       *error = "duration = " + std::to_string(ToSeconds(duration_ns)) +
@@ -101,6 +111,19 @@ ControllerTask* CoSimulator::AddController(std::string name,
   return controllers_.back().get();
 }
 
+ControllerTask* CoSimulator::AddTimedController(
+    std::string name, std::unique_ptr<ControllerTask> task,
+    std::vector<TimeNs> times, int priority) {
+  if (task == nullptr) {
+    throw ArgumentError("co-simulator: null controller " + name);
+  }
+  scheduler_.AddTimeList(std::move(name), std::move(times), Stage::kController,
+                         priority);
+  tasks_.push_back({Stage::kController, static_cast<int>(controllers_.size())});
+  controllers_.push_back(std::move(task));
+  return controllers_.back().get();
+}
+
 ObserverTask* CoSimulator::AddObserver(std::string name,
                                        std::unique_ptr<ObserverTask> task,
                                        TimeNs period_ns, TimeNs offset_ns,
@@ -122,6 +145,56 @@ StateEventHandler* CoSimulator::AddStateEventHandler(
   return event_handlers_.back().get();
 }
 
+namespace {
+
+// Commands on their way through an actuator's dead time: a fixed-capacity
+// FIFO, allocated before the loop.
+struct Pending {
+  TimeNs time_ns;
+  int group;  // 0 steer, 1 drive
+  Controlled values;
+};
+
+class PendingQueue {
+ public:
+  explicit PendingQueue(std::size_t capacity) : buf_(capacity) {}
+  bool empty() const { return size_ == 0; }
+  const Pending& front() const { return buf_[head_]; }
+  void pop() {
+    head_ = (head_ + 1) % buf_.size();
+    --size_;
+  }
+  bool push(const Pending& p) {
+    if (size_ == buf_.size()) return false;
+    buf_[(head_ + size_) % buf_.size()] = p;
+    ++size_;
+    return true;
+  }
+
+ private:
+  std::vector<Pending> buf_;
+  std::size_t head_ = 0, size_ = 0;
+};
+
+bool SteerDiffers(const Controlled& a, const Controlled& b) {
+  return a.steer_cmd_rad != b.steer_cmd_rad;
+}
+bool DriveDiffers(const Controlled& a, const Controlled& b) {
+  return a.speed_cmd_mps != b.speed_cmd_mps ||
+         a.left_speed_cmd_mps != b.left_speed_cmd_mps ||
+         a.right_speed_cmd_mps != b.right_speed_cmd_mps;
+}
+void CopySteer(const Controlled& from, Controlled* to) {
+  to->steer_cmd_rad = from.steer_cmd_rad;
+}
+void CopyDrive(const Controlled& from, Controlled* to) {
+  to->speed_cmd_mps = from.speed_cmd_mps;
+  to->left_speed_cmd_mps = from.left_speed_cmd_mps;
+  to->right_speed_cmd_mps = from.right_speed_cmd_mps;
+}
+
+}  // namespace
+
 RunSummary CoSimulator::Run() {
   if (ran_) throw ArgumentError("co-simulator: Run() may be called once");
   ran_ = true;
@@ -132,26 +205,60 @@ RunSummary CoSimulator::Run() {
   CvodeIntegrator integrator(ode, options_.integrator);
   std::vector<double> x0(static_cast<std::size_t>(plant_->num_states()));
   plant_->InitialState(x0.data());
-  plant_->SetInputs(controlled_);
+  plant_->UpdateModes(0.0, x0.data());
+  applied_ = controlled_;
+  plant_->SetInputs(applied_);
   integrator.Initialize(0.0, x0.data());
 
   std::vector<Firing> due;
   due.reserve(tasks_.size() + 1);
+  // Room for 4096 command changes in flight through the dead times (a 1 s
+  // dead time at 1 kHz control uses 2000); more ends the run with a message.
+  const TimeNs max_delay =
+      std::max(options_.steer_dead_time_ns, options_.drive_dead_time_ns);
+  constexpr std::size_t kPendingCapacity = 4096;
+  PendingQueue pending(max_delay > 0 ? kPendingCapacity : 1);
+  bool overflow = false;
   const TimeNs t_end = options_.duration_ns;
   TimeNs t_ns = 0;
   PlantOutputs y;
 
-  auto apply_inputs = [&](const Controlled& before) {
-    if (!(controlled_ == before)) {
-      plant_->SetInputs(controlled_);
-      integrator.Reinitialize(integrator.time(), integrator.state());
-      ++summary.input_changes;
+  auto restart = [&]() {
+    integrator.Reinitialize(integrator.time(), integrator.state());
+  };
+  // Route new commands through the dead times; returns true if the plant's
+  // held inputs changed now.
+  auto route_commands = [&](const Controlled& before) -> bool {
+    if (controlled_ == before) return false;
+    ++summary.input_changes;
+    Controlled next = applied_;
+    next.dispense_rate_kgps = controlled_.dispense_rate_kgps;
+    if (SteerDiffers(controlled_, before)) {
+      if (options_.steer_dead_time_ns == 0) {
+        CopySteer(controlled_, &next);
+      } else if (!pending.push({t_ns + options_.steer_dead_time_ns, 0,
+                                controlled_})) {
+        overflow = true;
+      }
     }
+    if (DriveDiffers(controlled_, before)) {
+      if (options_.drive_dead_time_ns == 0) {
+        CopyDrive(controlled_, &next);
+      } else if (!pending.push({t_ns + options_.drive_dead_time_ns, 1,
+                                controlled_})) {
+        overflow = true;
+      }
+    }
+    if (next == applied_) return false;
+    applied_ = next;
+    plant_->SetInputs(applied_);
+    return true;
   };
 
   while (true) {
-    TimeNs next = scheduler_.NextTime();
-    if (next > t_end) next = t_end;
+    const TimeNs next_task = scheduler_.NextTime();
+    TimeNs next = std::min(next_task, t_end);
+    if (!pending.empty()) next = std::min(next, pending.front().time_ns);
     if (ToSeconds(next) > integrator.time()) {
       const AdvanceStatus st = integrator.AdvanceTo(ToSeconds(next));
       if (st == AdvanceStatus::kFailure) {
@@ -178,12 +285,35 @@ RunSummary CoSimulator::Run() {
             h->OnStateEvent(t_ns, r, roots[r], y, &monitored_);
           }
         }
-        apply_inputs(before);
+        bool changed = plant_->UpdateModes(integrator.time(), integrator.state());
+        changed = route_commands(before) || changed;
+        if (changed) restart();
         continue;
       }
     }
     t_ns = next;
-    if (scheduler_.NextTime() != t_ns) break;  // reached t_end, nothing due
+
+    // Commands whose dead time has elapsed reach the plant first.
+    bool delivered = false;
+    while (!pending.empty() && pending.front().time_ns <= t_ns) {
+      const Pending& p = pending.front();
+      if (p.group == 0) {
+        CopySteer(p.values, &applied_);
+      } else {
+        CopyDrive(p.values, &applied_);
+      }
+      pending.pop();
+      delivered = true;
+    }
+    if (delivered) {
+      plant_->SetInputs(applied_);
+      restart();
+    }
+
+    if (next_task != t_ns) {
+      if (t_ns >= t_end) break;
+      continue;  // a delivery instant only
+    }
 
     plant_->Outputs(ToSeconds(t_ns), integrator.state(), &y);
     scheduler_.PopDue(&due);
@@ -206,7 +336,14 @@ RunSummary CoSimulator::Run() {
       }
       ++summary.firings;
     }
-    apply_inputs(before);
+    if (route_commands(before)) restart();
+    if (overflow) {
+      summary.status = RunStatus::kFailed;
+      summary.message = "more than 4096 command changes in flight through "
+                        "the actuator dead times at t = " +
+                        std::to_string(ToSeconds(t_ns)) + " s";
+      break;
+    }
 
     if (options_.stop_when_controllers_done && !controllers_.empty()) {
       bool all_done = true;

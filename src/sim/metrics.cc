@@ -1,6 +1,7 @@
 #include "furrow/sim/metrics.h"
 
 #include <cmath>
+#include <limits>
 
 namespace furrow {
 
@@ -17,23 +18,28 @@ double XteStats::rms_m() const {
                      : 0.0;
 }
 
-TrackingRecorder::TrackingRecorder(const Polyline& route,
-                                   std::size_t expected_rows)
-    : xte_(route) {
+TrackingRecorder::TrackingRecorder(const Polyline* route,
+                                   std::size_t expected_rows) {
+  if (route != nullptr) xte_.emplace(*route);
   trace_.reserve(expected_rows);
 }
 
 void TrackingRecorder::Observe(const Snapshot& s) {
   const PlantOutputs& y = *s.truth;
   std::size_t seg = 0;
-  const double e = xte_.Update(Vec2(y.x_m, y.y_m), &seg);
-  stats_.Add(e);
+  double e = std::numeric_limits<double>::quiet_NaN();
+  if (xte_) {
+    e = xte_->Update(Vec2(y.x_m, y.y_m), &seg);
+    stats_.Add(e);
+  }
   distance_m_ = y.distance_m;
-  trace_.push_back(TraceRow{ToSeconds(s.t_ns), y.x_m, y.y_m, y.yaw_rad,
-                            y.speed_mps, y.steer_rad, e,
-                            s.controlled->speed_cmd_mps,
-                            s.controlled->steer_cmd_rad, y.distance_m,
-                            static_cast<long>(seg)});
+  trace_.push_back(TraceRow{
+      ToSeconds(s.t_ns), y.x_m, y.y_m, y.yaw_rad, y.speed_mps, y.steer_rad, e,
+      s.controlled->speed_cmd_mps, s.controlled->steer_cmd_rad, y.distance_m,
+      xte_ ? static_cast<long>(seg) : -1L, y.lateral_speed_mps,
+      y.yaw_rate_radps, y.roll_rad, y.mass_kg, y.payload_kg,
+      y.wheel_angle_rad[kRearLeft], y.wheel_angle_rad[kRearRight],
+      y.wheel_radius_m[kRearLeft], y.wheel_radius_m[kRearRight]});
 }
 
 }  // namespace furrow

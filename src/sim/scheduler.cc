@@ -18,6 +18,11 @@ const char* StageName(Stage s) {
 }
 
 TimeNs Scheduler::TimeOf(const Entry& e, std::int64_t k) {
+  if (!e.times.empty()) {
+    return k < static_cast<std::int64_t>(e.times.size())
+               ? e.times[static_cast<std::size_t>(k)]
+               : kNever;
+  }
   if (e.period_ns == 0) return e.offset_ns;
   // offset + k * period, saturating at kNever instead of overflowing.
   if (k > (kNever - e.offset_ns) / e.period_ns) return kNever;
@@ -68,6 +73,28 @@ int Scheduler::AddOneShot(std::string name, TimeNs time_ns, Stage stage,
   return static_cast<int>(entries_.size()) - 1;
 }
 
+int Scheduler::AddTimeList(std::string name, std::vector<TimeNs> times,
+                           Stage stage, int priority) {
+  if (times.empty()) {
+    throw ArgumentError("task '" + name + "': empty time list");
+  }
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if ((i == 0 && times[0] < now_ns_) || (i > 0 && times[i] <= times[i - 1])) {
+      throw ArgumentError("task '" + name + "': time " + std::to_string(i) +
+                          " (" + std::to_string(times[i]) +
+                          " ns) is not after the previous one or now");
+    }
+  }
+  Entry e;
+  e.name = std::move(name);
+  e.stage = stage;
+  e.priority = priority;
+  e.times = std::move(times);
+  e.next_time_ns = e.times.front();
+  entries_.push_back(std::move(e));
+  return static_cast<int>(entries_.size()) - 1;
+}
+
 TimeNs Scheduler::NextTime() const {
   TimeNs t = kNever;
   for (const Entry& e : entries_) {
@@ -84,7 +111,7 @@ TimeNs Scheduler::PopDue(std::vector<Firing>* out) {
     Entry& e = entries_[id];
     if (e.done || e.next_time_ns != t) continue;
     out->push_back(Firing{id, t, e.next_k});
-    if (e.period_ns == 0) {
+    if (e.period_ns == 0 && e.times.empty()) {
       e.done = true;
     } else {
       ++e.next_k;

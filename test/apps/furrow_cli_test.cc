@@ -232,7 +232,7 @@ TEST_F(FurrowCliTest, ValidateDefaultScenario) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr(kDefaultScenario + ": ok"));
   EXPECT_THAT(r.out, HasSubstr("scenario 'lego_tractor'"));
-  EXPECT_THAT(r.out, HasSubstr("vehicle 'lego_nxt_tractor'"));
+  EXPECT_THAT(r.out, HasSubstr("vehicle 'lego_nxt' [kinematic_bicycle]"));
   EXPECT_THAT(r.out, HasSubstr("110 waypoints"));
   EXPECT_EQ(r.err, "");
 }

@@ -252,7 +252,7 @@ class ScenarioLoaderTest : public ::testing::Test {
 // independently from the files themselves.
 TEST_F(ScenarioLoaderTest, DefaultScenarioLoadsWithValuesFromTheFiles) {
   const LoadedScenario s = LoadScenario(kDefaultScenario);
-  const LegoTractorScenario& sc = s.scenario;
+  const Scenario& sc = s.scenario;
 
   EXPECT_EQ(s.scenario_path, kDefaultScenario);
   EXPECT_EQ(s.vehicle_path, kLegoVehicleYaml);
@@ -262,27 +262,27 @@ TEST_F(ScenarioLoaderTest, DefaultScenarioLoadsWithValuesFromTheFiles) {
 
   // lego_nxt.urdf: front wheel joints at x = 0.18 (steer joint) + 0 (wheel
   // joint under the knuckle); rear wheel joints at x = 0.
-  EXPECT_NEAR(sc.vehicle.wheelbase_m, 0.18 - 0.0, 1e-12);
+  EXPECT_NEAR(sc.vehicle.kinematic.wheelbase_m, 0.18 - 0.0, 1e-12);
   EXPECT_NEAR(s.urdf.wheelbase_m, 0.18, 1e-12);
   // Rear wheel joints at y = +-0.065.
   EXPECT_NEAR(s.urdf.track_m, 0.13, 1e-12);
   // Rear wheel collision cylinders: radius 0.0408 (81.6 mm tyres).
-  EXPECT_NEAR(sc.wheel_radius_m, 0.0408, 1e-12);
+  EXPECT_NEAR(s.wheel_radius_m, 0.0408, 1e-12);
   // Link masses: base_link 0.62 + two rear wheels 0.06 + two knuckles 0.02
   // + two front wheels 0.03 = 0.62 + 0.12 + 0.04 + 0.06 = 0.84 kg.
-  EXPECT_NEAR(sc.mass_kg, 0.84, 1e-12);
+  EXPECT_NEAR(s.mass_kg, 0.84, 1e-12);
   // Steering joints: <limit lower="-0.5236" upper="0.5236" velocity="2.0"/>.
-  EXPECT_NEAR(sc.vehicle.steer_max_rad, 0.5236, 1e-12);
-  EXPECT_NEAR(sc.vehicle.steer_rate_max_radps, 2.0, 1e-12);
+  EXPECT_NEAR(sc.vehicle.kinematic.steer_max_rad, 0.5236, 1e-12);
+  EXPECT_NEAR(sc.vehicle.kinematic.steer_rate_max_radps, 2.0, 1e-12);
   EXPECT_NEAR(sc.tracker.steer_max_rad, 0.5236, 1e-12);
   EXPECT_EQ(s.urdf.num_steer_joints, 2);
   EXPECT_EQ(s.urdf.num_front_wheels, 2);
   EXPECT_EQ(s.urdf.num_rear_wheels, 2);
 
   // lego_nxt.yaml: steering and drive lags, speed limit.
-  EXPECT_DOUBLE_EQ(sc.vehicle.steer_time_constant_s, 0.05);
-  EXPECT_DOUBLE_EQ(sc.vehicle.drive_time_constant_s, 0.10);
-  EXPECT_DOUBLE_EQ(sc.vehicle.speed_max_mps, 0.40);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.steer_time_constant_s, 0.05);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.drive_time_constant_s, 0.10);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.speed_max_mps, 0.40);
 
   // lego_tractor.yaml itself.
   EXPECT_EQ(sc.waypoints.size(), 110u);
@@ -300,9 +300,9 @@ TEST_F(ScenarioLoaderTest, DefaultScenarioLoadsWithValuesFromTheFiles) {
   EXPECT_DOUBLE_EQ(sc.tracker.heading_gain, 1.5);
   EXPECT_DOUBLE_EQ(sc.tracker.cruise_speed_mps, 0.20);
   EXPECT_DOUBLE_EQ(sc.tracker.goal_tolerance_m, 0.05);
-  EXPECT_DOUBLE_EQ(sc.vehicle.initial_pose.x_m, 0.0);
-  EXPECT_DOUBLE_EQ(sc.vehicle.initial_pose.y_m, 0.0);
-  EXPECT_DOUBLE_EQ(sc.vehicle.initial_pose.yaw_rad, 0.0);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.x_m, 0.0);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.y_m, 0.0);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.yaw_rad, 0.0);
   EXPECT_EQ(sc.sim.duration_ns, 600 * kNsPerSec);
   EXPECT_EQ(sc.seed, 1u);
   EXPECT_TRUE(sc.sim.stop_when_controllers_done);
@@ -318,7 +318,7 @@ TEST_F(ScenarioLoaderTest, DefaultScenarioLoadsWithValuesFromTheFiles) {
 TEST_F(ScenarioLoaderTest, MinimalScenarioTakesDefaults) {
   const std::string path = WriteScenario(Lines());
   const LoadedScenario s = LoadScenario(path);
-  const LegoTractorScenario& sc = s.scenario;
+  const Scenario& sc = s.scenario;
   EXPECT_EQ(sc.name, "probe");
   EXPECT_EQ(sc.waypoints.size(), 3u);
   EXPECT_DOUBLE_EQ(sc.waypoints[2].x(), 2.0);
@@ -329,7 +329,7 @@ TEST_F(ScenarioLoaderTest, MinimalScenarioTakesDefaults) {
   EXPECT_DOUBLE_EQ(sc.log_period_s, sc.control_period_s);
   EXPECT_DOUBLE_EQ(sc.tracker.goal_tolerance_m,
                    HeadingErrorTrackerParams{}.goal_tolerance_m);
-  EXPECT_DOUBLE_EQ(sc.vehicle.initial_speed_mps, 0.0);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_speed_mps, 0.0);
   EXPECT_DOUBLE_EQ(sc.pose_sensor.position_noise_m, 0.0);
   EXPECT_TRUE(sc.sim.stop_when_controllers_done);
   EXPECT_EQ(s.lcm.channel, LcmSettings{}.channel);
@@ -344,10 +344,10 @@ TEST_F(ScenarioLoaderTest, DegreesAreConvertedToRadians) {
       Lines()
           .InsertAfter(4, "  yaw_noise_deg: 2.0")
           .InsertAfter(2, "initial_pose: {x_m: 1.5, y_m: -0.5, yaw_deg: 90}"));
-  const LegoTractorScenario sc = LoadScenario(path).scenario;
-  EXPECT_DOUBLE_EQ(sc.vehicle.initial_pose.x_m, 1.5);
-  EXPECT_DOUBLE_EQ(sc.vehicle.initial_pose.y_m, -0.5);
-  EXPECT_NEAR(sc.vehicle.initial_pose.yaw_rad, kPi / 2, 1e-12);
+  const Scenario sc = LoadScenario(path).scenario;
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.x_m, 1.5);
+  EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.y_m, -0.5);
+  EXPECT_NEAR(sc.vehicle.kinematic.initial_pose.yaw_rad, kPi / 2, 1e-12);
   EXPECT_NEAR(sc.pose_sensor.yaw_noise_rad, 2.0 * kPi / 180.0, 1e-12);
 }
 
@@ -368,7 +368,7 @@ TEST_F(ScenarioLoaderTest, RelativePathsResolveAgainstTheirFile) {
   const LoadedScenario s = LoadScenario(path);
   EXPECT_EQ(s.vehicle_path, Path("vehicles/lego_nxt.yaml"));
   EXPECT_EQ(s.urdf_path, Path("vehicles/lego_nxt.urdf"));
-  EXPECT_NEAR(s.scenario.vehicle.wheelbase_m, 0.18, 1e-12);
+  EXPECT_NEAR(s.scenario.vehicle.kinematic.wheelbase_m, 0.18, 1e-12);
 }
 
 // ---------------------------------------------------------------------------
@@ -384,13 +384,13 @@ TEST_F(ScenarioLoaderTest, InlineFlowVehicleMappingIsAccepted) {
   const LoadedScenario s = LoadScenario(path);
   EXPECT_TRUE(s.vehicle_path.empty());
   EXPECT_EQ(s.urdf_path, kLegoUrdf);
-  const KinematicBicycleParams& p = s.scenario.vehicle;
+  const KinematicBicycleParams& p = s.scenario.vehicle.kinematic;
   EXPECT_NEAR(p.wheelbase_m, 0.18, 1e-12);
   EXPECT_DOUBLE_EQ(p.steer_time_constant_s, 0.08);
   EXPECT_NEAR(p.steer_max_rad, 25.0 * kPi / 180.0, 1e-12);
   EXPECT_NEAR(p.steer_rate_max_radps, 90.0 * kPi / 180.0, 1e-12);
   EXPECT_DOUBLE_EQ(p.speed_max_mps, 0.3);
-  EXPECT_NEAR(s.scenario.mass_kg, 0.84, 1e-12);
+  EXPECT_NEAR(s.mass_kg, 0.84, 1e-12);
 }
 
 // Pins the block form of an inline vehicle, with the steering rate taken
@@ -407,12 +407,12 @@ TEST_F(ScenarioLoaderTest, InlineBlockVehicleMappingIsAccepted) {
                         .InsertAfter(6, "    time_constant_s: 0.02"));
   const LoadedScenario s = LoadScenario(path);
   EXPECT_EQ(s.urdf.name, "test_tractor");
-  EXPECT_NEAR(s.scenario.vehicle.wheelbase_m, 0.5, 1e-12);
-  EXPECT_NEAR(s.scenario.vehicle.steer_max_rad, 0.4, 1e-12);
-  EXPECT_NEAR(s.scenario.vehicle.steer_rate_max_radps, 1.5, 1e-12);
-  EXPECT_DOUBLE_EQ(s.scenario.vehicle.steer_time_constant_s, 0.02);
-  EXPECT_NEAR(s.scenario.wheel_radius_m, 0.15, 1e-12);
-  EXPECT_NEAR(s.scenario.mass_kg, 3.25, 1e-12);
+  EXPECT_NEAR(s.scenario.vehicle.kinematic.wheelbase_m, 0.5, 1e-12);
+  EXPECT_NEAR(s.scenario.vehicle.kinematic.steer_max_rad, 0.4, 1e-12);
+  EXPECT_NEAR(s.scenario.vehicle.kinematic.steer_rate_max_radps, 1.5, 1e-12);
+  EXPECT_DOUBLE_EQ(s.scenario.vehicle.kinematic.steer_time_constant_s, 0.02);
+  EXPECT_NEAR(s.wheel_radius_m, 0.15, 1e-12);
+  EXPECT_NEAR(s.mass_kg, 3.25, 1e-12);
 }
 
 // Pins that a URDF without a steering velocity limit needs
@@ -517,7 +517,7 @@ TEST_F(ScenarioLoaderTest, UnknownTopLevelKeyIsNamed) {
   EXPECT_THAT(e.what(),
               ContainsRegex("unknown key 'colour'; allowed keys here: "
                             "name, description, vehicle, .*route, "
-                            "simulation, lcm$"));
+                            "simulation, validation, lcm$"));
 }
 
 // Pins that an unknown nested key is named by its dotted field.
@@ -911,15 +911,26 @@ TEST_F(ScenarioLoaderTest, UrdfWithoutSteerVelocityGivesZeroRate) {
   EXPECT_NEAR(v.steer_max_rad, 0.4, 1e-12);
 }
 
-// Pins the error for a URDF with no vertical-axis revolute joint.
-TEST_F(ScenarioLoaderTest, UrdfWithoutSteeringJointIsRejected) {
+// A URDF with no vertical-axis revolute joint is a vehicle without steering
+// (a differential drive): it loads, with every wheel unsteered, and a model
+// that steers rejects it at the urdf key, naming what is missing.
+TEST_F(ScenarioLoaderTest, UrdfWithoutSteeringJointIsRejectedBySteeredModels) {
   UrdfSpec spec;
   spec.steer_axis = "1 0 0";  // a roll joint, not a steering joint
   const std::string path = Write("nosteer.urdf", UrdfText(spec));
-  const InputError e = UrdfError(path);
-  EXPECT_LOCATED(e, path, 0, 0, "");
-  EXPECT_THAT(e.what(), HasSubstr("no steering joint found: expected a "
-                                  "revolute joint with a vertical axis"));
+  const UrdfVehicle v = LoadUrdfVehicle(path);
+  EXPECT_EQ(v.num_steer_joints, 0);
+  EXPECT_EQ(v.num_front_wheels, 0);
+  EXPECT_EQ(v.wheelbase_m, 0.0);
+  const std::string sc = WriteScenario(Lines().Replace(
+      2, "vehicle: {model: kinematic_bicycle, urdf: " + path +
+             ", steering: {max_rate_deg_s: 90}}"));
+  const InputError e = ScenarioError(sc);
+  EXPECT_EQ(e.where().file, sc);
+  EXPECT_EQ(e.where().line, 2);
+  EXPECT_EQ(e.field(), "vehicle.urdf");
+  EXPECT_THAT(e.what(), HasSubstr("model kinematic_bicycle needs a steering "
+                                  "joint, but the URDF has none"));
 }
 
 // Pins that malformed XML is reported naming the file.

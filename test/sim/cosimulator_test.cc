@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "furrow/core/error.h"
-#include "furrow/sim/lego_tractor.h"
+#include "furrow/sim/scenario_runner.h"
 
 // ---- allocation counting (operator new and malloc) -------------------------
 namespace {
@@ -258,8 +258,8 @@ TEST(CoSimulatorTest, RejectsBadOptions) {
   EXPECT_THROW(CoSimulator(std::make_unique<Integrator1>(), o), ArgumentError);
 }
 
-LegoTractorScenario SmallScenario(double duration_s) {
-  LegoTractorScenario sc;
+Scenario SmallScenario(double duration_s) {
+  Scenario sc;
   sc.waypoints = {Vec2(0, 0), Vec2(3, 0), Vec2(3.5, 0.5), Vec2(3, 1),
                   Vec2(0, 1)};
   sc.pose_sensor.position_noise_m = 0.005;  // exercise the random stream
@@ -274,9 +274,9 @@ LegoTractorScenario SmallScenario(double duration_s) {
 // exactly as many allocations as a 10 s run (set-up only).
 TEST(CoSimulatorTest, StepLoopDoesNotAllocate) {
   auto count = [](double duration) {
-    const LegoTractorScenario sc = SmallScenario(duration);
+    const Scenario sc = SmallScenario(duration);
     const long before = g_allocs.load();
-    const LegoTractorResult r = RunLegoTractor(sc);
+    const ScenarioResult r = RunScenario(sc);
     const long after = g_allocs.load();
     EXPECT_TRUE(r.run.ok()) << r.run.message;
     EXPECT_GT(r.run.instants, 100);
@@ -291,9 +291,9 @@ TEST(CoSimulatorTest, StepLoopDoesNotAllocate) {
 // Same scenario and seed: bit-identical traces; another seed differs.
 TEST(CoSimulatorTest, SameSeedSameTrace) {
   auto run = [](std::uint64_t seed) {
-    LegoTractorScenario sc = SmallScenario(20.0);
+    Scenario sc = SmallScenario(20.0);
     sc.seed = seed;
-    return RunLegoTractor(sc).trace;
+    return RunScenario(sc).trace;
   };
   const auto a = run(7), b = run(7), c = run(8);
   ASSERT_EQ(a.size(), b.size());

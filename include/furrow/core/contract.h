@@ -22,6 +22,10 @@ namespace furrow {
 struct Controlled {
   double speed_cmd_mps = 0.0;  ///< Longitudinal speed demand at the rear axle.
   double steer_cmd_rad = 0.0;  ///< Road-wheel steer angle demand (+ = left).
+  double left_speed_cmd_mps = 0.0;   ///< Differential drive: left wheel
+                                     ///< surface speed demand.
+  double right_speed_cmd_mps = 0.0;  ///< Differential drive: right side.
+  double dispense_rate_kgps = 0.0;   ///< Payload outflow (fodder outlet), >= 0.
 
   friend bool operator==(const Controlled&, const Controlled&) = default;
 };

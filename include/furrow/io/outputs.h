@@ -8,25 +8,34 @@
 #include <string>
 
 #include "furrow/io/scenario_loader.h"
-#include "furrow/sim/lego_tractor.h"
+#include "furrow/sim/path_comparison.h"
+#include "furrow/sim/scenario_runner.h"
 
 namespace furrow {
 
 /// Columns of trace.csv, in order.
+/// x, y are the vehicle model's reference point (summary.json names it:
+/// the fixed-axle centre for the kinematic bicycle, the CG otherwise).
 inline constexpr const char* kTraceHeader =
-    "t,x,y,yaw,speed,steer,xte,speed_cmd,steer_cmd,distance,segment";
+    "t,x,y,yaw,speed,steer,xte,speed_cmd,steer_cmd,distance,segment,"
+    "lateral_speed,yaw_rate,roll,mass,payload,rear_left_wheel_angle,"
+    "rear_right_wheel_angle,rear_left_radius,rear_right_radius";
 
 /// Writes the trace as CSV with the kTraceHeader header row. Doubles are
 /// written with 17 significant digits, so the file round-trips exactly.
 /// Throws std::runtime_error naming the path if it cannot be written.
-void WriteTraceCsv(const std::string& path, const LegoTractorResult& result);
+void WriteTraceCsv(const std::string& path, const ScenarioResult& result);
 
 /// Writes summary.json. Throws std::runtime_error naming the path on failure.
+/// `validation` is the model-versus-recording comparison, when the
+/// scenario has a recorded path.
 void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
-                      const LegoTractorResult& result);
+                      const ScenarioResult& result,
+                      const PathComparison* validation = nullptr);
 
 /// The short human summary printed by `furrow run`.
 std::string HumanSummary(const LoadedScenario& loaded,
-                         const LegoTractorResult& result);
+                         const ScenarioResult& result,
+                         const PathComparison* validation = nullptr);
 
 }  // namespace furrow

@@ -11,7 +11,10 @@
 #include <string>
 
 #include "furrow/io/urdf_vehicle.h"
-#include "furrow/sim/lego_tractor.h"
+#include <optional>
+
+#include "furrow/sim/path_comparison.h"
+#include "furrow/sim/scenario_runner.h"
 
 namespace furrow {
 
@@ -23,12 +26,17 @@ struct LcmSettings {
 
 /// A loaded scenario and where its parts came from.
 struct LoadedScenario {
-  LegoTractorScenario scenario;
+  Scenario scenario;
   LcmSettings lcm;
   std::string scenario_path;
   std::string vehicle_path;  ///< Vehicle YAML (empty if inline).
   std::string urdf_path;
   UrdfVehicle urdf;
+  double wheel_radius_m = 0.0;      ///< Rear wheel radius from the URDF.
+  double mass_kg = 0.0;             ///< Vehicle mass from the URDF.
+  std::string commands_path;        ///< Playback command file, if any.
+  std::string recorded_path_file;   ///< Recorded path file, if any.
+  std::optional<RecordedPath> recorded_path;  ///< For model validation.
 };
 
 /// Loads and checks a scenario file. Throws InputError.

@@ -13,11 +13,26 @@
 ///   track = max - min y of the rear wheel joints;
 /// - rear wheel radius = radius of the rear wheel link's collision (else
 ///   visual) cylinder or sphere;
-/// - mass = sum of every link's inertial mass.
+/// - mass = sum of every link's inertial mass; the CG is the mass-weighted
+///   mean of the links' inertial origins; the yaw and roll inertias are
+///   about that CG: sum of R I_i R^T + m_i (|d_i|^2 E - d_i d_i^T) (parallel
+///   axis), d_i from the CG to link i's inertial origin;
+/// - a vehicle without steering joints (differential drive) has all its
+///   wheels as "rear" wheels and a wheelbase of 0.
 
 #include <string>
+#include <vector>
 
 namespace furrow {
+
+/// One wheel joint found in the URDF.
+struct UrdfWheel {
+  std::string joint;
+  double x_m = 0.0, y_m = 0.0, z_m = 0.0;  ///< Joint origin, root frame.
+  double radius_m = 0.0;                   ///< 0 if the link has no
+                                           ///< cylinder or sphere.
+  bool steered = false;                    ///< Below a steering joint.
+};
 
 /// What Furrow takes from a vehicle's URDF.
 struct UrdfVehicle {
@@ -31,6 +46,13 @@ struct UrdfVehicle {
   int num_steer_joints = 0;
   int num_front_wheels = 0;
   int num_rear_wheels = 0;
+  double front_track_m = 0.0;        ///< Front track (0 if one wheel).
+  double front_wheel_radius_m = 0.0; ///< Front wheel radius (0 if none).
+  double rear_axle_x_m = 0.0;        ///< Mean x of the rear wheel joints.
+  double cg_x_m = 0.0, cg_y_m = 0.0, cg_z_m = 0.0;  ///< Combined CG.
+  double yaw_inertia_kg_m2 = 0.0;    ///< I_zz about the CG.
+  double roll_inertia_kg_m2 = 0.0;   ///< I_xx about the CG.
+  std::vector<UrdfWheel> wheels;     ///< Every wheel joint.
 };
 
 /// Loads a URDF file. Throws InputError naming the file (and the joint or

@@ -1,18 +1,23 @@
 #pragma once
 /// @file
-/// Kinematic bicycle (the LEGO micro-tractor's plant), rear-axle reference,
-/// front-wheel steering, with first-order drive and steering actuators.
+/// Kinematic bicycle (the LEGO micro-tractor's plant) with first-order drive
+/// and steering actuators, steering the front axle (tractors) or the rear
+/// axle (combine harvesters). The reference point is the centre of the
+/// axle that is not steered: the rear axle for front steering, the front
+/// axle for rear steering.
 ///
 /// States x = [x_m, y_m, yaw_rad, steer_rad, speed_mps, distance_m]:
 ///   x'     = u cos(yaw)
 ///   y'     = u sin(yaw)
-///   yaw'   = u tan(steer) / L
+///   yaw'   = s u tan(steer) / L,   s = +1 front steering, -1 rear steering
 ///   steer' = clamp((clamp(steer_cmd, -steer_max, steer_max) - steer) / tau_s,
 ///                  -steer_rate_max, steer_rate_max)
 ///   u'     = (clamp(speed_cmd, -speed_max, speed_max) - u) / tau_d
 ///   s'     = |u|
-/// where u is the rear-axle speed and L the wheelbase (thesis, LEGO case:
-/// x' = cos(psi) u, y' = sin(psi) u, psi' = tan(delta_f) u / L).
+/// where u is the reference point's speed and L the wheelbase (thesis, LEGO
+/// case: x' = cos(psi) u, y' = sin(psi) u, psi' = tan(delta_f) u / L). With
+/// rear steering a wheel turned left (steer > 0) swings the tail left and so
+/// turns the vehicle right, about the same turning radius L / tan(steer).
 /// Inputs: Controlled::speed_cmd_mps, Controlled::steer_cmd_rad.
 
 #include <cmath>
@@ -24,15 +29,19 @@
 
 namespace furrow {
 
+/// Which axle steers.
+enum class SteerAxle { kFront, kRear };
+
 /// Parameters of KinematicBicycle (an immutable model).
 struct KinematicBicycleParams {
+  SteerAxle steer_axle = SteerAxle::kFront;  ///< Steered axle.
   double wheelbase_m = 0.18;              ///< L, > 0.
   double steer_max_rad = DegToRad(30.0);  ///< Steer angle limit, in (0, pi/2).
   double steer_rate_max_radps = DegToRad(120.0);  ///< Steer rate limit, > 0.
   double steer_time_constant_s = 0.05;    ///< Steering servo lag, > 0.
   double speed_max_mps = 1.0;             ///< Speed demand limit, > 0.
   double drive_time_constant_s = 0.1;     ///< Drive lag, > 0.
-  Pose2 initial_pose;                     ///< Initial rear-axle pose.
+  Pose2 initial_pose;                     ///< Initial reference pose.
   double initial_speed_mps = 0.0;         ///< Initial speed.
   double initial_steer_rad = 0.0;         ///< Initial steer angle.
 

@@ -4,21 +4,45 @@
 /// inputs are the contract's controlled variables (held constant between
 /// events) and whose outputs are sampled by sensor tasks and observers.
 
+#include <array>
+#include <limits>
+
 #include "furrow/core/contract.h"
 
 namespace furrow {
 
+/// Wheel positions in PlantOutputs' per-wheel arrays.
+enum WheelIndex { kFrontLeft = 0, kFrontRight = 1, kRearLeft = 2, kRearRight = 3 };
+
 /// The plant's true outputs at one instant: what sensors sample and what
 /// metrics and loggers record. Controllers never see these directly.
+/// Quantities a model does not have are 0 (NaN for wheel data it lacks).
 struct PlantOutputs {
-  double t_s = 0.0;         ///< Time of the sample.
-  double x_m = 0.0;         ///< Reference point (rear-axle centre) x.
-  double y_m = 0.0;         ///< Reference point y.
-  double yaw_rad = 0.0;     ///< Heading, wrapped to (-pi, pi].
-  double speed_mps = 0.0;   ///< Longitudinal speed of the reference point.
-  double steer_rad = 0.0;   ///< Actual road-wheel steer angle.
-  double yaw_rate_radps = 0.0;  ///< Yaw rate.
-  double distance_m = 0.0;  ///< Path length travelled (integral of |speed|).
+  double t_s = 0.0;          ///< Time of the sample.
+  double x_m = 0.0;          ///< Reference point x (see the model's docs:
+                             ///< the fixed-axle centre for the kinematic
+                             ///< bicycle, the CG for dynamic models).
+  double y_m = 0.0;          ///< Reference point y.
+  double yaw_rad = 0.0;      ///< Heading, wrapped to (-pi, pi].
+  double speed_mps = 0.0;    ///< Longitudinal (body x) speed of the
+                             ///< reference point, u.
+  double lateral_speed_mps = 0.0;  ///< Lateral (body y) speed, v.
+  double steer_rad = 0.0;    ///< Actual road-wheel steer angle (mean of
+                             ///< left and right where they differ).
+  double yaw_rate_radps = 0.0;   ///< r.
+  double roll_rad = 0.0;         ///< Body roll (+ = right side down).
+  double roll_rate_radps = 0.0;  ///< Roll rate.
+  double distance_m = 0.0;   ///< Path length of the reference point.
+  double mass_kg = 0.0;      ///< Current total mass (vehicle + payload).
+  double payload_kg = 0.0;   ///< Current payload mass.
+  double cg_to_front_m = 0.0;  ///< a: CG to front axle (dynamic models).
+  double cg_to_rear_m = 0.0;   ///< b: CG to rear axle.
+  /// Per wheel (WheelIndex order): rotation angle (rad, + rolling forward),
+  /// vertical load (N), effective rolling radius (m), friction coefficient.
+  std::array<double, 4> wheel_angle_rad{};
+  std::array<double, 4> wheel_load_n{};
+  std::array<double, 4> wheel_radius_m{};
+  std::array<double, 4> wheel_mu{};
 };
 
 /// A continuous-time plant: x' = f(x, u) with u the held Controlled values.
@@ -40,6 +64,11 @@ class Plant {
   virtual int num_roots() const { return 0; }
   /// Writes the root functions g(t, x); sign changes are state events.
   virtual void Roots(double /*t_s*/, const double* /*x*/, double* /*g*/) const {}
+  /// Called at a located state event (and once at the start, t = 0) so the
+  /// plant can update its discrete modes (the friction region under each
+  /// wheel). Returns true if the right-hand side changed, so the integrator
+  /// must restart there.
+  virtual bool UpdateModes(double /*t_s*/, const double* /*x*/) { return false; }
 };
 
 }  // namespace furrow

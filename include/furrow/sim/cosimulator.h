@@ -16,7 +16,14 @@
 ///      written again) and CVODE is re-initialised at t.
 /// State events: when a plant root function changes sign, CVODE locates the
 /// crossing; the state-event handlers run at that instant (time rounded to
-/// the nanosecond) with the outputs there, then integration resumes.
+/// the nanosecond) with the outputs there, the plant updates its discrete
+/// modes (Plant::UpdateModes, e.g. the friction under a wheel), CVODE is
+/// re-initialised if anything changed, and integration resumes.
+/// Actuator dead time: a steer command written at t reaches the plant at
+/// t + steer_dead_time, a drive command (speed and wheel speeds) at
+/// t + drive_dead_time; each delivery is an instant of its own (with a
+/// re-initialisation), so the delay is exact. The payload outflow command
+/// is never delayed.
 /// After its set-up at the start of Run() the loop allocates no heap memory
 /// (pinned by CoSimulatorTest.StepLoopDoesNotAllocate).
 
@@ -80,6 +87,10 @@ struct CoSimOptions {
   IntegratorOptions integrator;         ///< CVODE settings.
   /// Stop early, at the end of the instant, once every controller is done().
   bool stop_when_controllers_done = true;
+  /// Dead time of the steering actuator, >= 0.
+  TimeNs steer_dead_time_ns = 0;
+  /// Dead time of the drive actuator(s), >= 0.
+  TimeNs drive_dead_time_ns = 0;
 
   bool IsValid(std::string* error) const;
 };
@@ -134,6 +145,12 @@ class CoSimulator {
                                 TimeNs period_ns, TimeNs offset_ns = 0,
                                 int priority = 0,
                                 Stage stage = Stage::kController);
+  /// Adds a controller firing at the given instants (strictly increasing),
+  /// e.g. a playback of recorded commands.
+  ControllerTask* AddTimedController(std::string name,
+                                     std::unique_ptr<ControllerTask> task,
+                                     std::vector<TimeNs> times,
+                                     int priority = 0);
   /// Adds a publisher, logger or metric (stage kPublisher).
   ObserverTask* AddObserver(std::string name,
                             std::unique_ptr<ObserverTask> task,
@@ -150,6 +167,8 @@ class CoSimulator {
   const Plant& plant() const { return *plant_; }
   const Scheduler& scheduler() const { return scheduler_; }
   const Controlled& controlled() const { return controlled_; }
+  /// What the plant holds (controlled values after the actuator dead times).
+  const Controlled& applied() const { return applied_; }
   const Monitored& monitored() const { return monitored_; }
 
  private:
@@ -167,6 +186,7 @@ class CoSimulator {
   std::vector<std::unique_ptr<ObserverTask>> observers_;
   std::vector<std::unique_ptr<StateEventHandler>> event_handlers_;
   Controlled controlled_;
+  Controlled applied_;
   Monitored monitored_;
   bool ran_ = false;
 };

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "furrow/core/geometry.h"
@@ -39,15 +40,25 @@ struct TraceRow {
   double steer_cmd_rad;
   double distance_m;
   long segment;          ///< Route segment the xte is measured against.
+  double lateral_speed_mps;  ///< v (0 for kinematic models).
+  double yaw_rate_radps;
+  double roll_rad;
+  double mass_kg;
+  double payload_kg;
+  double rear_left_wheel_rad;   ///< Rear wheel rotation angles.
+  double rear_right_wheel_rad;
+  double rear_left_radius_m;    ///< Rear effective rolling radii.
+  double rear_right_radius_m;
 };
 
 /// Observer computing the cross-track error of the true reference point
 /// against the route (by projection onto its segments, following progress;
-/// see CrossTrackTracker) and recording a TraceRow per firing. The trace is
-/// preallocated for `expected_rows` so the loop does not allocate.
+/// see CrossTrackTracker) and recording a TraceRow per firing. Without a
+/// route (null) the xte column is NaN. The trace is preallocated for
+/// `expected_rows` so the loop does not allocate.
 class TrackingRecorder final : public ObserverTask {
  public:
-  TrackingRecorder(const Polyline& route, std::size_t expected_rows);
+  TrackingRecorder(const Polyline* route, std::size_t expected_rows);
   void Observe(const Snapshot& s) override;
 
   const XteStats& xte() const { return stats_; }
@@ -56,7 +67,7 @@ class TrackingRecorder final : public ObserverTask {
   double distance_m() const { return distance_m_; }
 
  private:
-  CrossTrackTracker xte_;
+  std::optional<CrossTrackTracker> xte_;
   XteStats stats_;
   std::vector<TraceRow> trace_;
   double distance_m_ = 0.0;

@@ -53,6 +53,12 @@ class Scheduler {
   int AddOneShot(std::string name, TimeNs time_ns, Stage stage,
                  int priority = 0);
 
+  /// Adds a task firing at each of the given times (strictly increasing,
+  /// >= the current time), e.g. the rows of a recorded command file. Throws
+  /// ArgumentError otherwise. Returns its id; Firing::k is the row index.
+  int AddTimeList(std::string name, std::vector<TimeNs> times, Stage stage,
+                  int priority = 0);
+
   /// Time of the next firing, or kNever if none remains.
   TimeNs NextTime() const;
 
@@ -73,7 +79,8 @@ class Scheduler {
  private:
   struct Entry {
     std::string name;
-    TimeNs period_ns = 0;   // 0 for one-shot events
+    TimeNs period_ns = 0;   // 0 for one-shot events and time lists
+    std::vector<TimeNs> times;  // time lists only
     TimeNs offset_ns = 0;   // first firing time for both kinds
     Stage stage = Stage::kController;
     int priority = 0;

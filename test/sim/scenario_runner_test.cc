@@ -1,7 +1,7 @@
 // The default scenario (config/scenarios/lego_tractor.yaml) end to end: the
 // LEGO micro-tractor completes its coverage route with a bounded
 // cross-track error.
-#include "furrow/sim/lego_tractor.h"
+#include "furrow/sim/scenario_runner.h"
 
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ const char* kDefaultScenario =
 //   0.028 m, measured on the real platform with its own sensors.
 TEST(LegoTractorTest, DefaultScenarioCompletesWithBoundedCrossTrackError) {
   const LoadedScenario loaded = LoadScenario(kDefaultScenario);
-  const LegoTractorResult r = RunLegoTractor(loaded.scenario);
+  const ScenarioResult r = RunScenario(loaded.scenario);
   ASSERT_TRUE(r.run.ok()) << r.run.message;
   EXPECT_TRUE(r.route_complete);
   EXPECT_EQ(r.run.status, RunStatus::kControllersDone);
@@ -43,7 +43,7 @@ TEST(LegoTractorTest, DefaultScenarioCompletesWithBoundedCrossTrackError) {
   // within 2 %.
   const double expected_t =
       r.distance_m / loaded.scenario.tracker.cruise_speed_mps +
-      loaded.scenario.vehicle.drive_time_constant_s;
+      loaded.scenario.vehicle.kinematic.drive_time_constant_s;
   EXPECT_NEAR(ToSeconds(r.run.end_time_ns), expected_t, 0.02 * expected_t);
   // One trace row per logging period, from t = 0 to the end.
   const double rows =
@@ -55,8 +55,8 @@ TEST(LegoTractorTest, DefaultScenarioCompletesWithBoundedCrossTrackError) {
 // limit, and the steering rate stays within the servo's rate limit.
 TEST(LegoTractorTest, ActuatorLimitsHold) {
   const LoadedScenario loaded = LoadScenario(kDefaultScenario);
-  const LegoTractorResult r = RunLegoTractor(loaded.scenario);
-  const auto& v = loaded.scenario.vehicle;
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  const auto& v = loaded.scenario.vehicle.kinematic;
   for (std::size_t i = 1; i < r.trace.size(); ++i) {
     const TraceRow& a = r.trace[i - 1];
     const TraceRow& b = r.trace[i];

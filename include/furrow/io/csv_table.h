@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Numeric CSV tables with a header row, for open-loop playback (command
+/// series) and model validation (recorded paths). Every problem in the file
+/// throws InputError located at the offending cell.
+
+#include <string>
+#include <vector>
+
+namespace furrow {
+
+/// A numeric CSV table with a header row. Invariants after LoadCsvTable:
+/// columns[0] == "t"; rows.size() == lines.size() >= 1; every row has
+/// columns.size() finite values; rows[i][0] >= 0 and strictly increasing.
+struct CsvTable {
+  std::string path;                       ///< Path as given to LoadCsvTable.
+  std::vector<std::string> columns;       ///< Column names, in file order.
+  std::vector<std::vector<double>> rows;  ///< rows[i][j] = value of columns[j].
+  std::vector<int> lines;                 ///< 1-based file line of each row.
+
+  /// Index of the column called `name` in `columns`, or -1 if absent.
+  int Column(const std::string& name) const;
+};
+
+/// Reads a numeric CSV file.
+///
+/// Format:
+/// - Lines are split on '\n'; a trailing '\r' (CRLF) is dropped, as is a
+///   UTF-8 byte-order mark at the start of the file.
+/// - Blank lines (empty or only spaces/tabs) and comment lines (first
+///   non-blank character '#') are skipped anywhere in the file.
+/// - The first other line is the header: column names separated by ','.
+///   Spaces and tabs around every cell are ignored.
+/// - Every following line is a data row with one cell per column, each a
+///   finite decimal number (optional sign, digits, '.', exponent; no hex,
+///   inf or nan).
+///
+/// Checks, each throwing InputError:
+/// - the file can be opened and has a header (location: the file only);
+/// - header names are non-empty and not repeated (field: the name);
+/// - the first column is `t` (`t` is always required, listed or not);
+/// - every column is in `required` or `optional` (or is `t`): the message
+///   names the column and lists the allowed ones;
+/// - every `required` column is present (location: the header line,
+///   column 1);
+/// - every row has as many cells as the header: "row has 2 cells; expected
+///   3 (t,speed,steer)" (location: the first extra cell, or one past the end
+///   of the line when cells are missing; field: the first missing column, or
+///   none when there are extra cells);
+/// - every cell is a finite number (field: its column, with the value and
+///   "expected a finite number");
+/// - t >= 0 and strictly increasing from row to row;
+/// - there is at least one data row (location: the header line, column 1).
+///
+/// Locations are "file:line:col" with 1-based line and 1-based character
+/// position of the first non-blank character of the offending cell (of the
+/// cell start if the cell is blank), e.g.
+/// "cmd.csv:7:12: field 'steer': value 'abc' is not a number; expected a
+/// finite number".
+///
+/// @param path      file to read; kept verbatim in messages and in the result
+/// @param required  columns that must be present (besides `t`)
+/// @param optional  columns that may be present
+CsvTable LoadCsvTable(const std::string& path,
+                      const std::vector<std::string>& required,
+                      const std::vector<std::string>& optional = {});
+
+}  // namespace furrow

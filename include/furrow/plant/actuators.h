@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// Actuator laws shared by the vehicle models (the continuous-time parts;
+/// dead time on an actuator is a delay of the command applied by the
+/// co-simulator, see CoSimOptions).
+///
+/// Steering servo (angle delta, command delta_c):
+///   delta' = clamp((clamp(delta_c, -delta_max, delta_max) - delta) / tau_s,
+///                  -rate_max, rate_max)
+/// i.e. a first-order lag whose rate is limited, tracking a command clamped
+/// to the angle limit (so delta never leaves [-delta_max, delta_max]).
+/// Drive speed servo (speed u, command u_c): the force a speed controller
+/// with time constant tau_d asks for, limited by the drive's acceleration:
+///   F_d = clamp(m (clamp(u_c, -u_max, u_max) - u) / tau_d, -m a_max, m a_max)
+/// (a kinematic model applies it as u' = F_d / m).
+
+#include <cmath>
+#include <string>
+
+#include "furrow/core/angles.h"
+
+namespace furrow {
+
+/// Steering actuator parameters.
+struct SteeringParams {
+  double max_angle_rad = DegToRad(30.0);  ///< delta_max, in (0, pi/2).
+  double max_rate_radps = DegToRad(60.0); ///< rate_max, > 0.
+  double time_constant_s = 0.1;           ///< tau_s, > 0.
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Drive actuator parameters.
+struct DriveParams {
+  double max_speed_mps = 2.0;        ///< u_max, > 0.
+  double time_constant_s = 0.3;      ///< tau_d, > 0.
+  double max_accel_mps2 = 1.0e9;     ///< a_max, > 0 (default: no limit).
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Steering servo rate delta'.
+inline double SteerRate(const SteeringParams& p, double command_rad,
+                        double angle_rad) {
+  const double target = Clamp(command_rad, -p.max_angle_rad, p.max_angle_rad);
+  return Clamp((target - angle_rad) / p.time_constant_s, -p.max_rate_radps,
+               p.max_rate_radps);
+}
+
+/// Drive servo acceleration F_d / m (m/s^2).
+inline double DriveAccel(const DriveParams& p, double command_mps,
+                         double speed_mps) {
+  const double target = Clamp(command_mps, -p.max_speed_mps, p.max_speed_mps);
+  return Clamp((target - speed_mps) / p.time_constant_s, -p.max_accel_mps2,
+               p.max_accel_mps2);
+}
+
+/// Smooth blend weight in [0, 1]: 0 at or below lo, 1 at or above hi,
+/// C1-continuous between (3 s^2 - 2 s^3). With hi <= lo it is a step at lo
+/// (1 for |speed| > lo, used to switch blending off with lo = hi = 0).
+inline double BlendWeight(double speed_abs, double lo, double hi) {
+  if (hi <= lo) return speed_abs > lo ? 1.0 : (lo <= 0.0 ? 1.0 : 0.0);
+  const double s = Clamp((speed_abs - lo) / (hi - lo), 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
+}
+
+}  // namespace furrow

@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// One co-simulation from a scenario: a vehicle plant (any VehicleModel),
+/// a pose sensor at its own period, a controller (the method-1
+/// heading-error tracker at the control period, or a playback of recorded
+/// commands at their own instants), a tracking recorder at the logging
+/// period, and optional extra observers (an LCM publisher). A scenario file
+/// fills Scenario (io/scenario_loader.h).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "furrow/control/heading_error_tracker.h"
+#include "furrow/core/contract.h"
+#include "furrow/plant/vehicle.h"
+#include "furrow/sensors/pose_sensor.h"
+#include "furrow/sim/cosimulator.h"
+#include "furrow/sim/metrics.h"
+
+namespace furrow {
+
+/// Recorded commands for open-loop playback: held (zero-order hold) from
+/// each row's time until the next row's.
+struct CommandPlayback {
+  std::vector<TimeNs> times_ns;      ///< Strictly increasing, >= 0.
+  std::vector<Controlled> commands;  ///< Same length as times_ns.
+};
+
+/// Which controller drives the vehicle.
+enum class ControllerKind {
+  kHeadingError,  ///< Thesis method 1 on the route.
+  kPlayback,      ///< Recorded commands (open loop).
+};
+
+/// Everything one run needs (plain data).
+struct Scenario {
+  std::string name = "scenario";
+  VehicleSpec vehicle;
+  PoseSensorParams pose_sensor;
+  ControllerKind controller = ControllerKind::kHeadingError;
+  HeadingErrorTrackerParams tracker;
+  CommandPlayback playback;        ///< For kPlayback.
+  double control_period_s = 0.05;  ///< Tracker period, > 0.
+  double log_period_s = 0.05;      ///< Trace/metrics period, > 0.
+  std::vector<Vec2> waypoints;     ///< The route: >= 2 points for the
+                                   ///< tracker; optional for playback.
+  CoSimOptions sim;                ///< Duration, integrator, stop rule.
+  std::uint64_t seed = 1;          ///< Seed of every random stream.
+
+  /// The scenario's design parameters, by name with units.
+  DesignParameters design_parameters() const;
+};
+
+/// Outcome of a run: the simulator's summary plus the tracking metrics.
+struct ScenarioResult {
+  RunSummary run;
+  XteStats xte;                    ///< Empty (0 samples) without a route.
+  bool has_route = false;
+  double distance_m = 0.0;
+  bool route_complete = false;
+  double route_length_m = 0.0;
+  std::vector<TraceRow> trace;
+};
+
+/// An extra observer for a run.
+struct ExtraObserver {
+  std::string name;
+  TimeNs period_ns = 0;
+  std::unique_ptr<ObserverTask> task;
+};
+
+/// Builds every model of the scenario without running it, so that their
+/// checks run; throws ArgumentError naming what is invalid.
+void CheckScenario(const Scenario& scenario);
+
+/// Builds and runs the co-model. Throws ArgumentError for an invalid
+/// scenario; a solver failure is reported in the result, with the trace up
+/// to the failure kept.
+ScenarioResult RunScenario(const Scenario& scenario,
+                           std::vector<ExtraObserver> extra = {});
+
+}  // namespace furrow

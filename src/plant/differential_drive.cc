@@ -1,0 +1,143 @@
+#include "furrow/plant/differential_drive.h"
+
+#include <cmath>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+
+bool DifferentialDriveParams::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& f, double v, const char* e) {
+    if (error != nullptr) *error = f + " = " + std::to_string(v) + ", expected " + e;
+    return false;
+  };
+  auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!pos(mass_kg)) return fail("mass_kg", mass_kg, "> 0");
+  if (!pos(yaw_inertia_kg_m2))
+    return fail("yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
+  if (!pos(track_m)) return fail("track_m", track_m, "> 0");
+  if (wheel_x_m.empty())
+    return fail("wheel_x_m (count)", 0, "at least one wheel per side");
+  if (!pos(wheel_radius_m)) return fail("wheel_radius_m", wheel_radius_m, "> 0");
+  if (!(lateral_friction >= 0.0))
+    return fail("lateral_friction", lateral_friction, ">= 0");
+  if (!pos(slip_speed_mps)) return fail("slip_speed_mps", slip_speed_mps, "> 0");
+  if (!pos(virtual_wheelbase_m))
+    return fail("virtual_wheelbase_m", virtual_wheelbase_m, "> 0");
+  return drive.IsValid(error);
+}
+
+namespace {
+DifferentialDriveParams Checked(const DifferentialDriveParams& p) {
+  std::string why;
+  if (!p.IsValid(&why)) throw ArgumentError("differential drive: " + why);
+  return p;
+}
+std::vector<Vec2> ContactPoints(const DifferentialDriveParams& p) {
+  std::vector<Vec2> pts;
+  for (double x : p.wheel_x_m) pts.emplace_back(x, p.track_m / 2);
+  for (double x : p.wheel_x_m) pts.emplace_back(x, -p.track_m / 2);
+  return pts;
+}
+}  // namespace
+
+DifferentialDrive::DifferentialDrive(const DifferentialDriveParams& params)
+    : p_(Checked(params)), contacts_(p_.terrain, ContactPoints(p_)) {
+  const auto& q = p_.initial_pose;
+  contacts_.Update(q.x_m, q.y_m, q.yaw_rad);
+}
+
+void DifferentialDrive::InitialState(double* x) const {
+  for (int i = 0; i < kNumStates; ++i) x[i] = 0.0;
+  x[kX] = p_.initial_pose.x_m;
+  x[kY] = p_.initial_pose.y_m;
+  x[kYaw] = p_.initial_pose.yaw_rad;
+  x[kU] = x[kSpeedL] = x[kSpeedR] = p_.initial_speed_mps;
+}
+
+void DifferentialDrive::SideCommands(double* left, double* right) const {
+  if (p_.speed_steer_commands) {
+    const double w =
+        u_.speed_cmd_mps * std::tan(u_.steer_cmd_rad) / p_.virtual_wheelbase_m;
+    *left = u_.speed_cmd_mps - w * p_.track_m / 2;
+    *right = u_.speed_cmd_mps + w * p_.track_m / 2;
+  } else {
+    *left = u_.left_speed_cmd_mps;
+    *right = u_.right_speed_cmd_mps;
+  }
+}
+
+void DifferentialDrive::Derivatives(double, const double* x, double* xd) const {
+  const double u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
+  const std::size_t n_axle = p_.wheel_x_m.size();
+  const double n_each =
+      p_.mass_kg * kGravity / static_cast<double>(2 * n_axle);
+  double fx = 0.0, fy = 0.0, mz = 0.0;
+  for (std::size_t side = 0; side < 2; ++side) {
+    const double s = x[side == 0 ? kSpeedL : kSpeedR];
+    const double yi = side == 0 ? p_.track_m / 2 : -p_.track_m / 2;
+    for (std::size_t k = 0; k < n_axle; ++k) {
+      const double xi = p_.wheel_x_m[k];
+      const WheelSlip c = ComputeWheelSlip(u, v, r, xi, yi, 0.0);
+      const double mu = contacts_.Mu(side * n_axle + k);
+      const double f_long =
+          mu * n_each * Clamp((s - c.u_w) / p_.slip_speed_mps, -1.0, 1.0);
+      const double f_lat = -p_.lateral_friction * n_each *
+                           Clamp(c.v_w / p_.slip_speed_mps, -1.0, 1.0);
+      fx += f_long;
+      fy += f_lat;
+      mz += xi * f_lat - yi * f_long;
+    }
+  }
+  double cl = 0.0, cr = 0.0;
+  SideCommands(&cl, &cr);
+  xd[kX] = u * std::cos(yaw) - v * std::sin(yaw);
+  xd[kY] = u * std::sin(yaw) + v * std::cos(yaw);
+  xd[kYaw] = r;
+  xd[kU] = v * r + fx / p_.mass_kg;
+  xd[kV] = -u * r + fy / p_.mass_kg;
+  xd[kR] = mz / p_.yaw_inertia_kg_m2;
+  xd[kSpeedL] = DriveAccel(p_.drive, cl, x[kSpeedL]);
+  xd[kSpeedR] = DriveAccel(p_.drive, cr, x[kSpeedR]);
+  xd[kWheelL] = x[kSpeedL] / p_.wheel_radius_m;
+  xd[kWheelR] = x[kSpeedR] / p_.wheel_radius_m;
+  xd[kDistance] = std::hypot(u, v);
+}
+
+void DifferentialDrive::Outputs(double t_s, const double* x,
+                                PlantOutputs* y) const {
+  y->t_s = t_s;
+  y->x_m = x[kX];
+  y->y_m = x[kY];
+  y->yaw_rad = WrapToPi(x[kYaw]);
+  y->speed_mps = x[kU];
+  y->lateral_speed_mps = x[kV];
+  y->steer_rad = 0.0;
+  y->yaw_rate_radps = x[kR];
+  y->roll_rad = y->roll_rate_radps = 0.0;
+  y->distance_m = x[kDistance];
+  y->mass_kg = p_.mass_kg;
+  y->payload_kg = 0.0;
+  y->cg_to_front_m = y->cg_to_rear_m = 0.0;
+  const double n_each =
+      p_.mass_kg * kGravity / static_cast<double>(2 * p_.wheel_x_m.size());
+  // Front pair = the left and right wheels of the first axle, rear pair =
+  // those of the last one (the same wheels for a two-wheel robot).
+  const std::size_t last = p_.wheel_x_m.size() - 1;
+  const std::size_t nl = p_.wheel_x_m.size();
+  y->wheel_angle_rad = {x[kWheelL], x[kWheelR], x[kWheelL], x[kWheelR]};
+  y->wheel_load_n = {n_each, n_each, n_each, n_each};
+  y->wheel_radius_m.fill(p_.wheel_radius_m);
+  y->wheel_mu = {contacts_.Mu(0), contacts_.Mu(nl), contacts_.Mu(last),
+                 contacts_.Mu(nl + last)};
+}
+
+void DifferentialDrive::Roots(double, const double* x, double* g) const {
+  contacts_.Roots(x[kX], x[kY], x[kYaw], g);
+}
+
+bool DifferentialDrive::UpdateModes(double, const double* x) {
+  return contacts_.Update(x[kX], x[kY], x[kYaw]);
+}
+
+}  // namespace furrow

@@ -1,0 +1,187 @@
+#include "furrow/plant/dynamic_bicycle.h"
+
+#include <cmath>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+
+bool DynamicBicycleParams::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& f, double v, const char* e) {
+    if (error != nullptr) *error = f + " = " + std::to_string(v) + ", expected " + e;
+    return false;
+  };
+  auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!pos(mass_kg)) return fail("mass_kg", mass_kg, "> 0");
+  if (!pos(yaw_inertia_kg_m2))
+    return fail("yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
+  if (!pos(wheelbase_m)) return fail("wheelbase_m", wheelbase_m, "> 0");
+  if (!(a_m() > 0.0 && a_m() < wheelbase_m))
+    return fail("cg_to_front_m + cg_shift_back_m", a_m(),
+                "in (0, wheelbase_m)");
+  if (!(cg_height_m >= 0.0) || !std::isfinite(cg_height_m))
+    return fail("cg_height_m", cg_height_m, ">= 0");
+  if (tyres_per_axle < 1 || tyres_per_axle > 2)
+    return fail("tyres_per_axle", tyres_per_axle, "1 or 2");
+  std::string why;
+  if (!front_tyre.IsValid(&why)) {
+    if (error != nullptr) *error = "front tyre " + why;
+    return false;
+  }
+  if (!rear_tyre.IsValid(&why)) {
+    if (error != nullptr) *error = "rear tyre " + why;
+    return false;
+  }
+  if (!steering.IsValid(error) || !drive.IsValid(error)) return false;
+  if (!(blend_low_mps >= 0.0) || !(blend_high_mps >= 0.0))
+    return fail("blend_low_mps", blend_low_mps, ">= 0");
+  if (!pos(kinematic_relaxation_s))
+    return fail("kinematic_relaxation_s", kinematic_relaxation_s, "> 0");
+  if (!(std::fabs(initial_steer_rad) <= steering.max_angle_rad))
+    return fail("initial_steer_rad", initial_steer_rad,
+                "within the steering angle limit");
+  return true;
+}
+
+namespace {
+DynamicBicycleParams Checked(const DynamicBicycleParams& p) {
+  std::string why;
+  if (!p.IsValid(&why)) throw ArgumentError("dynamic bicycle: " + why);
+  return p;
+}
+}  // namespace
+
+DynamicBicycle::DynamicBicycle(const DynamicBicycleParams& params)
+    : p_(Checked(params)),
+      contacts_(p_.terrain, {Vec2(p_.a_m(), 0.0), Vec2(-p_.b_m(), 0.0)}) {
+  const auto& q = p_.initial_pose;
+  contacts_.Update(q.x_m, q.y_m, q.yaw_rad);
+}
+
+void DynamicBicycle::InitialState(double* x) const {
+  for (int i = 0; i < kNumStates; ++i) x[i] = 0.0;
+  x[kX] = p_.initial_pose.x_m;
+  x[kY] = p_.initial_pose.y_m;
+  x[kYaw] = p_.initial_pose.yaw_rad;
+  x[kU] = p_.initial_speed_mps;
+  x[kSteer] = p_.initial_steer_rad;
+  // Start on the kinematic solution, so that a start at speed is steady.
+  const bool front = p_.steer_axle == SteerAxle::kFront;
+  const double df = front ? x[kSteer] : 0.0, dr = front ? 0.0 : x[kSteer];
+  x[kR] = x[kU] * (std::tan(df) - std::tan(dr)) / p_.wheelbase_m;
+  x[kV] = p_.b_m() * x[kR] + x[kU] * std::tan(dr);
+}
+
+DynamicBicycle::Forces DynamicBicycle::ComputeForces(const double* x) const {
+  Forces f;
+  const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
+  const double m = p_.mass_kg;
+  const bool front_steer = p_.steer_axle == SteerAxle::kFront;
+  const double d = x[kSteer];
+  const double df = front_steer ? d : 0.0, dr = front_steer ? 0.0 : d;
+  const double u = x[kU], v = x[kV], r = x[kR];
+
+  f.drive_accel = DriveAccel(p_.drive, u_.speed_cmd_mps, u);
+  const double fd = m * f.drive_accel;
+  const double n = m * kGravity;
+  const double dn = p_.cg_height_m * fd / L;
+  f.n_front = std::max(n * b / L - dn, 0.0);
+  f.n_rear = std::max(n * a / L + dn, 0.0);
+  const double mu_f = contacts_.Mu(0), mu_r = contacts_.Mu(1);
+  // The driven axle is the one not steered.
+  if (front_steer) {
+    f.fx_rear = Clamp(fd, -mu_r * f.n_rear, mu_r * f.n_rear);
+  } else {
+    f.fx_front = Clamp(fd, -mu_f * f.n_front, mu_f * f.n_front);
+  }
+  const WheelSlip sf = ComputeWheelSlip(u, v, r, a, 0.0, df);
+  const WheelSlip sr = ComputeWheelSlip(u, v, r, -b, 0.0, dr);
+  f.alpha_front = sf.alpha;
+  f.alpha_rear = sr.alpha;
+  f.u_w_front = sf.u_w;
+  f.u_w_rear = sr.u_w;
+  const double k = static_cast<double>(p_.tyres_per_axle);
+  f.fy_front = LateralTyreForce(p_.tyre_model, sf.alpha,
+                                k * p_.front_tyre.cornering_stiffness_n_per_rad,
+                                LateralCapacity(mu_f, f.n_front, f.fx_front));
+  f.fy_rear = LateralTyreForce(p_.tyre_model, sr.alpha,
+                               k * p_.rear_tyre.cornering_stiffness_n_per_rad,
+                               LateralCapacity(mu_r, f.n_rear, f.fx_rear));
+  f.weight = BlendWeight(std::fabs(u), p_.blend_low_mps, p_.blend_high_mps);
+  return f;
+}
+
+void DynamicBicycle::Derivatives(double /*t_s*/, const double* x,
+                                 double* xd) const {
+  const Forces f = ComputeForces(x);
+  const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
+  const double m = p_.mass_kg;
+  const bool front_steer = p_.steer_axle == SteerAxle::kFront;
+  const double d = x[kSteer];
+  const double df = front_steer ? d : 0.0, dr = front_steer ? 0.0 : d;
+  const double u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
+
+  const BodyForce bf = WheelForceOnBody(f.fx_front, f.fy_front, df, a, 0.0);
+  const BodyForce br = WheelForceOnBody(f.fx_rear, f.fy_rear, dr, -b, 0.0);
+  const double u_dyn = v * r + (bf.fx + br.fx) / m;
+  const double v_dyn = -u * r + (bf.fy + br.fy) / m;
+  const double r_dyn = (bf.mz + br.mz) / p_.yaw_inertia_kg_m2;
+
+  const double r_kin = u * (std::tan(df) - std::tan(dr)) / L;
+  const double v_kin = b * r_kin + u * std::tan(dr);
+  const double u_kin = (f.fx_front + f.fx_rear) / m;
+  const double w = f.weight, tk = p_.kinematic_relaxation_s;
+
+  xd[kX] = u * std::cos(yaw) - v * std::sin(yaw);
+  xd[kY] = u * std::sin(yaw) + v * std::cos(yaw);
+  xd[kYaw] = r;
+  xd[kU] = w * u_dyn + (1.0 - w) * u_kin;
+  xd[kV] = w * v_dyn + (1.0 - w) * (v_kin - v) / tk;
+  xd[kR] = w * r_dyn + (1.0 - w) * (r_kin - r) / tk;
+  xd[kSteer] = SteerRate(p_.steering, u_.steer_cmd_rad, d);
+  xd[kDistance] = std::hypot(u, v);
+  const double k = static_cast<double>(p_.tyres_per_axle);
+  xd[kFrontWheel] =
+      f.u_w_front / EffectiveRollingRadius(p_.front_tyre, f.n_front / k);
+  xd[kRearWheel] =
+      f.u_w_rear / EffectiveRollingRadius(p_.rear_tyre, f.n_rear / k);
+}
+
+void DynamicBicycle::Outputs(double t_s, const double* x,
+                             PlantOutputs* y) const {
+  const Forces f = ComputeForces(x);
+  const double k = static_cast<double>(p_.tyres_per_axle);
+  y->t_s = t_s;
+  y->x_m = x[kX];
+  y->y_m = x[kY];
+  y->yaw_rad = WrapToPi(x[kYaw]);
+  y->speed_mps = x[kU];
+  y->lateral_speed_mps = x[kV];
+  y->steer_rad = x[kSteer];
+  y->yaw_rate_radps = x[kR];
+  y->roll_rad = 0.0;
+  y->roll_rate_radps = 0.0;
+  y->distance_m = x[kDistance];
+  y->mass_kg = p_.mass_kg;
+  y->payload_kg = 0.0;
+  y->cg_to_front_m = p_.a_m();
+  y->cg_to_rear_m = p_.b_m();
+  const double rf = EffectiveRollingRadius(p_.front_tyre, f.n_front / k);
+  const double rr = EffectiveRollingRadius(p_.rear_tyre, f.n_rear / k);
+  y->wheel_angle_rad = {x[kFrontWheel], x[kFrontWheel], x[kRearWheel],
+                        x[kRearWheel]};
+  y->wheel_load_n = {f.n_front / k, f.n_front / k, f.n_rear / k, f.n_rear / k};
+  y->wheel_radius_m = {rf, rf, rr, rr};
+  y->wheel_mu = {contacts_.Mu(0), contacts_.Mu(0), contacts_.Mu(1),
+                 contacts_.Mu(1)};
+}
+
+void DynamicBicycle::Roots(double, const double* x, double* g) const {
+  contacts_.Roots(x[kX], x[kY], x[kYaw], g);
+}
+
+bool DynamicBicycle::UpdateModes(double, const double* x) {
+  return contacts_.Update(x[kX], x[kY], x[kYaw]);
+}
+
+}  // namespace furrow

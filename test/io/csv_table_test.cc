@@ -1,0 +1,379 @@
+// Tests of LoadCsvTable. Each test writes its files into its own temporary
+// directory; every error is checked for its type (InputError), the file, the
+// 1-based line and character column, the field and the problem text.
+
+#include "furrow/io/csv_table.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::vector<std::string> kRequired = {"speed", "steer"};
+const std::vector<std::string> kOptional = {"brake"};
+
+// Returns the InputError that fn() throws; records a test failure (and
+// returns an empty error) if it throws nothing or another type.
+template <typename Fn>
+InputError CatchInputError(Fn fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a non-InputError exception: " << e.what();
+    return InputError({}, "", "");
+  }
+  ADD_FAILURE() << "did not throw";
+  return InputError({}, "", "");
+}
+
+// Checks file, line, column and field of an error and that what() begins
+// with "file:line:col: field 'field': " (parts left out when unknown/empty).
+void CheckLocated(const InputError& e, const std::string& file, int line,
+                  int column, const std::string& field) {
+  EXPECT_EQ(e.where().file, file);
+  EXPECT_EQ(e.where().line, line);
+  EXPECT_EQ(e.where().column, column);
+  EXPECT_EQ(e.field(), field);
+  // Appended piecewise: "lit" + std::string&& trips a GCC 12 -Wrestrict
+  // false positive.
+  std::string prefix = file;
+  if (line > 0) {
+    prefix.append(":").append(std::to_string(line));
+    if (column > 0) prefix.append(":").append(std::to_string(column));
+  }
+  prefix.append(": ");
+  if (!field.empty()) prefix.append("field '").append(field).append("': ");
+  EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix)
+      << "full message: " << e.what();
+}
+#define EXPECT_LOCATED(e, file, line, column, field) \
+  do {                                               \
+    SCOPED_TRACE("EXPECT_LOCATED");                  \
+    CheckLocated(e, file, line, column, field);      \
+  } while (0)
+
+class CsvTableTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("furrow_csv_table_test_" + std::to_string(::getpid()) + "_" +
+            info->test_suite_name() + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  // Writes text verbatim (binary) to dir_/name and returns the path.
+  std::string Write(const std::string& text,
+                    const std::string& name = "cmd.csv") const {
+    const fs::path p = dir_ / name;
+    std::ofstream f(p, std::ios::binary);
+    f << text;
+    return p.string();
+  }
+
+  // Loads text with the command columns; expects an InputError.
+  InputError Error(const std::string& text,
+                   const std::vector<std::string>& required = kRequired,
+                   const std::vector<std::string>& optional = kOptional) {
+    path_ = Write(text);
+    return CatchInputError(
+        [&] { LoadCsvTable(path_, required, optional); });
+  }
+
+  fs::path dir_;
+  std::string path_;  // file written by the last Error() call
+};
+
+// ---------------------------------------------------------------------------
+// Good files.
+
+TEST_F(CsvTableTest, ReadsCommentsBlankLinesCrlfSpacesAndOptionalColumns) {
+  const std::string path = Write(
+      "# open-loop command, recorded 2024-05-01\r\n"
+      "\r\n"
+      "   # indented comment\r\n"
+      " t , speed,steer ,brake\r\n"
+      "0,0.5,-0.1,0\r\n"
+      "\r\n"
+      "  0.25 ,  +0.5 , 1e-2 , 1\r\n"
+      "# between rows\r\n"
+      "\t\r\n"
+      "1.5,-2.5E+1,.5,3.\r\n");
+  const CsvTable t = LoadCsvTable(path, kRequired, kOptional);
+  EXPECT_EQ(t.path, path);
+  EXPECT_EQ(t.columns,
+            (std::vector<std::string>{"t", "speed", "steer", "brake"}));
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0], (std::vector<double>{0.0, 0.5, -0.1, 0.0}));
+  EXPECT_EQ(t.rows[1], (std::vector<double>{0.25, 0.5, 0.01, 1.0}));
+  EXPECT_EQ(t.rows[2], (std::vector<double>{1.5, -25.0, 0.5, 3.0}));
+  EXPECT_EQ(t.lines, (std::vector<int>{5, 7, 10}));
+  EXPECT_EQ(t.Column("t"), 0);
+  EXPECT_EQ(t.Column("steer"), 2);
+  EXPECT_EQ(t.Column("brake"), 3);
+  EXPECT_EQ(t.Column("missing"), -1);
+}
+
+TEST_F(CsvTableTest, OptionalColumnsMayBeAbsentAndOrderIsFree) {
+  // No trailing newline, LF endings, columns in another order.
+  const std::string path = Write("t,steer,speed\n0,1,2\n0.1,3,4");
+  const CsvTable t = LoadCsvTable(path, kRequired, kOptional);
+  EXPECT_EQ(t.columns, (std::vector<std::string>{"t", "steer", "speed"}));
+  EXPECT_EQ(t.Column("brake"), -1);
+  EXPECT_EQ(t.Column("speed"), 2);
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[1], (std::vector<double>{0.1, 3.0, 4.0}));
+  EXPECT_EQ(t.lines, (std::vector<int>{2, 3}));
+}
+
+TEST_F(CsvTableTest, TAloneIsAValidTableAndTIsImplicitlyRequired) {
+  const CsvTable t = LoadCsvTable(Write("t\n0\n2\n"), {});
+  EXPECT_EQ(t.columns, (std::vector<std::string>{"t"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[1][0], 2.0);
+}
+
+TEST_F(CsvTableTest, SkipsUtf8ByteOrderMark) {
+  const CsvTable t =
+      LoadCsvTable(Write("\xEF\xBB\xBFt,speed,steer\n0,1,2\n"), kRequired);
+  EXPECT_EQ(t.columns[0], "t");
+}
+
+TEST_F(CsvTableTest, RoundTripsSeventeenDigitNumbers) {
+  const CsvTable t =
+      LoadCsvTable(Write("t,speed,steer\n0.10000000000000001,"
+                         "0.33333333333333331,-1.2345678901234567e-300\n"),
+                   kRequired);
+  EXPECT_EQ(t.rows[0][0], 0.1);
+  EXPECT_EQ(t.rows[0][1], 1.0 / 3.0);
+  EXPECT_EQ(t.rows[0][2], -1.2345678901234567e-300);
+}
+
+// ---------------------------------------------------------------------------
+// File-level errors.
+
+TEST_F(CsvTableTest, MissingFileNamesThePath) {
+  const std::string path = (dir_ / "nope.csv").string();
+  const InputError e =
+      CatchInputError([&] { LoadCsvTable(path, kRequired); });
+  EXPECT_LOCATED(e, path, 0, 0, "");
+  EXPECT_THAT(e.problem(), HasSubstr("cannot open"));
+}
+
+TEST_F(CsvTableTest, DirectoryIsAnError) {
+  const std::string path = dir_.string();
+  const InputError e =
+      CatchInputError([&] { LoadCsvTable(path, kRequired); });
+  EXPECT_LOCATED(e, path, 0, 0, "");
+  EXPECT_THAT(e.problem(), HasSubstr("directory"));
+}
+
+TEST_F(CsvTableTest, FileWithOnlyCommentsHasNoHeader) {
+  const InputError e = Error("# nothing\n\n   \n");
+  EXPECT_LOCATED(e, path_, 0, 0, "");
+  EXPECT_THAT(e.problem(), HasSubstr("no header row"));
+}
+
+TEST_F(CsvTableTest, HeaderWithoutRowsIsAnError) {
+  const InputError e = Error("# c\nt,speed,steer\n# no data\n\n");
+  EXPECT_LOCATED(e, path_, 2, 1, "");
+  EXPECT_EQ(e.problem(),
+            "no data rows after the header; expected at least one row");
+}
+
+// ---------------------------------------------------------------------------
+// Header errors.
+
+TEST_F(CsvTableTest, UnknownColumnIsNamedWithTheAllowedOnes) {
+  //             1234567890123
+  const InputError e = Error("t,speed, stear,steer\n0,1,2,3\n");
+  EXPECT_LOCATED(e, path_, 1, 10, "stear");
+  EXPECT_EQ(e.problem(),
+            "unknown column 'stear'; expected one of: t, speed, steer, brake");
+}
+
+TEST_F(CsvTableTest, DuplicateColumnIsAnError) {
+  //                          123456789012345
+  const InputError e = Error("t,speed,steer, speed\n0,1,2,3\n");
+  EXPECT_LOCATED(e, path_, 1, 16, "speed");
+  EXPECT_THAT(e.problem(), HasSubstr("duplicate column 'speed'"));
+  EXPECT_THAT(e.problem(), HasSubstr("first at character 3"));
+}
+
+TEST_F(CsvTableTest, DuplicateTIsAnError) {
+  const InputError e = Error("t,speed,steer,t\n0,1,2,3\n");
+  EXPECT_LOCATED(e, path_, 1, 15, "t");
+  EXPECT_THAT(e.problem(), HasSubstr("duplicate column 't'"));
+}
+
+TEST_F(CsvTableTest, MissingRequiredColumnIsNamed) {
+  const InputError e = Error("\n# header next\nt,speed,brake\n0,1,2\n");
+  EXPECT_LOCATED(e, path_, 3, 1, "steer");
+  EXPECT_EQ(e.problem(),
+            "required column 'steer' is missing; the header has "
+            "t,speed,brake; required: t,speed,steer");
+}
+
+TEST_F(CsvTableTest, FirstColumnMustBeT) {
+  const InputError e = Error("  time,speed,steer\n0,1,2\n");
+  EXPECT_LOCATED(e, path_, 1, 3, "time");
+  EXPECT_THAT(e.problem(), HasSubstr("first column is 'time'; expected 't'"));
+}
+
+TEST_F(CsvTableTest, TInAnotherPositionIsAnError) {
+  const InputError e = Error("speed,t,steer\n1,0,2\n");
+  EXPECT_LOCATED(e, path_, 1, 1, "speed");
+  EXPECT_THAT(e.problem(), HasSubstr("expected 't'"));
+}
+
+TEST_F(CsvTableTest, EmptyHeaderCellIsAnError) {
+  //                          1234567890123
+  const InputError e = Error("t,speed,steer,\n0,1,2,3\n");
+  EXPECT_LOCATED(e, path_, 1, 15, "");
+  EXPECT_EQ(e.problem(), "header cell 4 is empty; expected a column name");
+}
+
+// ---------------------------------------------------------------------------
+// Row errors.
+
+TEST_F(CsvTableTest, NonNumberCellNamesItsColumnAndValue) {
+  // Line 7 column 12: the brief's example.
+  const InputError e = Error(
+      "# 1\n# 2\nt,speed,steer\n0,0,0\n\n# 6\n0.1,  0.25,abc\n");
+  EXPECT_LOCATED(e, path_, 7, 12, "steer");
+  EXPECT_EQ(std::string(e.what()),
+            path_ + ":7:12: field 'steer': value 'abc' is not a number; "
+                    "expected a finite number");
+}
+
+TEST_F(CsvTableTest, NumberWithTrailingGarbageIsNotANumber) {
+  const InputError e = Error("t,speed,steer\n0,1.5m,2\n");
+  EXPECT_LOCATED(e, path_, 2, 3, "speed");
+  EXPECT_EQ(e.problem(),
+            "value '1.5m' is not a number; expected a finite number");
+}
+
+TEST_F(CsvTableTest, EmptyCellIsNotANumber) {
+  //                                        1234
+  const InputError e = Error("t,speed,steer\n0,,2\n");
+  EXPECT_LOCATED(e, path_, 2, 3, "speed");
+  EXPECT_EQ(e.problem(), "value '' is not a number; expected a finite number");
+}
+
+TEST_F(CsvTableTest, BlankCellIsLocatedAtItsStart) {
+  //                                        123456
+  const InputError e = Error("t,speed,steer\n0,1,   \n");
+  EXPECT_LOCATED(e, path_, 2, 5, "steer");
+  EXPECT_EQ(e.problem(), "value '' is not a number; expected a finite number");
+}
+
+TEST_F(CsvTableTest, InfAndNanAreNotFinite) {
+  {
+    const InputError e = Error("t,speed,steer\n0,inf,2\n");
+    EXPECT_LOCATED(e, path_, 2, 3, "speed");
+    EXPECT_EQ(e.problem(),
+              "value 'inf' is not finite; expected a finite number");
+  }
+  {
+    const InputError e = Error("t,speed,steer\n0,1,NaN\n");
+    EXPECT_LOCATED(e, path_, 2, 5, "steer");
+    EXPECT_EQ(e.problem(),
+              "value 'NaN' is not finite; expected a finite number");
+  }
+}
+
+TEST_F(CsvTableTest, OverflowIsOutOfRange) {
+  const InputError e = Error("t,speed,steer\n0,1,-1e999\n");
+  EXPECT_LOCATED(e, path_, 2, 5, "steer");
+  EXPECT_EQ(e.problem(),
+            "value '-1e999' is out of range; expected a finite number");
+}
+
+TEST_F(CsvTableTest, HexAndDoubleSignAreNotDecimalNumbers) {
+  {
+    const InputError e = Error("t,speed,steer\n0,0x10,2\n");
+    EXPECT_LOCATED(e, path_, 2, 3, "speed");
+    EXPECT_THAT(e.problem(), HasSubstr("'0x10' is not a number"));
+  }
+  {
+    const InputError e = Error("t,speed,steer\n0,+-1,2\n");
+    EXPECT_LOCATED(e, path_, 2, 3, "speed");
+    EXPECT_THAT(e.problem(), HasSubstr("'+-1' is not a number"));
+  }
+}
+
+TEST_F(CsvTableTest, TooFewCellsNamesTheFirstMissingColumn) {
+  //                                                1234
+  const InputError e = Error("t,speed,steer\n0,1,2\r\n0.1,1\r\n");
+  EXPECT_LOCATED(e, path_, 3, 6, "steer");
+  EXPECT_EQ(e.problem(), "row has 2 cells; expected 3 (t,speed,steer)");
+}
+
+TEST_F(CsvTableTest, TooManyCellsPointsAtTheFirstExtraCell) {
+  //                                        12345678
+  const InputError e = Error("t,speed,steer\n0,1,2, 7\n");
+  EXPECT_LOCATED(e, path_, 2, 8, "");
+  EXPECT_EQ(e.problem(), "row has 4 cells; expected 3 (t,speed,steer)");
+}
+
+TEST_F(CsvTableTest, TrailingCommaIsAnExtraCell) {
+  const InputError e = Error("t,speed,steer\n0,1,2,\n");
+  EXPECT_LOCATED(e, path_, 2, 7, "");
+  EXPECT_EQ(e.problem(), "row has 4 cells; expected 3 (t,speed,steer)");
+}
+
+TEST_F(CsvTableTest, NegativeTimeIsAnError) {
+  const InputError e = Error("t,speed,steer\n -0.1,1,2\n");
+  EXPECT_LOCATED(e, path_, 2, 2, "t");
+  EXPECT_EQ(e.problem(), "value '-0.1' is negative; expected t >= 0");
+}
+
+TEST_F(CsvTableTest, RepeatedTimeIsAnError) {
+  const InputError e =
+      Error("t,speed,steer\n0,1,2\n0.5,1,2\n# c\n0.50,1,2\n");
+  EXPECT_LOCATED(e, path_, 5, 1, "t");
+  EXPECT_EQ(e.problem(),
+            "value '0.50' is not greater than the previous t '0.5' (line 3); "
+            "expected strictly increasing times");
+}
+
+TEST_F(CsvTableTest, DecreasingTimeIsAnError) {
+  const InputError e = Error("t,speed,steer\n0,1,2\n1,1,2\n  0.9,1,2\n");
+  EXPECT_LOCATED(e, path_, 4, 3, "t");
+  EXPECT_THAT(e.problem(), HasSubstr("not greater than the previous t '1'"));
+}
+
+TEST_F(CsvTableTest, NonNumericTimeIsNotANumber) {
+  const InputError e = Error("t,speed,steer\n0,1,2\nt1,1,2\n");
+  EXPECT_LOCATED(e, path_, 3, 1, "t");
+  EXPECT_EQ(e.problem(), "value 't1' is not a number; expected a finite number");
+}
+
+TEST_F(CsvTableTest, CommentMustStartTheLine) {
+  // A '#' after data is not a trailing comment: the cell is not a number.
+  const InputError e = Error("t,speed,steer\n0,1,2 # go\n");
+  EXPECT_LOCATED(e, path_, 2, 5, "steer");
+  EXPECT_THAT(e.problem(), HasSubstr("'2 # go' is not a number"));
+}
+
+}  // namespace
+}  // namespace furrow
