@@ -54,3 +54,7 @@ set_tests_properties(cmake_control_only_build PROPERTIES TIMEOUT 600)
 furrow_add_test(io_csv_table_test io/csv_table_test.cc LIBS furrow::io)
 furrow_add_test(sim_path_comparison_test sim/path_comparison_test.cc
   LIBS furrow::sim)
+furrow_add_test(plant_dynamic_bicycle_test plant/dynamic_bicycle_test.cc
+  LIBS furrow::sim)
+furrow_add_test(plant_four_wheel_vehicle_test plant/four_wheel_vehicle_test.cc
+  LIBS furrow::sim)

@@ -134,3 +134,57 @@ TEST(KinematicBicycleTest, RejectsInvalidParameters) {
 
 }  // namespace
 }  // namespace furrow
+
+namespace furrow {
+namespace {
+
+// Rear-axle steering: a left (positive) rear steer angle turns the vehicle
+// right, and the reference point (the front axle) runs on the circle of
+// radius L / tan(delta) centred to its right.
+TEST(KinematicBicycleTest, RearAxleSteeringTurnsRight) {
+  KinematicBicycleParams p;
+  p.wheelbase_m = 3.0;
+  p.steer_axle = SteerAxle::kRear;
+  const double delta = 0.25, u = 1.0;
+  p.initial_steer_rad = delta;
+  p.initial_speed_mps = u;
+  KinematicBicycle bike(p);
+  bike.SetInputs(Controlled{u, delta});
+  PlantOde ode(bike);
+  CvodeIntegrator integ(ode, Tight());
+  double x0[KinematicBicycle::kNumStates];
+  bike.InitialState(x0);
+  integ.Initialize(0.0, x0);
+  const double R = p.wheelbase_m / std::tan(delta);
+  for (int i = 1; i <= 20; ++i) {
+    ASSERT_EQ(integ.AdvanceTo(i * 1.0), AdvanceStatus::kReachedStop);
+    const double* x = integ.state();
+    EXPECT_NEAR(std::hypot(x[0], x[1] + R), R, 1e-6);
+  }
+  EXPECT_LT(integ.state()[KinematicBicycle::kYaw], 0.0);
+}
+
+// Mirror symmetry: +delta and -delta give mirrored paths.
+TEST(KinematicBicycleTest, MirrorSymmetry) {
+  double end[2][KinematicBicycle::kNumStates];
+  for (int s = 0; s < 2; ++s) {
+    KinematicBicycle bike{KinematicBicycleParams{}};
+    bike.SetInputs(Controlled{0.3, s == 0 ? 0.4 : -0.4});
+    PlantOde ode(bike);
+    CvodeIntegrator integ(ode, Tight());
+    double x0[KinematicBicycle::kNumStates];
+    bike.InitialState(x0);
+    integ.Initialize(0.0, x0);
+    ASSERT_EQ(integ.AdvanceTo(7.0), AdvanceStatus::kReachedStop);
+    for (int k = 0; k < KinematicBicycle::kNumStates; ++k) {
+      end[s][k] = integ.state()[k];
+    }
+  }
+  EXPECT_NEAR(end[0][KinematicBicycle::kX], end[1][KinematicBicycle::kX], 1e-9);
+  EXPECT_NEAR(end[0][KinematicBicycle::kY], -end[1][KinematicBicycle::kY], 1e-9);
+  EXPECT_NEAR(end[0][KinematicBicycle::kYaw], -end[1][KinematicBicycle::kYaw],
+              1e-9);
+}
+
+}  // namespace
+}  // namespace furrow

@@ -98,12 +98,13 @@ class RecordingObserver final : public ObserverTask {
   RecordingObserver(Log* log) : log_(log) {}
   void Observe(const Snapshot& s) override {
     xs.push_back(s.truth->x_m);
+    ys.push_back(s.truth->y_m);
     cmds.push_back(s.controlled->speed_cmd_mps);
     if (log_ != nullptr) {
       log_->entries.push_back("observer@" + std::to_string(s.t_ns / kMs));
     }
   }
-  std::vector<double> xs, cmds;
+  std::vector<double> xs, ys, cmds;
   Log* log_;
 };
 
@@ -250,6 +251,76 @@ TEST(CoSimulatorTest, StopsWhenControllersAreDone) {
   const RunSummary s = sim.Run();
   EXPECT_EQ(s.status, RunStatus::kControllersDone);
   EXPECT_EQ(s.end_time_ns, 4 * kNsPerSec);
+}
+
+// x' = steer command: the plant integrates what it holds, so the actuator
+// dead time shows as an exact shift of the ramp.
+class SteerIntegrator final : public Plant {
+ public:
+  int num_states() const override { return 2; }
+  void InitialState(double* x) const override { x[0] = x[1] = 0.0; }
+  void SetInputs(const Controlled& u) override { u_ = u; }
+  void Derivatives(double, const double*, double* xd) const override {
+    xd[0] = u_.steer_cmd_rad;
+    xd[1] = u_.speed_cmd_mps;
+  }
+  void Outputs(double t, const double* x, PlantOutputs* y) const override {
+    y->t_s = t;
+    y->x_m = x[0];
+    y->y_m = x[1];
+  }
+
+ private:
+  Controlled u_;
+};
+
+class StepAt1s final : public ControllerTask {
+ public:
+  void Step(TimeNs t, const Monitored&, Controlled* c) override {
+    c->steer_cmd_rad = t >= kNsPerSec ? 1.0 : 0.0;
+    c->speed_cmd_mps = t >= kNsPerSec ? 2.0 : 0.0;
+  }
+};
+
+// Dead times: a steer command written at 1 s reaches the plant at 1.25 s,
+// a drive command at 1.4 s; the plant integrates them from exactly then.
+TEST(CoSimulatorTest, ActuatorDeadTimesDelayCommandsExactly) {
+  CoSimOptions o = Options(2.0);
+  o.steer_dead_time_ns = 250 * kMs;
+  o.drive_dead_time_ns = 400 * kMs;
+  CoSimulator sim(std::make_unique<SteerIntegrator>(), o);
+  sim.AddController("step", std::make_unique<StepAt1s>(), 100 * kMs);
+  auto* obs = static_cast<RecordingObserver*>(sim.AddObserver(
+      "obs", std::make_unique<RecordingObserver>(nullptr), 1000 * kMs));
+  const RunSummary s = sim.Run();
+  ASSERT_TRUE(s.ok()) << s.message;
+  ASSERT_EQ(obs->xs.size(), 3u);
+  EXPECT_NEAR(obs->xs[2], 1.0 * (2.0 - 1.25), 1e-9);
+  EXPECT_NEAR(sim.applied().speed_cmd_mps, 2.0, 0.0);
+  // y integrates the drive command from 1.4 s at 2: 1.2 at t = 2 s.
+  EXPECT_NEAR(obs->ys[2], 2.0 * (2.0 - 1.4), 1e-9);
+}
+
+// Recorded commands replayed at their own instants (a time list), held in
+// between: x' = steer integrates a staircase exactly.
+class Replay final : public ControllerTask {
+ public:
+  void Step(TimeNs t, const Monitored&, Controlled* c) override {
+    c->steer_cmd_rad = static_cast<double>(t) / static_cast<double>(kNsPerSec);
+  }
+};
+
+TEST(CoSimulatorTest, TimedControllerFiresAtItsInstants) {
+  CoSimulator sim(std::make_unique<SteerIntegrator>(), Options(2.0));
+  // Commands 0.3 from 0.3 s, 0.7 from 0.7 s, 1.5 from 1.5 s.
+  sim.AddTimedController("replay", std::make_unique<Replay>(),
+                         {300 * kMs, 700 * kMs, 1500 * kMs});
+  auto* obs = static_cast<RecordingObserver*>(sim.AddObserver(
+      "obs", std::make_unique<RecordingObserver>(nullptr), 2000 * kMs));
+  const RunSummary s = sim.Run();
+  ASSERT_TRUE(s.ok()) << s.message;
+  // 0.3 * 0.4 + 0.7 * 0.8 + 1.5 * 0.5 = 0.12 + 0.56 + 0.75 = 1.43
+  EXPECT_NEAR(obs->xs.back(), 1.43, 1e-9);
 }
 
 TEST(CoSimulatorTest, RejectsBadOptions) {

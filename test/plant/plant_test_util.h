@@ -1,0 +1,46 @@
+#pragma once
+// Test helpers: integrate a Plant with CVODE at tight tolerances.
+#include <vector>
+
+#include "furrow/plant/plant.h"
+#include "furrow/sim/cvode_integrator.h"
+
+namespace furrow::testing_util {
+
+class PlantOde final : public OdeSystem {
+ public:
+  explicit PlantOde(Plant& p) : p_(p) {}
+  int num_states() const override { return p_.num_states(); }
+  void Rhs(double t, const double* x, double* xd) override {
+    p_.Derivatives(t, x, xd);
+  }
+
+ private:
+  Plant& p_;
+};
+
+inline IntegratorOptions Tight(double rtol = 1e-10) {
+  IntegratorOptions o;
+  o.rel_tol = rtol;
+  o.abs_tol = rtol * 1e-2;
+  o.max_num_steps = 5000000;
+  return o;
+}
+
+/// Integrates plant (with its held inputs) from its initial state to t_end
+/// and returns the final state.
+inline std::vector<double> Simulate(Plant& plant, double t_end,
+                                    double rtol = 1e-10) {
+  PlantOde ode(plant);
+  CvodeIntegrator integ(ode, Tight(rtol));
+  std::vector<double> x(static_cast<std::size_t>(plant.num_states()));
+  plant.InitialState(x.data());
+  plant.UpdateModes(0.0, x.data());
+  integ.Initialize(0.0, x.data());
+  if (integ.AdvanceTo(t_end) != AdvanceStatus::kReachedStop) {
+    return {};
+  }
+  return std::vector<double>(integ.state(), integ.state() + x.size());
+}
+
+}  // namespace furrow::testing_util
