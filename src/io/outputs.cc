@@ -175,6 +175,14 @@ std::string HumanSummary(const LoadedScenario& loaded,
                          const ScenarioResult& r, const PathComparison* val) {
   const RunSummary& s = r.run;
   char buf[1024];
+  std::string xte = "none (no route)";
+  if (r.has_route) {
+    std::snprintf(buf, sizeof(buf),
+                  "mean %.4f m, rms %.4f m, max %.4f m over %ld samples",
+                  r.xte.mean_m(), r.xte.rms_m(), r.xte.max_abs_m,
+                  r.xte.samples);
+    xte = buf;
+  }
   std::snprintf(
       buf, sizeof(buf),
       "scenario      %s (seed %llu)\n"
@@ -182,7 +190,7 @@ std::string HumanSummary(const LoadedScenario& loaded,
       "simulated     %.3f s in %.3f s wall (real-time factor %.1f)\n"
       "vehicle       %s (%s, x/y at the %s)\n"
       "route         %s, %.3f m driven of %.3f m planned\n"
-      "cross-track   mean %.4f m, rms %.4f m, max %.4f m over %ld samples\n"
+      "cross-track   %s\n"
       "integrator    %ld steps, %ld rhs evals, %ld re-inits, %ld error-test "
       "fails\n",
       loaded.scenario.name.c_str(),
@@ -194,15 +202,14 @@ std::string HumanSummary(const LoadedScenario& loaded,
       VehicleModelName(loaded.scenario.vehicle.model),
       loaded.scenario.vehicle.reference_point(),
       !r.has_route ? "none (open loop)" : r.route_complete ? "complete" : "not complete", r.distance_m,
-      r.route_length_m, r.xte.mean_m(), r.xte.rms_m(), r.xte.max_abs_m,
-      r.xte.samples, s.integrator.steps, s.integrator.rhs_evals,
+      r.route_length_m, xte.c_str(), s.integrator.steps, s.integrator.rhs_evals,
       s.integrator.reinits, s.integrator.error_test_failures);
   std::string out = buf;
   if (val != nullptr) {
     std::snprintf(buf, sizeof(buf),
-                  "validation    position error vs recording: mean %.4f m, "
-                  "rms %.4f m, max %.4f m (t = %.2f s) over %ld points; "
-                  "final heading error %.4f rad\n",
+                  "validation    position error vs recording: mean %.3g m, "
+                  "rms %.3g m, max %.3g m (t = %.2f s) over %ld points; "
+                  "final heading error %.3g rad\n",
                   val->mean_position_error_m, val->rms_position_error_m,
                   val->max_position_error_m, val->max_error_time_s,
                   val->samples,

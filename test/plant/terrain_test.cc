@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -88,11 +89,21 @@ TEST(TerrainTest, SignedDistanceOfASquare) {
 
 // Along lines crossing the boundary the signed distance changes by no more
 // than the distance moved (a signed distance is 1-Lipschitz, which rules out
-// a jump at the boundary), changes sign exactly once, and agrees with
-// PointInPolygon everywhere.
+// a jump at the boundary), and its sign agrees with the exact inside test
+// of the shape (written out here, independently of PointInPolygon).
 TEST(TerrainTest, SignedDistanceIsContinuous) {
-  for (const auto& poly : {Square(), LShape()}) {
-    const FrictionMap map = MapWith(poly);
+  auto in_square = [](const Vec2& p) {
+    return p.x() > 0 && p.x() < 2 && p.y() > 0 && p.y() < 2;
+  };
+  auto in_l = [&](const Vec2& p) {
+    return in_square(p) && !(p.x() > 1 && p.y() > 1);
+  };
+  struct Case {
+    std::vector<Vec2> poly;
+    std::function<bool(const Vec2&)> inside;
+  };
+  for (const Case& c : {Case{Square(), in_square}, Case{LShape(), in_l}}) {
+    const FrictionMap map = MapWith(c.poly);
     for (const Vec2& dir : {Vec2(1, 0), Vec2(0.6, 0.8), Vec2(-0.28, 0.96)}) {
       const Vec2 start = Vec2(0.5, 0.5) - 3.0 * dir;  // outside
       const int n = 6000;
@@ -104,11 +115,12 @@ TEST(TerrainTest, SignedDistanceIsContinuous) {
         const double d = map.SignedDistance(0, p);
         EXPECT_LE(std::fabs(d - prev), step * (1.0 + 1e-12));
         if ((d < 0) != (prev < 0)) ++sign_changes;
-        if (d != 0.0) EXPECT_EQ(d < 0, PointInPolygon(poly, p));
+        if (std::fabs(d) > 1e-12) {
+          EXPECT_EQ(d < 0, c.inside(p)) << p.transpose();
+        }
         prev = d;
       }
-      EXPECT_EQ(sign_changes % 2, 0);  // we start and end outside
-      EXPECT_GE(sign_changes, 2);
+      EXPECT_EQ(sign_changes, 2);  // in once, out once
     }
   }
 }

@@ -1,0 +1,94 @@
+// Every scenario shipped in config/scenarios loads and runs, and the
+// open-loop ones show what they are for: the LEGO playback agrees with an
+// independent implementation of its model, the mink feeder's payload obeys
+// the mass balance of its dispensing commands, the ASuBot crosses into the
+// wet patch with one located state event per axle.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "furrow/io/scenario_loader.h"
+#include "furrow/sim/path_comparison.h"
+#include "furrow/sim/scenario_runner.h"
+
+namespace furrow {
+namespace {
+
+std::string ScenarioPath(const std::string& name) {
+  return std::string(FURROW_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml";
+}
+
+class ConfigScenarioTest : public testing::TestWithParam<std::string> {};
+
+TEST_P(ConfigScenarioTest, LoadsAndRuns) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath(GetParam()));
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  EXPECT_TRUE(r.run.ok()) << r.run.message;
+  EXPECT_GT(r.trace.size(), 10u);
+  for (const TraceRow& row : r.trace) {
+    ASSERT_TRUE(std::isfinite(row.x_m) && std::isfinite(row.y_m)) << row.t_s;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, ConfigScenarioTest,
+                         testing::Values("lego_tractor", "lego_open_loop",
+                                         "asubot_open_loop",
+                                         "mink_feeder_open_loop",
+                                         "field_robot_dd_open_loop"));
+
+// Every scenario file in the folder is in the list above.
+TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
+  const std::vector<std::string> listed = {
+      "lego_tractor", "lego_open_loop", "asubot_open_loop",
+      "mink_feeder_open_loop", "field_robot_dd_open_loop"};
+  for (const auto& e : std::filesystem::directory_iterator(
+           std::string(FURROW_SOURCE_DIR) + "/config/scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    const std::string stem = e.path().stem().string();
+    EXPECT_NE(std::find(listed.begin(), listed.end(), stem), listed.end())
+        << stem << " is not run by ConfigScenarioTest";
+  }
+}
+
+// Playback of recorded commands through Furrow's kinematic bicycle against a
+// path from an independent RK4 implementation of the same equations
+// (scripts/make_reference_path.py): sub-millimetre agreement.
+TEST(ConfigScenarioCaseTest, LegoPlaybackMatchesIndependentImplementation) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("lego_open_loop"));
+  ASSERT_TRUE(loaded.recorded_path.has_value());
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  const PathComparison c = ComparePaths(r.trace, *loaded.recorded_path);
+  EXPECT_GT(c.samples, 200);
+  EXPECT_LT(c.max_position_error_m, 1e-4);
+  EXPECT_TRUE(c.has_heading);
+  EXPECT_LT(std::fabs(c.final_heading_error_rad), 1e-4);
+}
+
+// Mass balance: 3 stretches of 10 s at 2 kg/s leave 600 - 60 = 540 kg, and
+// the lighter load lets the rear tyres' effective radius grow.
+TEST(ConfigScenarioCaseTest, MinkFeederPayloadFollowsDispensing) {
+  const LoadedScenario loaded =
+      LoadScenario(ScenarioPath("mink_feeder_open_loop"));
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  EXPECT_NEAR(r.trace.front().payload_kg, 600.0, 1e-9);
+  EXPECT_NEAR(r.trace.back().payload_kg, 540.0, 1e-4);
+  EXPECT_GT(r.trace.back().rear_left_radius_m,
+            r.trace.front().rear_left_radius_m);
+  EXPECT_NEAR(r.trace.back().mass_kg - r.trace.front().mass_kg, -60.0, 1e-4);
+}
+
+// The ASuBot's front and then rear axle cross into the wet patch: two state
+// events, located by root finding.
+TEST(ConfigScenarioCaseTest, AsubotCrossesIntoTheWetPatch) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("asubot_open_loop"));
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  EXPECT_EQ(r.run.state_events, 2);
+}
+
+}  // namespace
+}  // namespace furrow
