@@ -4,10 +4,15 @@
 //                --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <memory>
 #include <vector>
 
+#include "furrow/core/angles.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/plant/kinematic_bicycle.h"
+#include "furrow/plant/vehicle.h"
+#include "furrow/sim/cosimulator.h"
 #include "furrow/sim/scenario_runner.h"
 #include "furrow/sim/scheduler.h"
 
@@ -62,6 +67,157 @@ void BM_SchedulerPopDue(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SchedulerPopDue);
+
+// ---- per-model costs: one right-hand side, and a 300 s open-loop run ------
+
+// Speed (m/s) and steer amplitude (rad) representative of each model's
+// vehicle: the LEGO tractor, the ASuBot garden tractor, the mink feeder and a
+// small skid-steer robot (whose amplitude is a side-speed difference, m/s).
+struct ModelDrive {
+  double speed_mps;
+  double steer_amplitude;
+};
+ModelDrive DriveFor(VehicleModel m) {
+  switch (m) {
+    case VehicleModel::kKinematicBicycle: return {0.3, 0.3};
+    case VehicleModel::kDynamicBicycle: return {1.5, 0.1};
+    case VehicleModel::kFourWheel: return {0.25, 0.2};
+    case VehicleModel::kDifferentialDrive: return {0.5, 0.1};
+  }
+  return {0.0, 0.0};
+}
+
+// The model with its default parameters, already moving at its speed.
+VehicleSpec SpecFor(VehicleModel m) {
+  VehicleSpec spec;
+  spec.model = m;
+  spec.SetInitial(Pose2{}, DriveFor(m).speed_mps);
+  return spec;
+}
+
+// Commands for a steer (or side-speed offset) `steer` at the model's speed.
+Controlled CommandFor(VehicleModel m, double steer) {
+  const ModelDrive d = DriveFor(m);
+  Controlled c;
+  c.speed_cmd_mps = d.speed_mps;
+  c.steer_cmd_rad = steer;
+  c.left_speed_cmd_mps = d.speed_mps - steer;
+  c.right_speed_cmd_mps = d.speed_mps + steer;
+  return c;
+}
+
+// A moving, turning state: the initial state at speed with a steer (or side
+// speed difference), a yaw rate and a side slip set.
+std::vector<double> MovingState(VehicleModel m, const Plant& plant) {
+  std::vector<double> x(static_cast<std::size_t>(plant.num_states()));
+  plant.InitialState(x.data());
+  const double a = DriveFor(m).steer_amplitude;
+  switch (m) {
+    case VehicleModel::kKinematicBicycle:
+      x[KinematicBicycle::kYaw] = 0.3;
+      x[KinematicBicycle::kSteer] = 0.5 * a;
+      break;
+    case VehicleModel::kDynamicBicycle:
+      x[DynamicBicycle::kYaw] = 0.3;
+      x[DynamicBicycle::kSteer] = 0.5 * a;
+      x[DynamicBicycle::kV] = -0.02;
+      x[DynamicBicycle::kR] = 0.06;
+      break;
+    case VehicleModel::kFourWheel:
+      x[FourWheelVehicle::kYaw] = 0.3;
+      x[FourWheelVehicle::kSteer] = 0.5 * a;
+      x[FourWheelVehicle::kV] = -0.002;
+      x[FourWheelVehicle::kR] = 0.02;
+      x[FourWheelVehicle::kRoll] = 0.001;
+      x[FourWheelVehicle::kPayload] = 300.0;
+      break;
+    case VehicleModel::kDifferentialDrive:
+      x[DifferentialDrive::kYaw] = 0.3;
+      x[DifferentialDrive::kSpeedL] -= 0.5 * a;
+      x[DifferentialDrive::kSpeedR] += 0.5 * a;
+      x[DifferentialDrive::kV] = -0.01;
+      x[DifferentialDrive::kR] = 0.15;
+      break;
+  }
+  return x;
+}
+
+// One Derivatives() call of the model at a moving state (what CVODE pays per
+// right-hand-side evaluation).
+void BM_Rhs(benchmark::State& state, VehicleModel m) {
+  const std::unique_ptr<Plant> plant = MakePlant(SpecFor(m));
+  plant->SetInputs(CommandFor(m, 0.5 * DriveFor(m).steer_amplitude));
+  const std::vector<double> x = MovingState(m, *plant);
+  std::vector<double> xd(x.size());
+  for (auto _ : state) {
+    plant->Derivatives(0.0, x.data(), xd.data());
+    benchmark::DoNotOptimize(xd.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK_CAPTURE(BM_Rhs, kinematic_bicycle, VehicleModel::kKinematicBicycle);
+BENCHMARK_CAPTURE(BM_Rhs, dynamic_bicycle, VehicleModel::kDynamicBicycle);
+BENCHMARK_CAPTURE(BM_Rhs, four_wheel, VehicleModel::kFourWheel);
+BENCHMARK_CAPTURE(BM_Rhs, differential_drive,
+                  VehicleModel::kDifferentialDrive);
+
+// Open loop: the model's speed and a slow sinusoidal steer (side-speed
+// difference for the differential drive), period 60 s, from a 50 ms task.
+class SinusoidSteer final : public ControllerTask {
+ public:
+  explicit SinusoidSteer(VehicleModel m) : m_(m) {}
+  void Step(TimeNs t, const Monitored&, Controlled* c) override {
+    const double a = DriveFor(m_).steer_amplitude;
+    *c = CommandFor(m_, a * std::sin(2.0 * kPi * ToSeconds(t) / 60.0));
+  }
+
+ private:
+  VehicleModel m_;
+};
+
+// A 300 s open-loop co-simulation of the model (default integrator
+// settings); realtime_factor = simulated s per wall s, us_per_sim_s = wall
+// microseconds (inside Run()) per simulated second.
+void BM_OpenLoop300s(benchmark::State& state, VehicleModel m) {
+  double sim_s = 0.0, wall_s = 0.0;
+  long steps = 0, rhs = 0;
+  for (auto _ : state) {
+    CoSimOptions o;
+    o.duration_ns = 300 * kNsPerSec;
+    o.stop_when_controllers_done = false;
+    CoSimulator sim(MakePlant(SpecFor(m)), o);
+    sim.AddController("steer", std::make_unique<SinusoidSteer>(m),
+                      50'000'000);
+    const RunSummary r = sim.Run();
+    if (!r.ok()) {
+      state.SkipWithError(r.message.c_str());
+      break;
+    }
+    sim_s += ToSeconds(r.end_time_ns);
+    wall_s += r.wall_time_s;
+    steps += r.integrator.steps;
+    rhs += r.integrator.rhs_evals;
+  }
+  state.counters["realtime_factor"] =
+      benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["us_per_sim_s"] =
+      benchmark::Counter(sim_s > 0.0 ? 1e6 * wall_s / sim_s : 0.0);
+  state.counters["cvode_steps"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kAvgIterations);
+  state.counters["rhs_evals"] = benchmark::Counter(
+      static_cast<double>(rhs), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK_CAPTURE(BM_OpenLoop300s, kinematic_bicycle,
+                  VehicleModel::kKinematicBicycle)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_OpenLoop300s, dynamic_bicycle,
+                  VehicleModel::kDynamicBicycle)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_OpenLoop300s, four_wheel, VehicleModel::kFourWheel)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_OpenLoop300s, differential_drive,
+                  VehicleModel::kDifferentialDrive)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace furrow

@@ -64,3 +64,4 @@ furrow_add_test(plant_differential_drive_test plant/differential_drive_test.cc
   LIBS furrow::sim)
 furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
+furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)

@@ -342,10 +342,22 @@ Scenario SmallScenario(double duration_s) {
 }
 
 // After initialisation the step loop allocates nothing: a 30 s run makes
-// exactly as many allocations as a 10 s run (set-up only).
-TEST(CoSimulatorTest, StepLoopDoesNotAllocate) {
+// exactly as many allocations as a 10 s run (set-up only), for every vehicle
+// model, with friction regions (state events) and actuator dead times.
+class StepLoopAllocationTest : public testing::TestWithParam<VehicleModel> {};
+
+TEST_P(StepLoopAllocationTest, StepLoopDoesNotAllocate) {
   auto count = [](double duration) {
-    const Scenario sc = SmallScenario(duration);
+    Scenario sc = SmallScenario(duration);
+    sc.vehicle.model = GetParam();
+    FrictionMap map(0.8);
+    map.AddRegion({"wet", {Vec2(1, -5), Vec2(2, -5), Vec2(2, 5), Vec2(1, 5)}, 0.3});
+    sc.vehicle.dynamic.terrain = map;
+    sc.vehicle.four_wheel.terrain = map;
+    sc.vehicle.differential.terrain = map;
+    sc.vehicle.differential.speed_steer_commands = true;
+    sc.vehicle.steer_dead_time_ns = 120 * kMs;
+    sc.vehicle.drive_dead_time_ns = 70 * kMs;
     const long before = g_allocs.load();
     const ScenarioResult r = RunScenario(sc);
     const long after = g_allocs.load();
@@ -358,6 +370,15 @@ TEST(CoSimulatorTest, StepLoopDoesNotAllocate) {
   EXPECT_GT(short_run, 0);  // the counter does count
   EXPECT_EQ(long_run, short_run);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    AllModels, StepLoopAllocationTest,
+    testing::Values(VehicleModel::kKinematicBicycle,
+                    VehicleModel::kDynamicBicycle, VehicleModel::kFourWheel,
+                    VehicleModel::kDifferentialDrive),
+    [](const testing::TestParamInfo<VehicleModel>& param) {
+      return std::string(VehicleModelName(param.param));
+    });
 
 // Same scenario and seed: bit-identical traces; another seed differs.
 TEST(CoSimulatorTest, SameSeedSameTrace) {
