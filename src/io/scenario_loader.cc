@@ -159,8 +159,17 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
   drive.max_speed_mps = 1.0;
   drive.time_constant_s = 0.1;
   if (auto dv = m.Optional("drive")) {
-    MapReader dm(*dv, {"time_constant_s", "max_speed_mps", "max_accel_mps2",
-                       "dead_time_s"});
+    MapReader dm(*dv, {"mode", "time_constant_s", "max_speed_mps",
+                       "max_accel_mps2", "dead_time_s"});
+    if (auto mv = dm.Optional("mode")) {
+      if (mv->AsEnum({"speed", "torque"}) == "torque") {
+        if (!dyn && !four) {
+          mv->Fail("torque mode needs a model with tyre forces "
+                   "(dynamic_bicycle or four_wheel), not " + model);
+        }
+        drive.mode = DriveMode::kTorque;
+      }
+    }
     drive.time_constant_s =
         dm.Double("time_constant_s", Range::Positive(), drive.time_constant_s);
     drive.max_speed_mps =
@@ -343,12 +352,13 @@ std::vector<Vec2> ReadPoints(const Value& v, std::size_t min_len,
 // Recorded commands: t plus any of the command columns.
 CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
                              VehicleModel model, bool* has_sides) {
-  const CsvTable t = LoadCsvTable(
-      path, {}, {"speed", "steer", "left_speed", "right_speed", "dispense_rate"});
+  const CsvTable t =
+      LoadCsvTable(path, {}, {"speed", "steer", "left_speed", "right_speed",
+                              "dispense_rate", "torque"});
   if (t.columns.size() < 2) {
     file_v.Fail("command file '" + path +
                 "' has only a t column; expected at least one of speed, "
-                "steer, left_speed, right_speed, dispense_rate");
+                "steer, left_speed, right_speed, dispense_rate, torque");
   }
   const bool sides = t.Column("left_speed") >= 0 || t.Column("right_speed") >= 0;
   *has_sides = sides;
@@ -367,6 +377,7 @@ CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
       if (col == "steer") c.steer_cmd_rad = val;
       if (col == "left_speed") c.left_speed_cmd_mps = val;
       if (col == "right_speed") c.right_speed_cmd_mps = val;
+      if (col == "torque") c.drive_torque_cmd_nm = val;
       if (col == "dispense_rate") {
         if (val < 0.0) {
           throw InputError(SourceLocation{path, t.lines[r], 0}, "dispense_rate",
@@ -533,6 +544,16 @@ LoadedScenario LoadScenario(const std::string& path) {
         t.steer_max_rad = DegToRad(60.0);
       } else {
         t.steer_max_rad = vs.max_steer_rad();
+      }
+      const DriveMode mode = vs.model == VehicleModel::kDynamicBicycle
+                                 ? vs.dynamic.drive.mode
+                                 : vs.model == VehicleModel::kFourWheel
+                                       ? vs.four_wheel.drive.mode
+                                       : DriveMode::kSpeed;
+      if (mode == DriveMode::kTorque) {
+        cv.Fail("the heading_error controller commands a speed, but the "
+                "vehicle's drive is in torque mode; use drive.mode: speed or "
+                "a playback of torque commands");
       }
       if (t.cruise_speed_mps > vs.max_speed_mps()) {
         cm.Required("cruise_speed_mps")

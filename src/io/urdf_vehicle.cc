@@ -113,11 +113,13 @@ UrdfVehicle LoadUrdfVehicle(const std::string& path) {
                        " is invalid; expected >= 0");
       v.mass_kg += link->inertial->mass;
       const Eigen::Isometry3d it = link_tf[link->name] * ToIso(link->inertial->origin);
-      const auto& in = *link->inertial;
+      const auto& inertial = *link->inertial;
       Eigen::Matrix3d I;
-      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      I << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy,
+          inertial.iyz, inertial.ixz, inertial.iyz, inertial.izz;
       masses.push_back(
-          {in.mass, it.translation(), it.linear() * I * it.linear().transpose()});
+          {inertial.mass, it.translation(),
+           it.linear() * I * it.linear().transpose()});
     }
     const Eigen::Isometry3d parent_tf = link_tf[link->name];
     for (const urdf::JointSharedPtr& j : link->child_joints) {

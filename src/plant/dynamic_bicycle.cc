@@ -81,7 +81,11 @@ DynamicBicycle::Forces DynamicBicycle::ComputeForces(const double* x) const {
   const double df = front_steer ? d : 0.0, dr = front_steer ? 0.0 : d;
   const double u = x[kU], v = x[kV], r = x[kR];
 
-  f.drive_accel = DriveAccel(p_.drive, u_.speed_cmd_mps, u);
+  if (p_.drive.mode == DriveMode::kTorque) {
+    f.drive_accel = x[kDriveForce] / m;
+  } else {
+    f.drive_accel = DriveAccel(p_.drive, u_.speed_cmd_mps, u);
+  }
   const double fd = m * f.drive_accel;
   const double n = m * kGravity;
   const double dn = p_.cg_height_m * fd / L;
@@ -145,6 +149,12 @@ void DynamicBicycle::Derivatives(double /*t_s*/, const double* x,
       f.u_w_front / EffectiveRollingRadius(p_.front_tyre, f.n_front / k);
   xd[kRearWheel] =
       f.u_w_rear / EffectiveRollingRadius(p_.rear_tyre, f.n_rear / k);
+  const double r_drive = front_steer ? p_.rear_tyre.unloaded_radius_m
+                                     : p_.front_tyre.unloaded_radius_m;
+  xd[kDriveForce] = p_.drive.mode == DriveMode::kTorque
+                        ? DriveForceRate(p_.drive, u_.drive_torque_cmd_nm,
+                                         r_drive, m, x[kDriveForce])
+                        : 0.0;
 }
 
 void DynamicBicycle::Outputs(double t_s, const double* x,

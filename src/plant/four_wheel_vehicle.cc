@@ -130,7 +130,9 @@ FourWheelVehicle::Wheels FourWheelVehicle::ComputeWheels(const double* x) const 
   w.y = {tf / 2, -tf / 2, tr / 2, -tr / 2};
 
   // Loads.
-  const double fd = M * DriveAccel(p_.drive, u_.speed_cmd_mps, u);
+  const double fd = p_.drive.mode == DriveMode::kTorque
+                        ? x[kDriveForce]
+                        : M * DriveAccel(p_.drive, u_.speed_cmd_mps, u);
   w.drive_force = fd;
   const double n = M * kGravity;
   const double nf = n * b / L, nr = n * a / L;
@@ -206,6 +208,11 @@ void FourWheelVehicle::Derivatives(double /*t_s*/, const double* x,
     xd[kWheelFL + i] = w.u_w[i] / EffectiveRollingRadius(tp, w.fz[i]);
   }
   xd[kDistance] = std::hypot(u, v);
+  xd[kDriveForce] = p_.drive.mode == DriveMode::kTorque
+                        ? DriveForceRate(p_.drive, u_.drive_torque_cmd_nm,
+                                         p_.rear_tyre.unloaded_radius_m, M,
+                                         x[kDriveForce])
+                        : 0.0;
 }
 
 void FourWheelVehicle::Outputs(double t_s, const double* x,

@@ -182,7 +182,8 @@ bool SteerDiffers(const Controlled& a, const Controlled& b) {
 bool DriveDiffers(const Controlled& a, const Controlled& b) {
   return a.speed_cmd_mps != b.speed_cmd_mps ||
          a.left_speed_cmd_mps != b.left_speed_cmd_mps ||
-         a.right_speed_cmd_mps != b.right_speed_cmd_mps;
+         a.right_speed_cmd_mps != b.right_speed_cmd_mps ||
+         a.drive_torque_cmd_nm != b.drive_torque_cmd_nm;
 }
 void CopySteer(const Controlled& from, Controlled* to) {
   to->steer_cmd_rad = from.steer_cmd_rad;
@@ -191,6 +192,7 @@ void CopyDrive(const Controlled& from, Controlled* to) {
   to->speed_cmd_mps = from.speed_cmd_mps;
   to->left_speed_cmd_mps = from.left_speed_cmd_mps;
   to->right_speed_cmd_mps = from.right_speed_cmd_mps;
+  to->drive_torque_cmd_nm = from.drive_torque_cmd_nm;
 }
 
 }  // namespace

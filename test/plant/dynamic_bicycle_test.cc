@@ -222,3 +222,32 @@ TEST(DynamicBicycleTest, RejectsInvalidParameters) {
 
 }  // namespace
 }  // namespace furrow
+
+namespace furrow {
+namespace {
+
+// Torque mode: a constant wheel torque T on the driven axle gives a drive
+// force F = (T / R0)(1 - exp(-t / tau)) (first-order lag), so on a straight
+// line without resistances u(t) = (F0 / m)(t - tau (1 - exp(-t / tau))).
+TEST(DynamicBicycleTest, TorqueModeAcceleratesAsTheLagPredicts) {
+  DynamicBicycleParams p = CarLike();
+  p.drive.mode = DriveMode::kTorque;
+  p.drive.time_constant_s = 0.4;
+  p.rear_tyre.unloaded_radius_m = 0.3;
+  DynamicBicycle bike(p);
+  Controlled c;
+  c.drive_torque_cmd_nm = 600.0;  // F0 = 2000 N, 2 m/s^2 on 1000 kg
+  bike.SetInputs(c);
+  for (double t : {0.5, 2.0, 4.0}) {
+    const auto x = Simulate(bike, t);
+    ASSERT_FALSE(x.empty());
+    const double f0 = 600.0 / 0.3, tau = 0.4;
+    const double u = f0 / p.mass_kg * (t - tau * (1 - std::exp(-t / tau)));
+    EXPECT_NEAR(x[DynamicBicycle::kU], u, 1e-7 * (1 + u)) << t;
+    EXPECT_NEAR(x[DynamicBicycle::kDriveForce], f0 * (1 - std::exp(-t / tau)),
+                1e-6 * f0);
+  }
+}
+
+}  // namespace
+}  // namespace furrow

@@ -26,6 +26,8 @@ struct Controlled {
                                      ///< surface speed demand.
   double right_speed_cmd_mps = 0.0;  ///< Differential drive: right side.
   double dispense_rate_kgps = 0.0;   ///< Payload outflow (fodder outlet), >= 0.
+  double drive_torque_cmd_nm = 0.0;  ///< Torque-mode drives: total wheel
+                                     ///< torque on the driven axle.
 
   friend bool operator==(const Controlled&, const Controlled&) = default;
 };

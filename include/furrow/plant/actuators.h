@@ -13,6 +13,10 @@
 /// with time constant tau_d asks for, limited by the drive's acceleration:
 ///   F_d = clamp(m (clamp(u_c, -u_max, u_max) - u) / tau_d, -m a_max, m a_max)
 /// (a kinematic model applies it as u' = F_d / m).
+/// Torque mode (dynamic models): the drive force is a state F with a
+/// first-order lag towards the commanded wheel torque over the driven
+/// wheels' unloaded radius, F' = (T_c / R_0 - F) / tau_d, limited to
+/// |T_c / R_0| <= m a_max.
 
 #include <cmath>
 #include <string>
@@ -30,8 +34,15 @@ struct SteeringParams {
   bool IsValid(std::string* error) const;
 };
 
+/// How the drive is commanded.
+enum class DriveMode {
+  kSpeed,   ///< Controlled::speed_cmd_mps through a speed servo.
+  kTorque,  ///< Controlled::drive_torque_cmd_nm through a torque lag.
+};
+
 /// Drive actuator parameters.
 struct DriveParams {
+  DriveMode mode = DriveMode::kSpeed;  ///< Speed or torque command.
   double max_speed_mps = 2.0;        ///< u_max, > 0.
   double time_constant_s = 0.3;      ///< tau_d, > 0.
   double max_accel_mps2 = 1.0e9;     ///< a_max, > 0 (default: no limit).
@@ -53,6 +64,15 @@ inline double DriveAccel(const DriveParams& p, double command_mps,
   const double target = Clamp(command_mps, -p.max_speed_mps, p.max_speed_mps);
   return Clamp((target - speed_mps) / p.time_constant_s, -p.max_accel_mps2,
                p.max_accel_mps2);
+}
+
+/// Torque-mode drive force rate F' for wheel torque command t_c on wheels
+/// of radius r_0, vehicle mass m.
+inline double DriveForceRate(const DriveParams& p, double torque_cmd_nm,
+                             double radius_m, double mass_kg, double force_n) {
+  const double limit = mass_kg * p.max_accel_mps2;
+  const double target = Clamp(torque_cmd_nm / radius_m, -limit, limit);
+  return (target - force_n) / p.time_constant_s;
 }
 
 /// Smooth blend weight in [0, 1]: 0 at or below lo, 1 at or above hi,

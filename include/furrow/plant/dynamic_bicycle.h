@@ -8,14 +8,15 @@
 /// the front axle (the thesis' backward CG shift dcg) and b = L - a ahead of
 /// the rear one, CG height h.
 /// States x = [x, y, yaw, u, v, r, steer, distance, front wheel angle,
-///             rear wheel angle].
-/// Inputs: Controlled::speed_cmd_mps, Controlled::steer_cmd_rad.
+///             rear wheel angle, drive force (torque mode; else 0)].
+/// Inputs: Controlled::speed_cmd_mps (or drive_torque_cmd_nm in torque
+/// mode), Controlled::steer_cmd_rad.
 ///
 /// Axle loads (static, plus longitudinal transfer from the drive force):
 ///   N = m g,  dN = h F_d / L,  N_f = (b / L) N - dN,  N_r = (a / L) N + dN.
-/// Drive: the speed servo's force F_d = m DriveAccel(u_c, u) (actuators.h)
-/// acts on the driven axle (the one not steered), limited by traction
-/// |F_x| <= mu N_driven.
+/// Drive: the speed servo's force F_d = m DriveAccel(u_c, u), or in torque
+/// mode the lagged force state (actuators.h), acts on the driven axle (the
+/// one not steered), limited by traction |F_x| <= mu N_driven.
 /// Tyres: front wheel at (a, 0), rear at (-b, 0); slip angles and forces by
 /// wheel_contact.h; lateral force by the linear or Fiala law with the
 /// axle's cornering stiffness (tyres per axle times per-tyre C) and the
@@ -81,7 +82,7 @@ class DynamicBicycle final : public Plant {
  public:
   enum StateIndex {
     kX = 0, kY, kYaw, kU, kV, kR, kSteer, kDistance, kFrontWheel, kRearWheel,
-    kNumStates
+    kDriveForce, kNumStates
   };
 
   /// Throws ArgumentError if params are invalid.

@@ -7,8 +7,10 @@
 ///
 /// Reference point: the current CG (it moves as the payload changes).
 /// States x = [x, y, yaw, u, v, r, roll, roll_rate, steer, payload_kg,
-///             wheel angle FL, FR, RL, RR, distance].
-/// Inputs: Controlled::speed_cmd_mps, steer_cmd_rad, dispense_rate_kgps.
+///             wheel angle FL, FR, RL, RR, distance, drive force (torque
+///             mode; else 0)].
+/// Inputs: Controlled::speed_cmd_mps (or drive_torque_cmd_nm in torque
+/// mode), steer_cmd_rad, dispense_rate_kgps.
 ///
 /// Mass properties, with the payload a point mass m_p at (x_p, z_p) (x from
 /// the rear axle, z above ground) and the empty vehicle m_0 at (x_0, h_0):
@@ -94,7 +96,8 @@ class FourWheelVehicle final : public Plant {
  public:
   enum StateIndex {
     kX = 0, kY, kYaw, kU, kV, kR, kRoll, kRollRate, kSteer, kPayload,
-    kWheelFL, kWheelFR, kWheelRL, kWheelRR, kDistance, kNumStates
+    kWheelFL, kWheelFR, kWheelRL, kWheelRR, kDistance, kDriveForce,
+    kNumStates
   };
 
   /// Throws ArgumentError if params are invalid.
