@@ -44,6 +44,7 @@ furrow_add_library(core
 # ---- layer: control + estimation (core) ------------------------------------
 furrow_add_library(control
   SOURCES src/control/route_manager.cc src/control/heading_error_tracker.cc
+          src/estimation/ekf_localizer.cc
   PUBLIC_LINKS furrow::core)
 
 install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets
@@ -51,6 +52,7 @@ install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/furrow/core include/furrow/control
+                  include/furrow/estimation
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
 install(EXPORT furrowControlTargets NAMESPACE furrow::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)

@@ -65,3 +65,5 @@ furrow_add_test(plant_differential_drive_test plant/differential_drive_test.cc
 furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
 furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)
+furrow_add_test(estimation_ekf_localizer_test estimation/ekf_localizer_test.cc
+  LIBS furrow::control)
