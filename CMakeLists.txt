@@ -44,7 +44,7 @@ furrow_add_library(core
 # ---- layer: control + estimation (core) ------------------------------------
 furrow_add_library(control
   SOURCES src/control/route_manager.cc src/control/heading_error_tracker.cc
-          src/estimation/ekf_localizer.cc
+          src/estimation/ekf_localizer.cc src/control/ekf_tracker_controller.cc
   PUBLIC_LINKS furrow::core)
 
 install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets
@@ -63,7 +63,8 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/plant/kinematic_bicycle.cc src/plant/dynamic_bicycle.cc
             src/plant/four_wheel_vehicle.cc src/plant/differential_drive.cc
             src/plant/actuators.cc src/plant/terrain.cc src/plant/vehicle.cc
-            src/sensors/pose_sensor.cc
+            src/sensors/pose_sensor.cc src/sensors/sensors.cc
+            src/world/world.cc
     PUBLIC_LINKS furrow::core)
 
   # ---- layer: sim (the above, SUNDIALS) ------------------------------------
@@ -102,6 +103,7 @@ if(NOT FURROW_CONTROL_ONLY)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY include/furrow/plant include/furrow/sensors
+                    include/furrow/world
                     include/furrow/sim include/furrow/dse include/furrow/io
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
   install(EXPORT furrowSimTargets NAMESPACE furrow::

@@ -67,3 +67,5 @@ furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
 furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)
 furrow_add_test(estimation_ekf_localizer_test estimation/ekf_localizer_test.cc
   LIBS furrow::control)
+furrow_add_test(world_world_test world/world_test.cc LIBS furrow::plant)
+furrow_add_test(sensors_sensors_test sensors/sensors_test.cc LIBS furrow::sim)

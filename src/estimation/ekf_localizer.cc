@@ -183,11 +183,12 @@ EkfUpdate EkfLocalizer::UpdateWall(const Vec2& w0, double aw, const Vec2& c,
                  Eigen::Vector2d(ds * ds, as * as).asDiagonal(), 1);
 }
 
-EkfUpdate EkfLocalizer::UpdateTag(const Vec2& t, const Vec2& z, double sigma) {
+EkfUpdate EkfLocalizer::UpdateTag(const Vec2& t, const Vec2& z, double sx,
+                                  double sy) {
   Eigen::Matrix<double, 2, 3> H;
   const Eigen::Vector2d h = TagModel(s_, t, &H);
   return Correct(Eigen::Vector2d(z.x(), z.y()), h, H,
-                 Eigen::Matrix2d::Identity() * sigma * sigma, -1);
+                 Eigen::Vector2d(sx * sx, sy * sy).asDiagonal(), -1);
 }
 
 EkfUpdate EkfLocalizer::UpdateGnss(const Vec2& z, const Vec2& c, double sigma) {

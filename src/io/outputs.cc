@@ -109,7 +109,9 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   j << "  \"controller\": "
     << Quote(loaded.scenario.controller == ControllerKind::kHeadingError
                  ? "heading_error"
-                 : "playback")
+                 : loaded.scenario.controller == ControllerKind::kPlayback
+                       ? "playback"
+                       : "ekf_heading_error")
     << ",\n";
   j << "  \"sim_time_s\": " << Num(ToSeconds(s.end_time_ns)) << ",\n";
   j << "  \"wall_time_s\": " << Num(s.wall_time_s) << ",\n";
@@ -129,6 +131,22 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
     j << "  \"final_pose\": {\"x_m\": " << Num(last.x_m) << ", \"y_m\": "
       << Num(last.y_m) << ", \"yaw_rad\": " << Num(last.yaw_rad) << "},\n";
     j << "  \"final_payload_kg\": " << Num(last.payload_kg) << ",\n";
+  }
+  if (r.has_localization) {
+    const LocalizationStats& l = r.localization;
+    j << "  \"localization\": {\n";
+    j << "    \"samples\": " << l.samples << ",\n";
+    j << "    \"error_mean_m\": " << Num(l.mean_m) << ",\n";
+    j << "    \"error_rms_m\": " << Num(l.rms_m) << ",\n";
+    j << "    \"error_max_m\": " << Num(l.max_m) << ",\n";
+    j << "    \"yaw_error_max_rad\": " << Num(l.yaw_max_rad) << ",\n";
+    j << "    \"predictions\": " << l.ekf.predictions << ",\n";
+    j << "    \"landmark_updates\": " << l.ekf.landmark_updates << ",\n";
+    j << "    \"wall_updates\": " << l.ekf.wall_updates << ",\n";
+    j << "    \"tag_updates\": " << l.ekf.tag_updates << ",\n";
+    j << "    \"gnss_updates\": " << l.ekf.gnss_updates << ",\n";
+    j << "    \"rejected\": " << l.ekf.rejected << "\n";
+    j << "  },\n";
   }
   if (val != nullptr) {
     j << "  \"validation\": {\n";
@@ -205,6 +223,17 @@ std::string HumanSummary(const LoadedScenario& loaded,
       r.route_length_m, xte.c_str(), s.integrator.steps, s.integrator.rhs_evals,
       s.integrator.reinits, s.integrator.error_test_failures);
   std::string out = buf;
+  if (r.has_localization) {
+    const LocalizationStats& l = r.localization;
+    std::snprintf(buf, sizeof(buf),
+                  "localisation  EKF error mean %.4f m, max %.4f m, yaw max "
+                  "%.4f rad; %ld landmark, %ld wall, %ld tag, %ld GNSS "
+                  "updates, %ld gated out\n",
+                  l.mean_m, l.max_m, l.yaw_max_rad, l.ekf.landmark_updates,
+                  l.ekf.wall_updates, l.ekf.tag_updates, l.ekf.gnss_updates,
+                  l.ekf.rejected);
+    out += buf;
+  }
   if (val != nullptr) {
     std::snprintf(buf, sizeof(buf),
                   "validation    position error vs recording: mean %.3g m, "

@@ -9,6 +9,7 @@
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 #include "furrow/io/csv_table.h"
+#include "furrow/world/world.h"
 #include "yaml_reader.h"
 
 namespace furrow {
@@ -427,6 +428,202 @@ FrictionMap CurrentTerrain(const VehicleSpec& v) {
   }
 }
 
+
+Vec2 ReadVec2(const Value& v) {
+  const auto xy = v.AsSequence(2, 2);
+  return Vec2(xy[0].AsDouble(), xy[1].AsDouble());
+}
+
+SensorTiming ReadTiming(MapReader& m, SensorTiming t) {
+  t.period_s = m.Double("period_s", kPeriodRange, t.period_s);
+  t.latency_s = m.Double("latency_s", Range::Closed(0.0, 10.0), t.latency_s);
+  t.dropout_probability = m.Double("dropout_probability",
+                                   Range{0.0, 1.0, false, true},
+                                   t.dropout_probability);
+  return t;
+}
+
+void ReadWorld(const Value& v, World* w) {
+  MapReader m(v, {"cage_row", "tags", "landmarks", "walls"});
+  if (auto cr = m.Optional("cage_row")) {
+    MapReader c(*cr, {"origin", "angle_deg", "num_cages", "cage_length_m",
+                      "placement_length_m", "portion_kg", "tag_spacing_m",
+                      "tag_offset_m", "lane_entry_m", "door_pole_gap_m"});
+    CageRowSpec spec;
+    if (auto o = c.Optional("origin")) spec.origin = ReadVec2(*o);
+    spec.angle_rad = DegToRad(c.Double("angle_deg", Range::Closed(-360, 360), 0.0));
+    if (auto n = c.Optional("num_cages")) {
+      spec.num_cages = static_cast<int>(n->AsInt(1, 10000));
+    }
+    spec.cage_length_m = c.Double("cage_length_m", Range::Positive(), spec.cage_length_m);
+    const Value* pl = nullptr;
+    std::optional<Value> plv = c.Optional("placement_length_m");
+    if (plv) pl = &*plv;
+    spec.placement_length_m =
+        plv ? plv->AsDouble(Range::OpenClosed(0.0, spec.cage_length_m))
+            : std::min(spec.placement_length_m, spec.cage_length_m);
+    (void)pl;
+    spec.portion_kg = c.Double("portion_kg", Range::Closed(0.08, 0.3), spec.portion_kg);
+    spec.tag_spacing_m = c.Double("tag_spacing_m", Range::Positive(), spec.tag_spacing_m);
+    spec.tag_offset_m = c.Double("tag_offset_m", Range::Positive(), spec.tag_offset_m);
+    spec.lane_entry_m = c.Double("lane_entry_m", Range::NonNegative(), spec.lane_entry_m);
+    spec.door_pole_gap_m = c.Double("door_pole_gap_m", Range::Positive(), spec.door_pole_gap_m);
+    *w = GenerateCageRow(spec);
+  }
+  if (auto tv = m.Optional("tags")) {
+    for (const Value& t : tv->AsSequence()) {
+      MapReader tm(t, {"id", "position"});
+      w->tags.push_back({static_cast<int>(tm.Required("id").AsInt(0, 1000000000)),
+                         ReadVec2(tm.Required("position"))});
+    }
+  }
+  if (auto lv = m.Optional("landmarks")) {
+    for (const Value& l : lv->AsSequence()) {
+      MapReader lm(l, {"id", "position"});
+      w->landmarks.push_back({static_cast<int>(lm.Required("id").AsInt(0, 1000000000)),
+                              ReadVec2(lm.Required("position"))});
+    }
+  }
+  if (auto wv = m.Optional("walls")) {
+    for (const Value& x : wv->AsSequence()) {
+      MapReader wm(x, {"from", "to"});
+      w->walls.push_back({ReadVec2(wm.Required("from")), ReadVec2(wm.Required("to"))});
+    }
+  }
+}
+
+void ReadSensors(const Value& v, SensorSuite* ss) {
+  MapReader m(v, {"gnss", "imu", "encoders", "tag_readers", "vision"});
+  if (auto g = m.Optional("gnss")) {
+    MapReader gm(*g, {"period_s", "latency_s", "dropout_probability",
+                      "antenna_offset", "noise_m", "outages_s"});
+    ss->has_gnss = true;
+    ss->gnss.timing = ReadTiming(gm, ss->gnss.timing);
+    if (auto a = gm.Optional("antenna_offset")) ss->gnss.antenna_offset_m = ReadVec2(*a);
+    ss->gnss.noise_m = gm.Double("noise_m", Range::NonNegative(), ss->gnss.noise_m);
+    if (auto o = gm.Optional("outages_s")) {
+      for (const Value& w : o->AsSequence()) {
+        const Vec2 ab = ReadVec2(w);
+        if (!(ab.y() > ab.x())) w.Fail("outage end must be after its start");
+        ss->gnss.outages_s.emplace_back(ab.x(), ab.y());
+      }
+    }
+  }
+  if (auto i = m.Optional("imu")) {
+    MapReader im(*i, {"period_s", "latency_s", "dropout_probability",
+                      "rate_noise_radps", "bias_random_walk_radps_per_sqrt_s",
+                      "initial_bias_radps"});
+    ss->has_imu = true;
+    ss->imu.timing = ReadTiming(im, ss->imu.timing);
+    ss->imu.rate_noise_radps =
+        im.Double("rate_noise_radps", Range::NonNegative(), ss->imu.rate_noise_radps);
+    ss->imu.bias_random_walk_radps_per_sqrt_s =
+        im.Double("bias_random_walk_radps_per_sqrt_s", Range::NonNegative(),
+                  ss->imu.bias_random_walk_radps_per_sqrt_s);
+    ss->imu.initial_bias_radps =
+        im.Double("initial_bias_radps", Range::Any(), ss->imu.initial_bias_radps);
+  }
+  if (auto e = m.Optional("encoders")) {
+    MapReader em(*e, {"period_s", "latency_s", "dropout_probability",
+                      "counts_per_revolution", "steer_resolution_rad"});
+    ss->has_encoders = true;
+    ss->encoders.timing = ReadTiming(em, ss->encoders.timing);
+    if (auto c = em.Optional("counts_per_revolution")) {
+      ss->encoders.counts_per_revolution = static_cast<int>(c->AsInt(1, 1 << 24));
+    }
+    ss->encoders.steer_resolution_rad = em.Double(
+        "steer_resolution_rad", Range::Positive(), ss->encoders.steer_resolution_rad);
+  }
+  if (auto tr = m.Optional("tag_readers")) {
+    for (const Value& r : tr->AsSequence(1, 8)) {
+      MapReader rm(r, {"mount_offset", "zone", "half_length_m", "half_width_m",
+                       "poll_period_s", "miss_probability"});
+      TagReaderParams p;
+      if (auto o = rm.Optional("mount_offset")) p.mount_offset_m = ReadVec2(*o);
+      if (auto z = rm.Optional("zone")) {
+        p.shape = z->AsEnum({"ellipse", "rectangle"}) == "ellipse"
+                      ? ZoneShape::kEllipse
+                      : ZoneShape::kRectangle;
+      }
+      p.half_length_m = rm.Double("half_length_m", Range::Positive(), p.half_length_m);
+      p.half_width_m = rm.Double("half_width_m", Range::Positive(), p.half_width_m);
+      p.poll_period_s = rm.Double("poll_period_s", kPeriodRange, p.poll_period_s);
+      p.miss_probability = rm.Double("miss_probability", Range{0.0, 1.0, false, true},
+                                     p.miss_probability);
+      ss->tag_readers.push_back(p);
+    }
+  }
+  if (auto vv = m.Optional("vision")) {
+    MapReader vm(*vv, {"period_s", "latency_s", "dropout_probability",
+                       "mount_offset", "max_range_m", "half_fov_deg",
+                       "range_noise_m", "bearing_noise_deg",
+                       "wall_distance_noise_m", "wall_angle_noise_deg"});
+    VisionParams& p = ss->vision;
+    ss->has_vision = true;
+    p.timing = ReadTiming(vm, p.timing);
+    if (auto o = vm.Optional("mount_offset")) p.mount_offset_m = ReadVec2(*o);
+    p.max_range_m = vm.Double("max_range_m", Range::Positive(), p.max_range_m);
+    p.half_fov_rad = DegToRad(vm.Double("half_fov_deg", Range::OpenClosed(0, 180),
+                                        RadToDeg(p.half_fov_rad)));
+    p.range_noise_m = vm.Double("range_noise_m", Range::NonNegative(), p.range_noise_m);
+    p.bearing_noise_rad = DegToRad(vm.Double("bearing_noise_deg", Range::NonNegative(),
+                                             RadToDeg(p.bearing_noise_rad)));
+    p.wall_distance_noise_m = vm.Double("wall_distance_noise_m", Range::NonNegative(),
+                                        p.wall_distance_noise_m);
+    p.wall_angle_noise_rad = DegToRad(vm.Double(
+        "wall_angle_noise_deg", Range::NonNegative(), RadToDeg(p.wall_angle_noise_rad)));
+  }
+}
+
+// The EKF controller's configuration: its map is the world, its sensor
+// geometry and noise those fitted (a well-calibrated robot).
+void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
+                      EkfTrackerConfig* c) {
+  const SensorSuite& ss = sc.sensors;
+  c->initial_pose = Pose2{};
+  c->wheel_radius_m = wheel_radius;
+  c->counts_per_revolution = ss.encoders.counts_per_revolution;
+  c->camera_offset_m = ss.vision.mount_offset_m;
+  c->range_sigma_m = std::max(ss.vision.range_noise_m, 1e-3);
+  c->bearing_sigma_rad = std::max(ss.vision.bearing_noise_rad, 1e-3);
+  c->wall_distance_sigma_m = std::max(ss.vision.wall_distance_noise_m, 1e-3);
+  c->wall_angle_sigma_rad = std::max(ss.vision.wall_angle_noise_rad, 1e-3);
+  c->gnss_antenna_offset_m = ss.gnss.antenna_offset_m;
+  c->gnss_sigma_m = std::max(ss.gnss.noise_m, 1e-3);
+  // The controller uses the latest gyro sample at each step, so its input
+  // noise is the sample noise; twice it leaves room for the bias drift.
+  c->ekf.yaw_rate_noise_radps = 2.0 * std::max(ss.imu.rate_noise_radps, 1e-4);
+  c->readers.clear();
+  for (const auto& r : ss.tag_readers) {
+    c->readers.push_back({r.mount_offset_m, r.half_length_m, r.half_width_m});
+  }
+  c->tags.clear();
+  for (const auto& t : sc.world.tags) c->tags.push_back({t.id, t.position});
+  c->landmarks.clear();
+  for (const auto& l : sc.world.landmarks) c->landmarks.push_back({l.id, l.position});
+  c->walls.clear();
+  for (const auto& w : sc.world.walls) c->walls.push_back({w.a, w.angle_rad()});
+  if (v == nullptr) return;
+  MapReader m(*v, {"wheel_radius_m", "initial_position_sigma_m",
+                   "initial_yaw_sigma_deg", "speed_noise_mps",
+                   "yaw_rate_noise_radps", "use_vision", "use_tags", "use_gnss",
+                   "tag_along_sigma_m"});
+  c->wheel_radius_m = m.Double("wheel_radius_m", Range::Positive(), c->wheel_radius_m);
+  c->initial_position_sigma_m = m.Double("initial_position_sigma_m", Range::Positive(),
+                                         c->initial_position_sigma_m);
+  c->initial_yaw_sigma_rad = DegToRad(m.Double(
+      "initial_yaw_sigma_deg", Range::Positive(), RadToDeg(c->initial_yaw_sigma_rad)));
+  c->ekf.speed_noise_mps =
+      m.Double("speed_noise_mps", Range::NonNegative(), c->ekf.speed_noise_mps);
+  c->ekf.yaw_rate_noise_radps = m.Double("yaw_rate_noise_radps", Range::NonNegative(),
+                                         c->ekf.yaw_rate_noise_radps);
+  c->tag_along_sigma_m =
+      m.Double("tag_along_sigma_m", Range::Positive(), c->tag_along_sigma_m);
+  c->use_vision = m.Bool("use_vision", c->use_vision);
+  c->use_tags = m.Bool("use_tags", c->use_tags);
+  c->use_gnss = m.Bool("use_gnss", c->use_gnss);
+}
+
 }  // namespace
 
 LoadedScenario LoadScenario(const std::string& path) {
@@ -434,8 +631,9 @@ LoadedScenario LoadScenario(const std::string& path) {
   out.scenario_path = path;
   const Value root = io::LoadYamlFile(path);
   MapReader m(root, {"name", "description", "vehicle", "initial_pose",
-                     "initial_speed_mps", "payload", "terrain", "pose_sensor",
-                     "controller", "route", "simulation", "validation", "lcm"});
+                     "initial_speed_mps", "payload", "terrain", "world",
+                     "pose_sensor", "sensors", "controller", "route",
+                     "simulation", "validation", "lcm"});
   Scenario& sc = out.scenario;
 
   sc.name = m.String("name");
@@ -513,6 +711,9 @@ LoadedScenario LoadScenario(const std::string& path) {
     SetTerrain(&vs, map);
   }
 
+  if (auto wv = m.Optional("world")) ReadWorld(*wv, &sc.world);
+  if (auto sv = m.Optional("sensors")) ReadSensors(*sv, &sc.sensors);
+
   {
     MapReader sm(m.Required("pose_sensor"),
                  {"period_s", "position_noise_m", "yaw_noise_deg"});
@@ -526,11 +727,25 @@ LoadedScenario LoadScenario(const std::string& path) {
   {
     const Value cv = m.Required("controller");
     MapReader cm(cv, {"type", "period_s", "lookahead_m", "heading_gain",
-                      "cruise_speed_mps", "goal_tolerance_m", "commands"});
-    const std::string type =
-        cm.Required("type").AsEnum({"heading_error", "playback"});
-    if (type == "heading_error") {
-      sc.controller = ControllerKind::kHeadingError;
+                      "cruise_speed_mps", "goal_tolerance_m", "commands",
+                      "localization"});
+    const std::string type = cm.Required("type").AsEnum(
+        {"heading_error", "ekf_heading_error", "playback"});
+    if (type == "heading_error" || type == "ekf_heading_error") {
+      sc.controller = type == "heading_error" ? ControllerKind::kHeadingError
+                                              : ControllerKind::kEkfHeadingError;
+      if (sc.controller == ControllerKind::kEkfHeadingError) {
+        if (!sc.sensors.has_encoders || !sc.sensors.has_imu) {
+          cv.Fail("controller type ekf_heading_error needs sensors.encoders "
+                  "and sensors.imu (its odometry)");
+        }
+        std::optional<Value> lv = cm.Optional("localization");
+        ReadLocalization(lv ? &*lv : nullptr, sc, out.wheel_radius_m,
+                         &sc.localization);
+        sc.localization.initial_pose = pose;
+      } else if (auto lv = cm.Optional("localization")) {
+        lv->Fail("localization applies to controller type ekf_heading_error");
+      }
       sc.control_period_s = cm.Double("period_s", kPeriodRange);
       HeadingErrorTrackerParams& t = sc.tracker;
       t.lookahead_m = cm.Double("lookahead_m", Range::Positive());

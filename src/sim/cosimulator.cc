@@ -54,21 +54,35 @@ std::string RunSummary::BriefReport() const {
   return s;
 }
 
-/// Adapts a Plant (with its held inputs) to CVODE's OdeSystem.
+/// Adapts a Plant (with its held inputs) and the sensor root sources to
+/// CVODE's OdeSystem: the plant's roots first, then each source's.
 class CoSimulator::PlantOde final : public OdeSystem {
  public:
-  explicit PlantOde(Plant& p) : p_(p) {}
+  PlantOde(Plant& p, const std::vector<RootSource*>& sources)
+      : p_(p), sources_(sources) {
+    n_ = p_.num_roots();
+    for (const RootSource* s : sources_) n_ += s->num_roots();
+  }
   int num_states() const override { return p_.num_states(); }
   void Rhs(double t, const double* x, double* xdot) override {
     p_.Derivatives(t, x, xdot);
   }
-  int num_roots() const override { return p_.num_roots(); }
+  int num_roots() const override { return n_; }
   void Roots(double t, const double* x, double* g) override {
     p_.Roots(t, x, g);
+    int k = p_.num_roots();
+    if (sources_.empty()) return;
+    const Pose2 pose = p_.ReferencePose(x);
+    for (const RootSource* s : sources_) {
+      s->Roots(pose, g + k);
+      k += s->num_roots();
+    }
   }
 
  private:
   Plant& p_;
+  const std::vector<RootSource*>& sources_;
+  int n_ = 0;
 };
 
 CoSimulator::CoSimulator(std::unique_ptr<Plant> plant,
@@ -138,6 +152,11 @@ ObserverTask* CoSimulator::AddObserver(std::string name,
   return observers_.back().get();
 }
 
+void CoSimulator::AddRootSource(RootSource* source) {
+  if (source == nullptr) throw ArgumentError("co-simulator: null root source");
+  root_sources_.push_back(source);
+}
+
 StateEventHandler* CoSimulator::AddStateEventHandler(
     std::unique_ptr<StateEventHandler> handler) {
   if (handler == nullptr) throw ArgumentError("co-simulator: null handler");
@@ -203,7 +222,7 @@ RunSummary CoSimulator::Run() {
   RunSummary summary;
   const auto wall_start = std::chrono::steady_clock::now();
 
-  PlantOde ode(*plant_);
+  PlantOde ode(*plant_, root_sources_);
   CvodeIntegrator integrator(ode, options_.integrator);
   std::vector<double> x0(static_cast<std::size_t>(plant_->num_states()));
   plant_->InitialState(x0.data());
@@ -280,11 +299,23 @@ RunSummary CoSimulator::Run() {
         plant_->Outputs(integrator.time(), integrator.state(), &y);
         const Controlled before = controlled_;
         const auto& roots = integrator.roots();
+        const int n_plant = plant_->num_roots();
         for (int r = 0; r < static_cast<int>(roots.size()); ++r) {
           if (roots[r] == 0) continue;
           ++summary.state_events;
-          for (auto& h : event_handlers_) {
-            h->OnStateEvent(t_ns, r, roots[r], y, &monitored_);
+          if (r < n_plant) {
+            for (auto& h : event_handlers_) {
+              h->OnStateEvent(t_ns, r, roots[r], y, &monitored_);
+            }
+            continue;
+          }
+          int k = r - n_plant;
+          for (RootSource* src : root_sources_) {
+            if (k < src->num_roots()) {
+              src->OnRoot(t_ns, k, roots[r]);
+              break;
+            }
+            k -= src->num_roots();
           }
         }
         bool changed = plant_->UpdateModes(integrator.time(), integrator.state());

@@ -1,8 +1,10 @@
 #include "furrow/sim/scenario_runner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
+#include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -44,6 +46,89 @@ class PlaybackTask final : public ControllerTask {
  private:
   const CommandPlayback& p_;
   std::size_t k_ = 0;
+};
+
+class EkfTrackerTask final : public ControllerTask {
+ public:
+  EkfTrackerTask(const EkfTrackerConfig& c, const HeadingErrorTrackerParams& p,
+                 std::vector<Vec2> wps)
+      : ctl_(c, p, std::move(wps)) {}
+  void Step(TimeNs t, const Monitored& m, Controlled* c) override {
+    ctl_.Step(t, m, c);
+  }
+  bool done() const override { return ctl_.done(); }
+  const EkfTrackerController& controller() const { return ctl_; }
+
+ private:
+  EkfTrackerController ctl_;
+};
+
+// Sensor adapters: each model polled at its own period.
+template <typename Model, typename Field>
+class PollTask final : public SensorTask {
+ public:
+  PollTask(Model* model, Field Monitored::*field) : model_(model), field_(field) {}
+  void Sample(TimeNs t, const PlantOutputs& y, Monitored* m) override {
+    model_->Poll(t, y, &(m->*field_));
+  }
+
+ private:
+  Model* model_;
+  Field Monitored::*field_;
+};
+
+class TagReaderRoots final : public RootSource {
+ public:
+  explicit TagReaderRoots(TagReaders* r) : r_(r) {}
+  int num_roots() const override { return r_->num_roots(); }
+  void Roots(const Pose2& pose, double* g) const override { r_->Roots(pose, g); }
+  void OnRoot(TimeNs t, int index, int direction) override {
+    r_->OnCrossing(t, index, direction);
+  }
+
+ private:
+  TagReaders* r_;
+};
+
+class TagReaderPoll final : public SensorTask {
+ public:
+  TagReaderPoll(TagReaders* r, int reader) : r_(r), reader_(reader) {}
+  void Sample(TimeNs t, const PlantOutputs&, Monitored* m) override {
+    r_->Poll(reader_, t, &m->tags);
+  }
+
+ private:
+  TagReaders* r_;
+  int reader_;
+};
+
+class LocalizationRecorder final : public ObserverTask {
+ public:
+  explicit LocalizationRecorder(const EkfTrackerTask* task) : task_(task) {}
+  void Observe(const Snapshot& s) override {
+    const Pose2 e = task_->controller().estimate();
+    const double d = std::hypot(e.x_m - s.truth->x_m, e.y_m - s.truth->y_m);
+    ++st_.samples;
+    sum_ += d;
+    sum2_ += d * d;
+    st_.max_m = std::max(st_.max_m, d);
+    st_.yaw_max_rad =
+        std::max(st_.yaw_max_rad, std::fabs(WrapToPi(e.yaw_rad - s.truth->yaw_rad)));
+  }
+  LocalizationStats stats() const {
+    LocalizationStats o = st_;
+    if (o.samples > 0) {
+      o.mean_m = sum_ / static_cast<double>(o.samples);
+      o.rms_m = std::sqrt(sum2_ / static_cast<double>(o.samples));
+    }
+    o.ekf = task_->controller().stats();
+    return o;
+  }
+
+ private:
+  const EkfTrackerTask* task_;
+  LocalizationStats st_;
+  double sum_ = 0.0, sum2_ = 0.0;
 };
 
 TimeNs PeriodNs(double s, const char* what) {
@@ -104,7 +189,7 @@ DesignParameters Scenario::design_parameters() const {
     d.Set("track_m", vehicle.differential.track_m);
     d.Set("mass_kg", vehicle.differential.mass_kg);
   }
-  if (controller == ControllerKind::kHeadingError) {
+  if (controller != ControllerKind::kPlayback) {
     d.Set("lookahead_m", tracker.lookahead_m);
     d.Set("heading_gain", tracker.heading_gain);
     d.Set("cruise_speed_mps", tracker.cruise_speed_mps);
@@ -122,7 +207,7 @@ void CheckScenario(const Scenario& sc) {
   if (!sc.vehicle.IsValid(&why)) throw ArgumentError("vehicle: " + why);
   MakePlant(sc.vehicle);
   const PoseSensor sensor(sc.pose_sensor, 0);
-  if (sc.controller == ControllerKind::kHeadingError) {
+  if (sc.controller != ControllerKind::kPlayback) {
     const Polyline route(sc.waypoints);
     const HeadingErrorTracker tracker(sc.tracker, sc.waypoints);
   } else {
@@ -130,6 +215,18 @@ void CheckScenario(const Scenario& sc) {
     if (!sc.waypoints.empty()) const Polyline route(sc.waypoints);
   }
   if (!SimOptions(sc).IsValid(&why)) throw ArgumentError("simulation: " + why);
+  const SensorSuite& ss = sc.sensors;
+  if (ss.has_gnss) GnssSensor(ss.gnss, 0);
+  if (ss.has_imu) ImuSensor(ss.imu, 0);
+  if (ss.has_encoders) WheelEncoders{ss.encoders};
+  if (!ss.tag_readers.empty()) TagReaders(ss.tag_readers, sc.world.tags, 0);
+  if (ss.has_vision) VisionSensor(ss.vision, sc.world, 0);
+  if (sc.controller == ControllerKind::kEkfHeadingError) {
+    if (!ss.has_encoders || !ss.has_imu) {
+      throw ArgumentError("the EKF controller needs wheel encoders and an IMU");
+    }
+    EkfLocalizer check(sc.localization.ekf);
+  }
 }
 
 ScenarioResult RunScenario(const Scenario& sc,
@@ -146,10 +243,67 @@ ScenarioResult RunScenario(const Scenario& sc,
                 std::make_unique<PoseSensorTask>(sc.pose_sensor,
                                                  DeriveSeed(sc.seed, 1)),
                 pose_ns);
+  // Further sensors: models owned here, polled by adapter tasks.
+  const SensorSuite& ss = sc.sensors;
+  std::unique_ptr<GnssSensor> gnss;
+  std::unique_ptr<ImuSensor> imu;
+  std::unique_ptr<WheelEncoders> enc;
+  std::unique_ptr<TagReaders> readers;
+  std::unique_ptr<TagReaderRoots> reader_roots;
+  std::unique_ptr<VisionSensor> vision;
+  if (ss.has_gnss) {
+    gnss = std::make_unique<GnssSensor>(ss.gnss, DeriveSeed(sc.seed, 2));
+    sim.AddSensor("gnss",
+                  std::make_unique<PollTask<GnssSensor, GnssMeasurement>>(
+                      gnss.get(), &Monitored::gnss),
+                  PeriodNs(ss.gnss.timing.period_s, "gnss period_s"));
+  }
+  if (ss.has_imu) {
+    imu = std::make_unique<ImuSensor>(ss.imu, DeriveSeed(sc.seed, 3));
+    sim.AddSensor("imu",
+                  std::make_unique<PollTask<ImuSensor, ImuMeasurement>>(
+                      imu.get(), &Monitored::imu),
+                  PeriodNs(ss.imu.timing.period_s, "imu period_s"));
+  }
+  if (ss.has_encoders) {
+    enc = std::make_unique<WheelEncoders>(ss.encoders);
+    sim.AddSensor("encoders",
+                  std::make_unique<PollTask<WheelEncoders, EncoderMeasurement>>(
+                      enc.get(), &Monitored::encoders),
+                  PeriodNs(ss.encoders.timing.period_s, "encoders period_s"));
+  }
+  if (!ss.tag_readers.empty()) {
+    readers = std::make_unique<TagReaders>(ss.tag_readers, sc.world.tags,
+                                           DeriveSeed(sc.seed, 4));
+    reader_roots = std::make_unique<TagReaderRoots>(readers.get());
+    sim.AddRootSource(reader_roots.get());
+    for (int r = 0; r < readers->num_readers(); ++r) {
+      sim.AddSensor("tag_reader_" + std::to_string(r),
+                    std::make_unique<TagReaderPoll>(readers.get(), r),
+                    PeriodNs(ss.tag_readers[static_cast<std::size_t>(r)].poll_period_s,
+                             "tag reader poll_period_s"));
+    }
+  }
+  if (ss.has_vision) {
+    vision = std::make_unique<VisionSensor>(ss.vision, sc.world,
+                                            DeriveSeed(sc.seed, 5));
+    sim.AddSensor("vision",
+                  std::make_unique<PollTask<VisionSensor, VisionMeasurement>>(
+                      vision.get(), &Monitored::vision),
+                  PeriodNs(ss.vision.timing.period_s, "vision period_s"));
+  }
+
+  const EkfTrackerTask* ekf_task = nullptr;
   if (sc.controller == ControllerKind::kHeadingError) {
     sim.AddController("heading_error_tracker",
                       std::make_unique<TrackerTask>(sc.tracker, sc.waypoints),
                       control_ns);
+  } else if (sc.controller == ControllerKind::kEkfHeadingError) {
+    ekf_task = static_cast<const EkfTrackerTask*>(sim.AddController(
+        "ekf_heading_error_tracker",
+        std::make_unique<EkfTrackerTask>(sc.localization, sc.tracker,
+                                         sc.waypoints),
+        control_ns));
   } else {
     sim.AddTimedController("playback",
                            std::make_unique<PlaybackTask>(sc.playback),
@@ -160,6 +314,12 @@ ScenarioResult RunScenario(const Scenario& sc,
       "tracking_recorder",
       std::make_unique<TrackingRecorder>(route ? &*route : nullptr, rows),
       log_ns));
+  LocalizationRecorder* loc = nullptr;
+  if (ekf_task != nullptr) {
+    loc = static_cast<LocalizationRecorder*>(sim.AddObserver(
+        "localization_recorder", std::make_unique<LocalizationRecorder>(ekf_task),
+        log_ns));
+  }
   for (auto& e : extra) {
     sim.AddObserver(e.name, std::move(e.task), e.period_ns);
   }
@@ -169,8 +329,12 @@ ScenarioResult RunScenario(const Scenario& sc,
   r.xte = rec->xte();
   r.has_route = route.has_value();
   r.distance_m = rec->distance_m();
-  r.route_complete = sc.controller == ControllerKind::kHeadingError &&
+  r.route_complete = sc.controller != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
+  if (loc != nullptr) {
+    r.has_localization = true;
+    r.localization = loc->stats();
+  }
   r.route_length_m = route ? route->length_m() : 0.0;
   r.trace = rec->trace();
   return r;

@@ -36,13 +36,14 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ConfigScenarioTest,
                          testing::Values("lego_tractor", "lego_open_loop",
                                          "asubot_open_loop",
                                          "mink_feeder_open_loop",
-                                         "field_robot_dd_open_loop"));
+                                         "field_robot_dd_open_loop",
+                                         "mink_feeding"));
 
 // Every scenario file in the folder is in the list above.
 TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
   const std::vector<std::string> listed = {
       "lego_tractor", "lego_open_loop", "asubot_open_loop",
-      "mink_feeder_open_loop", "field_robot_dd_open_loop"};
+      "mink_feeder_open_loop", "field_robot_dd_open_loop", "mink_feeding"};
   for (const auto& e : std::filesystem::directory_iterator(
            std::string(FURROW_SOURCE_DIR) + "/config/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
@@ -88,6 +89,34 @@ TEST(ConfigScenarioCaseTest, AsubotCrossesIntoTheWetPatch) {
   const ScenarioResult r = RunScenario(loaded.scenario);
   ASSERT_TRUE(r.run.ok()) << r.run.message;
   EXPECT_EQ(r.run.state_events, 2);
+}
+
+// The mink feeder steered on its EKF: the localisation error is reported,
+// small with the corrections, and larger when the same run relies on dead
+// reckoning alone (odometry that reads long); the same seed reproduces the
+// run exactly.
+TEST(ConfigScenarioCaseTest, MinkFeedingLocalisation) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_feeding"));
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  ASSERT_TRUE(r.has_localization);
+  EXPECT_TRUE(r.route_complete);
+  EXPECT_GT(r.localization.ekf.tag_updates, 20);
+  EXPECT_GT(r.localization.ekf.landmark_updates, 100);
+  EXPECT_LT(r.localization.mean_m, 0.05);
+  EXPECT_LT(r.localization.max_m, 0.25);
+  Scenario dr = loaded.scenario;
+  dr.localization.use_tags = dr.localization.use_vision = false;
+  const ScenarioResult d = RunScenario(dr);
+  ASSERT_TRUE(d.run.ok());
+  EXPECT_GT(d.localization.mean_m, 2.0 * r.localization.mean_m);
+  const ScenarioResult again = RunScenario(loaded.scenario);
+  ASSERT_EQ(again.trace.size(), r.trace.size());
+  for (std::size_t i = 0; i < r.trace.size(); ++i) {
+    ASSERT_EQ(again.trace[i].x_m, r.trace[i].x_m);
+    ASSERT_EQ(again.trace[i].steer_cmd_rad, r.trace[i].steer_cmd_rad);
+  }
+  EXPECT_EQ(again.localization.mean_m, r.localization.mean_m);
 }
 
 }  // namespace

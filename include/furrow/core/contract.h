@@ -10,6 +10,8 @@
 ///   which is what lets the same controller run on a robot fed over LCM.
 /// Units are SI and part of every name.
 
+#include <array>
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -44,9 +46,94 @@ struct PoseMeasurement {
                          const PoseMeasurement&) = default;
 };
 
+/// A GNSS/RTK position fix of the antenna.
+struct GnssMeasurement {
+  TimeNs stamp_ns = 0;  ///< Sampling instant (delivered after the latency).
+  bool valid = false;
+  long seq = 0;         ///< Increments with every delivered fix.
+  double x_m = 0.0, y_m = 0.0;
+  friend bool operator==(const GnssMeasurement&, const GnssMeasurement&) = default;
+};
+
+/// An IMU sample: rates about the body axes.
+struct ImuMeasurement {
+  TimeNs stamp_ns = 0;
+  bool valid = false;
+  long seq = 0;
+  double yaw_rate_radps = 0.0;
+  double roll_rate_radps = 0.0;
+  friend bool operator==(const ImuMeasurement&, const ImuMeasurement&) = default;
+};
+
+/// Rear wheel encoder counts (G_o per revolution) and kingpin angles.
+struct EncoderMeasurement {
+  TimeNs stamp_ns = 0;
+  bool valid = false;
+  long seq = 0;
+  std::int64_t rear_left_count = 0;
+  std::int64_t rear_right_count = 0;
+  double steer_left_rad = 0.0;   ///< Quantised kingpin angles.
+  double steer_right_rad = 0.0;
+  friend bool operator==(const EncoderMeasurement&, const EncoderMeasurement&) = default;
+};
+
+/// A tag reader's zone edge crossing a tag, as the reader reports it.
+struct TagEdge {
+  TimeNs edge_ns = 0;    ///< When the zone edge crossed the tag (located).
+  TimeNs report_ns = 0;  ///< The poll that reported it.
+  int reader = 0;        ///< Reader index.
+  int tag_id = 0;
+  bool entering = true;  ///< In edge (true) or out edge.
+  friend bool operator==(const TagEdge&, const TagEdge&) = default;
+};
+
+/// The most recent tag edges reported by the readers, in report order: edge
+/// number k (from 0) is at ring[k % kCapacity] while k >= total - kCapacity.
+/// A consumer remembers the total it has read up to and takes the rest.
+struct TagEdges {
+  static constexpr int kCapacity = 32;
+  long total = 0;  ///< Edges reported so far.
+  std::array<TagEdge, kCapacity> ring{};
+  /// Edge number k (valid for total - kCapacity <= k < total).
+  const TagEdge& at(long k) const {
+    return ring[static_cast<std::size_t>(k % kCapacity)];
+  }
+  friend bool operator==(const TagEdges&, const TagEdges&) = default;
+};
+
+/// One landmark seen by the vision system.
+struct LandmarkObservation {
+  int id = 0;
+  double range_m = 0.0;
+  double bearing_rad = 0.0;  ///< From the camera's forward axis, + left.
+  friend bool operator==(const LandmarkObservation&, const LandmarkObservation&) = default;
+};
+
+/// A vision frame: landmarks in view, and the side wall inside the feeding
+/// area (signed distance from the camera, + when the camera is left of the
+/// wall line; the wall's direction relative to the heading).
+struct VisionMeasurement {
+  static constexpr int kCapacity = 8;
+  TimeNs stamp_ns = 0;
+  bool valid = false;
+  long seq = 0;
+  int count = 0;
+  std::array<LandmarkObservation, kCapacity> landmarks{};
+  bool wall_valid = false;
+  int wall_index = -1;
+  double wall_distance_m = 0.0;
+  double wall_angle_rad = 0.0;
+  friend bool operator==(const VisionMeasurement&, const VisionMeasurement&) = default;
+};
+
 /// CT -> DE: everything the controllers may know about the world.
 struct Monitored {
   PoseMeasurement pose;  ///< Latest pose-sensor sample.
+  GnssMeasurement gnss;
+  ImuMeasurement imu;
+  EncoderMeasurement encoders;
+  TagEdges tags;
+  VisionMeasurement vision;
 
   friend bool operator==(const Monitored&, const Monitored&) = default;
 };

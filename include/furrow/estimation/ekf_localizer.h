@@ -75,8 +75,10 @@ class EkfLocalizer {
                        const Vec2& sensor_offset, double distance_m,
                        double angle_rad, double distance_sigma_m,
                        double angle_sigma_rad);
-  /// Tag at known position t observed at body-frame position z.
-  EkfUpdate UpdateTag(const Vec2& tag, const Vec2& z_body, double sigma_m);
+  /// Tag at known position t observed at body-frame position z, with
+  /// standard deviations along and across the body.
+  EkfUpdate UpdateTag(const Vec2& tag, const Vec2& z_body, double sigma_x_m,
+                      double sigma_y_m);
   /// GNSS position z of an antenna at body offset c.
   EkfUpdate UpdateGnss(const Vec2& z, const Vec2& antenna_offset,
                        double sigma_m);

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "furrow/core/contract.h"
+#include "furrow/core/geometry.h"
 
 namespace furrow {
 
@@ -69,6 +70,11 @@ class Plant {
   /// wheel). Returns true if the right-hand side changed, so the integrator
   /// must restart there.
   virtual bool UpdateModes(double /*t_s*/, const double* /*x*/) { return false; }
+  /// Pose of the reference point for state x (every model keeps x, y, yaw
+  /// as its first three states). Sensor root functions use it.
+  virtual Pose2 ReferencePose(const double* x) const {
+    return Pose2{x[0], x[1], x[2]};
+  }
 };
 
 }  // namespace furrow

@@ -81,6 +81,20 @@ class StateEventHandler {
                             const PlantOutputs& truth, Monitored* m) = 0;
 };
 
+/// State events that belong to a sensor (a tag reader's zone edge crossing a
+/// tag): root functions of the plant's reference pose, located by CVODE like
+/// the plant's own, and handed back to the source at the located instant.
+class RootSource {
+ public:
+  virtual ~RootSource() = default;
+  virtual int num_roots() const = 0;
+  /// Writes the root functions for the reference pose.
+  virtual void Roots(const Pose2& pose, double* g) const = 0;
+  /// Root `index` (of this source) crossed at t, direction +1 rising or -1
+  /// falling.
+  virtual void OnRoot(TimeNs t_ns, int index, int direction) = 0;
+};
+
 /// Options of a co-simulation run.
 struct CoSimOptions {
   TimeNs duration_ns = 60 * kNsPerSec;  ///< Run length, > 0.
@@ -160,6 +174,10 @@ class CoSimulator {
   StateEventHandler* AddStateEventHandler(
       std::unique_ptr<StateEventHandler> handler);
 
+  /// Adds a source of sensor root functions (kept by pointer: it must
+  /// outlive Run()).
+  void AddRootSource(RootSource* source);
+
   /// Runs from t = 0 to the duration (or until controllers are done, or the
   /// integrator fails). Never throws for a solver failure: the summary says.
   RunSummary Run();
@@ -185,6 +203,7 @@ class CoSimulator {
   std::vector<std::unique_ptr<ControllerTask>> controllers_;
   std::vector<std::unique_ptr<ObserverTask>> observers_;
   std::vector<std::unique_ptr<StateEventHandler>> event_handlers_;
+  std::vector<RootSource*> root_sources_;
   Controlled controlled_;
   Controlled applied_;
   Monitored monitored_;

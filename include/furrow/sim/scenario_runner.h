@@ -13,7 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "furrow/control/ekf_tracker_controller.h"
 #include "furrow/control/heading_error_tracker.h"
+#include "furrow/sensors/gnss.h"
+#include "furrow/sensors/imu.h"
+#include "furrow/sensors/tag_reader.h"
+#include "furrow/sensors/vision.h"
+#include "furrow/sensors/wheel_encoders.h"
+#include "furrow/world/world.h"
 #include "furrow/core/contract.h"
 #include "furrow/plant/vehicle.h"
 #include "furrow/sensors/pose_sensor.h"
@@ -31,8 +38,32 @@ struct CommandPlayback {
 
 /// Which controller drives the vehicle.
 enum class ControllerKind {
-  kHeadingError,  ///< Thesis method 1 on the route.
-  kPlayback,      ///< Recorded commands (open loop).
+  kHeadingError,     ///< Thesis method 1 on the route, on the pose sensor.
+  kPlayback,         ///< Recorded commands (open loop).
+  kEkfHeadingError,  ///< Method 1 steering on the EKF's estimate.
+};
+
+/// The sensors fitted, beyond the pose sensor. Each has its own period and
+/// seeded random stream (derived from the run seed and the sensor).
+struct SensorSuite {
+  bool has_gnss = false;
+  GnssParams gnss;
+  bool has_imu = false;
+  ImuParams imu;
+  bool has_encoders = false;
+  WheelEncoderParams encoders;
+  std::vector<TagReaderParams> tag_readers;
+  bool has_vision = false;
+  VisionParams vision;
+};
+
+/// Localisation error of the EKF estimate against the true pose of the
+/// reference point, sampled at the logging period.
+struct LocalizationStats {
+  long samples = 0;
+  double mean_m = 0.0, rms_m = 0.0, max_m = 0.0;
+  double yaw_max_rad = 0.0;
+  EkfTrackerStats ekf;
 };
 
 /// Everything one run needs (plain data).
@@ -49,6 +80,9 @@ struct Scenario {
                                    ///< tracker; optional for playback.
   CoSimOptions sim;                ///< Duration, integrator, stop rule.
   std::uint64_t seed = 1;          ///< Seed of every random stream.
+  World world;                     ///< Tags, landmarks, walls, cages.
+  SensorSuite sensors;
+  EkfTrackerConfig localization;   ///< For kEkfHeadingError.
 
   /// The scenario's design parameters, by name with units.
   DesignParameters design_parameters() const;
@@ -63,6 +97,8 @@ struct ScenarioResult {
   bool route_complete = false;
   double route_length_m = 0.0;
   std::vector<TraceRow> trace;
+  bool has_localization = false;
+  LocalizationStats localization;
 };
 
 /// An extra observer for a run.

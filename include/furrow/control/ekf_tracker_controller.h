@@ -1,0 +1,103 @@
+#pragma once
+/// @file
+/// The deployable localisation-and-tracking controller: an EKF (estimation/
+/// ekf_localizer.h) fed by the contract's monitored sensor values, and the
+/// method-1 heading-error tracker steering on the EKF's estimate instead of
+/// a pose sensor. Everything it knows of the world is its own map (the tag,
+/// landmark and wall positions it was configured with).
+///
+/// At each control step t:
+///  1. Prediction over t - t_prev with the speed from the rear encoders,
+///     u = (2 pi R / G_o) (dn_L + dn_R) / 2 / dt (R the wheel radius it
+///     assumes), and the latest IMU yaw rate.
+///  2. Corrections from what arrived since the last step: vision landmarks
+///     with known ids (range, bearing) and the side wall (distance, angle);
+///     tag edges of known tags, each placing the tag at the zone's front
+///     (entering) or rear (leaving) edge on the reader's axis, moved back by
+///     the distance driven since the edge (u (t - t_edge)), with the zone's
+///     half width as the lateral uncertainty; GNSS fixes.
+///  3. The tracker's step with the estimate as its pose.
+
+#include <cstdint>
+#include <vector>
+
+#include "furrow/control/heading_error_tracker.h"
+#include "furrow/core/contract.h"
+#include "furrow/estimation/ekf_localizer.h"
+
+namespace furrow {
+
+/// A tag reader as the controller knows it.
+struct ReaderConfig {
+  Vec2 offset_m{0.0, 0.0};     ///< Zone centre, body frame.
+  double half_length_m = 0.05; ///< Zone half extent along the body x.
+  double half_width_m = 0.10;  ///< Zone half extent across.
+};
+
+/// A known point (tag or landmark) with its id.
+struct MapPoint {
+  int id = 0;
+  Vec2 position;
+};
+
+/// A known wall line.
+struct MapWall {
+  Vec2 a;
+  double angle_rad = 0.0;
+};
+
+/// Configuration of EkfTrackerController.
+struct EkfTrackerConfig {
+  EkfOptions ekf;
+  Pose2 initial_pose;                 ///< Where the robot believes it starts.
+  double initial_position_sigma_m = 0.1;
+  double initial_yaw_sigma_rad = 0.05;
+  double wheel_radius_m = 0.2;        ///< Radius the odometry assumes.
+  int counts_per_revolution = 1024;   ///< G_o.
+  Vec2 camera_offset_m{0.3, 0.0};
+  double range_sigma_m = 0.03, bearing_sigma_rad = 0.02;
+  double wall_distance_sigma_m = 0.02, wall_angle_sigma_rad = 0.02;
+  std::vector<ReaderConfig> readers;
+  double tag_along_sigma_m = 0.02;
+  Vec2 gnss_antenna_offset_m{0.0, 0.0};
+  double gnss_sigma_m = 0.03;
+  std::vector<MapPoint> tags, landmarks;
+  std::vector<MapWall> walls;
+  bool use_vision = true, use_tags = true, use_gnss = true;
+};
+
+/// Counters of the corrections applied and rejected.
+struct EkfTrackerStats {
+  long predictions = 0;
+  long landmark_updates = 0, wall_updates = 0, tag_updates = 0, gnss_updates = 0;
+  long rejected = 0;
+};
+
+class EkfTrackerController {
+ public:
+  EkfTrackerController(const EkfTrackerConfig& config,
+                       const HeadingErrorTrackerParams& tracker,
+                       std::vector<Vec2> waypoints);
+
+  /// One control step at t (see the file comment).
+  void Step(TimeNs t_ns, const Monitored& m, Controlled* out);
+
+  bool done() const { return tracker_.done(); }
+  Pose2 estimate() const { return ekf_.pose(); }
+  const EkfLocalizer& ekf() const { return ekf_; }
+  const EkfTrackerStats& stats() const { return stats_; }
+
+ private:
+  EkfTrackerConfig c_;
+  EkfLocalizer ekf_;
+  HeadingErrorTracker tracker_;
+  EkfTrackerStats stats_;
+  bool started_ = false;
+  TimeNs t_prev_ = 0;
+  std::int64_t count_l_ = 0, count_r_ = 0;
+  long vision_seq_ = 0, gnss_seq_ = 0, tags_read_ = 0;
+  double speed_mps_ = 0.0;
+  Monitored est_;  // the tracker's view: the estimate as its pose
+};
+
+}  // namespace furrow

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// GNSS/RTK receiver: the position of its antenna, mounted at a body offset
+/// c from the vehicle's reference point, p + R(yaw) c, plus white Gaussian
+/// noise; none during outages (time windows, e.g. indoors the whole run).
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "furrow/core/contract.h"
+#include "furrow/core/geometry.h"
+#include "furrow/core/random.h"
+#include "furrow/plant/plant.h"
+#include "furrow/sensors/sensor_common.h"
+
+namespace furrow {
+
+struct GnssParams {
+  SensorTiming timing{0.1, 0.0, 0.0};
+  Vec2 antenna_offset_m{0.0, 0.0};
+  double noise_m = 0.02;  ///< Std. dev. per axis.
+  std::vector<std::pair<double, double>> outages_s;  ///< [start, end) windows.
+};
+
+class GnssSensor {
+ public:
+  GnssSensor(const GnssParams& p, std::uint64_t seed);
+  /// At a poll: takes a sample (unless in an outage or dropped) and
+  /// delivers the newest one whose latency has elapsed.
+  void Poll(TimeNs t, const PlantOutputs& truth, GnssMeasurement* out);
+  const GnssParams& params() const { return p_; }
+
+ private:
+  GnssParams p_;
+  Random rng_;
+  DelayLine<Vec2> delay_;
+};
+
+}  // namespace furrow

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// What every sensor model shares: its sampling period, its latency (a
+/// sample taken at t reaches the controllers at the first poll at or after
+/// t + latency) and its dropout probability (a sample lost with that
+/// probability), and a delay line that holds samples in flight without
+/// allocating after construction.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "furrow/core/error.h"
+#include "furrow/core/time.h"
+
+namespace furrow {
+
+/// Timing of a periodic sensor.
+struct SensorTiming {
+  double period_s = 0.05;           ///< > 0.
+  double latency_s = 0.0;           ///< >= 0.
+  double dropout_probability = 0.0; ///< In [0, 1).
+
+  bool IsValid(std::string* error) const {
+    auto fail = [error](const char* f, double v, const char* e) {
+      if (error != nullptr) *error = std::string(f) + " = " + std::to_string(v) + ", expected " + e;
+      return false;
+    };
+    if (!(period_s > 0.0) || !std::isfinite(period_s)) return fail("period_s", period_s, "> 0");
+    if (!(latency_s >= 0.0) || !std::isfinite(latency_s)) return fail("latency_s", latency_s, ">= 0");
+    if (!(dropout_probability >= 0.0 && dropout_probability < 1.0))
+      return fail("dropout_probability", dropout_probability, "in [0, 1)");
+    return true;
+  }
+};
+
+/// A fixed-capacity FIFO of timestamped samples for a sensor's latency.
+template <typename Sample>
+class DelayLine {
+ public:
+  /// Room for the samples taken within one latency, plus slack.
+  DelayLine(double latency_s, double period_s)
+      : buf_(static_cast<std::size_t>(std::ceil(latency_s / period_s)) + 4) {}
+
+  void Push(TimeNs stamp, const Sample& s) {
+    if (size_ == buf_.size()) Pop();  // cannot happen with the sizing above
+    buf_[(head_ + size_) % buf_.size()] = {stamp, s};
+    ++size_;
+  }
+  /// Pops and returns true for the newest sample with stamp <= t, dropping
+  /// older ones; false if none is due.
+  bool PopDue(TimeNs t, TimeNs* stamp, Sample* out) {
+    bool got = false;
+    while (size_ > 0 && buf_[head_].first <= t) {
+      *stamp = buf_[head_].first;
+      *out = buf_[head_].second;
+      got = true;
+      Pop();
+    }
+    return got;
+  }
+
+ private:
+  void Pop() {
+    head_ = (head_ + 1) % buf_.size();
+    --size_;
+  }
+  std::vector<std::pair<TimeNs, Sample>> buf_;
+  std::size_t head_ = 0, size_ = 0;
+};
+
+}  // namespace furrow

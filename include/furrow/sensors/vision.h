@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// Vision (the thesis' two measurement models): range and bearing to the
+/// landmarks (door poles) in the camera's field of view, and inside the
+/// feeding area the signed distance and relative angle of the side wall.
+/// Camera at body offset c: p_c = p + R(yaw) c, for landmark l with
+/// d = l - p_c: range |d|, bearing atan2(d_y, d_x) - yaw, each with white
+/// Gaussian noise; in view when range <= max range and |bearing| <= half
+/// the field of view. Wall (a line through a with direction angle a_w):
+/// distance n . (p_c - a), n = (-sin a_w, cos a_w), angle a_w - yaw.
+
+#include <cstdint>
+
+#include "furrow/core/contract.h"
+#include "furrow/core/random.h"
+#include "furrow/plant/plant.h"
+#include "furrow/sensors/sensor_common.h"
+#include "furrow/world/world.h"
+
+namespace furrow {
+
+struct VisionParams {
+  SensorTiming timing{0.1, 0.0, 0.0};
+  Vec2 mount_offset_m{0.3, 0.0};
+  double max_range_m = 8.0;
+  double half_fov_rad = 0.6;
+  double range_noise_m = 0.02;
+  double bearing_noise_rad = 0.01;
+  double wall_distance_noise_m = 0.01;
+  double wall_angle_noise_rad = 0.01;
+};
+
+class VisionSensor {
+ public:
+  VisionSensor(const VisionParams& p, const World& world, std::uint64_t seed);
+  void Poll(TimeNs t, const PlantOutputs& truth, VisionMeasurement* out);
+
+ private:
+  VisionParams p_;
+  const World& world_;
+  Random rng_;
+  DelayLine<VisionMeasurement> delay_;
+};
+
+}  // namespace furrow

@@ -1,0 +1,96 @@
+#pragma once
+/// @file
+/// The world around the vehicle: RFID tags, vision landmarks (the door poles
+/// at the feeding area's entrance and exit), walls with the cage rows along
+/// them, cages with their fodder placement areas, and the feeding area.
+/// Worlds come from a scenario or are generated from a short description
+/// (GenerateCageRow), so that a study can vary the tag spacing.
+
+#include <string>
+#include <vector>
+
+#include "furrow/core/geometry.h"
+
+namespace furrow {
+
+/// An RFID (or bar-code, QR) tag on the floor.
+struct Tag {
+  int id = 0;
+  Vec2 position;
+};
+
+/// A point landmark the vision system can see (a door pole).
+struct Landmark {
+  int id = 0;
+  Vec2 position;
+};
+
+/// A wall, as a line segment from a to b.
+struct Wall {
+  Vec2 a, b;
+  /// Direction angle of a -> b.
+  double angle_rad() const;
+};
+
+/// A cage along a wall, with the stretch of the wall line (in metres from
+/// the row's start) where its fodder portion must land.
+struct Cage {
+  int id = 0;
+  double start_m = 0.0;            ///< Cage extent along the row.
+  double end_m = 0.0;
+  double placement_start_m = 0.0;  ///< Placement area along the row.
+  double placement_end_m = 0.0;
+  double portion_kg = 0.15;        ///< Portion for this cage (80-300 g).
+};
+
+/// Everything static around the vehicle.
+struct World {
+  std::vector<Tag> tags;
+  std::vector<Landmark> landmarks;
+  std::vector<Wall> walls;
+  std::vector<Cage> cages;
+  /// The feeding area (a polygon, may be empty): inside it the vision
+  /// system measures the side wall walls[feeding_wall].
+  std::vector<Vec2> feeding_area;
+  int feeding_wall = -1;
+  /// Start and direction of the cage row (the row's x axis), for cages.
+  Vec2 row_origin;
+  double row_angle_rad = 0.0;
+
+  /// Index of the tag with this id, or -1.
+  int FindTag(int id) const;
+  /// Index of the landmark with this id, or -1.
+  int FindLandmark(int id) const;
+};
+
+/// A row of cages along a wall, with a tag every d_t metres.
+struct CageRowSpec {
+  Vec2 origin{0.0, 0.0};       ///< Start of the row, on the wall line.
+  double angle_rad = 0.0;      ///< Direction of the row.
+  int num_cages = 10;          ///< N, >= 1.
+  double cage_length_m = 1.0;  ///< l, > 0.
+  double placement_length_m = 0.3;  ///< Centred in each cage, in (0, l].
+  double portion_kg = 0.15;    ///< Per cage.
+  double tag_spacing_m = 2.0;  ///< d_t, > 0 (thesis: 0.3 to 20 m).
+  double tag_offset_m = 0.8;   ///< Tags' distance from the wall (the
+                               ///< driving lane's centre line), > 0.
+  double lane_entry_m = 3.0;   ///< Length of lane before the first cage.
+  double door_pole_gap_m = 1.2;  ///< Door poles: width of the doorway.
+  double wall_extension_m = 2.0; ///< Wall beyond the row's ends.
+};
+
+/// The world of a cage row: the wall on the row's right-hand side (the
+/// vehicle drives along +angle with the wall at y = 0 of the row frame and
+/// the lane at y = +tag_offset), tags every d_t along the lane centre line
+/// starting at the first cage, door poles either side of the lane at the
+/// entrance (lane_entry before the first cage) and exit, and the feeding
+/// area spanning the row. Throws ArgumentError for invalid values.
+World GenerateCageRow(const CageRowSpec& spec);
+
+/// Position of a point given in the row frame (s along the row, d to the
+/// left of the wall line).
+Vec2 RowPoint(const World& w, double s_m, double d_m);
+/// Row-frame coordinates (s along, d left) of a world point.
+Vec2 ToRowFrame(const World& w, const Vec2& p);
+
+}  // namespace furrow
