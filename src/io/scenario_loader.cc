@@ -57,7 +57,7 @@ void NeedSteering(const Value& urdf, const UrdfVehicle& u, const char* model) {
 // The vehicle section: a mapping, from the scenario or its own file.
 void ReadVehicle(const Value& v, LoadedScenario* out) {
   MapReader m(v, {"name", "model", "urdf", "steering", "drive", "tyres",
-                  "roll", "payload", "skid"});
+                  "roll", "payload", "skid", "dynamics"});
   VehicleSpec& spec = out->scenario.vehicle;
   spec.name = m.String("name", "");
   const Value model_v = m.Required("model");
@@ -194,8 +194,15 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
                        ? TyreModel::kFiala
                        : TyreModel::kLinear;
     }
-    ReadTyre(tm.Required("front"), &front);
-    ReadTyre(tm.Required("rear"), &rear);
+    if (diff) {
+      // The skid-steer model uses friction only; stiffnesses may be given
+      // for documentation but are not needed.
+      if (auto f = tm.Optional("front")) ReadTyre(*f, &front);
+      if (auto r = tm.Optional("rear")) ReadTyre(*r, &rear);
+    } else {
+      ReadTyre(tm.Required("front"), &front);
+      ReadTyre(tm.Required("rear"), &rear);
+    }
     front.unloaded_radius_m =
         u.front_wheel_radius_m > 0 ? u.front_wheel_radius_m : u.rear_wheel_radius_m;
     rear.unloaded_radius_m = u.rear_wheel_radius_m;
@@ -212,6 +219,7 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
     p.steer_time_constant_s = steering.time_constant_s;
     p.speed_max_mps = drive.max_speed_mps;
     p.drive_time_constant_s = drive.time_constant_s;
+    p.accel_max_mps2 = drive.max_accel_mps2;
     out->wheel_radius_m = u.rear_wheel_radius_m;
   }
   if (dyn) {
@@ -234,6 +242,36 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
                 " m ahead of the rear axle; expected between the axles (0, " +
                 Fmt(u.wheelbase_m) + ")");
     }
+  }
+  // Low-speed blend and the CG shift (dynamic models).
+  if (auto dv = m.Optional("dynamics")) {
+    if (!dyn && !four) {
+      dv->Fail("section 'dynamics' applies to dynamic_bicycle and four_wheel");
+    }
+    MapReader dm(*dv, {"cg_shift_back_m", "blend_low_mps", "blend_high_mps",
+                       "kinematic_relaxation_s"});
+    if (auto c = dm.Optional("cg_shift_back_m")) {
+      if (!dyn) c->Fail("cg_shift_back_m applies to dynamic_bicycle");
+      spec.dynamic.cg_shift_back_m = c->AsDouble(Range::Any());
+      const double a = spec.dynamic.a_m();
+      if (!(a > 0.0 && a < spec.dynamic.wheelbase_m)) {
+        c->Fail("value " + Fmt(spec.dynamic.cg_shift_back_m) +
+                " puts the CG outside the axles (a = " + Fmt(a) +
+                " m); expected a in (0, " + Fmt(spec.dynamic.wheelbase_m) + ")");
+      }
+    }
+    const double lo = dm.Double("blend_low_mps", Range::NonNegative(),
+                                dyn ? spec.dynamic.blend_low_mps
+                                    : spec.four_wheel.blend_low_mps);
+    const double hi = dm.Double("blend_high_mps", Range::NonNegative(),
+                                dyn ? spec.dynamic.blend_high_mps
+                                    : spec.four_wheel.blend_high_mps);
+    const double tk = dm.Double("kinematic_relaxation_s", Range::Positive(),
+                                spec.dynamic.kinematic_relaxation_s);
+    if (hi < lo) dv->Fail("blend_high_mps must be >= blend_low_mps");
+    spec.dynamic.blend_low_mps = spec.four_wheel.blend_low_mps = lo;
+    spec.dynamic.blend_high_mps = spec.four_wheel.blend_high_mps = hi;
+    spec.dynamic.kinematic_relaxation_s = spec.four_wheel.kinematic_relaxation_s = tk;
   }
   if (four) {
     FourWheelParams& p = spec.four_wheel;

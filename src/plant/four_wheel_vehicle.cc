@@ -224,7 +224,7 @@ void FourWheelVehicle::Outputs(double t_s, const double* x,
   y->yaw_rad = WrapToPi(x[kYaw]);
   y->speed_mps = x[kU];
   y->lateral_speed_mps = x[kV];
-  y->steer_rad = x[kSteer];
+  y->steer_rad = 0.5 * (w.delta[kFrontLeft] + w.delta[kFrontRight]);
   y->yaw_rate_radps = x[kR];
   y->roll_rad = x[kRoll];
   y->roll_rate_radps = x[kRollRate];

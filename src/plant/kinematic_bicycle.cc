@@ -27,6 +27,8 @@ bool KinematicBicycleParams::IsValid(std::string* error) const {
     return fail("speed_max_mps", speed_max_mps, "> 0");
   if (!(drive_time_constant_s > 0.0) || !finite(drive_time_constant_s))
     return fail("drive_time_constant_s", drive_time_constant_s, "> 0");
+  if (!(accel_max_mps2 > 0.0))
+    return fail("accel_max_mps2", accel_max_mps2, "> 0");
   if (!finite(initial_pose.x_m) || !finite(initial_pose.y_m) ||
       !finite(initial_pose.yaw_rad))
     return fail("initial_pose", initial_pose.x_m, "finite values");
@@ -68,7 +70,8 @@ void KinematicBicycle::Derivatives(double /*t_s*/, const double* x,
                        -p_.steer_rate_max_radps, p_.steer_rate_max_radps);
   const double speed_target =
       Clamp(u_.speed_cmd_mps, -p_.speed_max_mps, p_.speed_max_mps);
-  xdot[kSpeed] = (speed_target - u) / p_.drive_time_constant_s;
+  xdot[kSpeed] = Clamp((speed_target - u) / p_.drive_time_constant_s,
+                       -p_.accel_max_mps2, p_.accel_max_mps2);
   xdot[kDistance] = std::fabs(u);
 }
 

@@ -12,7 +12,7 @@
 /// Drive speed servo (speed u, command u_c): the force a speed controller
 /// with time constant tau_d asks for, limited by the drive's acceleration:
 ///   F_d = clamp(m (clamp(u_c, -u_max, u_max) - u) / tau_d, -m a_max, m a_max)
-/// (a kinematic model applies it as u' = F_d / m).
+/// (the kinematic bicycle applies the same law to its speed directly).
 /// Torque mode (dynamic models): the drive force is a state F with a
 /// first-order lag towards the commanded wheel torque over the driven
 /// wheels' unloaded radius, F' = (T_c / R_0 - F) / tau_d, limited to

@@ -126,7 +126,7 @@ class FourWheelVehicle final : public Plant {
 
  private:
   FourWheelParams p_;
-  ContactFriction contacts_;  // wheel contact points at the empty CG
+  ContactFriction contacts_;  // wheel contact points from the rear axle
   Controlled u_;
 };
 

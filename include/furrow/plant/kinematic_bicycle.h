@@ -12,7 +12,8 @@
 ///   yaw'   = s u tan(steer) / L,   s = +1 front steering, -1 rear steering
 ///   steer' = clamp((clamp(steer_cmd, -steer_max, steer_max) - steer) / tau_s,
 ///                  -steer_rate_max, steer_rate_max)
-///   u'     = (clamp(speed_cmd, -speed_max, speed_max) - u) / tau_d
+///   u'     = clamp((clamp(speed_cmd, -speed_max, speed_max) - u) / tau_d,
+///                  -accel_max, accel_max)
 ///   s'     = |u|
 /// where u is the reference point's speed and L the wheelbase (thesis, LEGO
 /// case: x' = cos(psi) u, y' = sin(psi) u, psi' = tan(delta_f) u / L). With
@@ -41,6 +42,7 @@ struct KinematicBicycleParams {
   double steer_time_constant_s = 0.05;    ///< Steering servo lag, > 0.
   double speed_max_mps = 1.0;             ///< Speed demand limit, > 0.
   double drive_time_constant_s = 0.1;     ///< Drive lag, > 0.
+  double accel_max_mps2 = 1.0e9;          ///< Drive acceleration limit, > 0.
   Pose2 initial_pose;                     ///< Initial reference pose.
   double initial_speed_mps = 0.0;         ///< Initial speed.
   double initial_steer_rad = 0.0;         ///< Initial steer angle.
