@@ -69,3 +69,5 @@ furrow_add_test(estimation_ekf_localizer_test estimation/ekf_localizer_test.cc
   LIBS furrow::control)
 furrow_add_test(world_world_test world/world_test.cc LIBS furrow::plant)
 furrow_add_test(sensors_sensors_test sensors/sensors_test.cc LIBS furrow::sim)
+furrow_add_test(io_scenario_sections_test io/scenario_sections_test.cc
+  LIBS furrow::io)
