@@ -26,7 +26,7 @@ world:
     door_pole_gap_m: 1.4
 
 pose_sensor:
-  period_s: 0.05            # logged only; the controller uses its EKF
+  period_s: 0.05            # fitted but unused: the controller uses its EKF
 
 sensors:
   imu:

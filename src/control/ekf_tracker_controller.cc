@@ -81,7 +81,10 @@ void EkfTrackerController::Step(TimeNs t, const Monitored& m, Controlled* out) {
       const ReaderConfig& r = c_.readers[static_cast<std::size_t>(e.reader)];
       for (const MapPoint& tag : c_.tags) {
         if (tag.id != e.tag_id) continue;
-        const double edge_x = e.entering ? r.half_length_m : -r.half_length_m;
+        // Driving forward a tag enters at the zone's front edge; reversing,
+        // at its rear edge.
+        const bool front = e.entering == (speed_mps_ >= 0.0);
+        const double edge_x = front ? r.half_length_m : -r.half_length_m;
         const double moved = speed_mps_ * ToSeconds(t - e.edge_ns);
         const Vec2 z(r.offset_m.x() + edge_x - moved, r.offset_m.y());
         count(ekf_.UpdateTag(tag.position, z, c_.tag_along_sigma_m,

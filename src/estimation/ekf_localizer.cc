@@ -52,23 +52,26 @@ void EkfLocalizer::Reset(const State& s, const Cov& p) {
 
 EkfLocalizer::State EkfLocalizer::Motion(const State& s, double u, double w,
                                          double dt, Eigen::Matrix3d* F,
-                                         Eigen::Matrix<double, 3, 2>* G) {
+                                         Eigen::Matrix<double, 3, 2>* G,
+                                         double d) {
   const double th = w * dt, half = 0.5 * th;
   const double sc = Sinc(half), scp = SincPrime(half);
   const double c = std::cos(s(2) + half), sn = std::sin(s(2) + half);
+  const double c0 = std::cos(s(2)), s0 = std::sin(s(2));
+  const double c1 = std::cos(s(2) + th), s1 = std::sin(s(2) + th);
   State out;
-  out(0) = s(0) + u * dt * c * sc;
-  out(1) = s(1) + u * dt * sn * sc;
+  out(0) = s(0) + u * dt * c * sc + d * (c1 - c0);
+  out(1) = s(1) + u * dt * sn * sc + d * (s1 - s0);
   out(2) = WrapToPi(s(2) + th);
   if (F != nullptr) {
-    *F << 1, 0, -u * dt * sn * sc,  //
-        0, 1, u * dt * c * sc,      //
+    *F << 1, 0, -u * dt * sn * sc + d * (s0 - s1),  //
+        0, 1, u * dt * c * sc + d * (c1 - c0),      //
         0, 0, 1;
   }
   if (G != nullptr) {
-    // d(half)/dw = dt / 2.
-    *G << dt * c * sc, u * dt * (-sn * sc + c * scp) * 0.5 * dt,  //
-        dt * sn * sc, u * dt * (c * sc + sn * scp) * 0.5 * dt,    //
+    // d(half)/dw = dt / 2; d(th)/dw = dt.
+    *G << dt * c * sc, u * dt * (-sn * sc + c * scp) * 0.5 * dt - d * s1 * dt,
+        dt * sn * sc, u * dt * (c * sc + sn * scp) * 0.5 * dt + d * c1 * dt,
         0, dt;
   }
   return out;
@@ -78,7 +81,7 @@ void EkfLocalizer::Predict(double u, double w, double dt) {
   if (!(dt > 0.0)) return;
   Eigen::Matrix3d F;
   Eigen::Matrix<double, 3, 2> G;
-  s_ = Motion(s_, u, w, dt, &F, &G);
+  s_ = Motion(s_, u, w, dt, &F, &G, o_.reference_ahead_m);
   Eigen::Matrix2d Q = Eigen::Matrix2d::Zero();
   Q(0, 0) = o_.speed_noise_mps * o_.speed_noise_mps;
   Q(1, 1) = o_.yaw_rate_noise_radps * o_.yaw_rate_noise_radps;

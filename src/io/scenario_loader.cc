@@ -9,6 +9,7 @@
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 #include "furrow/io/csv_table.h"
+#include "furrow/plant/four_wheel_vehicle.h"
 #include "furrow/world/world.h"
 #include "yaml_reader.h"
 
@@ -478,6 +479,10 @@ SensorTiming ReadTiming(MapReader& m, SensorTiming t) {
   t.dropout_probability = m.Double("dropout_probability",
                                    Range{0.0, 1.0, false, true},
                                    t.dropout_probability);
+  if (t.latency_s / t.period_s > 1e5) {
+    m.value().Fail("latency_s / period_s = " + Fmt(t.latency_s / t.period_s) +
+                   "; expected at most 1e5 samples in flight");
+  }
   return t;
 }
 
@@ -511,21 +516,35 @@ void ReadWorld(const Value& v, World* w) {
   if (auto tv = m.Optional("tags")) {
     for (const Value& t : tv->AsSequence()) {
       MapReader tm(t, {"id", "position"});
-      w->tags.push_back({static_cast<int>(tm.Required("id").AsInt(0, 1000000000)),
-                         ReadVec2(tm.Required("position"))});
+      const Value idv = tm.Required("id");
+      const int id = static_cast<int>(idv.AsInt(0, 1000000000));
+      if (w->FindTag(id) >= 0) {
+        idv.Fail("tag id " + std::to_string(id) +
+                 " is already used (cage-row tags are numbered from 100)");
+      }
+      w->tags.push_back({id, ReadVec2(tm.Required("position"))});
     }
   }
   if (auto lv = m.Optional("landmarks")) {
     for (const Value& l : lv->AsSequence()) {
       MapReader lm(l, {"id", "position"});
-      w->landmarks.push_back({static_cast<int>(lm.Required("id").AsInt(0, 1000000000)),
-                              ReadVec2(lm.Required("position"))});
+      const Value idv = lm.Required("id");
+      const int id = static_cast<int>(idv.AsInt(0, 1000000000));
+      if (w->FindLandmark(id) >= 0) {
+        idv.Fail("landmark id " + std::to_string(id) +
+                 " is already used (cage-row door poles are 1 to 4)");
+      }
+      w->landmarks.push_back({id, ReadVec2(lm.Required("position"))});
     }
   }
   if (auto wv = m.Optional("walls")) {
     for (const Value& x : wv->AsSequence()) {
       MapReader wm(x, {"from", "to"});
-      w->walls.push_back({ReadVec2(wm.Required("from")), ReadVec2(wm.Required("to"))});
+      const Wall wall{ReadVec2(wm.Required("from")), ReadVec2(wm.Required("to"))};
+      if (!((wall.b - wall.a).norm() > 0.0)) {
+        x.Fail("wall has zero length; expected distinct from and to");
+      }
+      w->walls.push_back(wall);
     }
   }
 }
@@ -620,6 +639,17 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
   const SensorSuite& ss = sc.sensors;
   c->initial_pose = Pose2{};
   c->wheel_radius_m = wheel_radius;
+  // The odometry measures the rear axle's speed; the plant's reference
+  // point (the CG of the dynamic models) lies b ahead of it.
+  const VehicleSpec& vs = sc.vehicle;
+  if (vs.model == VehicleModel::kDynamicBicycle) {
+    c->ekf.reference_ahead_m = vs.dynamic.b_m();
+  } else if (vs.model == VehicleModel::kFourWheel) {
+    c->ekf.reference_ahead_m =
+        FourWheelVehicle(vs.four_wheel).Mass(vs.four_wheel.payload_initial_kg).b_m;
+  } else {
+    c->ekf.reference_ahead_m = 0.0;
+  }
   c->counts_per_revolution = ss.encoders.counts_per_revolution;
   c->camera_offset_m = ss.vision.mount_offset_m;
   c->range_sigma_m = std::max(ss.vision.range_noise_m, 1e-3);
@@ -777,6 +807,11 @@ LoadedScenario LoadScenario(const std::string& path) {
           cv.Fail("controller type ekf_heading_error needs sensors.encoders "
                   "and sensors.imu (its odometry)");
         }
+        if (vs.model == VehicleModel::kKinematicBicycle) {
+          cv.Fail("controller type ekf_heading_error needs wheel rotation for "
+                  "its encoders; the kinematic bicycle has none (use a "
+                  "dynamic model)");
+        }
         std::optional<Value> lv = cm.Optional("localization");
         ReadLocalization(lv ? &*lv : nullptr, sc, out.wheel_radius_m,
                          &sc.localization);
@@ -821,7 +856,7 @@ LoadedScenario LoadScenario(const std::string& path) {
     } else {
       sc.controller = ControllerKind::kPlayback;
       for (const char* k : {"lookahead_m", "heading_gain", "cruise_speed_mps",
-                            "goal_tolerance_m"}) {
+                            "goal_tolerance_m", "localization"}) {
         if (auto x = cm.Optional(k)) {
           x->Fail(std::string(k) + " applies to controller type heading_error");
         }
@@ -843,9 +878,9 @@ LoadedScenario LoadScenario(const std::string& path) {
   if (auto rv = m.Optional("route")) {
     MapReader rm(*rv, {"waypoints"});
     sc.waypoints = ReadPoints(rm.Required("waypoints"), 2, true);
-  } else if (sc.controller == ControllerKind::kHeadingError) {
-    root.Fail("missing required key 'route' (the heading_error controller "
-              "follows a route)");
+  } else if (sc.controller != ControllerKind::kPlayback) {
+    root.Fail("missing required key 'route' (the heading_error controllers "
+              "follow a route)");
   }
 
   {
@@ -860,8 +895,14 @@ LoadedScenario LoadScenario(const std::string& path) {
     }
     sc.sim.stop_when_controllers_done =
         sm.Bool("stop_at_route_end", sc.sim.stop_when_controllers_done);
-    sc.log_period_s = sm.Double("log_period_s", kPeriodRange,
-                                sc.control_period_s);
+    const std::optional<Value> lp = sm.Optional("log_period_s");
+    sc.log_period_s = lp ? lp->AsDouble(kPeriodRange) : sc.control_period_s;
+    const double rows = ToSeconds(sc.sim.duration_ns) / sc.log_period_s;
+    if (rows > 2e7) {
+      (lp ? *lp : sm.value())
+          .Fail("duration_s / log_period_s = " + Fmt(rows) +
+                " trace rows; expected at most 2e7 (log less often)");
+    }
     if (auto iv = sm.Optional("integrator")) ReadIntegrator(*iv, &sc.sim.integrator);
   }
 

@@ -90,8 +90,7 @@ MassProperties FourWheelVehicle::Mass(double mp) const {
   m.yaw_inertia_kg_m2 = p_.yaw_inertia_kg_m2 + m0 * dx0 * dx0 + mp * dxp * dxp;
   const double dz0 = p_.cg_height_m - m.height_m;
   const double dzp = p_.payload_cg_z_m - m.height_m;
-  m.roll_inertia_kg_m2 = p_.roll_inertia_kg_m2 + m0 * dz0 * dz0 +
-                         mp * dzp * dzp + m.mass_kg * m.height_m * m.height_m;
+  m.roll_inertia_kg_m2 = p_.roll_inertia_kg_m2 + m0 * dz0 * dz0 + mp * dzp * dzp;
   return m;
 }
 
@@ -122,8 +121,13 @@ FourWheelVehicle::Wheels FourWheelVehicle::ComputeWheels(const double* x) const 
   double dl = d, dr = d;
   if (p_.ackermann && std::fabs(d) > 1e-12) {
     const double t = std::tan(d);
-    dl = std::atan(L * t / (L - 0.5 * tf * t));
-    dr = std::atan(L * t / (L + 0.5 * tf * t));
+    // atan2 keeps the inner wheel's angle right beyond 90 degrees.
+    dl = std::atan2(L * t, L - 0.5 * tf * t);
+    dr = std::atan2(L * t, L + 0.5 * tf * t);
+    if (t < 0.0) {
+      dl = -std::atan2(-L * t, L - 0.5 * tf * t);
+      dr = -std::atan2(-L * t, L + 0.5 * tf * t);
+    }
   }
   w.delta = {dl, dr, 0.0, 0.0};
   w.x = {a, a, -b, -b};
@@ -137,14 +141,16 @@ FourWheelVehicle::Wheels FourWheelVehicle::ComputeWheels(const double* x) const 
   const double n = M * kGravity;
   const double nf = n * b / L, nr = n * a / L;
   const double dlong = H * fd / L;
-  const double dlat = (p_.roll_stiffness_nm_per_rad * phi +
-                       p_.roll_damping_nms_per_rad * phid) /
-                      (0.5 * (tf + tr));
+  // The roll moment the suspension reacts, shared between the axles in
+  // proportion to their static loads; each axle's share is balanced by a
+  // load difference across its own track: dF_axle = share M_roll / T_axle
+  // (more load on the right when the body rolls right).
+  const double m_roll = p_.roll_stiffness_nm_per_rad * phi +
+                        p_.roll_damping_nms_per_rad * phid;
   const double share_f = b / L, share_r = a / L;
-  w.fz = {0.5 * nf - 0.5 * dlong - 0.5 * dlat * share_f,
-          0.5 * nf - 0.5 * dlong + 0.5 * dlat * share_f,
-          0.5 * nr + 0.5 * dlong - 0.5 * dlat * share_r,
-          0.5 * nr + 0.5 * dlong + 0.5 * dlat * share_r};
+  const double df_f = share_f * m_roll / tf, df_r = share_r * m_roll / tr;
+  w.fz = {0.5 * nf - 0.5 * dlong - df_f, 0.5 * nf - 0.5 * dlong + df_f,
+          0.5 * nr + 0.5 * dlong - df_r, 0.5 * nr + 0.5 * dlong + df_r};
   for (double& f : w.fz) f = std::max(f, 0.0);
 
   // Open differential: equal force, limited by the wheel with less grip.
@@ -192,8 +198,13 @@ void FourWheelVehicle::Derivatives(double /*t_s*/, const double* x,
   const double bw = BlendWeight(std::fabs(u), p_.blend_low_mps, p_.blend_high_mps);
   const double tk = p_.kinematic_relaxation_s;
 
-  xd[kX] = u * std::cos(yaw) - v * std::sin(yaw);
-  xd[kY] = u * std::sin(yaw) + v * std::cos(yaw);
+  // The CG moves in the body as fodder leaves: b' = m_p' (x_p - x_cg) / M
+  // along the heading, so that the body (its axles) stays where it is.
+  const double q = std::max(u_.dispense_rate_kgps, 0.0);
+  const double mp_rate = -q * std::min(1.0, std::max(x[kPayload], 0.0) / 0.01);
+  const double b_rate = mp_rate * (p_.payload_cg_x_m - mp.b_m) / M;
+  xd[kX] = u * std::cos(yaw) - v * std::sin(yaw) + b_rate * std::cos(yaw);
+  xd[kY] = u * std::sin(yaw) + v * std::cos(yaw) + b_rate * std::sin(yaw);
   xd[kYaw] = r;
   xd[kU] = bw * u_dyn + (1.0 - bw) * u_kin;
   xd[kV] = bw * v_dyn + (1.0 - bw) * (v_kin - v) / tk;
@@ -201,8 +212,7 @@ void FourWheelVehicle::Derivatives(double /*t_s*/, const double* x,
   xd[kRoll] = phid;
   xd[kRollRate] = phidd;
   xd[kSteer] = SteerRate(p_.steering, u_.steer_cmd_rad, x[kSteer]);
-  const double q = std::max(u_.dispense_rate_kgps, 0.0);
-  xd[kPayload] = -q * std::min(1.0, std::max(x[kPayload], 0.0) / 0.01);
+  xd[kPayload] = mp_rate;
   for (int i = 0; i < 4; ++i) {
     const TyreParams& tp = i < 2 ? p_.front_tyre : p_.rear_tyre;
     xd[kWheelFL + i] = w.u_w[i] / EffectiveRollingRadius(tp, w.fz[i]);

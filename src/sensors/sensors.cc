@@ -77,8 +77,8 @@ void ImuSensor::Poll(TimeNs t, const PlantOutputs& y, ImuMeasurement* out) {
 }
 
 // ---- wheel encoders --------------------------------------------------------
-WheelEncoders::WheelEncoders(const WheelEncoderParams& p)
-    : p_(p), delay_(p.timing.latency_s, p.timing.period_s) {
+WheelEncoders::WheelEncoders(const WheelEncoderParams& p, std::uint64_t seed)
+    : p_(p), dropout_rng_(seed), delay_(p.timing.latency_s, p.timing.period_s) {
   CheckTiming(p.timing, "encoders");
   if (p.counts_per_revolution < 1)
     throw ArgumentError("encoders: counts_per_revolution must be >= 1");
@@ -99,7 +99,9 @@ void WheelEncoders::Poll(TimeNs t, const PlantOutputs& y, EncoderMeasurement* ou
   const double q = p_.steer_resolution_rad;
   m.steer_left_rad = q * std::round(y.steer_rad / q);
   m.steer_right_rad = m.steer_left_rad;
-  delay_.Push(t, m);
+  // A dropped sample is lost; the counts keep accumulating in the encoder,
+  // so the next delivered sample carries them.
+  if (!(dropout_rng_.Uniform() < p_.timing.dropout_probability)) delay_.Push(t, m);
   TimeNs stamp = 0;
   EncoderMeasurement due;
   if (delay_.PopDue(t - FromSeconds(p_.timing.latency_s), &stamp, &due)) {

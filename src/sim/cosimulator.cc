@@ -235,10 +235,11 @@ RunSummary CoSimulator::Run() {
   due.reserve(tasks_.size() + 1);
   // Room for 4096 command changes in flight through the dead times (a 1 s
   // dead time at 1 kHz control uses 2000); more ends the run with a message.
-  const TimeNs max_delay =
-      std::max(options_.steer_dead_time_ns, options_.drive_dead_time_ns);
   constexpr std::size_t kPendingCapacity = 4096;
-  PendingQueue pending(max_delay > 0 ? kPendingCapacity : 1);
+  // One FIFO per actuator group: each is in time order (a group's commands
+  // all take the same dead time); the next delivery is the earlier front.
+  PendingQueue pending_steer(options_.steer_dead_time_ns > 0 ? kPendingCapacity : 1);
+  PendingQueue pending_drive(options_.drive_dead_time_ns > 0 ? kPendingCapacity : 1);
   bool overflow = false;
   const TimeNs t_end = options_.duration_ns;
   TimeNs t_ns = 0;
@@ -257,16 +258,16 @@ RunSummary CoSimulator::Run() {
     if (SteerDiffers(controlled_, before)) {
       if (options_.steer_dead_time_ns == 0) {
         CopySteer(controlled_, &next);
-      } else if (!pending.push({t_ns + options_.steer_dead_time_ns, 0,
-                                controlled_})) {
+      } else if (!pending_steer.push({t_ns + options_.steer_dead_time_ns, 0,
+                                      controlled_})) {
         overflow = true;
       }
     }
     if (DriveDiffers(controlled_, before)) {
       if (options_.drive_dead_time_ns == 0) {
         CopyDrive(controlled_, &next);
-      } else if (!pending.push({t_ns + options_.drive_dead_time_ns, 1,
-                                controlled_})) {
+      } else if (!pending_drive.push({t_ns + options_.drive_dead_time_ns, 1,
+                                      controlled_})) {
         overflow = true;
       }
     }
@@ -279,7 +280,8 @@ RunSummary CoSimulator::Run() {
   while (true) {
     const TimeNs next_task = scheduler_.NextTime();
     TimeNs next = std::min(next_task, t_end);
-    if (!pending.empty()) next = std::min(next, pending.front().time_ns);
+    if (!pending_steer.empty()) next = std::min(next, pending_steer.front().time_ns);
+    if (!pending_drive.empty()) next = std::min(next, pending_drive.front().time_ns);
     if (ToSeconds(next) > integrator.time()) {
       const AdvanceStatus st = integrator.AdvanceTo(ToSeconds(next));
       if (st == AdvanceStatus::kFailure) {
@@ -328,14 +330,14 @@ RunSummary CoSimulator::Run() {
 
     // Commands whose dead time has elapsed reach the plant first.
     bool delivered = false;
-    while (!pending.empty() && pending.front().time_ns <= t_ns) {
-      const Pending& p = pending.front();
-      if (p.group == 0) {
-        CopySteer(p.values, &applied_);
-      } else {
-        CopyDrive(p.values, &applied_);
-      }
-      pending.pop();
+    while (!pending_steer.empty() && pending_steer.front().time_ns <= t_ns) {
+      CopySteer(pending_steer.front().values, &applied_);
+      pending_steer.pop();
+      delivered = true;
+    }
+    while (!pending_drive.empty() && pending_drive.front().time_ns <= t_ns) {
+      CopyDrive(pending_drive.front().values, &applied_);
+      pending_drive.pop();
       delivered = true;
     }
     if (delivered) {

@@ -266,7 +266,7 @@ ScenarioResult RunScenario(const Scenario& sc,
                   PeriodNs(ss.imu.timing.period_s, "imu period_s"));
   }
   if (ss.has_encoders) {
-    enc = std::make_unique<WheelEncoders>(ss.encoders);
+    enc = std::make_unique<WheelEncoders>(ss.encoders, DeriveSeed(sc.seed, 6));
     sim.AddSensor("encoders",
                   std::make_unique<PollTask<WheelEncoders, EncoderMeasurement>>(
                       enc.get(), &Monitored::encoders),

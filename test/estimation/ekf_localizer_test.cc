@@ -42,22 +42,23 @@ Eigen::Matrix<double, M, 3> NumericJacobian(
 const State kS(1.3, -0.7, 0.9);
 
 TEST(EkfLocalizerTest, MotionJacobiansMatchNumeric) {
+  for (double d : {0.0, 0.56})
   for (double w : {0.0, 1e-7, 0.3, -1.2}) {
     Eigen::Matrix3d F;
     Eigen::Matrix<double, 3, 2> G;
-    EkfLocalizer::Motion(kS, 0.8, w, 0.1, &F, &G);
-    auto f = [w](const State& s) -> Eigen::Vector3d {
-      return EkfLocalizer::Motion(s, 0.8, w, 0.1, nullptr, nullptr);
+    EkfLocalizer::Motion(kS, 0.8, w, 0.1, &F, &G, d);
+    auto f = [w, d](const State& s) -> Eigen::Vector3d {
+      return EkfLocalizer::Motion(s, 0.8, w, 0.1, nullptr, nullptr, d);
     };
     EXPECT_LT((F - NumericJacobian<3>(f, kS, 2)).cwiseAbs().maxCoeff(), 1e-8)
         << "w = " << w;
     // Input Jacobian: differences in u and w.
     const double h = 1e-6;
-    const State du = (EkfLocalizer::Motion(kS, 0.8 + h, w, 0.1, nullptr, nullptr) -
-                      EkfLocalizer::Motion(kS, 0.8 - h, w, 0.1, nullptr, nullptr)) /
+    const State du = (EkfLocalizer::Motion(kS, 0.8 + h, w, 0.1, nullptr, nullptr, d) -
+                      EkfLocalizer::Motion(kS, 0.8 - h, w, 0.1, nullptr, nullptr, d)) /
                      (2 * h);
-    const State dw = (EkfLocalizer::Motion(kS, 0.8, w + h, 0.1, nullptr, nullptr) -
-                      EkfLocalizer::Motion(kS, 0.8, w - h, 0.1, nullptr, nullptr)) /
+    const State dw = (EkfLocalizer::Motion(kS, 0.8, w + h, 0.1, nullptr, nullptr, d) -
+                      EkfLocalizer::Motion(kS, 0.8, w - h, 0.1, nullptr, nullptr, d)) /
                      (2 * h);
     EXPECT_LT((G.col(0) - du).cwiseAbs().maxCoeff(), 1e-8) << w;
     EXPECT_LT((G.col(1) - dw).cwiseAbs().maxCoeff(), 1e-8) << w;
@@ -128,6 +129,19 @@ TEST(EkfLocalizerTest, MeasurementJacobiansMatchNumeric) {
                 .cwiseAbs()
                 .maxCoeff(),
             1e-8);
+}
+
+// A point d ahead of the no-slip point: after a quarter turn on a circle
+// of radius R (u = R w), the no-slip point is at (R, R) from a start at the
+// origin heading +x (centre (0, R)), and the point ahead at (R - d, R + ...)
+// i.e. rear + d (cos 90, sin 90) = (R, R + d); from a start at (d, 0).
+TEST(EkfLocalizerTest, PointAheadFollowsRigidBodyMotion) {
+  const double R = 2.0, d = 0.5, w = 0.4, T = (kPi / 2) / w;
+  const State s0(d, 0.0, 0.0);
+  const State s1 = EkfLocalizer::Motion(s0, R * w, w, T, nullptr, nullptr, d);
+  EXPECT_NEAR(s1(0), R, 1e-12);
+  EXPECT_NEAR(s1(1), R + d, 1e-12);
+  EXPECT_NEAR(s1(2), kPi / 2, 1e-12);
 }
 
 // Chi-square quantile by the Wilson-Hilferty approximation (accurate to a

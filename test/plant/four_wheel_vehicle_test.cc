@@ -113,8 +113,13 @@ TEST(FourWheelVehicleTest, SteadyStateRollMatchesTheRollEquation) {
   const double centripetal = m.mass_kg * x[V::kU] * x[V::kR];
   EXPECT_NEAR(phi, m.height_m * centripetal / denom, 0.01 * phi);
   EXPECT_NEAR(x[V::kRollRate], 0.0, 1e-9);
-  // The right (outer) wheels carry more load.
+  // The right (outer) wheels carry more load, and the loads' moment about
+  // the centre line balances the roll moment the suspension reacts.
   EXPECT_GT(w.fz[kRearRight], w.fz[kRearLeft]);
+  const double moment =
+      (w.fz[kFrontRight] - w.fz[kFrontLeft]) * p.front_track_m / 2 +
+      (w.fz[kRearRight] - w.fz[kRearLeft]) * p.rear_track_m / 2;
+  EXPECT_NEAR(moment, p.roll_stiffness_nm_per_rad * phi, 1e-6 * moment);
   EXPECT_NEAR(Sum(w.fz), m.mass_kg * kGravity, 1e-6 * m.mass_kg);
 }
 
@@ -211,6 +216,49 @@ TEST(FourWheelVehicleTest, MirrorSymmetry) {
   }
   // Left and right wheels swap.
   EXPECT_NEAR(xs[0][V::kWheelRL], xs[1][V::kWheelRR], 1e-6 * xs[0][V::kWheelRL]);
+}
+
+// Parked while dispensing: the CG moves in the body as the tank empties,
+// but the body itself (its rear axle) does not move.
+TEST(FourWheelVehicleTest, DispensingWhileParkedLeavesTheAxlesInPlace) {
+  FourWheelParams p = Feeder();
+  p.payload_initial_kg = 600.0;
+  p.initial_pose = Pose2{2.0, 1.0, 0.7};
+  V car(p);
+  Controlled u;
+  u.dispense_rate_kgps = 5.0;
+  car.SetInputs(u);
+  const auto x = Simulate(car, 100.0);  // 500 kg out
+  ASSERT_FALSE(x.empty());
+  auto rear_axle = [&](const std::vector<double>& s) {
+    const double b = car.Mass(s[V::kPayload]).b_m;
+    return Vec2(s[V::kX] - b * std::cos(s[V::kYaw]),
+                s[V::kY] - b * std::sin(s[V::kYaw]));
+  };
+  std::vector<double> x0(V::kNumStates);
+  car.InitialState(x0.data());
+  EXPECT_NEAR(x[V::kPayload], 100.0, 1e-6);
+  EXPECT_LT((rear_axle(x) - rear_axle(x0)).norm(), 1e-7);
+  EXPECT_GT(std::hypot(x[V::kX] - x0[V::kX], x[V::kY] - x0[V::kY]), 0.01);
+}
+
+// Ackermann angles keep their sign past the singular steer angle
+// atan(2 L / T_f), and mirror exactly.
+TEST(FourWheelVehicleTest, AckermannBeyondNinetyDegreesInnerWheel) {
+  FourWheelParams p = Feeder();
+  p.ackermann = true;
+  p.steering.max_angle_rad = 1.5;
+  for (double d : {1.3, -1.3}) {
+    p.initial_steer_rad = d;
+    V car(p);
+    std::vector<double> x(V::kNumStates);
+    car.InitialState(x.data());
+    const V::Wheels w = car.ComputeWheels(x.data());
+    EXPECT_GT(w.delta[kFrontLeft] * d, 0.0);
+    EXPECT_GT(w.delta[kFrontRight] * d, 0.0);
+    EXPECT_NEAR(1 / std::tan(w.delta[kFrontRight]) - 1 / std::tan(w.delta[kFrontLeft]),
+                p.front_track_m / p.wheelbase_m, 1e-9);
+  }
 }
 
 TEST(FourWheelVehicleTest, RejectsARollSpringWeakerThanGravity) {

@@ -301,6 +301,30 @@ TEST(CoSimulatorTest, ActuatorDeadTimesDelayCommandsExactly) {
   EXPECT_NEAR(obs->ys[2], 2.0 * (2.0 - 1.4), 1e-9);
 }
 
+// Deliveries of the two groups interleave in time order: a steer change at
+// 0 s through a 0.2 s dead time and a speed change at 0.1 s through a
+// 0.05 s one reach the plant at 0.2 s and 0.15 s.
+class SteerThenSpeed final : public ControllerTask {
+ public:
+  void Step(TimeNs t, const Monitored&, Controlled* c) override {
+    c->steer_cmd_rad = 1.0;
+    c->speed_cmd_mps = t >= 100 * kMs ? 1.0 : 0.0;
+  }
+};
+
+TEST(CoSimulatorTest, DeadTimeDeliveriesInterleaveInTimeOrder) {
+  CoSimOptions o = Options(1.0);
+  o.steer_dead_time_ns = 200 * kMs;
+  o.drive_dead_time_ns = 50 * kMs;
+  CoSimulator sim(std::make_unique<SteerIntegrator>(), o);
+  sim.AddController("c", std::make_unique<SteerThenSpeed>(), 100 * kMs);
+  auto* obs = static_cast<RecordingObserver*>(sim.AddObserver(
+      "obs", std::make_unique<RecordingObserver>(nullptr), 1000 * kMs));
+  ASSERT_TRUE(sim.Run().ok());
+  EXPECT_NEAR(obs->xs.back(), 1.0 - 0.2, 1e-9);   // steer from 0.2 s
+  EXPECT_NEAR(obs->ys.back(), 1.0 - 0.15, 1e-9);  // speed from 0.15 s
+}
+
 // Recorded commands replayed at their own instants (a time list), held in
 // between: x' = steer integrates a staircase exactly.
 class Replay final : public ControllerTask {

@@ -13,9 +13,10 @@
 ///  2. Corrections from what arrived since the last step: vision landmarks
 ///     with known ids (range, bearing) and the side wall (distance, angle);
 ///     tag edges of known tags, each placing the tag at the zone's front
-///     (entering) or rear (leaving) edge on the reader's axis, moved back by
-///     the distance driven since the edge (u (t - t_edge)), with the zone's
-///     half width as the lateral uncertainty; GNSS fixes.
+///     (entering while driving forward) or rear (leaving) edge on the
+///     reader's axis, moved back by the distance driven since the edge
+///     (u (t - t_edge)), with half_width / sqrt(3) (a uniform spread across
+///     the zone) as the lateral uncertainty; GNSS fixes.
 ///  3. The tracker's step with the estimate as its pose.
 
 #include <cstdint>

@@ -10,6 +10,10 @@
 ///   y' = y + u T sin(yaw + th/2) S(th/2)
 ///   yaw' = yaw + th,             S(a) = sin(a) / a (S(0) = 1),
 /// identical to x' = x - (u/w)(sin(yaw) - sin(yaw + w T)), ... for w != 0.
+/// That is the motion of a point without lateral slip (the rear-axle centre
+/// of a front-steered vehicle, u its speed). When the estimated point lies
+/// d ahead of it (the CG, d = b), its displacement adds
+///   d (cos(yaw + th) - cos(yaw), sin(yaw + th) - sin(yaw)).
 /// Covariance: P' = F P F^T + G Q G^T + Q_add T, with F = ds'/ds and
 /// G = ds'/d(u, w) analytic, Q = diag(sigma_u^2, sigma_w^2).
 /// Corrections (event based, each with an analytic Jacobian H and a
@@ -40,6 +44,9 @@ struct EkfOptions {
   /// Gate on the squared Mahalanobis distance of a (two-dimensional)
   /// innovation: the chi-square 99.9 % point for 2 degrees of freedom.
   double gate_2d = 13.82;
+  /// d: how far the estimated point lies ahead of the no-slip point whose
+  /// speed the odometry measures (0 for the rear-axle centre; b for the CG).
+  double reference_ahead_m = 0.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -91,7 +98,8 @@ class EkfLocalizer {
   // Models and their Jacobians, public for tests and reuse.
   /// s' = f(s, u, w, T); F = df/ds, G = df/d(u, w) if non-null.
   static State Motion(const State& s, double u, double w, double dt,
-                      Eigen::Matrix3d* F, Eigen::Matrix<double, 3, 2>* G);
+                      Eigen::Matrix3d* F, Eigen::Matrix<double, 3, 2>* G,
+                      double ahead_m = 0.0);
   /// Landmark range-bearing model and its Jacobian.
   static Eigen::Vector2d LandmarkModel(const State& s, const Vec2& l,
                                        const Vec2& c,

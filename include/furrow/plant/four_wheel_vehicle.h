@@ -17,10 +17,13 @@
 ///   M = m_0 + m_p,  x_cg = (m_0 x_0 + m_p x_p) / M,  b = x_cg,  a = L - b,
 ///   H = (m_0 h_0 + m_p z_p) / M,
 ///   I_z = I_z0 + m_0 (x_0 - x_cg)^2 + m_p (x_p - x_cg)^2,
-///   I_roll = I_x0 + m_0 (h_0 - H)^2 + m_p (z_p - H)^2 + M H^2
-/// (roll about the ground-level roll axis). Payload: m_p' = -q min(1, m_p/eps)
-/// with q = dispense_rate_kgps >= 0 and eps = 0.01 kg (the tank cannot go
-/// below empty).
+///   I_roll = I_x0 + m_0 (h_0 - H)^2 + m_p (z_p - H)^2
+/// (about the CG: with the lateral equation written for the CG's
+/// acceleration below, this is the inertia the roll equation takes).
+/// Payload: m_p' = -q min(1, m_p/eps) with q = dispense_rate_kgps >= 0 and
+/// eps = 0.01 kg (the tank cannot go below empty). As fodder leaves, the CG
+/// moves in the body by b' = m_p' (x_p - x_cg) / M; the position rates carry
+/// that term along the heading, so the axles do not move while parked.
 /// Roll (thesis eq. dd_roll_calc, with + roll = right side down, ISO 8855):
 ///   I_roll phi'' = H sum(F_y) - (K_r - M g H) phi - C_r phi'
 /// Motion (thesis eqs. d_u_calc, d_v_calc, dd_yaw_calc, in body axes):
@@ -28,16 +31,19 @@
 ///   I_z r' = sum(x_i F_y,i - y_i F_x,i)
 /// Wheel loads: static axle loads M g b / L (front) and M g a / L (rear)
 /// shared left/right; longitudinal transfer H F_d / L from front to rear
-/// under the drive force F_d; lateral transfer (K_r phi + C_r phi') / T to
-/// the right side (the roll moment the suspension reacts), shared between
-/// the axles in proportion to their static loads. The loads sum to M g.
+/// under the drive force F_d; the roll moment the suspension reacts,
+/// M_roll = K_r phi + C_r phi', shared between the axles in proportion to
+/// their static loads and balanced on each by a load difference across its
+/// track, dF = share M_roll / T_axle, to the right side. The loads sum to
+/// M g, and their moment about the centre line equals M_roll.
 /// Tyres: per wheel, wheel_contact.h slip and the linear or Fiala law, with
 /// the friction ellipse on the driven wheels. The open differential gives
 /// both rear wheels the same drive force F_d / 2, limited by the wheel with
 /// less grip: |F| <= min(mu_RL N_RL, mu_RR N_RR).
 /// Steering: equal angles d on both front wheels, or Ackermann:
 ///   tan d_L = L tan d / (L - (T_f/2) tan d),
-///   tan d_R = L tan d / (L + (T_f/2) tan d).
+///   tan d_R = L tan d / (L + (T_f/2) tan d)
+/// (with atan2, so the inner wheel stays right past 90 degrees).
 /// Wheels turn at u_w / R_e(Fz_i) (tyre.h), so a heavier load, a smaller
 /// radius and more revolutions per metre.
 /// Low-speed blend as in DynamicBicycle (kinematic v, r at the CG).

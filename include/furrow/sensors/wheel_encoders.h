@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "furrow/core/contract.h"
+#include "furrow/core/random.h"
 #include "furrow/plant/plant.h"
 #include "furrow/sensors/sensor_common.h"
 
@@ -22,13 +23,14 @@ struct WheelEncoderParams {
 
 class WheelEncoders {
  public:
-  explicit WheelEncoders(const WheelEncoderParams& p);
+  explicit WheelEncoders(const WheelEncoderParams& p, std::uint64_t seed = 1);
   void Poll(TimeNs t, const PlantOutputs& truth, EncoderMeasurement* out);
   /// The count for a rotation angle (exposed for tests).
   static std::int64_t Count(double angle_rad, int counts_per_rev);
 
  private:
   WheelEncoderParams p_;
+  Random dropout_rng_;
   DelayLine<EncoderMeasurement> delay_;
 };
 
