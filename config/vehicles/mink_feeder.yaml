@@ -27,7 +27,7 @@ tyres:
   rear:  {cornering_stiffness_n_per_rad: 10400, vertical_stiffness_n_per_m: 120000}
 roll:
   stiffness_nm_per_rad: 76800  # K_r = 2 axles * k_z T^2 / 2 = 120000 * 0.80^2 (no suspension)
-  damping_nms_per_rad: 1300    # roll damping ratio ~0.10 at full load (estimate)
+  damping_nms_per_rad: 1300    # roll damping ratio ~0.22 full, ~0.37 empty, roll inertia about the CG (estimate)
 payload:
   max_mass_kg: 600        # thesis: tank up to 600 kg in the study
   cg_x_m: 0.50            # fodder CG 0.50 m ahead of the rear axle (tank centre)
