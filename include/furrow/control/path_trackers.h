@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// Path trackers on a continuous route, each with a look-ahead distance l_d
+/// (optionally speed dependent: l_d = max(l_0, t_la |u|)). All return a
+/// road-wheel steer command clamped to +-steer_max; + steers left.
+///
+/// - Method 1, heading error on one waypoint: see heading_error_tracker.h.
+/// - Method 2, lateral error on two waypoints: the look-ahead point
+///   q = p + l_d (cos yaw, sin yaw) has lateral error e_q against the path
+///   through the current element's two waypoints (+ when left of it);
+///     delta = -K_lat e_q.
+/// - Method 3, line-segment following on two waypoints: the target is the
+///   path point l_d beyond the vehicle's projection onto the element;
+///     delta = K_head wrap(atan2(target - p) - yaw).
+/// - Pure pursuit (Coulter): the same target t, at angle alpha from the
+///   heading and distance D from the rear axle;
+///     delta = atan(2 L sin(alpha) / D).
+/// - Stanley (Hoffmann et al.): from the front axle p_f = p + L (cos, sin)
+///   with lateral error e_f and heading error th_e = path heading - yaw;
+///     delta = th_e - atan(k e_f / (k_s + |u|)).
+/// The pose is the rear-axle (reference) point for pure pursuit, method 2
+/// and 3; Stanley needs the wheelbase to find the front axle.
+
+#include <string>
+
+#include "furrow/control/route.h"
+#include "furrow/core/geometry.h"
+
+namespace furrow {
+
+/// The trackers.
+enum class TrackerMethod {
+  kLateralError,  ///< Method 2.
+  kLineSegment,   ///< Method 3.
+  kPurePursuit,
+  kStanley,
+};
+
+/// "lateral_error", "line_segment", "pure_pursuit", "stanley".
+const char* TrackerMethodName(TrackerMethod m);
+
+/// Gains and geometry of the trackers (each uses the fields it names).
+struct TrackerParams {
+  double lookahead_m = 0.5;          ///< l_0, > 0.
+  double lookahead_time_s = 0.0;     ///< t_la, >= 0 (0: fixed l_d).
+  double lateral_gain_radpm = 1.0;   ///< K_lat (method 2), > 0.
+  double heading_gain = 1.5;         ///< K_head (method 3), > 0.
+  double stanley_gain = 1.0;         ///< k (Stanley), > 0.
+  double stanley_softening_mps = 0.5;  ///< k_s (Stanley), > 0.
+  double wheelbase_m = 1.0;          ///< L (pure pursuit, Stanley), > 0.
+  double steer_max_rad = 0.5;        ///< Command limit, in (0, pi/2).
+
+  bool IsValid(std::string* error) const;
+  /// l_d at speed u.
+  double Lookahead(double speed_mps) const;
+};
+
+/// A tracker following a route; keeps its progress along it.
+class PathTracker {
+ public:
+  /// Throws ArgumentError for invalid params. The route is kept by
+  /// reference and must outlive the tracker.
+  PathTracker(TrackerMethod method, const TrackerParams& params,
+              const Route& route);
+
+  /// Steer command for the pose and speed.
+  double Steer(const Pose2& pose, double speed_mps);
+  /// Last projection of the reference point onto the route.
+  const RouteProjection& projection() const { return last_; }
+  TrackerMethod method() const { return method_; }
+
+ private:
+  TrackerMethod method_;
+  TrackerParams p_;
+  RouteFollower follower_;
+  RouteFollower front_follower_;
+  RouteProjection last_;
+};
+
+}  // namespace furrow
