@@ -111,7 +111,9 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
                  ? "heading_error"
                  : loaded.scenario.controller == ControllerKind::kPlayback
                        ? "playback"
-                       : "ekf_heading_error")
+                       : loaded.scenario.controller == ControllerKind::kPathTracker
+                             ? "path_tracker"
+                             : "ekf_heading_error")
     << ",\n";
   j << "  \"sim_time_s\": " << Num(ToSeconds(s.end_time_ns)) << ",\n";
   j << "  \"wall_time_s\": " << Num(s.wall_time_s) << ",\n";
@@ -126,6 +128,17 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   j << "  \"xte_mean_m\": " << Num(r.has_route ? r.xte.mean_m() : nan) << ",\n";
   j << "  \"xte_rms_m\": " << Num(r.has_route ? r.xte.rms_m() : nan) << ",\n";
   j << "  \"xte_max_m\": " << Num(r.has_route ? r.xte.max_abs_m : nan) << ",\n";
+  if (r.has_route) {
+    j << "  \"xte_per_segment\": [";
+    for (std::size_t i = 0; i < r.xte_per_element.size(); ++i) {
+      const XteStats& x = r.xte_per_element[i];
+      j << (i == 0 ? "\n" : ",\n") << "    {\"segment\": " << i
+        << ", \"samples\": " << x.samples << ", \"xte_mean_m\": "
+        << Num(x.samples > 0 ? x.mean_m() : nan) << ", \"xte_max_m\": "
+        << Num(x.samples > 0 ? x.max_abs_m : nan) << "}";
+    }
+    j << "\n  ],\n";
+  }
   if (!r.trace.empty()) {
     const TraceRow& last = r.trace.back();
     j << "  \"final_pose\": {\"x_m\": " << Num(last.x_m) << ", \"y_m\": "

@@ -632,6 +632,71 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
   }
 }
 
+std::optional<TrackerMethod> ParseMethod(const Value& v) {
+  const std::string m = v.AsEnum(
+      {"lateral_error", "line_segment", "pure_pursuit", "stanley"});
+  if (m == "lateral_error") return TrackerMethod::kLateralError;
+  if (m == "line_segment") return TrackerMethod::kLineSegment;
+  if (m == "pure_pursuit") return TrackerMethod::kPurePursuit;
+  return TrackerMethod::kStanley;
+}
+
+// A route of elements, each starting where (and heading the way) the
+// previous one stops: {line_m: L} or {arc: {radius_m, sweep_deg, turn}},
+// each with an optional tracker method.
+void ReadRouteElements(const Value& start_v, double heading, const Value& list,
+                       Scenario* sc, bool* any_method) {
+  Vec2 p = ReadVec2(start_v);
+  double h = heading;
+  sc->route_elements.clear();
+  sc->element_methods.clear();
+  std::vector<std::optional<TrackerMethod>> methods;
+  for (const Value& ev : list.AsSequence(1)) {
+    MapReader em(ev, {"line_m", "arc", "tracker"});
+    std::optional<Value> line = em.Optional("line_m");
+    std::optional<Value> arc = em.Optional("arc");
+    if (line.has_value() == arc.has_value()) {
+      ev.Fail("an element is either {line_m: length} or {arc: {...}}");
+    }
+    if (line) {
+      const double len = line->AsDouble(Range::Positive());
+      const Vec2 q = p + len * Vec2(std::cos(h), std::sin(h));
+      sc->route_elements.push_back(RouteElement::Line(p, q));
+      p = q;
+    } else {
+      MapReader am(*arc, {"radius_m", "sweep_deg", "turn"});
+      const double r = am.Double("radius_m", Range::Positive());
+      const double sweep = DegToRad(am.Double("sweep_deg", Range::OpenClosed(0.0, 360.0)));
+      const bool left = am.Required("turn").AsEnum({"left", "right"}) == "left";
+      const Vec2 n = left ? Vec2(-std::sin(h), std::cos(h)) : Vec2(std::sin(h), -std::cos(h));
+      const RouteElement e = RouteElement::Arc(p, p + r * n, sweep, left);
+      sc->route_elements.push_back(e);
+      p = e.stop;
+      h = WrapToPi(h + (left ? sweep : -sweep));
+    }
+    if (auto t = em.Optional("tracker")) {
+      methods.push_back(ParseMethod(*t));
+      *any_method = true;
+    } else {
+      methods.push_back(std::nullopt);
+    }
+  }
+  for (const auto& m : methods) {
+    sc->element_methods.push_back(m.value_or(sc->tracker_method));
+  }
+  // Waypoints for method 1 and the LCM monitor: element ends, arcs every
+  // 10 degrees.
+  sc->waypoints.clear();
+  sc->waypoints.push_back(sc->route_elements.front().start);
+  for (const RouteElement& e : sc->route_elements) {
+    if (e.kind == RouteElement::Kind::kArc) {
+      const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
+      for (int k = 1; k < n; ++k) sc->waypoints.push_back(e.PointAt(e.length_m() * k / n));
+    }
+    sc->waypoints.push_back(e.stop);
+  }
+}
+
 // The EKF controller's configuration: its map is the world, its sensor
 // geometry and noise those fitted (a well-calibrated robot).
 void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
@@ -699,7 +764,8 @@ LoadedScenario LoadScenario(const std::string& path) {
   out.scenario_path = path;
   const Value root = io::LoadYamlFile(path);
   MapReader m(root, {"name", "description", "vehicle", "initial_pose",
-                     "initial_speed_mps", "payload", "terrain", "world",
+                     "initial_speed_mps", "payload", "cg_shift_back_m",
+                     "terrain", "world",
                      "pose_sensor", "sensors", "controller", "route",
                      "simulation", "validation", "lcm"});
   Scenario& sc = out.scenario;
@@ -753,6 +819,20 @@ LoadedScenario LoadScenario(const std::string& path) {
         "initial_mass_kg", Range::Closed(0.0, vs.four_wheel.payload_max_kg));
   }
 
+  if (auto cg = m.Optional("cg_shift_back_m")) {
+    if (vs.model != VehicleModel::kDynamicBicycle) {
+      cg->Fail("a CG shift needs a vehicle of model dynamic_bicycle, not " +
+               std::string(VehicleModelName(vs.model)));
+    }
+    vs.dynamic.cg_shift_back_m = cg->AsDouble(Range::Any());
+    const double a = vs.dynamic.a_m();
+    if (!(a > 0.0 && a < vs.dynamic.wheelbase_m)) {
+      cg->Fail("value " + Fmt(vs.dynamic.cg_shift_back_m) +
+               " puts the CG outside the axles (a = " + Fmt(a) +
+               " m); expected a in (0, " + Fmt(vs.dynamic.wheelbase_m) + ")");
+    }
+  }
+
   if (auto tv = m.Optional("terrain")) {
     if (vs.model == VehicleModel::kKinematicBicycle) {
       tv->Fail("terrain friction needs a model with tyre forces; the "
@@ -796,10 +876,47 @@ LoadedScenario LoadScenario(const std::string& path) {
     const Value cv = m.Required("controller");
     MapReader cm(cv, {"type", "period_s", "lookahead_m", "heading_gain",
                       "cruise_speed_mps", "goal_tolerance_m", "commands",
-                      "localization"});
+                      "localization", "method", "lookahead_time_s",
+                      "lateral_gain_radpm", "stanley_gain",
+                      "stanley_softening_mps", "max_accel_mps2"});
     const std::string type = cm.Required("type").AsEnum(
-        {"heading_error", "ekf_heading_error", "playback"});
-    if (type == "heading_error" || type == "ekf_heading_error") {
+        {"heading_error", "ekf_heading_error", "path_tracker", "playback"});
+    if (type == "path_tracker") {
+      sc.controller = ControllerKind::kPathTracker;
+      sc.control_period_s = cm.Double("period_s", kPeriodRange);
+      TrackerParams& tp = sc.tracker_params;
+      if (auto mv = cm.Optional("method")) sc.tracker_method = *ParseMethod(*mv);
+      tp.lookahead_m = cm.Double("lookahead_m", Range::Positive(), tp.lookahead_m);
+      tp.lookahead_time_s =
+          cm.Double("lookahead_time_s", Range::NonNegative(), tp.lookahead_time_s);
+      tp.lateral_gain_radpm =
+          cm.Double("lateral_gain_radpm", Range::Positive(), tp.lateral_gain_radpm);
+      tp.heading_gain = cm.Double("heading_gain", Range::Positive(), tp.heading_gain);
+      tp.stanley_gain = cm.Double("stanley_gain", Range::Positive(), tp.stanley_gain);
+      tp.stanley_softening_mps = cm.Double("stanley_softening_mps", Range::Positive(),
+                                           tp.stanley_softening_mps);
+      sc.tracker.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
+      sc.tracker.goal_tolerance_m =
+          cm.Double("goal_tolerance_m", Range::Positive(), sc.tracker.goal_tolerance_m);
+      sc.max_accel_mps2 = cm.Double("max_accel_mps2", Range::Positive(), sc.max_accel_mps2);
+      if (sc.tracker.cruise_speed_mps > vs.max_speed_mps()) {
+        cm.Required("cruise_speed_mps")
+            .Fail("value " + Fmt(sc.tracker.cruise_speed_mps) +
+                  " exceeds the vehicle's drive.max_speed_mps " +
+                  Fmt(vs.max_speed_mps()));
+      }
+      switch (vs.model) {
+        case VehicleModel::kKinematicBicycle: tp.wheelbase_m = vs.kinematic.wheelbase_m; break;
+        case VehicleModel::kDynamicBicycle: tp.wheelbase_m = vs.dynamic.wheelbase_m; break;
+        case VehicleModel::kFourWheel: tp.wheelbase_m = vs.four_wheel.wheelbase_m; break;
+        case VehicleModel::kDifferentialDrive:
+          tp.wheelbase_m = vs.differential.virtual_wheelbase_m;
+          break;
+      }
+      tp.steer_max_rad = vs.model == VehicleModel::kDifferentialDrive
+                             ? DegToRad(60.0)
+                             : vs.max_steer_rad();
+    } else if (type == "heading_error" || type == "ekf_heading_error") {
       sc.controller = type == "heading_error" ? ControllerKind::kHeadingError
                                               : ControllerKind::kEkfHeadingError;
       if (sc.controller == ControllerKind::kEkfHeadingError) {
@@ -876,8 +993,24 @@ LoadedScenario LoadScenario(const std::string& path) {
   }
 
   if (auto rv = m.Optional("route")) {
-    MapReader rm(*rv, {"waypoints"});
-    sc.waypoints = ReadPoints(rm.Required("waypoints"), 2, true);
+    MapReader rm(*rv, {"waypoints", "start", "heading_deg", "elements"});
+    std::optional<Value> wv = rm.Optional("waypoints");
+    std::optional<Value> ev = rm.Optional("elements");
+    if (wv.has_value() == ev.has_value()) {
+      rv->Fail("a route has either waypoints or start + elements");
+    }
+    if (wv) {
+      sc.waypoints = ReadPoints(*wv, 2, true);
+    } else {
+      bool any_method = false;
+      const Value start = rm.Required("start");
+      ReadRouteElements(start,
+                        DegToRad(rm.Double("heading_deg", Range::Closed(-360, 360), 0.0)),
+                        *ev, &sc, &any_method);
+      if (any_method && sc.controller != ControllerKind::kPathTracker) {
+        ev->Fail("per-element trackers apply to controller type path_tracker");
+      }
+    }
   } else if (sc.controller != ControllerKind::kPlayback) {
     root.Fail("missing required key 'route' (the heading_error controllers "
               "follow a route)");

@@ -18,9 +18,12 @@ double XteStats::rms_m() const {
                      : 0.0;
 }
 
-TrackingRecorder::TrackingRecorder(const Polyline* route,
+TrackingRecorder::TrackingRecorder(const Route* route,
                                    std::size_t expected_rows) {
-  if (route != nullptr) xte_.emplace(*route);
+  if (route != nullptr) {
+    xte_.emplace(*route);
+    per_element_.resize(route->elements().size());
+  }
   trace_.reserve(expected_rows);
 }
 
@@ -29,8 +32,11 @@ void TrackingRecorder::Observe(const Snapshot& s) {
   std::size_t seg = 0;
   double e = std::numeric_limits<double>::quiet_NaN();
   if (xte_) {
-    e = xte_->Update(Vec2(y.x_m, y.y_m), &seg);
+    const RouteProjection pr = xte_->Update(Vec2(y.x_m, y.y_m));
+    e = pr.lateral_m;
+    seg = pr.element;
     stats_.Add(e);
+    per_element_[seg].Add(e);
   }
   distance_m_ = y.distance_m;
   trace_.push_back(TraceRow{

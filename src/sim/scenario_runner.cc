@@ -63,6 +63,64 @@ class EkfTrackerTask final : public ControllerTask {
   EkfTrackerController ctl_;
 };
 
+// Route trackers, one per method in use, chosen by the element the vehicle
+// is on; the speed ramps to the cruise speed at max_accel and the task is
+// done within the goal tolerance of the route's end (or past it).
+class RouteTrackerTask final : public ControllerTask {
+ public:
+  RouteTrackerTask(const Scenario& sc, const Route& route)
+      : route_(route), methods_(sc.element_methods), cruise_(sc.tracker.cruise_speed_mps),
+        accel_(sc.max_accel_mps2), tol_(sc.tracker.goal_tolerance_m),
+        period_(sc.control_period_s), follower_(route) {
+    for (int m = 0; m < 4; ++m) {
+      trackers_.push_back(std::make_unique<PathTracker>(
+          static_cast<TrackerMethod>(m), sc.tracker_params, route));
+    }
+    default_ = sc.tracker_method;
+  }
+  void Step(TimeNs, const Monitored& m, Controlled* c) override {
+    if (done_ || !m.pose.valid) {
+      c->speed_cmd_mps = 0.0;
+      c->steer_cmd_rad = 0.0;
+      speed_ = 0.0;
+      return;
+    }
+    const Pose2 pose{m.pose.x_m, m.pose.y_m, m.pose.yaw_rad};
+    const RouteProjection pr = follower_.Update(Vec2(pose.x_m, pose.y_m));
+    const Vec2 end = route_.elements().back().stop;
+    if (pr.s_m >= route_.length_m() - 1e-9 ||
+        (pr.element + 1 == route_.elements().size() &&
+         (Vec2(pose.x_m, pose.y_m) - end).norm() < tol_)) {
+      done_ = true;
+      c->speed_cmd_mps = 0.0;
+      c->steer_cmd_rad = 0.0;
+      return;
+    }
+    const TrackerMethod method =
+        methods_.empty() ? default_ : methods_[pr.element];
+    speed_ = std::min(cruise_, speed_ + accel_ * period_);
+    // Every tracker sees every step, so each keeps its own progress.
+    double steer = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double s = trackers_[static_cast<std::size_t>(k)]->Steer(pose, speed_);
+      if (k == static_cast<int>(method)) steer = s;
+    }
+    c->speed_cmd_mps = speed_;
+    c->steer_cmd_rad = steer;
+  }
+  bool done() const override { return done_; }
+
+ private:
+  const Route& route_;
+  std::vector<TrackerMethod> methods_;
+  TrackerMethod default_;
+  double cruise_, accel_, tol_, period_;
+  RouteFollower follower_;
+  std::vector<std::unique_ptr<PathTracker>> trackers_;
+  double speed_ = 0.0;
+  bool done_ = false;
+};
+
 // Sensor adapters: each model polled at its own period.
 template <typename Model, typename Field>
 class PollTask final : public SensorTask {
@@ -199,6 +257,11 @@ DesignParameters Scenario::design_parameters() const {
   return d;
 }
 
+Route ScenarioRoute(const Scenario& sc) {
+  if (!sc.route_elements.empty()) return Route(sc.route_elements);
+  return Route::FromWaypoints(sc.waypoints);
+}
+
 void CheckScenario(const Scenario& sc) {
   PeriodNs(sc.control_period_s, "control_period_s");
   PeriodNs(sc.log_period_s, "log_period_s");
@@ -207,12 +270,22 @@ void CheckScenario(const Scenario& sc) {
   if (!sc.vehicle.IsValid(&why)) throw ArgumentError("vehicle: " + why);
   MakePlant(sc.vehicle);
   const PoseSensor sensor(sc.pose_sensor, 0);
-  if (sc.controller != ControllerKind::kPlayback) {
-    const Polyline route(sc.waypoints);
+  if (sc.controller == ControllerKind::kPathTracker) {
+    const Route route = ScenarioRoute(sc);
+    std::string tw;
+    if (!sc.tracker_params.IsValid(&tw)) throw ArgumentError("tracker: " + tw);
+    if (!sc.element_methods.empty() &&
+        sc.element_methods.size() != route.elements().size()) {
+      throw ArgumentError("tracker methods given for " +
+                          std::to_string(sc.element_methods.size()) + " of " +
+                          std::to_string(route.elements().size()) + " elements");
+    }
+  } else if (sc.controller != ControllerKind::kPlayback) {
+    const Route route = ScenarioRoute(sc);
     const HeadingErrorTracker tracker(sc.tracker, sc.waypoints);
   } else {
     CheckPlayback(sc.playback);
-    if (!sc.waypoints.empty()) const Polyline route(sc.waypoints);
+    if (!sc.waypoints.empty() || !sc.route_elements.empty()) ScenarioRoute(sc);
   }
   if (!SimOptions(sc).IsValid(&why)) throw ArgumentError("simulation: " + why);
   const SensorSuite& ss = sc.sensors;
@@ -232,8 +305,10 @@ void CheckScenario(const Scenario& sc) {
 ScenarioResult RunScenario(const Scenario& sc,
                            std::vector<ExtraObserver> extra) {
   CheckScenario(sc);
-  std::optional<Polyline> route;
-  if (!sc.waypoints.empty()) route.emplace(sc.waypoints);
+  std::optional<Route> route;
+  if (!sc.waypoints.empty() || !sc.route_elements.empty()) {
+    route.emplace(ScenarioRoute(sc));
+  }
   const TimeNs control_ns = PeriodNs(sc.control_period_s, "control_period_s");
   const TimeNs log_ns = PeriodNs(sc.log_period_s, "log_period_s");
   const TimeNs pose_ns = PeriodNs(sc.pose_sensor.period_s, "pose period_s");
@@ -298,6 +373,9 @@ ScenarioResult RunScenario(const Scenario& sc,
     sim.AddController("heading_error_tracker",
                       std::make_unique<TrackerTask>(sc.tracker, sc.waypoints),
                       control_ns);
+  } else if (sc.controller == ControllerKind::kPathTracker) {
+    sim.AddController("route_tracker",
+                      std::make_unique<RouteTrackerTask>(sc, *route), control_ns);
   } else if (sc.controller == ControllerKind::kEkfHeadingError) {
     ekf_task = static_cast<const EkfTrackerTask*>(sim.AddController(
         "ekf_heading_error_tracker",
@@ -327,6 +405,7 @@ ScenarioResult RunScenario(const Scenario& sc,
   ScenarioResult r;
   r.run = sim.Run();
   r.xte = rec->xte();
+  r.xte_per_element = rec->xte_per_element();
   r.has_route = route.has_value();
   r.distance_m = rec->distance_m();
   r.route_complete = sc.controller != ControllerKind::kPlayback &&

@@ -37,13 +37,14 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ConfigScenarioTest,
                                          "asubot_open_loop",
                                          "mink_feeder_open_loop",
                                          "field_robot_dd_open_loop",
-                                         "mink_feeding"));
+                                         "mink_feeding", "asubot_route"));
 
 // Every scenario file in the folder is in the list above.
 TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
   const std::vector<std::string> listed = {
       "lego_tractor", "lego_open_loop", "asubot_open_loop",
-      "mink_feeder_open_loop", "field_robot_dd_open_loop", "mink_feeding"};
+      "mink_feeder_open_loop", "field_robot_dd_open_loop", "mink_feeding",
+      "asubot_route"};
   for (const auto& e : std::filesystem::directory_iterator(
            std::string(FURROW_SOURCE_DIR) + "/config/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
@@ -89,6 +90,29 @@ TEST(ConfigScenarioCaseTest, AsubotCrossesIntoTheWetPatch) {
   const ScenarioResult r = RunScenario(loaded.scenario);
   ASSERT_TRUE(r.run.ok()) << r.run.message;
   EXPECT_EQ(r.run.state_events, 2);
+}
+
+// The ASuBot loop closes on itself, the tracker completes it, and the
+// cross-track error is reported per route element, the elements' samples
+// adding up to the overall count and their maxima to the overall maximum.
+TEST(ConfigScenarioCaseTest, AsubotRouteLoopWithPerSegmentErrors) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("asubot_route"));
+  const Route route = ScenarioRoute(loaded.scenario);
+  EXPECT_LT((route.elements().back().stop - route.elements().front().start).norm(), 1e-9);
+  EXPECT_EQ(route.elements().size(), 11u);
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  EXPECT_TRUE(r.route_complete);
+  ASSERT_EQ(r.xte_per_element.size(), 11u);
+  long n = 0;
+  double mx = 0.0;
+  for (const XteStats& x : r.xte_per_element) {
+    n += x.samples;
+    mx = std::max(mx, x.max_abs_m);
+    EXPECT_GT(x.samples, 0);
+  }
+  EXPECT_EQ(n, r.xte.samples);
+  EXPECT_DOUBLE_EQ(mx, r.xte.max_abs_m);
 }
 
 // The mink feeder steered on its EKF: the localisation error is reported,

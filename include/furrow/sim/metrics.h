@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "furrow/control/route.h"
 #include "furrow/core/geometry.h"
 #include "furrow/core/time.h"
 #include "furrow/sim/cosimulator.h"
@@ -52,23 +53,27 @@ struct TraceRow {
 };
 
 /// Observer computing the cross-track error of the true reference point
-/// against the route (by projection onto its segments, following progress;
-/// see CrossTrackTracker) and recording a TraceRow per firing. Without a
-/// route (null) the xte column is NaN. The trace is preallocated for
-/// `expected_rows` so the loop does not allocate.
+/// against the route (by projection onto its elements, lines and arcs,
+/// following progress; see RouteFollower), overall and per route element,
+/// and recording a TraceRow per firing. Without a route (null) the xte
+/// column is NaN. The trace is preallocated for `expected_rows` so the loop
+/// does not allocate.
 class TrackingRecorder final : public ObserverTask {
  public:
-  TrackingRecorder(const Polyline* route, std::size_t expected_rows);
+  TrackingRecorder(const Route* route, std::size_t expected_rows);
   void Observe(const Snapshot& s) override;
 
   const XteStats& xte() const { return stats_; }
+  /// Cross-track statistics per route element.
+  const std::vector<XteStats>& xte_per_element() const { return per_element_; }
   const std::vector<TraceRow>& trace() const { return trace_; }
   /// Distance travelled at the last sample, m.
   double distance_m() const { return distance_m_; }
 
  private:
-  std::optional<CrossTrackTracker> xte_;
+  std::optional<RouteFollower> xte_;
   XteStats stats_;
+  std::vector<XteStats> per_element_;
   std::vector<TraceRow> trace_;
   double distance_m_ = 0.0;
 };

@@ -15,6 +15,8 @@
 
 #include "furrow/control/ekf_tracker_controller.h"
 #include "furrow/control/heading_error_tracker.h"
+#include "furrow/control/path_trackers.h"
+#include "furrow/control/route.h"
 #include "furrow/sensors/gnss.h"
 #include "furrow/sensors/imu.h"
 #include "furrow/sensors/tag_reader.h"
@@ -41,6 +43,8 @@ enum class ControllerKind {
   kHeadingError,     ///< Thesis method 1 on the route, on the pose sensor.
   kPlayback,         ///< Recorded commands (open loop).
   kEkfHeadingError,  ///< Method 1 steering on the EKF's estimate.
+  kPathTracker,      ///< Methods 2, 3, pure pursuit or Stanley on the
+                     ///< route's elements (per element if given).
 };
 
 /// The sensors fitted, beyond the pose sensor. Each has its own period and
@@ -78,6 +82,16 @@ struct Scenario {
   double log_period_s = 0.05;      ///< Trace/metrics period, > 0.
   std::vector<Vec2> waypoints;     ///< The route: >= 2 points for the
                                    ///< tracker; optional for playback.
+  /// The route as lines and arcs; when empty, lines through the waypoints.
+  /// (With elements, `waypoints` holds their points sampled every 10
+  /// degrees of arc, for method 1.)
+  std::vector<RouteElement> route_elements;
+  /// For kPathTracker: the method of each element (same length as the
+  /// route's elements, or empty for `tracker_method` throughout).
+  std::vector<TrackerMethod> element_methods;
+  TrackerMethod tracker_method = TrackerMethod::kPurePursuit;
+  TrackerParams tracker_params;     ///< For kPathTracker.
+  double max_accel_mps2 = 0.5;      ///< Speed ramp of kPathTracker.
   CoSimOptions sim;                ///< Duration, integrator, stop rule.
   std::uint64_t seed = 1;          ///< Seed of every random stream.
   World world;                     ///< Tags, landmarks, walls, cages.
@@ -92,6 +106,7 @@ struct Scenario {
 struct ScenarioResult {
   RunSummary run;
   XteStats xte;                    ///< Empty (0 samples) without a route.
+  std::vector<XteStats> xte_per_element;  ///< One per route element.
   bool has_route = false;
   double distance_m = 0.0;
   bool route_complete = false;
@@ -107,6 +122,10 @@ struct ExtraObserver {
   TimeNs period_ns = 0;
   std::unique_ptr<ObserverTask> task;
 };
+
+/// The scenario's route (its elements, or lines through its waypoints);
+/// throws ArgumentError if it has neither.
+Route ScenarioRoute(const Scenario& scenario);
 
 /// Builds every model of the scenario without running it, so that their
 /// checks run; throws ArgumentError naming what is invalid.
