@@ -553,11 +553,12 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
   MapReader m(v, {"gnss", "imu", "encoders", "tag_readers", "vision"});
   if (auto g = m.Optional("gnss")) {
     MapReader gm(*g, {"period_s", "latency_s", "dropout_probability",
-                      "antenna_offset", "noise_m", "outages_s"});
+                      "antenna_offset", "noise_m", "bias_m", "outages_s"});
     ss->has_gnss = true;
     ss->gnss.timing = ReadTiming(gm, ss->gnss.timing);
     if (auto a = gm.Optional("antenna_offset")) ss->gnss.antenna_offset_m = ReadVec2(*a);
     ss->gnss.noise_m = gm.Double("noise_m", Range::NonNegative(), ss->gnss.noise_m);
+    if (auto b = gm.Optional("bias_m")) ss->gnss.bias_m = ReadVec2(*b);
     if (auto o = gm.Optional("outages_s")) {
       for (const Value& w : o->AsSequence()) {
         const Vec2 ab = ReadVec2(w);
@@ -613,8 +614,9 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
   if (auto vv = m.Optional("vision")) {
     MapReader vm(*vv, {"period_s", "latency_s", "dropout_probability",
                        "mount_offset", "max_range_m", "half_fov_deg",
-                       "range_noise_m", "bearing_noise_deg",
-                       "wall_distance_noise_m", "wall_angle_noise_deg"});
+                       "range_noise_m", "bearing_noise_deg", "range_bias_m",
+                       "bearing_bias_deg", "wall_distance_noise_m",
+                       "wall_angle_noise_deg"});
     VisionParams& p = ss->vision;
     ss->has_vision = true;
     p.timing = ReadTiming(vm, p.timing);
@@ -623,6 +625,9 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
     p.half_fov_rad = DegToRad(vm.Double("half_fov_deg", Range::OpenClosed(0, 180),
                                         RadToDeg(p.half_fov_rad)));
     p.range_noise_m = vm.Double("range_noise_m", Range::NonNegative(), p.range_noise_m);
+    p.range_bias_m = vm.Double("range_bias_m", Range::Any(), p.range_bias_m);
+    p.bearing_bias_rad = DegToRad(vm.Double("bearing_bias_deg", Range::Closed(-90, 90),
+                                            RadToDeg(p.bearing_bias_rad)));
     p.bearing_noise_rad = DegToRad(vm.Double("bearing_noise_deg", Range::NonNegative(),
                                              RadToDeg(p.bearing_noise_rad)));
     p.wall_distance_noise_m = vm.Double("wall_distance_noise_m", Range::NonNegative(),

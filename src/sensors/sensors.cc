@@ -36,7 +36,7 @@ void GnssSensor::Poll(TimeNs t, const PlantOutputs& y, GnssMeasurement* out) {
   const bool dropped = rng_.Uniform() < p_.timing.dropout_probability;
   if (!outage && !dropped) {
     const Vec2 a = MountPoint(y, p_.antenna_offset_m);
-    delay_.Push(t, Vec2(a.x() + nx, a.y() + ny));
+    delay_.Push(t, Vec2(a.x() + p_.bias_m.x() + nx, a.y() + p_.bias_m.y() + ny));
   }
   TimeNs stamp = 0;
   Vec2 fix;
@@ -203,8 +203,9 @@ void VisionSensor::Poll(TimeNs t, const PlantOutputs& y, VisionMeasurement* out)
     const double nb = rng_.Normal(0.0, p_.bearing_noise_rad);
     if (range <= p_.max_range_m && std::fabs(bearing) <= p_.half_fov_rad &&
         m.count < VisionMeasurement::kCapacity) {
-      m.landmarks[static_cast<std::size_t>(m.count++)] =
-          LandmarkObservation{l.id, range + nr, WrapToPi(bearing + nb)};
+      m.landmarks[static_cast<std::size_t>(m.count++)] = LandmarkObservation{
+          l.id, range + p_.range_bias_m + nr,
+          WrapToPi(bearing + p_.bearing_bias_rad + nb)};
     }
   }
   const double nd = rng_.Normal(0.0, p_.wall_distance_noise_m);

@@ -207,5 +207,23 @@ TEST(GnssTest, LatencyAndOutages) {
   }
 }
 
+// A constant GNSS bias shifts every fix by exactly the bias.
+TEST(GnssTest, BiasOffsetsEveryFix) {
+  GnssParams p;
+  p.noise_m = 0.0;
+  p.bias_m = Vec2(0.3, -0.1);
+  p.antenna_offset_m = Vec2(0.5, 0.0);
+  GnssSensor g(p, 1);
+  GnssMeasurement m;
+  PlantOutputs y;
+  y.x_m = 2.0;
+  y.y_m = 1.0;
+  y.yaw_rad = kPi / 2;  // antenna 0.5 m north of the reference point
+  g.Poll(0, y, &m);
+  ASSERT_TRUE(m.valid);
+  EXPECT_NEAR(m.x_m, 2.0 + 0.3, 1e-12);
+  EXPECT_NEAR(m.y_m, 1.0 + 0.5 - 0.1, 1e-12);
+}
+
 }  // namespace
 }  // namespace furrow

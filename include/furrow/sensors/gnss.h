@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// GNSS/RTK receiver: the position of its antenna, mounted at a body offset
-/// c from the vehicle's reference point, p + R(yaw) c, plus white Gaussian
+/// c from the vehicle's reference point, p + R(yaw) c, plus a constant bias
+/// (a world-frame offset, e.g. a base-station error) and white Gaussian
 /// noise; none during outages (time windows, e.g. indoors the whole run).
 
 #include <cstdint>
@@ -20,6 +21,7 @@ struct GnssParams {
   SensorTiming timing{0.1, 0.0, 0.0};
   Vec2 antenna_offset_m{0.0, 0.0};
   double noise_m = 0.02;  ///< Std. dev. per axis.
+  Vec2 bias_m{0.0, 0.0};  ///< Constant world-frame offset.
   std::vector<std::pair<double, double>> outages_s;  ///< [start, end) windows.
 };
 

@@ -4,8 +4,8 @@
 /// landmarks (door poles) in the camera's field of view, and inside the
 /// feeding area the signed distance and relative angle of the side wall.
 /// Camera at body offset c: p_c = p + R(yaw) c, for landmark l with
-/// d = l - p_c: range |d|, bearing atan2(d_y, d_x) - yaw, each with white
-/// Gaussian noise; in view when range <= max range and |bearing| <= half
+/// d = l - p_c: range |d|, bearing atan2(d_y, d_x) - yaw, each with a
+/// constant bias and white Gaussian noise; in view when range <= max range and |bearing| <= half
 /// the field of view. Wall (a line through a with direction angle a_w):
 /// distance n . (p_c - a), n = (-sin a_w, cos a_w), angle a_w - yaw.
 
@@ -25,6 +25,8 @@ struct VisionParams {
   double max_range_m = 8.0;
   double half_fov_rad = 0.6;
   double range_noise_m = 0.02;
+  double range_bias_m = 0.0;       ///< Constant range offset (calibration).
+  double bearing_bias_rad = 0.0;   ///< Constant bearing offset (mounting).
   double bearing_noise_rad = 0.01;
   double wall_distance_noise_m = 0.01;
   double wall_angle_noise_rad = 0.01;
