@@ -1,5 +1,6 @@
 #include "furrow/io/scenario_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -886,6 +887,41 @@ LoadedScenario LoadScenario(const std::string& path) {
                       "stanley_softening_mps", "max_accel_mps2"});
     const std::string type = cm.Required("type").AsEnum(
         {"heading_error", "ekf_heading_error", "path_tracker", "playback"});
+    {
+      // Keys of another controller type are errors, not silently ignored.
+      const std::vector<std::string> common = {"type", "period_s"};
+      std::vector<std::string> own;
+      if (type == "heading_error") {
+        own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m"};
+      } else if (type == "ekf_heading_error") {
+        own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m",
+               "localization"};
+      } else if (type == "path_tracker") {
+        own = {"method", "lookahead_m", "lookahead_time_s", "lateral_gain_radpm",
+               "heading_gain", "stanley_gain", "stanley_softening_mps",
+               "cruise_speed_mps", "max_accel_mps2", "goal_tolerance_m"};
+      } else {
+        own = {"commands"};
+      }
+      for (const auto& kv : cv.node()) {
+        const std::string k = kv.first.Scalar();
+        if (std::find(common.begin(), common.end(), k) == common.end() &&
+            std::find(own.begin(), own.end(), k) == own.end()) {
+          io::Value(kv.first, cv.file(), "controller." + k)
+              .Fail("key '" + k + "' does not apply to controller type " + type);
+        }
+      }
+    }
+    const DriveMode drive_mode = vs.model == VehicleModel::kDynamicBicycle
+                                     ? vs.dynamic.drive.mode
+                                     : vs.model == VehicleModel::kFourWheel
+                                           ? vs.four_wheel.drive.mode
+                                           : DriveMode::kSpeed;
+    if (type != "playback" && drive_mode == DriveMode::kTorque) {
+      cv.Fail("controller type " + type + " commands a speed, but the "
+              "vehicle's drive is in torque mode; use drive.mode: speed or "
+              "a playback of torque commands");
+    }
     if (type == "path_tracker") {
       sc.controller = ControllerKind::kPathTracker;
       sc.control_period_s = cm.Double("period_s", kPeriodRange);
@@ -955,16 +991,6 @@ LoadedScenario LoadScenario(const std::string& path) {
       } else {
         t.steer_max_rad = vs.max_steer_rad();
       }
-      const DriveMode mode = vs.model == VehicleModel::kDynamicBicycle
-                                 ? vs.dynamic.drive.mode
-                                 : vs.model == VehicleModel::kFourWheel
-                                       ? vs.four_wheel.drive.mode
-                                       : DriveMode::kSpeed;
-      if (mode == DriveMode::kTorque) {
-        cv.Fail("the heading_error controller commands a speed, but the "
-                "vehicle's drive is in torque mode; use drive.mode: speed or "
-                "a playback of torque commands");
-      }
       if (t.cruise_speed_mps > vs.max_speed_mps()) {
         cm.Required("cruise_speed_mps")
             .Fail("value " + Fmt(t.cruise_speed_mps) +
@@ -1003,6 +1029,13 @@ LoadedScenario LoadScenario(const std::string& path) {
     std::optional<Value> ev = rm.Optional("elements");
     if (wv.has_value() == ev.has_value()) {
       rv->Fail("a route has either waypoints or start + elements");
+    }
+    if (wv) {
+      for (const char* k : {"start", "heading_deg"}) {
+        if (auto x = rm.Optional(k)) {
+          x->Fail(std::string(k) + " applies to a route of elements, not waypoints");
+        }
+      }
     }
     if (wv) {
       sc.waypoints = ReadPoints(*wv, 2, true);

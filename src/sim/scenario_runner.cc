@@ -247,7 +247,12 @@ DesignParameters Scenario::design_parameters() const {
     d.Set("track_m", vehicle.differential.track_m);
     d.Set("mass_kg", vehicle.differential.mass_kg);
   }
-  if (controller != ControllerKind::kPlayback) {
+  if (controller == ControllerKind::kPathTracker) {
+    d.Set("lookahead_m", tracker_params.lookahead_m);
+    d.Set("lookahead_time_s", tracker_params.lookahead_time_s);
+    d.Set("cruise_speed_mps", tracker.cruise_speed_mps);
+    d.Set("control_period_s", control_period_s);
+  } else if (controller != ControllerKind::kPlayback) {
     d.Set("lookahead_m", tracker.lookahead_m);
     d.Set("heading_gain", tracker.heading_gain);
     d.Set("cruise_speed_mps", tracker.cruise_speed_mps);

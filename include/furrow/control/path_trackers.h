@@ -6,8 +6,8 @@
 ///
 /// - Method 1, heading error on one waypoint: see heading_error_tracker.h.
 /// - Method 2, lateral error on two waypoints: the look-ahead point
-///   q = p + l_d (cos yaw, sin yaw) has lateral error e_q against the path
-///   through the current element's two waypoints (+ when left of it);
+///   q = p + l_d (cos yaw, sin yaw) has lateral error e_q against the route
+///   (its current element and the next ones; + when left of it);
 ///     delta = -K_lat e_q.
 /// - Method 3, line-segment following on two waypoints: the target is the
 ///   path point l_d beyond the vehicle's projection onto the element;
@@ -18,8 +18,11 @@
 /// - Stanley (Hoffmann et al.): from the front axle p_f = p + L (cos, sin)
 ///   with lateral error e_f and heading error th_e = path heading - yaw;
 ///     delta = th_e - atan(k e_f / (k_s + |u|)).
-/// The pose is the rear-axle (reference) point for pure pursuit, method 2
-/// and 3; Stanley needs the wheelbase to find the front axle.
+/// The pose is the plant's reference point (the rear axle of the kinematic
+/// bicycle; the CG of the dynamic models, where pure pursuit's geometry is
+/// then approximate); Stanley takes the front axle a wheelbase ahead of it.
+/// The speed is the one the caller passes (the commanded ramp in the
+/// scenario runner).
 
 #include <string>
 
