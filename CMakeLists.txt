@@ -46,6 +46,7 @@ furrow_add_library(control
   SOURCES src/control/route_manager.cc src/control/heading_error_tracker.cc
           src/estimation/ekf_localizer.cc src/control/ekf_tracker_controller.cc
           src/control/route.cc src/control/path_trackers.cc
+          src/control/coverage.cc src/control/speed_control.cc
   PUBLIC_LINKS furrow::core)
 
 install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets

@@ -74,3 +74,6 @@ furrow_add_test(io_scenario_sections_test io/scenario_sections_test.cc
 furrow_add_test(control_route_test control/route_test.cc LIBS furrow::control)
 furrow_add_test(control_path_trackers_test control/path_trackers_test.cc
   LIBS furrow::sim)
+furrow_add_test(control_coverage_test control/coverage_test.cc LIBS furrow::control)
+furrow_add_test(control_speed_control_test control/speed_control_test.cc
+  LIBS furrow::control)
