@@ -145,6 +145,18 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
       << Num(last.y_m) << ", \"yaw_rad\": " << Num(last.yaw_rad) << "},\n";
     j << "  \"final_payload_kg\": " << Num(last.payload_kg) << ",\n";
   }
+  if (r.has_coverage) {
+    const CoverageMetrics& c = r.coverage;
+    j << "  \"coverage\": {\n";
+    j << "    \"field_area_m2\": " << Num(c.field_area_m2) << ",\n";
+    j << "    \"worked_area_m2\": " << Num(c.worked_area_m2) << ",\n";
+    j << "    \"overlapped_area_m2\": " << Num(c.overlapped_area_m2) << ",\n";
+    j << "    \"missed_area_m2\": " << Num(c.missed_area_m2) << ",\n";
+    j << "    \"working_distance_m\": " << Num(c.working_distance_m) << ",\n";
+    j << "    \"non_working_distance_m\": " << Num(c.non_working_distance_m) << ",\n";
+    j << "    \"operational_time_s\": " << Num(c.operational_time_s) << "\n";
+    j << "  },\n";
+  }
   if (r.has_localization) {
     const LocalizationStats& l = r.localization;
     j << "  \"localization\": {\n";
@@ -236,6 +248,16 @@ std::string HumanSummary(const LoadedScenario& loaded,
       r.route_length_m, xte.c_str(), s.integrator.steps, s.integrator.rhs_evals,
       s.integrator.reinits, s.integrator.error_test_failures);
   std::string out = buf;
+  if (r.has_coverage) {
+    const CoverageMetrics& c = r.coverage;
+    std::snprintf(buf, sizeof(buf),
+                  "coverage      worked %.2f of %.2f m2, overlapped %.2f m2, "
+                  "missed %.2f m2; non-working distance %.2f m in %.1f s\n",
+                  c.worked_area_m2, c.field_area_m2, c.overlapped_area_m2,
+                  c.missed_area_m2, c.non_working_distance_m,
+                  c.operational_time_s);
+    out += buf;
+  }
   if (r.has_localization) {
     const LocalizationStats& l = r.localization;
     std::snprintf(buf, sizeof(buf),

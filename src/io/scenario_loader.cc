@@ -1024,11 +1024,46 @@ LoadedScenario LoadScenario(const std::string& path) {
   }
 
   if (auto rv = m.Optional("route")) {
-    MapReader rm(*rv, {"waypoints", "start", "heading_deg", "elements"});
+    MapReader rm(*rv, {"waypoints", "start", "heading_deg", "elements", "coverage"});
     std::optional<Value> wv = rm.Optional("waypoints");
     std::optional<Value> ev = rm.Optional("elements");
-    if (wv.has_value() == ev.has_value()) {
-      rv->Fail("a route has either waypoints or start + elements");
+    std::optional<Value> cov = rm.Optional("coverage");
+    if ((wv ? 1 : 0) + (ev ? 1 : 0) + (cov ? 1 : 0) != 1) {
+      rv->Fail("a route has one of: waypoints, start + elements, coverage");
+    }
+    if (cov) {
+      MapReader cm2(*cov, {"field", "working_width_m", "driving_angle_deg",
+                           "headland_passes", "turn_radius_m"});
+      CoverageParams cp;
+      const Value fv = cm2.Required("field");
+      cp.field = ReadPoints(fv, 3, true);
+      cp.working_width_m = cm2.Double("working_width_m", Range::Positive());
+      cp.driving_angle_rad =
+          DegToRad(cm2.Double("driving_angle_deg", Range::Closed(-360, 360), 0.0));
+      if (auto h = cm2.Optional("headland_passes")) {
+        cp.headland_passes = static_cast<int>(h->AsInt(0, 100));
+      }
+      cp.turn_radius_m = cm2.Double("turn_radius_m", Range::Positive());
+      CoveragePlan plan;
+      try {
+        plan = PlanCoverage(cp);
+      } catch (const ArgumentError& e) {
+        fv.Fail(e.what());
+      }
+      sc.route_elements = plan.route.elements();
+      sc.element_working = plan.working;
+      sc.coverage_field = cp.field;
+      sc.working_width_m = cp.working_width_m;
+      sc.element_methods.assign(sc.route_elements.size(), sc.tracker_method);
+      sc.waypoints.clear();
+      sc.waypoints.push_back(sc.route_elements.front().start);
+      for (const RouteElement& e : sc.route_elements) {
+        if (e.kind == RouteElement::Kind::kArc) {
+          const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
+          for (int k = 1; k < n; ++k) sc.waypoints.push_back(e.PointAt(e.length_m() * k / n));
+        }
+        sc.waypoints.push_back(e.stop);
+      }
     }
     if (wv) {
       for (const char* k : {"start", "heading_deg"}) {
@@ -1037,7 +1072,9 @@ LoadedScenario LoadScenario(const std::string& path) {
         }
       }
     }
-    if (wv) {
+    if (cov) {
+      // planned above
+    } else if (wv) {
       sc.waypoints = ReadPoints(*wv, 2, true);
     } else {
       bool any_method = false;

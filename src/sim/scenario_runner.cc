@@ -189,6 +189,27 @@ class LocalizationRecorder final : public ObserverTask {
   double sum_ = 0.0, sum2_ = 0.0;
 };
 
+// Coverage of the implement (at the reference point) over the field.
+class CoverageRecorder final : public ObserverTask {
+ public:
+  CoverageRecorder(const Scenario& sc, const Route& route)
+      : meter_(sc.coverage_field, sc.working_width_m,
+               std::max(sc.working_width_m / 10.0, 0.005)),
+        follower_(route), working_(sc.element_working) {}
+  void Observe(const Snapshot& s) override {
+    const Vec2 p(s.truth->x_m, s.truth->y_m);
+    const RouteProjection pr = follower_.Update(p);
+    const bool working = pr.element < working_.size() && working_[pr.element];
+    meter_.Add(ToSeconds(s.t_ns), p, static_cast<int>(pr.element), working);
+  }
+  CoverageMetrics metrics() const { return meter_.metrics(); }
+
+ private:
+  CoverageMeter meter_;
+  RouteFollower follower_;
+  std::vector<bool> working_;
+};
+
 TimeNs PeriodNs(double s, const char* what) {
   if (!(s > 0.0) || !std::isfinite(s)) {
     throw ArgumentError(std::string(what) + " = " + std::to_string(s) +
@@ -397,6 +418,12 @@ ScenarioResult RunScenario(const Scenario& sc,
       "tracking_recorder",
       std::make_unique<TrackingRecorder>(route ? &*route : nullptr, rows),
       log_ns));
+  CoverageRecorder* cov = nullptr;
+  if (route && !sc.coverage_field.empty()) {
+    cov = static_cast<CoverageRecorder*>(sim.AddObserver(
+        "coverage_recorder", std::make_unique<CoverageRecorder>(sc, *route),
+        log_ns));
+  }
   LocalizationRecorder* loc = nullptr;
   if (ekf_task != nullptr) {
     loc = static_cast<LocalizationRecorder*>(sim.AddObserver(
@@ -415,6 +442,10 @@ ScenarioResult RunScenario(const Scenario& sc,
   r.distance_m = rec->distance_m();
   r.route_complete = sc.controller != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
+  if (cov != nullptr) {
+    r.has_coverage = true;
+    r.coverage = cov->metrics();
+  }
   if (loc != nullptr) {
     r.has_localization = true;
     r.localization = loc->stats();

@@ -37,14 +37,15 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ConfigScenarioTest,
                                          "asubot_open_loop",
                                          "mink_feeder_open_loop",
                                          "field_robot_dd_open_loop",
-                                         "mink_feeding", "asubot_route"));
+                                         "mink_feeding", "asubot_route",
+                                         "lego_coverage"));
 
 // Every scenario file in the folder is in the list above.
 TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
   const std::vector<std::string> listed = {
       "lego_tractor", "lego_open_loop", "asubot_open_loop",
       "mink_feeder_open_loop", "field_robot_dd_open_loop", "mink_feeding",
-      "asubot_route"};
+      "asubot_route", "lego_coverage"};
   for (const auto& e : std::filesystem::directory_iterator(
            std::string(FURROW_SOURCE_DIR) + "/config/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
@@ -113,6 +114,24 @@ TEST(ConfigScenarioCaseTest, AsubotRouteLoopWithPerSegmentErrors) {
   }
   EXPECT_EQ(n, r.xte.samples);
   EXPECT_DOUBLE_EQ(mx, r.xte.max_abs_m);
+}
+
+// LEGO coverage: the plan is driven to its end, the coverage measures are
+// reported and consistent (worked + missed = field; overlap within worked),
+// and most of the field is worked.
+TEST(ConfigScenarioCaseTest, LegoCoverageMeasures) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("lego_coverage"));
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  ASSERT_TRUE(r.has_coverage);
+  EXPECT_TRUE(r.route_complete);
+  const CoverageMetrics& c = r.coverage;
+  EXPECT_NEAR(c.field_area_m2, 24.0, 0.05);
+  EXPECT_NEAR(c.worked_area_m2 + c.missed_area_m2, c.field_area_m2, 1e-9);
+  EXPECT_LE(c.overlapped_area_m2, c.worked_area_m2);
+  EXPECT_GT(c.worked_area_m2, 0.9 * c.field_area_m2);
+  EXPECT_GT(c.non_working_distance_m, 0.0);
+  EXPECT_NEAR(c.operational_time_s, ToSeconds(r.run.end_time_ns), 0.06);
 }
 
 // The mink feeder steered on its EKF: the localisation error is reported,

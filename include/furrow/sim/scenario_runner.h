@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "furrow/control/ekf_tracker_controller.h"
+#include "furrow/control/coverage.h"
 #include "furrow/control/heading_error_tracker.h"
 #include "furrow/control/path_trackers.h"
 #include "furrow/control/route.h"
@@ -91,6 +92,11 @@ struct Scenario {
   std::vector<TrackerMethod> element_methods;
   TrackerMethod tracker_method = TrackerMethod::kPurePursuit;
   TrackerParams tracker_params;     ///< For kPathTracker.
+  /// Coverage: per route element, whether it is a working pass; and the
+  /// field and working width for the coverage metrics (empty: none).
+  std::vector<bool> element_working;
+  std::vector<Vec2> coverage_field;
+  double working_width_m = 0.0;
   double max_accel_mps2 = 0.5;      ///< Speed ramp of kPathTracker.
   CoSimOptions sim;                ///< Duration, integrator, stop rule.
   std::uint64_t seed = 1;          ///< Seed of every random stream.
@@ -114,6 +120,8 @@ struct ScenarioResult {
   std::vector<TraceRow> trace;
   bool has_localization = false;
   LocalizationStats localization;
+  bool has_coverage = false;
+  CoverageMetrics coverage;
 };
 
 /// An extra observer for a run.
