@@ -47,6 +47,7 @@ furrow_add_library(control
           src/estimation/ekf_localizer.cc src/control/ekf_tracker_controller.cc
           src/control/route.cc src/control/path_trackers.cc
           src/control/coverage.cc src/control/speed_control.cc
+          src/control/feeding.cc
   PUBLIC_LINKS furrow::core)
 
 install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets

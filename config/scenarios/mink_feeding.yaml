@@ -5,7 +5,8 @@
 # tags under its two readers. Its odometry assumes the thesis' "Static"
 # rolling radius, the mean of the empty (0.2008 m) and full (0.1960 m)
 # effective radii, so with the full tank it reads about 1.2 % long.
-# summary.json reports the localisation error against the true pose.
+# summary.json reports the localisation error against the true pose, and
+# the feeding measures b_tot and b_suc and wall collisions.
 name: mink_feeding
 vehicle: ../vehicles/mink_feeder.yaml
 payload:
@@ -57,6 +58,16 @@ controller:
   heading_gain: 1.0
   cruise_speed_mps: 0.25
   goal_tolerance_m: 0.1
+  # The feeding sequence on the EKF estimate: stop 0.5 m before the first
+  # cage to deploy the arm, feed each cage's portion over its placement
+  # area at <= 0.25 m/s, stop after the last cage to retract.
+  feeding:
+    outlet_offset: [0.3, -0.75]   # outlet over the cages, right of the body
+    dispense_rate_kgps: 0.5
+    arm_deploy_time_s: 3.0
+    arm_retract_time_s: 3.0
+    feeding_speed_mps: 0.25
+    tolerance_m: 0.08
   localization:
     wheel_radius_m: 0.1984
     initial_position_sigma_m: 0.05

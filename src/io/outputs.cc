@@ -145,6 +145,21 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
       << Num(last.y_m) << ", \"yaw_rad\": " << Num(last.yaw_rad) << "},\n";
     j << "  \"final_payload_kg\": " << Num(last.payload_kg) << ",\n";
   }
+  if (r.has_feeding) {
+    const FeedingMetrics& f = r.feeding;
+    j << "  \"feeding\": {\n";
+    j << "    \"b_tot\": " << f.b_tot << ",\n";
+    j << "    \"b_suc\": " << f.b_suc << ",\n";
+    j << "    \"cost\": " << Num(f.cost) << ",\n";
+    j << "    \"landed_kg\": " << Num(f.landed_kg) << ",\n";
+    j << "    \"max_placement_error_m\": " << Num(f.max_placement_error_m) << ",\n";
+    j << "    \"collisions\": " << f.collisions << ",\n";
+    j << "    \"placement_error_m\": [";
+    for (std::size_t i = 0; i < f.landing_error_m.size(); ++i) {
+      j << (i == 0 ? "" : ", ") << Num(f.landing_error_m[i]);
+    }
+    j << "]\n  },\n";
+  }
   if (r.has_coverage) {
     const CoverageMetrics& c = r.coverage;
     j << "  \"coverage\": {\n";
@@ -248,6 +263,16 @@ std::string HumanSummary(const LoadedScenario& loaded,
       r.route_length_m, xte.c_str(), s.integrator.steps, s.integrator.rhs_evals,
       s.integrator.reinits, s.integrator.error_test_failures);
   std::string out = buf;
+  if (r.has_feeding) {
+    const FeedingMetrics& f = r.feeding;
+    std::snprintf(buf, sizeof(buf),
+                  "feeding       %d of %d portions placed (b_suc of b_tot), "
+                  "cost %.3f, %.3f kg landed, max placement error %.3f m, "
+                  "%d wall collisions\n",
+                  f.b_suc, f.b_tot, f.cost, f.landed_kg, f.max_placement_error_m,
+                  f.collisions);
+    out += buf;
+  }
   if (r.has_coverage) {
     const CoverageMetrics& c = r.coverage;
     std::snprintf(buf, sizeof(buf),

@@ -884,7 +884,7 @@ LoadedScenario LoadScenario(const std::string& path) {
                       "cruise_speed_mps", "goal_tolerance_m", "commands",
                       "localization", "method", "lookahead_time_s",
                       "lateral_gain_radpm", "stanley_gain",
-                      "stanley_softening_mps", "max_accel_mps2"});
+                      "stanley_softening_mps", "max_accel_mps2", "feeding"});
     const std::string type = cm.Required("type").AsEnum(
         {"heading_error", "ekf_heading_error", "path_tracker", "playback"});
     {
@@ -895,7 +895,7 @@ LoadedScenario LoadScenario(const std::string& path) {
         own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m"};
       } else if (type == "ekf_heading_error") {
         own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m",
-               "localization"};
+               "localization", "feeding"};
       } else if (type == "path_tracker") {
         own = {"method", "lookahead_m", "lookahead_time_s", "lateral_gain_radpm",
                "heading_gain", "stanley_gain", "stanley_softening_mps",
@@ -974,8 +974,50 @@ LoadedScenario LoadScenario(const std::string& path) {
         ReadLocalization(lv ? &*lv : nullptr, sc, out.wheel_radius_m,
                          &sc.localization);
         sc.localization.initial_pose = pose;
-      } else if (auto lv = cm.Optional("localization")) {
-        lv->Fail("localization applies to controller type ekf_heading_error");
+        if (auto fv = cm.Optional("feeding")) {
+          if (sc.world.cages.empty()) {
+            fv->Fail("feeding needs cages: give world.cage_row");
+          }
+          MapReader fm(*fv, {"outlet_offset", "dispense_rate_kgps",
+                             "arm_deploy_time_s", "arm_retract_time_s",
+                             "feeding_speed_mps", "entry_margin_m",
+                             "exit_margin_m", "tolerance_m"});
+          FeedingParams& f = sc.feeding;
+          f.row_origin = sc.world.row_origin;
+          f.row_angle_rad = sc.world.row_angle_rad;
+          f.targets.clear();
+          for (const Cage& c : sc.world.cages) {
+            f.targets.push_back({0.5 * (c.placement_start_m + c.placement_end_m),
+                                 c.portion_kg});
+          }
+          if (auto o = fm.Optional("outlet_offset")) f.outlet_offset_m = ReadVec2(*o);
+          f.dispense_rate_kgps =
+              fm.Double("dispense_rate_kgps", Range::Positive(), f.dispense_rate_kgps);
+          f.arm_deploy_time_s =
+              fm.Double("arm_deploy_time_s", Range::NonNegative(), f.arm_deploy_time_s);
+          f.arm_retract_time_s =
+              fm.Double("arm_retract_time_s", Range::NonNegative(), f.arm_retract_time_s);
+          f.feeding_speed_mps = fm.Double("feeding_speed_mps", Range::OpenClosed(0.0, 0.25),
+                                          f.feeding_speed_mps);
+          f.entry_s_m = sc.world.cages.front().start_m -
+                        fm.Double("entry_margin_m", Range::NonNegative(), 0.5);
+          f.exit_s_m = sc.world.cages.back().end_m +
+                       fm.Double("exit_margin_m", Range::NonNegative(), 0.5);
+          sc.feeding_tolerance_m =
+              fm.Double("tolerance_m", Range::Positive(), sc.feeding_tolerance_m);
+          sc.has_feeding = true;
+          // Footprint about the reference point (the CG for the four-wheel
+          // model): the wheels' extent plus the tyre radius, the track plus
+          // 0.1 m.
+          if (vs.model == VehicleModel::kFourWheel) {
+            const auto& fw = vs.four_wheel;
+            const double b = FourWheelVehicle(fw).Mass(fw.payload_initial_kg).b_m;
+            sc.footprint_rear_m = -b - fw.rear_tyre.unloaded_radius_m;
+            sc.footprint_front_m = fw.wheelbase_m - b + fw.front_tyre.unloaded_radius_m;
+            sc.footprint_half_width_m =
+                0.5 * std::max(fw.front_track_m, fw.rear_track_m) + 0.1;
+          }
+        }
       }
       sc.control_period_s = cm.Double("period_s", kPeriodRange);
       HeadingErrorTrackerParams& t = sc.tracker;

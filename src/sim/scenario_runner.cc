@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "furrow/core/angles.h"
@@ -51,16 +52,99 @@ class PlaybackTask final : public ControllerTask {
 class EkfTrackerTask final : public ControllerTask {
  public:
   EkfTrackerTask(const EkfTrackerConfig& c, const HeadingErrorTrackerParams& p,
-                 std::vector<Vec2> wps)
-      : ctl_(c, p, std::move(wps)) {}
-  void Step(TimeNs t, const Monitored& m, Controlled* c) override {
-    ctl_.Step(t, m, c);
+                 std::vector<Vec2> wps, const FeedingParams* feeding)
+      : ctl_(c, p, std::move(wps)) {
+    if (feeding != nullptr) seq_ = std::make_unique<FeedingSequencer>(*feeding);
   }
-  bool done() const override { return ctl_.done(); }
+  void Step(TimeNs t, const Monitored& m, Controlled* c) override {
+    if (seq_ == nullptr) {
+      ctl_.Step(t, m, c);
+      return;
+    }
+    Controlled tracked = *c;
+    ctl_.Step(t, m, &tracked);
+    seq_->Step(t, ctl_.estimate(), tracked, c);
+  }
+  bool done() const override {
+    return ctl_.done() && (seq_ == nullptr || seq_->phase() == FeedingPhase::kDone ||
+                           seq_->phase() == FeedingPhase::kApproach);
+  }
   const EkfTrackerController& controller() const { return ctl_; }
+  const FeedingSequencer* sequencer() const { return seq_.get(); }
 
  private:
   EkfTrackerController ctl_;
+  std::unique_ptr<FeedingSequencer> seq_;
+};
+
+// Where the fodder lands (the true outlet), per portion, and wall
+// collisions of the footprint.
+class FeedingRecorder final : public ObserverTask {
+ public:
+  FeedingRecorder(const Scenario& sc, const EkfTrackerTask* task, double period_s)
+      : sc_(sc), task_(task), period_(period_s),
+        mass_(sc.feeding.targets.size(), 0.0), moment_(sc.feeding.targets.size(), 0.0) {}
+  void Observe(const Snapshot& s) override {
+    const PlantOutputs& y = *s.truth;
+    const Pose2 truth{y.x_m, y.y_m, y.yaw_rad};
+    const FeedingSequencer* seq = task_->sequencer();
+    const double q = s.controlled->dispense_rate_kgps;
+    if (q > 0.0 && seq != nullptr) {
+      std::size_t k = seq->next_target();
+      if (k >= mass_.size()) k = mass_.size() - 1;
+      // The flow over the coming period, landing as the outlet moves.
+      const double m = q * period_;
+      const double s0 = seq->OutletS(truth) + 0.5 * y.speed_mps * period_;
+      mass_[k] += m;
+      moment_[k] += m * s0;
+    }
+    // Collisions: a footprint corner beyond a wall line, within its extent.
+    bool hit = false;
+    const double c = std::cos(y.yaw_rad), sn = std::sin(y.yaw_rad);
+    for (const Wall& w : sc_.world.walls) {
+      const Vec2 e = (w.b - w.a).normalized();
+      for (double bx : {sc_.footprint_rear_m, sc_.footprint_front_m}) {
+        for (double by : {-sc_.footprint_half_width_m, sc_.footprint_half_width_m}) {
+          const Vec2 p(y.x_m + c * bx - sn * by, y.y_m + sn * bx + c * by);
+          const double along = (p - w.a).dot(e);
+          const double side = e.x() * (p - w.a).y() - e.y() * (p - w.a).x();
+          if (along >= 0.0 && along <= (w.b - w.a).norm() && side < 0.0) hit = true;
+        }
+      }
+    }
+    if (hit && !in_contact_) ++collisions_;
+    in_contact_ = hit;
+  }
+  FeedingMetrics metrics() const {
+    FeedingMetrics f;
+    f.b_tot = static_cast<int>(mass_.size());
+    for (std::size_t i = 0; i < mass_.size(); ++i) {
+      f.landed_kg += mass_[i];
+      const FeedingTarget& tg = sc_.feeding.targets[i];
+      if (mass_[i] <= 0.0) {
+        f.landing_error_m.push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      const double err = moment_[i] / mass_[i] - tg.centre_s_m;
+      f.landing_error_m.push_back(err);
+      f.max_placement_error_m = std::max(f.max_placement_error_m, std::fabs(err));
+      if (std::fabs(err) <= sc_.feeding_tolerance_m &&
+          mass_[i] >= 0.99 * tg.portion_kg) {
+        ++f.b_suc;
+      }
+    }
+    f.cost = f.b_tot > 0 ? -static_cast<double>(f.b_suc) * f.b_suc / f.b_tot : 0.0;
+    f.collisions = collisions_;
+    return f;
+  }
+
+ private:
+  const Scenario& sc_;
+  const EkfTrackerTask* task_;
+  double period_;
+  std::vector<double> mass_, moment_;
+  int collisions_ = 0;
+  bool in_contact_ = false;
 };
 
 // Route trackers, one per method in use, chosen by the element the vehicle
@@ -406,7 +490,8 @@ ScenarioResult RunScenario(const Scenario& sc,
     ekf_task = static_cast<const EkfTrackerTask*>(sim.AddController(
         "ekf_heading_error_tracker",
         std::make_unique<EkfTrackerTask>(sc.localization, sc.tracker,
-                                         sc.waypoints),
+                                         sc.waypoints,
+                                         sc.has_feeding ? &sc.feeding : nullptr),
         control_ns));
   } else {
     sim.AddTimedController("playback",
@@ -423,6 +508,13 @@ ScenarioResult RunScenario(const Scenario& sc,
     cov = static_cast<CoverageRecorder*>(sim.AddObserver(
         "coverage_recorder", std::make_unique<CoverageRecorder>(sc, *route),
         log_ns));
+  }
+  FeedingRecorder* feed = nullptr;
+  if (ekf_task != nullptr && sc.has_feeding) {
+    feed = static_cast<FeedingRecorder*>(sim.AddObserver(
+        "feeding_recorder",
+        std::make_unique<FeedingRecorder>(sc, ekf_task, sc.control_period_s),
+        control_ns));
   }
   LocalizationRecorder* loc = nullptr;
   if (ekf_task != nullptr) {
@@ -442,6 +534,10 @@ ScenarioResult RunScenario(const Scenario& sc,
   r.distance_m = rec->distance_m();
   r.route_complete = sc.controller != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
+  if (feed != nullptr) {
+    r.has_feeding = true;
+    r.feeding = feed->metrics();
+  }
   if (cov != nullptr) {
     r.has_coverage = true;
     r.coverage = cov->metrics();

@@ -134,6 +134,37 @@ TEST(ConfigScenarioCaseTest, LegoCoverageMeasures) {
   EXPECT_NEAR(c.operational_time_s, ToSeconds(r.run.end_time_ns), 0.06);
 }
 
+// The feeding sequence on the EKF estimate: every portion lands within
+// 0.08 m of its placement centre, the fodder that left the tank is the sum
+// of the portions (mass balance through the plant), and no wall is hit.
+// With dead reckoning alone the estimate drifts and portions miss; with the
+// lane moved against the wall the footprint hits it.
+TEST(ConfigScenarioCaseTest, MinkFeedingSequence) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_feeding"));
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  ASSERT_TRUE(r.has_feeding);
+  EXPECT_EQ(r.feeding.b_tot, 20);
+  EXPECT_EQ(r.feeding.b_suc, 20);
+  EXPECT_DOUBLE_EQ(r.feeding.cost, -20.0);
+  EXPECT_EQ(r.feeding.collisions, 0);
+  double portions = 0.0;
+  for (const Cage& c : loaded.scenario.world.cages) portions += c.portion_kg;
+  EXPECT_NEAR(r.feeding.landed_kg, portions, 1e-9);
+  EXPECT_NEAR(r.trace.front().payload_kg - r.trace.back().payload_kg, portions, 1e-6);
+
+  Scenario dr = loaded.scenario;
+  dr.localization.use_tags = dr.localization.use_vision = false;
+  const ScenarioResult d = RunScenario(dr);
+  ASSERT_TRUE(d.has_feeding);
+  EXPECT_LT(d.feeding.b_suc, r.feeding.b_suc);
+
+  Scenario tight = loaded.scenario;
+  tight.footprint_half_width_m = 0.9;  // wider than the lane's offset
+  const ScenarioResult t = RunScenario(tight);
+  EXPECT_GT(t.feeding.collisions, 0);
+}
+
 // The mink feeder steered on its EKF: the localisation error is reported,
 // small with the corrections, and larger when the same run relies on dead
 // reckoning alone (odometry that reads long); the same seed reproduces the

@@ -15,6 +15,7 @@
 
 #include "furrow/control/ekf_tracker_controller.h"
 #include "furrow/control/coverage.h"
+#include "furrow/control/feeding.h"
 #include "furrow/control/heading_error_tracker.h"
 #include "furrow/control/path_trackers.h"
 #include "furrow/control/route.h"
@@ -103,9 +104,32 @@ struct Scenario {
   World world;                     ///< Tags, landmarks, walls, cages.
   SensorSuite sensors;
   EkfTrackerConfig localization;   ///< For kEkfHeadingError.
+  bool has_feeding = false;        ///< kEkfHeadingError with the feeding
+  FeedingParams feeding;           ///< sequence on its estimate.
+  double feeding_tolerance_m = 0.08;  ///< A portion succeeds when its
+                                      ///< landing centre is this close to
+                                      ///< its placement centre.
+  /// Vehicle footprint for wall collisions, body frame about the reference
+  /// point: x in [rear, front], |y| <= half width.
+  double footprint_rear_m = -0.9, footprint_front_m = 0.9,
+         footprint_half_width_m = 0.5;
 
   /// The scenario's design parameters, by name with units.
   DesignParameters design_parameters() const;
+};
+
+/// Feeding measures: portions expected (b_tot) and landed within the
+/// tolerance (b_suc), the thesis' cost -b_suc^2 / b_tot, the fodder landed,
+/// and collisions with walls (entries of the footprint beyond a wall line
+/// within the wall's extent; none allowed).
+struct FeedingMetrics {
+  int b_tot = 0;
+  int b_suc = 0;
+  double cost = 0.0;
+  double landed_kg = 0.0;
+  double max_placement_error_m = 0.0;
+  int collisions = 0;
+  std::vector<double> landing_error_m;  ///< Per portion (NaN if none).
 };
 
 /// Outcome of a run: the simulator's summary plus the tracking metrics.
@@ -122,6 +146,8 @@ struct ScenarioResult {
   LocalizationStats localization;
   bool has_coverage = false;
   CoverageMetrics coverage;
+  bool has_feeding = false;
+  FeedingMetrics feeding;
 };
 
 /// An extra observer for a run.
