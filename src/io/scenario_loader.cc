@@ -9,6 +9,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/control/speed_control.h"
 #include "furrow/io/csv_table.h"
 #include "furrow/plant/four_wheel_vehicle.h"
 #include "furrow/world/world.h"
@@ -878,13 +879,15 @@ LoadedScenario LoadScenario(const std::string& path) {
         DegToRad(sm.Double("yaw_noise_deg", Range::NonNegative(), 0.0));
   }
 
+  std::optional<Value> cv_speed_schedule;
   {
     const Value cv = m.Required("controller");
     MapReader cm(cv, {"type", "period_s", "lookahead_m", "heading_gain",
                       "cruise_speed_mps", "goal_tolerance_m", "commands",
                       "localization", "method", "lookahead_time_s",
                       "lateral_gain_radpm", "stanley_gain",
-                      "stanley_softening_mps", "max_accel_mps2", "feeding"});
+                      "stanley_softening_mps", "max_accel_mps2", "feeding",
+                      "speed_schedule"});
     const std::string type = cm.Required("type").AsEnum(
         {"heading_error", "ekf_heading_error", "path_tracker", "playback"});
     {
@@ -892,14 +895,16 @@ LoadedScenario LoadScenario(const std::string& path) {
       const std::vector<std::string> common = {"type", "period_s"};
       std::vector<std::string> own;
       if (type == "heading_error") {
-        own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m"};
+        own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m",
+               "speed_schedule"};
       } else if (type == "ekf_heading_error") {
         own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m",
-               "localization", "feeding"};
+               "localization", "feeding", "speed_schedule"};
       } else if (type == "path_tracker") {
         own = {"method", "lookahead_m", "lookahead_time_s", "lateral_gain_radpm",
                "heading_gain", "stanley_gain", "stanley_softening_mps",
-               "cruise_speed_mps", "max_accel_mps2", "goal_tolerance_m"};
+               "cruise_speed_mps", "max_accel_mps2", "goal_tolerance_m",
+               "speed_schedule"};
       } else {
         own = {"commands"};
       }
@@ -922,6 +927,7 @@ LoadedScenario LoadScenario(const std::string& path) {
               "vehicle's drive is in torque mode; use drive.mode: speed or "
               "a playback of torque commands");
     }
+    cv_speed_schedule = cm.Optional("speed_schedule");
     if (type == "path_tracker") {
       sc.controller = ControllerKind::kPathTracker;
       sc.control_period_s = cm.Double("period_s", kPeriodRange);
@@ -1062,6 +1068,36 @@ LoadedScenario LoadScenario(const std::string& path) {
         vs.differential.speed_steer_commands = !sides;
       }
       out.commands_path = cmd_path;
+    }
+  }
+
+  // Adaptive speed: the cruise speed from a table over a design parameter
+  // (the thesis' ASuBot result: the viable speed for each CG shift).
+  if (auto ss = cv_speed_schedule) {
+    MapReader sm(*ss, {"parameter", "table"});
+    const Value pv = sm.Required("parameter");
+    const std::string param = pv.AsString();
+    const DesignParameters dp = sc.design_parameters();
+    if (!dp.Has(param)) {
+      std::string names;
+      for (const auto& [k, v] : dp.values()) names += (names.empty() ? "" : ", ") + k;
+      pv.Fail("no design parameter '" + param + "'; this scenario has: " + names);
+    }
+    std::vector<std::pair<double, double>> table;
+    const Value tv = sm.Required("table");
+    for (const Value& row : tv.AsSequence(1)) {
+      const auto xy = row.AsSequence(2, 2);
+      table.emplace_back(xy[0].AsDouble(), xy[1].AsDouble(Range::Positive()));
+    }
+    try {
+      const double v = SpeedSchedule(table).At(dp.Get(param));
+      if (v > vs.max_speed_mps()) {
+        tv.Fail("scheduled speed " + Fmt(v) + " m/s exceeds the vehicle's "
+                "drive.max_speed_mps " + Fmt(vs.max_speed_mps()));
+      }
+      sc.tracker.cruise_speed_mps = v;
+    } catch (const ArgumentError& e) {
+      tv.Fail(e.what());
     }
   }
 

@@ -2,6 +2,8 @@
 // converges onto a straight line from a 1 m offset and follows a circle.
 #include "furrow/control/path_trackers.h"
 
+#include "furrow/control/heading_error_tracker.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -136,6 +138,62 @@ TEST(PathTrackerTest, PurePursuitGeometry) {
   // At (5, -2) heading north: target (7, 0): alpha = -45 deg, D = 2 sqrt 2.
   const double d = pp.Steer(Pose2{5.0, -2.0, kPi / 2}, 1.0);
   EXPECT_NEAR(d, std::atan(2.0 * std::sin(-kPi / 4) / (2.0 * std::sqrt(2.0))), 1e-12);
+}
+
+// Method 1 (heading error on one waypoint) closes the loop too: onto a
+// line from a 1 m offset, and round a circle given as waypoints every 10
+// degrees, within the chord sag plus the look-ahead offset.
+class Method1Task final : public ControllerTask {
+ public:
+  Method1Task(std::vector<Vec2> wps) : t_(Params(), std::move(wps)) {}
+  static HeadingErrorTrackerParams Params() {
+    HeadingErrorTrackerParams p;
+    p.lookahead_m = 1.5;
+    p.heading_gain = 1.0;
+    p.steer_max_rad = 0.6;
+    p.cruise_speed_mps = 1.0;
+    return p;
+  }
+  void Step(TimeNs, const Monitored& m, Controlled* c) override { t_.Step(m, c); }
+
+ private:
+  HeadingErrorTracker t_;
+};
+
+TEST(PathTrackerTest, Method1ConvergesOntoLineAndCircle) {
+  for (int shape = 0; shape < 2; ++shape) {
+    std::vector<Vec2> wps;
+    if (shape == 0) {
+      for (int k = 0; k <= 40; ++k) wps.emplace_back(5.0 * k, 0.0);
+    } else {
+      for (int k = 0; k <= 72; ++k) {
+        const double a = DegToRad(10.0 * k) - kPi / 2;
+        wps.emplace_back(6.0 * std::cos(a), 6.0 + 6.0 * std::sin(a));
+      }
+    }
+    const Route route = Route::FromWaypoints(wps);
+    KinematicBicycleParams bp;
+    bp.wheelbase_m = 1.2;
+    bp.steer_max_rad = 0.6;
+    bp.steer_rate_max_radps = 1.0;
+    bp.speed_max_mps = 3.0;
+    bp.initial_pose = shape == 0 ? Pose2{0.0, 1.0, 0.0} : Pose2{0.0, 0.0, 0.0};
+    bp.initial_speed_mps = 1.0;
+    CoSimOptions o;
+    o.duration_ns = FromSeconds(shape == 0 ? 60.0 : 35.0);
+    o.stop_when_controllers_done = false;
+    CoSimulator sim(std::make_unique<KinematicBicycle>(bp), o);
+    sim.AddSensor("pose", std::make_unique<PerfectPose>(), 50 * kMs);
+    sim.AddController("m1", std::make_unique<Method1Task>(wps), 50 * kMs);
+    auto* probe = static_cast<LateralProbe*>(sim.AddObserver(
+        "probe", std::make_unique<LateralProbe>(route, shape == 0 ? 40.0 : 15.0),
+        50 * kMs));
+    ASSERT_TRUE(sim.Run().ok());
+    // Line: onto it. Circle: within the look-ahead chord offset l_d^2/(2R)
+    // plus the sag of a 10-degree chord, R (1 - cos 5 deg).
+    const double bound = shape == 0 ? 0.02 : 1.5 * 1.5 / 12.0 + 6.0 * (1 - std::cos(DegToRad(5.0)));
+    EXPECT_LT(probe->run.max_after_settle, bound) << shape;
+  }
 }
 
 TEST(PathTrackerTest, SpeedDependentLookahead) {

@@ -188,6 +188,28 @@ TEST_F(SectionsTest, CgShiftMovesTheAxleLoads) {
   EXPECT_NEAR(front_share(0.0) - front_share(0.2), 0.2 / 1.2, 1e-9);
 }
 
+// The adaptive speed schedule: the cruise speed interpolated from a table
+// over a design parameter (here the CG shift, 0.2 m between 0 and 0.4).
+TEST_F(SectionsTest, SpeedScheduleSetsTheCruiseSpeed) {
+  const std::string text =
+      "name: a\nvehicle: " + kVehicles + "asubot.yaml\ncg_shift_back_m: 0.2\n"
+      "pose_sensor: {period_s: 0.05}\n"
+      "controller: {type: heading_error, period_s: 0.05, lookahead_m: 2.0,"
+      " heading_gain: 1.0, cruise_speed_mps: 1.0,"
+      " speed_schedule: {parameter: cg_shift_back_m, table: [[0.0, 2.0], [0.4, 1.2]]}}\n"
+      "route: {waypoints: [[0, 0], [40, 0]]}\nsimulation: {duration_s: 5}\n";
+  const LoadedScenario s = LoadScenario(Write("sched.yaml", text));
+  EXPECT_NEAR(s.scenario.tracker.cruise_speed_mps, 1.6, 1e-12);
+  const std::string bad = text;
+  const std::string p = Write("sched_bad.yaml",
+      std::string(bad).replace(bad.find("parameter: cg_shift_back_m"),
+                               std::string("parameter: cg_shift_back_m").size(),
+                               "parameter: cg_shfit"));
+  const InputError e = Error(p);
+  EXPECT_EQ(e.field(), "controller.speed_schedule.parameter");
+  EXPECT_THAT(e.what(), HasSubstr("no design parameter 'cg_shfit'"));
+}
+
 TEST_F(SectionsTest, TorqueDriveCannotFollowARoute) {
   Write("asubot.urdf", std::string(std::istreambuf_iterator<char>(
                            std::ifstream(kVehicles + "asubot.urdf").rdbuf()), {}));
