@@ -1,5 +1,6 @@
 #include "furrow/control/path_trackers.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "furrow/core/angles.h"
@@ -13,6 +14,7 @@ const char* TrackerMethodName(TrackerMethod m) {
     case TrackerMethod::kLineSegment: return "line_segment";
     case TrackerMethod::kPurePursuit: return "pure_pursuit";
     case TrackerMethod::kStanley: return "stanley";
+    case TrackerMethod::kHeadingError: return "heading_error";
   }
   return "unknown";
 }
@@ -72,6 +74,31 @@ double PathTracker::Steer(const Pose2& pose, double speed) {
       const double dist = std::max(d.norm(), 1e-6);
       const double alpha = WrapToPi(std::atan2(d.y(), d.x()) - pose.yaw_rad);
       delta = std::atan(2.0 * p_.wheelbase_m * std::sin(alpha) / dist);
+      break;
+    }
+    case TrackerMethod::kHeadingError: {
+      // Waypoints: line ends, and points every 10 degrees along arcs; the
+      // target is the first one ahead of the projection beyond l_d.
+      const auto& el = route.elements();
+      Vec2 target = el.back().stop;
+      bool found = false;
+      for (std::size_t i = last_.element; i < el.size() && !found; ++i) {
+        const RouteElement& e = el[i];
+        const int n = e.kind == RouteElement::Kind::kArc
+                          ? std::max(1, static_cast<int>(std::ceil(e.sweep_rad / 0.1745)))
+                          : 1;
+        for (int k = 1; k <= n && !found; ++k) {
+          const double s_local = e.length_m() * k / n;
+          if (route.start_s(i) + s_local <= last_.s_m) continue;
+          const Vec2 w = e.PointAt(s_local);
+          if ((w - p).norm() >= ld) {
+            target = w;
+            found = true;
+          }
+        }
+      }
+      const Vec2 d = target - p;
+      delta = p_.heading_gain * WrapToPi(std::atan2(d.y(), d.x()) - pose.yaw_rad);
       break;
     }
     case TrackerMethod::kStanley: {

@@ -641,7 +641,8 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
 
 std::optional<TrackerMethod> ParseMethod(const Value& v) {
   const std::string m = v.AsEnum(
-      {"lateral_error", "line_segment", "pure_pursuit", "stanley"});
+      {"heading_error", "lateral_error", "line_segment", "pure_pursuit", "stanley"});
+  if (m == "heading_error") return TrackerMethod::kHeadingError;
   if (m == "lateral_error") return TrackerMethod::kLateralError;
   if (m == "line_segment") return TrackerMethod::kLineSegment;
   if (m == "pure_pursuit") return TrackerMethod::kPurePursuit;

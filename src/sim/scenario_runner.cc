@@ -156,7 +156,7 @@ class RouteTrackerTask final : public ControllerTask {
       : route_(route), methods_(sc.element_methods), cruise_(sc.tracker.cruise_speed_mps),
         accel_(sc.max_accel_mps2), tol_(sc.tracker.goal_tolerance_m),
         period_(sc.control_period_s), follower_(route) {
-    for (int m = 0; m < 4; ++m) {
+    for (int m = 0; m < 5; ++m) {
       trackers_.push_back(std::make_unique<PathTracker>(
           static_cast<TrackerMethod>(m), sc.tracker_params, route));
     }
@@ -185,7 +185,7 @@ class RouteTrackerTask final : public ControllerTask {
     speed_ = std::min(cruise_, speed_ + accel_ * period_);
     // Every tracker sees every step, so each keeps its own progress.
     double steer = 0.0;
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 5; ++k) {
       const double s = trackers_[static_cast<std::size_t>(k)]->Steer(pose, speed_);
       if (k == static_cast<int>(method)) steer = s;
     }

@@ -95,7 +95,10 @@ class TrackerTest : public testing::TestWithParam<TrackerMethod> {};
 // From 1 m left of a straight line, heading along it: within 2 cm after
 // 40 m, and no divergence.
 TEST_P(TrackerTest, ConvergesOntoAStraightLine) {
-  const Route line({RouteElement::Line(Vec2(0, 0), Vec2(200, 0))});
+  // Method 1 needs waypoints along the line: 5 m elements.
+  std::vector<Vec2> wps;
+  for (int k = 0; k <= 40; ++k) wps.emplace_back(5.0 * k, 0.0);
+  const Route line = Route::FromWaypoints(wps);
   const LoopResult r = Close(GetParam(), line, Pose2{0.0, 1.0, 0.0}, 1.0, 60.0, 40.0);
   EXPECT_LT(r.max_after_settle, 0.02) << TrackerMethodName(GetParam());
 }
@@ -120,7 +123,8 @@ TEST_P(TrackerTest, FollowsACircle) {
 INSTANTIATE_TEST_SUITE_P(
     All, TrackerTest,
     testing::Values(TrackerMethod::kLateralError, TrackerMethod::kLineSegment,
-                    TrackerMethod::kPurePursuit, TrackerMethod::kStanley),
+                    TrackerMethod::kPurePursuit, TrackerMethod::kStanley,
+                    TrackerMethod::kHeadingError),
     [](const testing::TestParamInfo<TrackerMethod>& i) {
       return std::string(TrackerMethodName(i.param));
     });

@@ -4,7 +4,13 @@
 /// (optionally speed dependent: l_d = max(l_0, t_la |u|)). All return a
 /// road-wheel steer command clamped to +-steer_max; + steers left.
 ///
-/// - Method 1, heading error on one waypoint: see heading_error_tracker.h.
+/// - Method 1, heading error on one waypoint (heading_error_tracker.h on a
+///   waypoint list; here on the route, whose waypoints are the line ends and
+///   points every 10 degrees along arcs): the target is the first waypoint
+///   ahead of the projection farther than l_d;
+///     delta = K_head wrap(atan2(target - p) - yaw).
+///   Aiming at a far waypoint, it converges slowly on long lines, as the
+///   thesis' method does.
 /// - Method 2, lateral error on two waypoints: the look-ahead point
 ///   q = p + l_d (cos yaw, sin yaw) has lateral error e_q against the route
 ///   (its current element and the next ones; + when left of it);
@@ -37,9 +43,11 @@ enum class TrackerMethod {
   kLineSegment,   ///< Method 3.
   kPurePursuit,
   kStanley,
+  kHeadingError,  ///< Method 1 on the route's element ends.
 };
 
-/// "lateral_error", "line_segment", "pure_pursuit", "stanley".
+/// "lateral_error", "line_segment", "pure_pursuit", "stanley",
+/// "heading_error".
 const char* TrackerMethodName(TrackerMethod m);
 
 /// Gains and geometry of the trackers (each uses the fields it names).
