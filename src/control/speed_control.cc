@@ -24,9 +24,9 @@ SpeedSchedule::SpeedSchedule(std::vector<std::pair<double, double>> t)
     : t_(std::move(t)) {
   if (t_.empty()) throw ArgumentError("speed schedule: the table is empty");
   for (std::size_t i = 0; i < t_.size(); ++i) {
-    if (!std::isfinite(t_[i].first) || !(t_[i].second >= 0.0)) {
+    if (!std::isfinite(t_[i].first) || !(t_[i].second > 0.0)) {
       throw ArgumentError("speed schedule: entry " + std::to_string(i) +
-                          " needs a finite parameter and a speed >= 0");
+                          " needs a finite parameter and a speed > 0");
     }
     if (i > 0 && !(t_[i].first > t_[i - 1].first)) {
       throw ArgumentError("speed schedule: parameters must increase (entry " +

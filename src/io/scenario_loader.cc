@@ -1144,10 +1144,11 @@ LoadedScenario LoadScenario(const std::string& path) {
         sc.waypoints.push_back(e.stop);
       }
     }
-    if (wv) {
+    if (wv || cov) {
       for (const char* k : {"start", "heading_deg"}) {
         if (auto x = rm.Optional(k)) {
-          x->Fail(std::string(k) + " applies to a route of elements, not waypoints");
+          x->Fail(std::string(k) + " applies to a route of elements, not " +
+                  (wv ? "waypoints" : "a coverage plan"));
         }
       }
     }

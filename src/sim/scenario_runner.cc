@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "furrow/control/speed_control.h"
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 
@@ -154,8 +155,8 @@ class RouteTrackerTask final : public ControllerTask {
  public:
   RouteTrackerTask(const Scenario& sc, const Route& route)
       : route_(route), methods_(sc.element_methods), cruise_(sc.tracker.cruise_speed_mps),
-        accel_(sc.max_accel_mps2), tol_(sc.tracker.goal_tolerance_m),
-        period_(sc.control_period_s), follower_(route) {
+        tol_(sc.tracker.goal_tolerance_m), period_(sc.control_period_s),
+        follower_(route), ramp_(sc.max_accel_mps2, sc.max_accel_mps2) {
     for (int m = 0; m < 5; ++m) {
       trackers_.push_back(std::make_unique<PathTracker>(
           static_cast<TrackerMethod>(m), sc.tracker_params, route));
@@ -166,7 +167,7 @@ class RouteTrackerTask final : public ControllerTask {
     if (done_ || !m.pose.valid) {
       c->speed_cmd_mps = 0.0;
       c->steer_cmd_rad = 0.0;
-      speed_ = 0.0;
+      ramp_.Reset(0.0);
       return;
     }
     const Pose2 pose{m.pose.x_m, m.pose.y_m, m.pose.yaw_rad};
@@ -182,14 +183,14 @@ class RouteTrackerTask final : public ControllerTask {
     }
     const TrackerMethod method =
         methods_.empty() ? default_ : methods_[pr.element];
-    speed_ = std::min(cruise_, speed_ + accel_ * period_);
+    const double speed = ramp_.Step(cruise_, period_);
     // Every tracker sees every step, so each keeps its own progress.
     double steer = 0.0;
     for (int k = 0; k < 5; ++k) {
-      const double s = trackers_[static_cast<std::size_t>(k)]->Steer(pose, speed_);
+      const double s = trackers_[static_cast<std::size_t>(k)]->Steer(pose, speed);
       if (k == static_cast<int>(method)) steer = s;
     }
-    c->speed_cmd_mps = speed_;
+    c->speed_cmd_mps = speed;
     c->steer_cmd_rad = steer;
   }
   bool done() const override { return done_; }
@@ -198,10 +199,10 @@ class RouteTrackerTask final : public ControllerTask {
   const Route& route_;
   std::vector<TrackerMethod> methods_;
   TrackerMethod default_;
-  double cruise_, accel_, tol_, period_;
+  double cruise_, tol_, period_;
   RouteFollower follower_;
+  SpeedRamp ramp_;
   std::vector<std::unique_ptr<PathTracker>> trackers_;
-  double speed_ = 0.0;
   bool done_ = false;
 };
 

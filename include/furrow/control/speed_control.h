@@ -27,7 +27,7 @@ class SpeedRamp {
 /// Speed as a piecewise-linear function of a design parameter.
 class SpeedSchedule {
  public:
-  /// Points (parameter, speed) with strictly increasing parameters, >= 1;
+  /// Points (parameter, speed > 0) with strictly increasing parameters, >= 1;
   /// throws ArgumentError otherwise.
   explicit SpeedSchedule(std::vector<std::pair<double, double>> table);
   /// The interpolated speed at x.
