@@ -25,9 +25,10 @@ include(CMakePackageConfigHelpers)
 
 # ---- dependencies ----------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Ceres: the estimators of the deployable controller library.
+find_package(Ceres REQUIRED QUIET)
 if(NOT FURROW_CONTROL_ONLY)
   find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
-  find_package(Ceres REQUIRED QUIET)
   find_package(NLopt CONFIG REQUIRED
     PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
   find_package(urdfdom REQUIRED)
@@ -47,8 +48,9 @@ furrow_add_library(control
           src/estimation/ekf_localizer.cc src/control/ekf_tracker_controller.cc
           src/control/route.cc src/control/path_trackers.cc
           src/control/coverage.cc src/control/speed_control.cc
-          src/control/feeding.cc
-  PUBLIC_LINKS furrow::core)
+          src/control/feeding.cc src/estimation/wheel_radius_estimator.cc
+  PUBLIC_LINKS furrow::core
+  PRIVATE_LINKS Ceres::ceres)
 
 install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

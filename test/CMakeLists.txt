@@ -78,3 +78,5 @@ furrow_add_test(control_coverage_test control/coverage_test.cc LIBS furrow::cont
 furrow_add_test(control_speed_control_test control/speed_control_test.cc
   LIBS furrow::control)
 furrow_add_test(control_feeding_test control/feeding_test.cc LIBS furrow::control)
+furrow_add_test(estimation_wheel_radius_estimator_test
+  estimation/wheel_radius_estimator_test.cc LIBS furrow::control)

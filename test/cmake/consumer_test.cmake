@@ -1,6 +1,7 @@
 # Installs Furrow from BINARY_DIR into a scratch prefix, then configures,
 # builds and runs test/cmake/consumer against it. Fails if the consumer's
-# link line pulls any simulator dependency into furrow::control.
+# link line pulls any simulator dependency into furrow::control (Eigen and
+# Ceres are the controller library's own).
 set(work ${BINARY_DIR}/consumer_test)
 file(REMOVE_RECURSE ${work})
 set(prefix ${work}/prefix)
@@ -19,7 +20,7 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/test/cmake/consumer -B ${work}/build
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${work}/build --verbose)
 set(build_log "${last_out}")
-foreach(dep sundials yaml-cpp urdfdom nlopt lcm ceres)
+foreach(dep sundials yaml-cpp urdfdom nlopt liblcm)
   string(FIND "${build_log}" "${dep}" pos)
   if(NOT pos EQUAL -1)
     message(FATAL_ERROR "furrow::control pulled in '${dep}':\n${build_log}")
