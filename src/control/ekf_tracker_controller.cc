@@ -4,13 +4,100 @@
 #include <utility>
 
 #include "furrow/core/angles.h"
+#include "furrow/core/error.h"
 
 namespace furrow {
+
+namespace {
+DualReaderGeometry PairGeometry(const EkfTrackerConfig& c) {
+  DualReaderGeometry g;
+  g.counts_per_revolution = c.counts_per_revolution;
+  if (c.readers.size() >= 2) {
+    g.spacing_m = c.readers[0].offset_m.x() - c.readers[1].offset_m.x();
+    g.a_half_length_m = c.readers[0].half_length_m;
+    g.b_half_length_m = c.readers[1].half_length_m;
+  }
+  return g;
+}
+}  // namespace
 
 EkfTrackerController::EkfTrackerController(const EkfTrackerConfig& config,
                                            const HeadingErrorTrackerParams& tp,
                                            std::vector<Vec2> waypoints)
-    : c_(config), ekf_(config.ekf), tracker_(tp, std::move(waypoints)) {}
+    : c_(config), ekf_(config.ekf),
+      dual_(PairGeometry(config), config.dual_tag),
+      tracker_(tp, std::move(waypoints)) {
+  radius_m_ = c_.wheel_radius_m;
+  payload_kg_ = c_.initial_payload_kg;
+  passes_.resize(8);
+  if (c_.radius_mode == RadiusMode::kPreCalibration && c_.precalibration.empty()) {
+    throw ArgumentError("EKF controller: pre-calibration mode needs a table");
+  }
+  if (c_.radius_mode == RadiusMode::kDualTag && c_.readers.size() < 2) {
+    throw ArgumentError("EKF controller: dual-tag mode needs two tag readers");
+  }
+}
+
+void EkfTrackerController::UpdateRadius(const Monitored& m) {
+  switch (c_.radius_mode) {
+    case RadiusMode::kStatic:
+      radius_m_ = c_.wheel_radius_m;
+      break;
+    case RadiusMode::kPreCalibration: {
+      const auto& t = c_.precalibration;
+      double r = t.front().second;
+      if (payload_kg_ >= t.back().first) {
+        r = t.back().second;
+      } else if (payload_kg_ > t.front().first) {
+        std::size_t i = 1;
+        while (t[i].first < payload_kg_) ++i;
+        r = t[i - 1].second + (t[i].second - t[i - 1].second) *
+                                  (payload_kg_ - t[i - 1].first) /
+                                  (t[i].first - t[i - 1].first);
+      }
+      radius_m_ = r + c_.precalibration_error_m;
+      break;
+    }
+    case RadiusMode::kDualTag: {
+      // Collect each tag's four edges from readers 0 (A) and 1 (B).
+      long from = radius_tags_read_;
+      if (m.tags.total - from > TagEdges::kCapacity) from = m.tags.total - TagEdges::kCapacity;
+      radius_tags_read_ = m.tags.total;
+      for (long k = from; k < m.tags.total; ++k) {
+        const TagEdge& e = m.tags.at(k);
+        if (e.reader > 1) continue;
+        PassEdges* slot = nullptr;
+        for (auto& p : passes_) {
+          if (p.tag_id == e.tag_id) slot = &p;
+        }
+        if (slot == nullptr) {
+          // Reuse the slot of the oldest tag (a pass never completed).
+          slot = &passes_[static_cast<std::size_t>(e.tag_id) % passes_.size()];
+          *slot = PassEdges{};
+          slot->tag_id = e.tag_id;
+        }
+        const double t = ToSeconds(e.edge_ns);
+        const double n = 0.5 * static_cast<double>(e.rear_left_count + e.rear_right_count);
+        const int bit = (e.reader == 0 ? 0 : 2) + (e.entering ? 0 : 1);
+        TagPass& p = slot->pass;
+        p.tag_id = e.tag_id;
+        switch (bit) {
+          case 0: p.a_in_s = t; p.a_in_n = n; break;
+          case 1: p.a_out_s = t; p.a_out_n = n; break;
+          case 2: p.b_in_s = t; p.b_in_n = n; break;
+          case 3: p.b_out_s = t; p.b_out_n = n; break;
+        }
+        slot->have |= 1 << bit;
+        if (slot->have == 15) {
+          dual_.AddPass(p);
+          *slot = PassEdges{};
+        }
+      }
+      if (dual_.estimate().valid) radius_m_ = dual_.estimate().radius_m;
+      break;
+    }
+  }
+}
 
 void EkfTrackerController::Step(TimeNs t, const Monitored& m, Controlled* out) {
   if (!started_) {
@@ -26,11 +113,13 @@ void EkfTrackerController::Step(TimeNs t, const Monitored& m, Controlled* out) {
     gnss_seq_ = m.gnss.seq;
     tags_read_ = m.tags.total;
   }
+  // 0. The wheel radius the odometry uses.
+  UpdateRadius(m);
   // 1. Prediction from odometry and the gyro.
   const double dt = ToSeconds(t - t_prev_);
   if (dt > 0.0) {
     const double per_count =
-        2.0 * kPi * c_.wheel_radius_m / c_.counts_per_revolution;
+        2.0 * kPi * radius_m_ / c_.counts_per_revolution;
     const double dist =
         per_count * 0.5 *
         static_cast<double>((m.encoders.rear_left_count - count_l_) +

@@ -145,6 +145,24 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
       << Num(last.y_m) << ", \"yaw_rad\": " << Num(last.yaw_rad) << "},\n";
     j << "  \"final_payload_kg\": " << Num(last.payload_kg) << ",\n";
   }
+  if (r.has_wheel_radius) {
+    const WheelRadiusStats& w = r.wheel_radius;
+    const RadiusMode mode = loaded.scenario.localization.radius_mode;
+    j << "  \"wheel_radius\": {\n";
+    j << "    \"mode\": "
+      << Quote(mode == RadiusMode::kStatic ? "static"
+               : mode == RadiusMode::kPreCalibration ? "precalibration"
+                                                     : "dual_tag")
+      << ",\n";
+    j << "    \"rms_error_m\": " << Num(w.rms_error_m) << ",\n";
+    j << "    \"rms_error_after_3_tags_m\": " << Num(w.rms_error_after_3_tags_m) << ",\n";
+    j << "    \"initial_true_m\": " << Num(w.initial_true_m) << ",\n";
+    j << "    \"final_true_m\": " << Num(w.final_true_m) << ",\n";
+    j << "    \"final_used_m\": " << Num(w.final_used_m) << ",\n";
+    j << "    \"final_sigma_m\": " << Num(w.final_sigma_m) << ",\n";
+    j << "    \"passes_in_window\": " << w.passes << "\n";
+    j << "  },\n";
+  }
   if (r.has_feeding) {
     const FeedingMetrics& f = r.feeding;
     j << "  \"feeding\": {\n";

@@ -712,6 +712,9 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
   const SensorSuite& ss = sc.sensors;
   c->initial_pose = Pose2{};
   c->wheel_radius_m = wheel_radius;
+  c->initial_payload_kg = sc.vehicle.model == VehicleModel::kFourWheel
+                              ? sc.vehicle.four_wheel.payload_initial_kg
+                              : 0.0;
   // The odometry measures the rear axle's speed; the plant's reference
   // point (the CG of the dynamic models) lies b ahead of it.
   const VehicleSpec& vs = sc.vehicle;
@@ -748,7 +751,49 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
   MapReader m(*v, {"wheel_radius_m", "initial_position_sigma_m",
                    "initial_yaw_sigma_deg", "speed_noise_mps",
                    "yaw_rate_noise_radps", "use_vision", "use_tags", "use_gnss",
-                   "tag_along_sigma_m"});
+                   "tag_along_sigma_m", "radius_mode", "precalibration",
+                   "precalibration_error_m", "dual_tag"});
+  if (auto rm = m.Optional("radius_mode")) {
+    const std::string mode = rm->AsEnum({"static", "precalibration", "dual_tag"});
+    c->radius_mode = mode == "static" ? RadiusMode::kStatic
+                     : mode == "precalibration" ? RadiusMode::kPreCalibration
+                                                : RadiusMode::kDualTag;
+    if (c->radius_mode == RadiusMode::kDualTag && c->readers.size() < 2) {
+      rm->Fail("radius mode dual_tag needs two sensors.tag_readers (0 ahead of 1)");
+    }
+    if (c->radius_mode == RadiusMode::kDualTag &&
+        !(c->readers[0].offset_m.x() - c->readers[1].offset_m.x() >
+          c->readers[0].half_length_m + c->readers[1].half_length_m)) {
+      rm->Fail("radius mode dual_tag needs tag reader 0 ahead of reader 1 by "
+               "more than their zones' half lengths");
+    }
+  }
+  if (auto pt = m.Optional("precalibration")) {
+    for (const Value& row : pt->AsSequence(1)) {
+      const auto xy = row.AsSequence(2, 2);
+      const double kg = xy[0].AsDouble(Range::NonNegative());
+      const double r = xy[1].AsDouble(Range::Positive());
+      if (!c->precalibration.empty() && !(kg > c->precalibration.back().first)) {
+        xy[0].Fail("payloads must increase down the table");
+      }
+      c->precalibration.emplace_back(kg, r);
+    }
+  }
+  if (c->radius_mode == RadiusMode::kPreCalibration && c->precalibration.empty()) {
+    m.value().Fail("radius mode precalibration needs a precalibration table");
+  }
+  c->precalibration_error_m =
+      m.Double("precalibration_error_m", Range::Any(), c->precalibration_error_m);
+  if (auto dv = m.Optional("dual_tag")) {
+    MapReader dm(*dv, {"window_passes", "cauchy_scale", "edge_sigma_m"});
+    if (auto w = dm.Optional("window_passes")) {
+      c->dual_tag.window_passes = static_cast<int>(w->AsInt(1, 1000));
+    }
+    c->dual_tag.cauchy_scale =
+        dm.Double("cauchy_scale", Range::NonNegative(), c->dual_tag.cauchy_scale);
+    c->dual_tag.edge_sigma_m =
+        dm.Double("edge_sigma_m", Range::Positive(), c->dual_tag.edge_sigma_m);
+  }
   c->wheel_radius_m = m.Double("wheel_radius_m", Range::Positive(), c->wheel_radius_m);
   c->initial_position_sigma_m = m.Double("initial_position_sigma_m", Range::Positive(),
                                          c->initial_position_sigma_m);

@@ -152,7 +152,8 @@ void TagReaders::Roots(const Pose2& pose, double* g) const {
   }
 }
 
-void TagReaders::OnCrossing(TimeNs t, int index, int direction) {
+void TagReaders::OnCrossing(TimeNs t, int index, int direction,
+                            const PlantOutputs& y) {
   const int nt = static_cast<int>(tags_.size());
   const int r = index / nt, j = index % nt;
   const bool entering = direction < 0;
@@ -165,7 +166,11 @@ void TagReaders::OnCrossing(TimeNs t, int index, int direction) {
   }
   if (miss) return;
   if (pending_count_ < pending_.size()) {
-    pending_[pending_count_++] = TagEdge{t, 0, r, tags_[static_cast<std::size_t>(j)].id, entering};
+    TagEdge e{t, 0, r, tags_[static_cast<std::size_t>(j)].id, entering, 0, 0};
+    const double l = y.wheel_angle_rad[kRearLeft], rr = y.wheel_angle_rad[kRearRight];
+    if (std::isfinite(l)) e.rear_left_count = WheelEncoders::Count(l, counts_per_rev_);
+    if (std::isfinite(rr)) e.rear_right_count = WheelEncoders::Count(rr, counts_per_rev_);
+    pending_[pending_count_++] = e;
   }
 }
 

@@ -314,7 +314,7 @@ RunSummary CoSimulator::Run() {
           int k = r - n_plant;
           for (RootSource* src : root_sources_) {
             if (k < src->num_roots()) {
-              src->OnRoot(t_ns, k, roots[r]);
+              src->OnRoot(t_ns, k, roots[r], y);
               break;
             }
             k -= src->num_roots();

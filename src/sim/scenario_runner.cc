@@ -54,7 +54,7 @@ class EkfTrackerTask final : public ControllerTask {
  public:
   EkfTrackerTask(const EkfTrackerConfig& c, const HeadingErrorTrackerParams& p,
                  std::vector<Vec2> wps, const FeedingParams* feeding)
-      : ctl_(c, p, std::move(wps)) {
+      : ctl_(c, p, std::move(wps)), initial_payload_kg_(c.initial_payload_kg) {
     if (feeding != nullptr) seq_ = std::make_unique<FeedingSequencer>(*feeding);
   }
   void Step(TimeNs t, const Monitored& m, Controlled* c) override {
@@ -62,9 +62,15 @@ class EkfTrackerTask final : public ControllerTask {
       ctl_.Step(t, m, c);
       return;
     }
+    // The controller's own payload bookkeeping: what it has dispensed.
+    if (have_t_) dispensed_kg_ += last_rate_ * ToSeconds(t - last_t_);
+    ctl_.set_payload_kg(initial_payload_kg_ - dispensed_kg_);
     Controlled tracked = *c;
     ctl_.Step(t, m, &tracked);
     seq_->Step(t, ctl_.estimate(), tracked, c);
+    last_rate_ = c->dispense_rate_kgps;
+    last_t_ = t;
+    have_t_ = true;
   }
   bool done() const override {
     return ctl_.done() && (seq_ == nullptr || seq_->phase() == FeedingPhase::kDone ||
@@ -76,6 +82,50 @@ class EkfTrackerTask final : public ControllerTask {
  private:
   EkfTrackerController ctl_;
   std::unique_ptr<FeedingSequencer> seq_;
+  double initial_payload_kg_ = 0.0, dispensed_kg_ = 0.0, last_rate_ = 0.0;
+  TimeNs last_t_ = 0;
+  bool have_t_ = false;
+};
+
+// The odometry radius against the true rear rolling radius (mean of the
+// two rear wheels), from the third dual-tag pass on.
+class RadiusRecorder final : public ObserverTask {
+ public:
+  explicit RadiusRecorder(const EkfTrackerTask* task) : task_(task) {}
+  void Observe(const Snapshot& s) override {
+    const double truth = 0.5 * (s.truth->wheel_radius_m[kRearLeft] +
+                                s.truth->wheel_radius_m[kRearRight]);
+    if (!std::isfinite(truth)) return;
+    const EkfTrackerController& c = task_->controller();
+    const double e = c.wheel_radius_m() - truth;
+    ++n_all_;
+    sum2_all_ += e * e;
+    if (c.radius_estimate().passes >= 3) {
+      ++n_;
+      sum2_ += e * e;
+    }
+    last_truth_ = truth;
+    last_used_ = c.wheel_radius_m();
+    if (first_truth_ == 0.0) first_truth_ = truth;
+  }
+  WheelRadiusStats stats() const {
+    WheelRadiusStats w;
+    w.rms_error_m = n_all_ > 0 ? std::sqrt(sum2_all_ / static_cast<double>(n_all_)) : 0.0;
+    w.rms_error_after_3_tags_m =
+        n_ > 0 ? std::sqrt(sum2_ / static_cast<double>(n_)) : std::numeric_limits<double>::quiet_NaN();
+    w.final_true_m = last_truth_;
+    w.initial_true_m = first_truth_;
+    w.final_used_m = last_used_;
+    w.passes = task_->controller().radius_estimate().passes;
+    w.final_sigma_m = task_->controller().radius_estimate().sigma_m;
+    return w;
+  }
+
+ private:
+  const EkfTrackerTask* task_;
+  long n_ = 0, n_all_ = 0;
+  double sum2_ = 0.0, sum2_all_ = 0.0, last_truth_ = 0.0, last_used_ = 0.0,
+         first_truth_ = 0.0;
 };
 
 // Where the fodder lands (the true outlet), per portion, and wall
@@ -225,8 +275,8 @@ class TagReaderRoots final : public RootSource {
   explicit TagReaderRoots(TagReaders* r) : r_(r) {}
   int num_roots() const override { return r_->num_roots(); }
   void Roots(const Pose2& pose, double* g) const override { r_->Roots(pose, g); }
-  void OnRoot(TimeNs t, int index, int direction) override {
-    r_->OnCrossing(t, index, direction);
+  void OnRoot(TimeNs t, int index, int direction, const PlantOutputs& y) override {
+    r_->OnCrossing(t, index, direction, y);
   }
 
  private:
@@ -461,6 +511,7 @@ ScenarioResult RunScenario(const Scenario& sc,
   if (!ss.tag_readers.empty()) {
     readers = std::make_unique<TagReaders>(ss.tag_readers, sc.world.tags,
                                            DeriveSeed(sc.seed, 4));
+    readers->set_counts_per_revolution(ss.encoders.counts_per_revolution);
     reader_roots = std::make_unique<TagReaderRoots>(readers.get());
     sim.AddRootSource(reader_roots.get());
     for (int r = 0; r < readers->num_readers(); ++r) {
@@ -510,6 +561,11 @@ ScenarioResult RunScenario(const Scenario& sc,
         "coverage_recorder", std::make_unique<CoverageRecorder>(sc, *route),
         log_ns));
   }
+  RadiusRecorder* rad = nullptr;
+  if (ekf_task != nullptr) {
+    rad = static_cast<RadiusRecorder*>(sim.AddObserver(
+        "radius_recorder", std::make_unique<RadiusRecorder>(ekf_task), log_ns));
+  }
   FeedingRecorder* feed = nullptr;
   if (ekf_task != nullptr && sc.has_feeding) {
     feed = static_cast<FeedingRecorder*>(sim.AddObserver(
@@ -535,6 +591,10 @@ ScenarioResult RunScenario(const Scenario& sc,
   r.distance_m = rec->distance_m();
   r.route_complete = sc.controller != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
+  if (rad != nullptr) {
+    r.has_wheel_radius = true;
+    r.wheel_radius = rad->stats();
+  }
   if (feed != nullptr) {
     r.has_feeding = true;
     r.feeding = feed->metrics();

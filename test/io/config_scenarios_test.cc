@@ -165,6 +165,31 @@ TEST(ConfigScenarioCaseTest, MinkFeedingSequence) {
   EXPECT_GT(t.feeding.collisions, 0);
 }
 
+// Dual-tag radius: the odometry radius estimated from the two readers tracks
+// the true (loaded) rear rolling radius within 1 mm RMS after three tags, at
+// full and at low load, where the Static radius is off by millimetres; the
+// feeding success is at least the Static mode's.
+TEST(ConfigScenarioCaseTest, DualTagRadiusTracksTheLoadedRadius) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_feeding"));
+  for (double payload : {600.0, 100.0}) {
+    Scenario st = loaded.scenario;
+    st.vehicle.four_wheel.payload_initial_kg = payload;
+    st.localization.initial_payload_kg = payload;
+    Scenario dt = st;
+    dt.localization.radius_mode = RadiusMode::kDualTag;
+    const ScenarioResult rs = RunScenario(st);
+    const ScenarioResult rd = RunScenario(dt);
+    ASSERT_TRUE(rs.run.ok() && rd.run.ok());
+    ASSERT_TRUE(rd.has_wheel_radius);
+    EXPECT_LT(rd.wheel_radius.rms_error_after_3_tags_m, 1e-3) << payload;
+    EXPECT_GT(std::fabs(rs.wheel_radius.final_used_m - rs.wheel_radius.final_true_m),
+              1e-3)
+        << payload;
+    EXPECT_GE(rd.feeding.b_suc, rs.feeding.b_suc) << payload;
+    EXPECT_EQ(rd.wheel_radius.passes, 5);  // window full
+  }
+}
+
 // The mink feeder steered on its EKF: the localisation error is reported,
 // small with the corrections, and larger when the same run relies on dead
 // reckoning alone (odometry that reads long); the same seed reproduces the

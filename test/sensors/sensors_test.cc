@@ -94,8 +94,8 @@ class TagProbe final : public RootSource {
   explicit TagProbe(TagReaders* r) : r_(r) {}
   int num_roots() const override { return r_->num_roots(); }
   void Roots(const Pose2& pose, double* g) const override { r_->Roots(pose, g); }
-  void OnRoot(TimeNs t, int index, int direction) override {
-    r_->OnCrossing(t, index, direction);
+  void OnRoot(TimeNs t, int index, int direction, const PlantOutputs& y) override {
+    r_->OnCrossing(t, index, direction, y);
   }
 
  private:

@@ -25,6 +25,7 @@
 #include "furrow/control/heading_error_tracker.h"
 #include "furrow/core/contract.h"
 #include "furrow/estimation/ekf_localizer.h"
+#include "furrow/estimation/wheel_radius_estimator.h"
 
 namespace furrow {
 
@@ -47,8 +48,23 @@ struct MapWall {
   double angle_rad = 0.0;
 };
 
+/// Where the odometry's wheel radius comes from (the thesis' study).
+enum class RadiusMode {
+  kStatic,          ///< A fixed radius (e.g. the mean of empty and full).
+  kPreCalibration,  ///< A table of radius by payload, plus its stated error.
+  kDualTag,         ///< The dual-tag-reader estimate, once there is one.
+};
+
 /// Configuration of EkfTrackerController.
 struct EkfTrackerConfig {
+  RadiusMode radius_mode = RadiusMode::kStatic;
+  /// Pre-calibration: (payload kg, radius m) rows, and the table's error
+  /// (added to every value it gives).
+  std::vector<std::pair<double, double>> precalibration;
+  double precalibration_error_m = 0.0;
+  double initial_payload_kg = 0.0;  ///< What the controller believes it carries.
+  /// Dual tag: readers 0 (ahead) and 1 (behind) form the pair.
+  WheelRadiusOptions dual_tag;
   EkfOptions ekf;
   Pose2 initial_pose;                 ///< Where the robot believes it starts.
   double initial_position_sigma_m = 0.1;
@@ -85,18 +101,34 @@ class EkfTrackerController {
 
   bool done() const { return tracker_.done(); }
   Pose2 estimate() const { return ekf_.pose(); }
+  /// The radius the odometry uses now, and the dual-tag estimate.
+  double wheel_radius_m() const { return radius_m_; }
+  const RadiusEstimate& radius_estimate() const { return dual_.estimate(); }
+  /// The payload the controller believes it carries (for pre-calibration).
+  void set_payload_kg(double kg) { payload_kg_ = kg; }
   const EkfLocalizer& ekf() const { return ekf_; }
   const EkfTrackerStats& stats() const { return stats_; }
 
  private:
+  void UpdateRadius(const Monitored& m);
+
   EkfTrackerConfig c_;
   EkfLocalizer ekf_;
+  WheelRadiusEstimator dual_;
+  double radius_m_ = 0.0;
+  double payload_kg_ = 0.0;
+  struct PassEdges {
+    int tag_id = -1;
+    int have = 0;  // bit mask: A_in 1, A_out 2, B_in 4, B_out 8
+    TagPass pass;
+  };
+  std::vector<PassEdges> passes_;  // a few tags in flight
   HeadingErrorTracker tracker_;
   EkfTrackerStats stats_;
   bool started_ = false;
   TimeNs t_prev_ = 0;
   std::int64_t count_l_ = 0, count_r_ = 0;
-  long vision_seq_ = 0, gnss_seq_ = 0, tags_read_ = 0;
+  long vision_seq_ = 0, gnss_seq_ = 0, tags_read_ = 0, radius_tags_read_ = 0;
   double speed_mps_ = 0.0;
   Monitored est_;  // the tracker's view: the estimate as its pose
 };

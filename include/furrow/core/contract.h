@@ -84,6 +84,10 @@ struct TagEdge {
   int reader = 0;        ///< Reader index.
   int tag_id = 0;
   bool entering = true;  ///< In edge (true) or out edge.
+  /// Rear encoder counts latched at the edge (the reader and the encoders
+  /// share a clock on the robot), for the dual-reader radius estimate.
+  std::int64_t rear_left_count = 0;
+  std::int64_t rear_right_count = 0;
   friend bool operator==(const TagEdge&, const TagEdge&) = default;
 };
 

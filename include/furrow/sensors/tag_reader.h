@@ -20,6 +20,7 @@
 #include "furrow/core/contract.h"
 #include "furrow/core/geometry.h"
 #include "furrow/core/random.h"
+#include "furrow/plant/plant.h"
 #include "furrow/world/world.h"
 
 namespace furrow {
@@ -49,8 +50,12 @@ class TagReaders {
   double Zone(int r, int j, const Pose2& pose) const;
   /// All root functions (reader-major).
   void Roots(const Pose2& pose, double* g) const;
-  /// A located crossing of root `index` (direction -1 entering, +1 leaving).
-  void OnCrossing(TimeNs t, int index, int direction);
+  /// A located crossing of root `index` (direction -1 entering, +1 leaving),
+  /// with the plant's outputs there: the rear encoder counts are latched
+  /// from the wheels' rotation (G_o counts per revolution).
+  void OnCrossing(TimeNs t, int index, int direction, const PlantOutputs& y);
+  /// G_o of the latched encoder counts (default 1024).
+  void set_counts_per_revolution(int g) { counts_per_rev_ = g; }
   /// Reader r's poll: moves its held edges into *out's ring, in order.
   void Poll(int r, TimeNs t, TagEdges* out);
 
@@ -66,6 +71,7 @@ class TagReaders {
   std::vector<TagEdge> pending_; // fixed capacity
   std::size_t pending_count_ = 0;
   std::vector<long> missed_;
+  int counts_per_rev_ = 1024;
 };
 
 }  // namespace furrow

@@ -91,8 +91,9 @@ class RootSource {
   /// Writes the root functions for the reference pose.
   virtual void Roots(const Pose2& pose, double* g) const = 0;
   /// Root `index` (of this source) crossed at t, direction +1 rising or -1
-  /// falling.
-  virtual void OnRoot(TimeNs t_ns, int index, int direction) = 0;
+  /// falling, with the plant's outputs at the crossing.
+  virtual void OnRoot(TimeNs t_ns, int index, int direction,
+                      const PlantOutputs& y) = 0;
 };
 
 /// Options of a co-simulation run.

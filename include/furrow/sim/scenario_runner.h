@@ -132,6 +132,16 @@ struct FeedingMetrics {
   std::vector<double> landing_error_m;  ///< Per portion (NaN if none).
 };
 
+/// The odometry's wheel radius against the true rear rolling radius.
+struct WheelRadiusStats {
+  double rms_error_m = 0.0;               ///< Over the run.
+  double rms_error_after_3_tags_m = 0.0;  ///< From the third dual-tag pass.
+  double initial_true_m = 0.0, final_true_m = 0.0;
+  double final_used_m = 0.0;              ///< Radius in use at the end.
+  double final_sigma_m = 0.0;             ///< Dual-tag estimate's sigma.
+  int passes = 0;                         ///< Dual-tag passes in the window.
+};
+
 /// Outcome of a run: the simulator's summary plus the tracking metrics.
 struct ScenarioResult {
   RunSummary run;
@@ -148,6 +158,8 @@ struct ScenarioResult {
   CoverageMetrics coverage;
   bool has_feeding = false;
   FeedingMetrics feeding;
+  bool has_wheel_radius = false;
+  WheelRadiusStats wheel_radius;
 };
 
 /// An extra observer for a run.
