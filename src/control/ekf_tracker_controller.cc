@@ -19,6 +19,18 @@ DualReaderGeometry PairGeometry(const EkfTrackerConfig& c) {
   }
   return g;
 }
+std::vector<HealthReader> HealthReaders(const EkfTrackerConfig& c) {
+  std::vector<HealthReader> r;
+  for (const ReaderConfig& rc : c.readers) {
+    r.push_back({rc.offset_m, rc.half_length_m, rc.half_width_m});
+  }
+  return r;
+}
+std::vector<std::pair<int, Vec2>> HealthTags(const EkfTrackerConfig& c) {
+  std::vector<std::pair<int, Vec2>> t;
+  for (const MapPoint& m : c.tags) t.emplace_back(m.id, m.position);
+  return t;
+}
 }  // namespace
 
 EkfTrackerController::EkfTrackerController(const EkfTrackerConfig& config,
@@ -26,6 +38,7 @@ EkfTrackerController::EkfTrackerController(const EkfTrackerConfig& config,
                                            std::vector<Vec2> waypoints)
     : c_(config), ekf_(config.ekf),
       dual_(PairGeometry(config), config.dual_tag),
+      health_(config.health, HealthReaders(config), HealthTags(config)),
       tracker_(tp, std::move(waypoints)) {
   radius_m_ = c_.wheel_radius_m;
   payload_kg_ = c_.initial_payload_kg;
@@ -42,6 +55,9 @@ void EkfTrackerController::UpdateRadius(const Monitored& m) {
   switch (c_.radius_mode) {
     case RadiusMode::kStatic:
       radius_m_ = c_.wheel_radius_m;
+      break;
+    case RadiusMode::kEstimator:
+      if (m.radius.valid) radius_m_ = m.radius.radius_m;
       break;
     case RadiusMode::kPreCalibration: {
       const auto& t = c_.precalibration;
@@ -188,6 +204,16 @@ void EkfTrackerController::Step(TimeNs t, const Monitored& m, Controlled* out) {
     count(ekf_.UpdateGnss(Vec2(m.gnss.x_m, m.gnss.y_m), c_.gnss_antenna_offset_m,
                           c_.gnss_sigma_m),
           &stats_.gnss_updates);
+  }
+  // Reader health on the corrected estimate.
+  if (!c_.readers.empty()) {
+    long from = health_tags_read_;
+    if (m.tags.total - from > TagEdges::kCapacity) from = m.tags.total - TagEdges::kCapacity;
+    for (long k = from; k < m.tags.total; ++k) {
+      health_.OnEdge(m.tags.at(k), t, ekf_.pose(), speed_mps_);
+    }
+    health_tags_read_ = m.tags.total;
+    health_.Update(t, ekf_.pose());
   }
   // 3. Track on the estimate.
   est_.pose.stamp_ns = t;

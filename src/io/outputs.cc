@@ -145,6 +145,18 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
       << Num(last.y_m) << ", \"yaw_rad\": " << Num(last.yaw_rad) << "},\n";
     j << "  \"final_payload_kg\": " << Num(last.payload_kg) << ",\n";
   }
+  j << "  \"warnings\": [";
+  for (std::size_t i = 0; i < r.warnings.size(); ++i) {
+    const HealthWarning& w = r.warnings[i];
+    const char* kind = w.kind == HealthWarning::Kind::kReaderMissing ? "reader_missing"
+                       : w.kind == HealthWarning::Kind::kTagMisplaced ? "tag_misplaced"
+                                                                       : "tag_unread";
+    j << (i == 0 ? "\n" : ",\n") << "    {\"t_s\": " << Num(ToSeconds(w.t_ns))
+      << ", \"kind\": " << Quote(kind) << ", \"reader\": " << w.reader
+      << ", \"tag\": " << w.tag_id << ", \"value\": " << Num(w.value)
+      << ", \"message\": " << Quote(w.message) << "}";
+  }
+  j << (r.warnings.empty() ? "],\n" : "\n  ],\n");
   if (r.has_wheel_radius) {
     const WheelRadiusStats& w = r.wheel_radius;
     const RadiusMode mode = loaded.scenario.localization.radius_mode;
@@ -152,7 +164,8 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
     j << "    \"mode\": "
       << Quote(mode == RadiusMode::kStatic ? "static"
                : mode == RadiusMode::kPreCalibration ? "precalibration"
-                                                     : "dual_tag")
+               : mode == RadiusMode::kEstimator ? "estimator"
+                                                : "dual_tag")
       << ",\n";
     j << "    \"rms_error_m\": " << Num(w.rms_error_m) << ",\n";
     j << "    \"rms_error_after_3_tags_m\": " << Num(w.rms_error_after_3_tags_m) << ",\n";
@@ -281,6 +294,11 @@ std::string HumanSummary(const LoadedScenario& loaded,
       r.route_length_m, xte.c_str(), s.integrator.steps, s.integrator.rhs_evals,
       s.integrator.reinits, s.integrator.error_test_failures);
   std::string out = buf;
+  for (const HealthWarning& w : r.warnings) {
+    std::snprintf(buf, sizeof(buf), "warning       t = %.2f s: %s\n",
+                  ToSeconds(w.t_ns), w.message.c_str());
+    out += buf;
+  }
   if (r.has_feeding) {
     const FeedingMetrics& f = r.feeding;
     std::snprintf(buf, sizeof(buf),

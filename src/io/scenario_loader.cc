@@ -552,7 +552,17 @@ void ReadWorld(const Value& v, World* w) {
 }
 
 void ReadSensors(const Value& v, SensorSuite* ss) {
-  MapReader m(v, {"gnss", "imu", "encoders", "tag_readers", "vision"});
+  MapReader m(v, {"gnss", "imu", "encoders", "tag_readers", "vision",
+                  "radius_estimator"});
+  if (auto re = m.Optional("radius_estimator")) {
+    MapReader rm(*re, {"period_s", "latency_s", "dropout_probability", "bias_m",
+                       "noise_m"});
+    ss->has_radius_estimator = true;
+    ss->radius_estimator.timing = ReadTiming(rm, ss->radius_estimator.timing);
+    ss->radius_estimator.bias_m = rm.Double("bias_m", Range::Any(), ss->radius_estimator.bias_m);
+    ss->radius_estimator.noise_m =
+        rm.Double("noise_m", Range::NonNegative(), ss->radius_estimator.noise_m);
+  }
   if (auto g = m.Optional("gnss")) {
     MapReader gm(*g, {"period_s", "latency_s", "dropout_probability",
                       "antenna_offset", "noise_m", "bias_m", "outages_s"});
@@ -754,10 +764,15 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
                    "tag_along_sigma_m", "radius_mode", "precalibration",
                    "precalibration_error_m", "dual_tag"});
   if (auto rm = m.Optional("radius_mode")) {
-    const std::string mode = rm->AsEnum({"static", "precalibration", "dual_tag"});
+    const std::string mode =
+        rm->AsEnum({"static", "precalibration", "estimator", "dual_tag"});
     c->radius_mode = mode == "static" ? RadiusMode::kStatic
                      : mode == "precalibration" ? RadiusMode::kPreCalibration
-                                                : RadiusMode::kDualTag;
+                     : mode == "estimator" ? RadiusMode::kEstimator
+                                           : RadiusMode::kDualTag;
+    if (c->radius_mode == RadiusMode::kEstimator && !sc.sensors.has_radius_estimator) {
+      rm->Fail("radius mode estimator needs sensors.radius_estimator");
+    }
     if (c->radius_mode == RadiusMode::kDualTag && c->readers.size() < 2) {
       rm->Fail("radius mode dual_tag needs two sensors.tag_readers (0 ahead of 1)");
     }

@@ -189,6 +189,26 @@ void TagReaders::Poll(int r, TimeNs t, TagEdges* out) {
   pending_count_ = keep;
 }
 
+// ---- vision radius estimator ----------------------------------------------
+VisionRadiusEstimator::VisionRadiusEstimator(const RadiusEstimatorParams& p,
+                                             const World& world,
+                                             const Vec2& camera, std::uint64_t seed)
+    : p_(p), world_(world), camera_(camera), rng_(seed) {
+  CheckTiming(p.timing, "radius estimator");
+}
+
+void VisionRadiusEstimator::Poll(TimeNs t, const PlantOutputs& y, RadiusMeasurement* out) {
+  const double noise = rng_.Normal(0.0, p_.noise_m);
+  const Vec2 pc = MountPoint(y, camera_);
+  if (world_.feeding_area.size() >= 3 && PointInPolygon(world_.feeding_area, pc)) return;
+  const double r = 0.5 * (y.wheel_radius_m[kRearLeft] + y.wheel_radius_m[kRearRight]);
+  if (!std::isfinite(r)) return;
+  out->stamp_ns = t;
+  out->valid = true;
+  out->radius_m = r + p_.bias_m + noise;
+  ++out->seq;
+}
+
 // ---- vision ----------------------------------------------------------------
 VisionSensor::VisionSensor(const VisionParams& p, const World& world,
                            std::uint64_t seed)

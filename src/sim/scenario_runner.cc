@@ -530,6 +530,16 @@ ScenarioResult RunScenario(const Scenario& sc,
                   PeriodNs(ss.vision.timing.period_s, "vision period_s"));
   }
 
+  std::unique_ptr<VisionRadiusEstimator> radius_est;
+  if (ss.has_radius_estimator) {
+    radius_est = std::make_unique<VisionRadiusEstimator>(
+        ss.radius_estimator, sc.world, ss.vision.mount_offset_m, DeriveSeed(sc.seed, 7));
+    sim.AddSensor("radius_estimator",
+                  std::make_unique<PollTask<VisionRadiusEstimator, RadiusMeasurement>>(
+                      radius_est.get(), &Monitored::radius),
+                  PeriodNs(ss.radius_estimator.timing.period_s, "radius estimator period_s"));
+  }
+
   const EkfTrackerTask* ekf_task = nullptr;
   if (sc.controller == ControllerKind::kHeadingError) {
     sim.AddController("heading_error_tracker",
@@ -591,6 +601,7 @@ ScenarioResult RunScenario(const Scenario& sc,
   r.distance_m = rec->distance_m();
   r.route_complete = sc.controller != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
+  if (ekf_task != nullptr) r.warnings = ekf_task->controller().warnings();
   if (rad != nullptr) {
     r.has_wheel_radius = true;
     r.wheel_radius = rad->stats();

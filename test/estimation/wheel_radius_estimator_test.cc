@@ -102,6 +102,30 @@ TEST(WheelRadiusEstimatorTest, CoverageOfTheReportedInterval) {
   EXPECT_GE(inside, static_cast<int>(0.95 * trials));
 }
 
+// A radius that grows as the tank empties (5 mm over 20 passes, with
+// quantisation and timing noise): the sliding window follows it, within
+// 1 mm RMS from the third pass on.
+TEST(WheelRadiusEstimatorTest, TracksAGrowingRadius) {
+  const DualReaderGeometry g = Geometry();
+  WheelRadiusOptions o;
+  o.window_passes = 3;
+  o.edge_sigma_m = 0.0008;
+  WheelRadiusEstimator est(g, o);
+  Random rng(5);
+  double sum2 = 0.0;
+  int n = 0;
+  for (int pass = 0; pass < 20; ++pass) {
+    const double R = 0.195 + 0.005 * pass / 19.0;
+    const RadiusEstimate e =
+        est.AddPass(Synthetic(R, 0.25, g, &rng, true, 0.002, -3.0 - 2.0 * pass - rng.Uniform()));
+    if (pass >= 2) {
+      sum2 += (e.radius_m - R) * (e.radius_m - R);
+      ++n;
+    }
+  }
+  EXPECT_LT(std::sqrt(sum2 / n), 1e-3);
+}
+
 TEST(WheelRadiusEstimatorTest, RobustLossHoldsOffAMisreadEdge) {
   const DualReaderGeometry g = Geometry();
   const double R = 0.2;

@@ -5,11 +5,13 @@
 // wet patch with one located state event per axle.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "furrow/io/scenario_loader.h"
+#include "furrow/plant/four_wheel_vehicle.h"
 #include "furrow/sim/path_comparison.h"
 #include "furrow/sim/scenario_runner.h"
 
@@ -188,6 +190,94 @@ TEST(ConfigScenarioCaseTest, DualTagRadiusTracksTheLoadedRadius) {
     EXPECT_GE(rd.feeding.b_suc, rs.feeding.b_suc) << payload;
     EXPECT_EQ(rd.wheel_radius.passes, 5);  // window full
   }
+}
+
+// The four radius modes of the thesis' study on the full-tank run: each
+// odometry radius is off the true one by what the mode states: Static by
+// the difference to the mean of empty and full, Pre-calibration by its
+// table's +1 mm error, Estimator by its -5 mm bias, DualTag by less than
+// 1 mm (after three tags).
+TEST(ConfigScenarioCaseTest, RadiusModes) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_feeding"));
+  // The true loaded radius at 0, 300 and 600 kg, from the plant itself, as
+  // a calibration table would record it.
+  Scenario base = loaded.scenario;
+  std::vector<std::pair<double, double>> table;
+  for (double kg : {0.0, 300.0, 600.0}) {
+    FourWheelParams p = base.vehicle.four_wheel;
+    p.payload_initial_kg = kg;
+    FourWheelVehicle v(p);
+    std::vector<double> x(FourWheelVehicle::kNumStates);
+    v.InitialState(x.data());
+    PlantOutputs y;
+    v.Outputs(0.0, x.data(), &y);
+    table.emplace_back(kg, 0.5 * (y.wheel_radius_m[kRearLeft] + y.wheel_radius_m[kRearRight]));
+  }
+  auto run = [&](RadiusMode mode) {
+    Scenario sc = base;
+    sc.localization.radius_mode = mode;
+    sc.localization.precalibration = table;
+    sc.localization.precalibration_error_m = 0.001;
+    sc.sensors.has_radius_estimator = true;
+    sc.sensors.radius_estimator.bias_m = -0.005;
+    const ScenarioResult r = RunScenario(sc);
+    EXPECT_TRUE(r.run.ok());
+    return r;
+  };
+  const ScenarioResult st = run(RadiusMode::kStatic);
+  const ScenarioResult pc = run(RadiusMode::kPreCalibration);
+  const ScenarioResult es = run(RadiusMode::kEstimator);
+  const ScenarioResult dt = run(RadiusMode::kDualTag);
+  auto err = [](const ScenarioResult& r) {
+    return r.wheel_radius.final_used_m - r.wheel_radius.final_true_m;
+  };
+  EXPECT_NEAR(err(st), 0.1984 - st.wheel_radius.final_true_m, 1e-12);
+  EXPECT_NEAR(err(pc), 0.001, 2e-4);
+  EXPECT_NEAR(err(es), -0.005, 2e-4);
+  EXPECT_LT(dt.wheel_radius.rms_error_after_3_tags_m, 1e-3);
+  EXPECT_GE(dt.feeding.b_suc, st.feeding.b_suc);
+  std::printf("b_suc: static %d, precalibration %d, estimator %d, dual tag %d\n",
+              st.feeding.b_suc, pc.feeding.b_suc, es.feeding.b_suc, dt.feeding.b_suc);
+}
+
+// Reader health: no warning in the nominal run; each warning fires in a run
+// built to trigger it: a reader that misses most passes, a tag moved away
+// from its mapped position, a tag that is missing from the floor.
+TEST(ConfigScenarioCaseTest, ReaderHealthWarnings) {
+  using Kind = HealthWarning::Kind;
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_feeding"));
+  auto kinds = [](const ScenarioResult& r, Kind k, int* reader, int* tag) {
+    int n = 0;
+    for (const HealthWarning& w : r.warnings) {
+      if (w.kind != k) continue;
+      ++n;
+      *reader = w.reader;
+      *tag = w.tag_id;
+    }
+    return n;
+  };
+  int reader = -2, tag = -2;
+  const ScenarioResult nominal = RunScenario(loaded.scenario);
+  EXPECT_TRUE(nominal.warnings.empty());
+
+  Scenario failing = loaded.scenario;
+  failing.sensors.tag_readers[1].miss_probability = 0.95;
+  const ScenarioResult f = RunScenario(failing);
+  EXPECT_EQ(kinds(f, Kind::kReaderMissing, &reader, &tag), 1);
+  EXPECT_EQ(reader, 1);
+
+  Scenario moved = loaded.scenario;
+  moved.world.tags[3].position.x() += 0.5;  // the map keeps the old place
+  const ScenarioResult m = RunScenario(moved);
+  EXPECT_EQ(kinds(m, Kind::kTagMisplaced, &reader, &tag), 1);
+  EXPECT_EQ(tag, loaded.scenario.world.tags[3].id);
+
+  Scenario lost = loaded.scenario;
+  const int lost_id = lost.world.tags[5].id;
+  lost.world.tags.erase(lost.world.tags.begin() + 5);
+  const ScenarioResult l = RunScenario(lost);
+  EXPECT_EQ(kinds(l, Kind::kTagUnread, &reader, &tag), 1);
+  EXPECT_EQ(tag, lost_id);
 }
 
 // The mink feeder steered on its EKF: the localisation error is reported,

@@ -25,6 +25,7 @@
 #include "furrow/control/heading_error_tracker.h"
 #include "furrow/core/contract.h"
 #include "furrow/estimation/ekf_localizer.h"
+#include "furrow/estimation/reader_health.h"
 #include "furrow/estimation/wheel_radius_estimator.h"
 
 namespace furrow {
@@ -53,6 +54,8 @@ enum class RadiusMode {
   kStatic,          ///< A fixed radius (e.g. the mean of empty and full).
   kPreCalibration,  ///< A table of radius by payload, plus its stated error.
   kDualTag,         ///< The dual-tag-reader estimate, once there is one.
+  kEstimator,       ///< The vision-based estimate (Monitored::radius), the
+                    ///< last one received (before the feeding area).
 };
 
 /// Configuration of EkfTrackerController.
@@ -65,6 +68,8 @@ struct EkfTrackerConfig {
   double initial_payload_kg = 0.0;  ///< What the controller believes it carries.
   /// Dual tag: readers 0 (ahead) and 1 (behind) form the pair.
   WheelRadiusOptions dual_tag;
+  /// Reader health monitoring (on when there are tag readers).
+  HealthParams health;
   EkfOptions ekf;
   Pose2 initial_pose;                 ///< Where the robot believes it starts.
   double initial_position_sigma_m = 0.1;
@@ -108,6 +113,7 @@ class EkfTrackerController {
   void set_payload_kg(double kg) { payload_kg_ = kg; }
   const EkfLocalizer& ekf() const { return ekf_; }
   const EkfTrackerStats& stats() const { return stats_; }
+  const std::vector<HealthWarning>& warnings() const { return health_.warnings(); }
 
  private:
   void UpdateRadius(const Monitored& m);
@@ -115,6 +121,8 @@ class EkfTrackerController {
   EkfTrackerConfig c_;
   EkfLocalizer ekf_;
   WheelRadiusEstimator dual_;
+  ReaderHealth health_;
+  long health_tags_read_ = 0;
   double radius_m_ = 0.0;
   double payload_kg_ = 0.0;
   struct PassEdges {

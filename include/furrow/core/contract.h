@@ -130,6 +130,17 @@ struct VisionMeasurement {
   friend bool operator==(const VisionMeasurement&, const VisionMeasurement&) = default;
 };
 
+/// A rolling-radius estimate from a vision-based estimator (the thesis'
+/// "Estimator" mode): delivered while the vehicle is outside the feeding
+/// area, with its stated bias.
+struct RadiusMeasurement {
+  TimeNs stamp_ns = 0;
+  bool valid = false;
+  long seq = 0;
+  double radius_m = 0.0;
+  friend bool operator==(const RadiusMeasurement&, const RadiusMeasurement&) = default;
+};
+
 /// CT -> DE: everything the controllers may know about the world.
 struct Monitored {
   PoseMeasurement pose;  ///< Latest pose-sensor sample.
@@ -138,6 +149,7 @@ struct Monitored {
   EncoderMeasurement encoders;
   TagEdges tags;
   VisionMeasurement vision;
+  RadiusMeasurement radius;
 
   friend bool operator==(const Monitored&, const Monitored&) = default;
 };

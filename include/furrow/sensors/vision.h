@@ -32,6 +32,29 @@ struct VisionParams {
   double wall_angle_noise_rad = 0.01;
 };
 
+/// The vision-based rolling-radius estimator: before the feeding area (the
+/// camera outside it) it reports the rear wheels' mean effective radius
+/// plus a constant bias (the thesis: -0.005 m) and Gaussian noise; inside it
+/// reports nothing, so the controller keeps the last value.
+struct RadiusEstimatorParams {
+  SensorTiming timing{1.0, 0.0, 0.0};
+  double bias_m = -0.005;
+  double noise_m = 0.0;
+};
+
+class VisionRadiusEstimator {
+ public:
+  VisionRadiusEstimator(const RadiusEstimatorParams& p, const World& world,
+                        const Vec2& camera_offset, std::uint64_t seed);
+  void Poll(TimeNs t, const PlantOutputs& truth, RadiusMeasurement* out);
+
+ private:
+  RadiusEstimatorParams p_;
+  const World& world_;
+  Vec2 camera_;
+  Random rng_;
+};
+
 class VisionSensor {
  public:
   VisionSensor(const VisionParams& p, const World& world, std::uint64_t seed);

@@ -61,6 +61,8 @@ struct SensorSuite {
   std::vector<TagReaderParams> tag_readers;
   bool has_vision = false;
   VisionParams vision;
+  bool has_radius_estimator = false;
+  RadiusEstimatorParams radius_estimator;
 };
 
 /// Localisation error of the EKF estimate against the true pose of the
@@ -160,6 +162,8 @@ struct ScenarioResult {
   FeedingMetrics feeding;
   bool has_wheel_radius = false;
   WheelRadiusStats wheel_radius;
+  /// Reader-health warnings raised by the EKF controller, in time order.
+  std::vector<HealthWarning> warnings;
 };
 
 /// An extra observer for a run.
