@@ -37,6 +37,7 @@ void FeedingSequencer::Step(TimeNs t, const Pose2& est, const Controlled& tracke
   last_t_ = t;
   *out = tracked;
   out->dispense_rate_kgps = 0.0;
+  double portion_rate = 0.0;
   const double s = OutletS(est);
   switch (phase_) {
     case FeedingPhase::kApproach:
@@ -72,10 +73,14 @@ void FeedingSequencer::Step(TimeNs t, const Pose2& est, const Controlled& tracke
           out->dispense_rate_kgps = std::min(p_.dispense_rate_kgps, rest / step);
         }
       }
+      portion_rate = out->dispense_rate_kgps;
+      out->dispense_rate_kgps += p_.bulk_rate_kgps;
       if (next_ >= p_.targets.size() && s >= p_.exit_s_m) {
         phase_ = FeedingPhase::kRetracting;
         phase_start_ = t;
         out->speed_cmd_mps = 0.0;
+        out->dispense_rate_kgps = 0.0;  // the outlet closes at the exit
+        portion_rate = 0.0;
       }
       break;
     }
@@ -86,7 +91,7 @@ void FeedingSequencer::Step(TimeNs t, const Pose2& est, const Controlled& tracke
     case FeedingPhase::kDone:
       break;
   }
-  rate_prev_ = out->dispense_rate_kgps;
+  rate_prev_ = portion_rate;
 }
 
 }  // namespace furrow

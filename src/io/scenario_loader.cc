@@ -1048,7 +1048,7 @@ LoadedScenario LoadScenario(const std::string& path) {
           MapReader fm(*fv, {"outlet_offset", "dispense_rate_kgps",
                              "arm_deploy_time_s", "arm_retract_time_s",
                              "feeding_speed_mps", "entry_margin_m",
-                             "exit_margin_m", "tolerance_m"});
+                             "exit_margin_m", "tolerance_m", "bulk_rate_kgps"});
           FeedingParams& f = sc.feeding;
           f.row_origin = sc.world.row_origin;
           f.row_angle_rad = sc.world.row_angle_rad;
@@ -1072,6 +1072,7 @@ LoadedScenario LoadScenario(const std::string& path) {
                        fm.Double("exit_margin_m", Range::NonNegative(), 0.5);
           sc.feeding_tolerance_m =
               fm.Double("tolerance_m", Range::Positive(), sc.feeding_tolerance_m);
+          f.bulk_rate_kgps = fm.Double("bulk_rate_kgps", Range::NonNegative(), 0.0);
           sc.has_feeding = true;
           // Footprint about the reference point (the CG for the four-wheel
           // model): the wheels' extent plus the tyre radius, the track plus

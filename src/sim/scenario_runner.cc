@@ -139,8 +139,12 @@ class FeedingRecorder final : public ObserverTask {
     const PlantOutputs& y = *s.truth;
     const Pose2 truth{y.x_m, y.y_m, y.yaw_rad};
     const FeedingSequencer* seq = task_->sequencer();
-    const double q = s.controlled->dispense_rate_kgps;
-    if (q > 0.0 && seq != nullptr) {
+    // The portions' flow: the command less any bulk discharge.
+    double q = s.controlled->dispense_rate_kgps;
+    if (seq != nullptr && seq->phase() == FeedingPhase::kFeeding) {
+      q -= sc_.feeding.bulk_rate_kgps;
+    }
+    if (q > 1e-12 && seq != nullptr) {
       std::size_t k = seq->next_target();
       if (k >= mass_.size()) k = mass_.size() - 1;
       // The flow over the coming period, landing as the outlet moves.

@@ -40,14 +40,14 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ConfigScenarioTest,
                                          "mink_feeder_open_loop",
                                          "field_robot_dd_open_loop",
                                          "mink_feeding", "asubot_route",
-                                         "lego_coverage"));
+                                         "lego_coverage", "mink_dual_tag"));
 
 // Every scenario file in the folder is in the list above.
 TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
   const std::vector<std::string> listed = {
       "lego_tractor", "lego_open_loop", "asubot_open_loop",
       "mink_feeder_open_loop", "field_robot_dd_open_loop", "mink_feeding",
-      "asubot_route", "lego_coverage"};
+      "asubot_route", "lego_coverage", "mink_dual_tag"};
   for (const auto& e : std::filesystem::directory_iterator(
            std::string(FURROW_SOURCE_DIR) + "/config/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
@@ -190,6 +190,23 @@ TEST(ConfigScenarioCaseTest, DualTagRadiusTracksTheLoadedRadius) {
     EXPECT_GE(rd.feeding.b_suc, rs.feeding.b_suc) << payload;
     EXPECT_EQ(rd.wheel_radius.passes, 5);  // window full
   }
+}
+
+// The tank drains from 600 kg along the row, so the true rear radius grows
+// by millimetres; the dual-tag estimate tracks it within 1 mm RMS after its
+// first three tags, and the feeding success is at least the Static mode's.
+TEST(ConfigScenarioCaseTest, DualTagTracksTheGrowingRadius) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_dual_tag"));
+  const ScenarioResult d = RunScenario(loaded.scenario);
+  ASSERT_TRUE(d.run.ok()) << d.run.message;
+  EXPECT_GT(d.wheel_radius.final_true_m - d.wheel_radius.initial_true_m, 0.003);
+  EXPECT_LT(d.trace.back().payload_kg, 100.0);
+  EXPECT_LT(d.wheel_radius.rms_error_after_3_tags_m, 1e-3);
+  Scenario st = loaded.scenario;
+  st.localization.radius_mode = RadiusMode::kStatic;
+  const ScenarioResult s = RunScenario(st);
+  EXPECT_GE(d.feeding.b_suc, s.feeding.b_suc);
+  EXPECT_TRUE(d.warnings.empty());
 }
 
 // The four radius modes of the thesis' study on the full-tank run: each

@@ -36,6 +36,11 @@ struct FeedingParams {
   double dispense_rate_kgps = 1.0;     ///< q, > 0.
   double arm_deploy_time_s = 3.0;
   double arm_retract_time_s = 3.0;
+  /// Bulk discharge along the row (kg/s, 0 for none): a continuous outflow
+  /// while feeding, beside the portions (a feed wagon unloading along a
+  /// feed fence; here it drains the tank so that the load, and with it the
+  /// tyres' rolling radius, changes during the run).
+  double bulk_rate_kgps = 0.0;
 };
 
 /// Phase of the sequence.
