@@ -649,6 +649,20 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
   }
 }
 
+// Waypoints for method 1 and the LCM monitor: element ends, and points
+// every 10 degrees along arcs.
+std::vector<Vec2> SampleWaypoints(const std::vector<RouteElement>& elements) {
+  std::vector<Vec2> w{elements.front().start};
+  for (const RouteElement& e : elements) {
+    if (e.kind == RouteElement::Kind::kArc) {
+      const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
+      for (int k = 1; k < n; ++k) w.push_back(e.PointAt(e.length_m() * k / n));
+    }
+    w.push_back(e.stop);
+  }
+  return w;
+}
+
 std::optional<TrackerMethod> ParseMethod(const Value& v) {
   const std::string m = v.AsEnum(
       {"heading_error", "lateral_error", "line_segment", "pure_pursuit", "stanley"});
@@ -702,17 +716,7 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
   for (const auto& m : methods) {
     sc->element_methods.push_back(m.value_or(sc->tracker_method));
   }
-  // Waypoints for method 1 and the LCM monitor: element ends, arcs every
-  // 10 degrees.
-  sc->waypoints.clear();
-  sc->waypoints.push_back(sc->route_elements.front().start);
-  for (const RouteElement& e : sc->route_elements) {
-    if (e.kind == RouteElement::Kind::kArc) {
-      const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
-      for (int k = 1; k < n; ++k) sc->waypoints.push_back(e.PointAt(e.length_m() * k / n));
-    }
-    sc->waypoints.push_back(e.stop);
-  }
+  sc->waypoints = SampleWaypoints(sc->route_elements);
 }
 
 // The EKF controller's configuration: its map is the world, its sensor
@@ -1195,15 +1199,7 @@ LoadedScenario LoadScenario(const std::string& path) {
       sc.coverage_field = cp.field;
       sc.working_width_m = cp.working_width_m;
       sc.element_methods.assign(sc.route_elements.size(), sc.tracker_method);
-      sc.waypoints.clear();
-      sc.waypoints.push_back(sc.route_elements.front().start);
-      for (const RouteElement& e : sc.route_elements) {
-        if (e.kind == RouteElement::Kind::kArc) {
-          const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
-          for (int k = 1; k < n; ++k) sc.waypoints.push_back(e.PointAt(e.length_m() * k / n));
-        }
-        sc.waypoints.push_back(e.stop);
-      }
+      sc.waypoints = SampleWaypoints(sc.route_elements);
     }
     if (wv || cov) {
       for (const char* k : {"start", "heading_deg"}) {
