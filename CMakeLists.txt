@@ -4,8 +4,8 @@ project(furrow VERSION 0.1.0
   LANGUAGES CXX)
 
 # FURROW_CONTROL_ONLY builds just furrow::core and furrow::control (the
-# embedded controller library) and needs only Eigen: the proof that the
-# deployable library carries none of the simulator's dependencies.
+# embedded controller library) and needs only Eigen and Ceres: the proof
+# that the deployable library carries none of the simulator's dependencies.
 option(FURROW_CONTROL_ONLY "Build only the embedded controller library" OFF)
 include(CMakeDependentOption)
 cmake_dependent_option(FURROW_BUILD_TESTS "Build the tests" ON

@@ -193,20 +193,27 @@ void TagReaders::Poll(int r, TimeNs t, TagEdges* out) {
 VisionRadiusEstimator::VisionRadiusEstimator(const RadiusEstimatorParams& p,
                                              const World& world,
                                              const Vec2& camera, std::uint64_t seed)
-    : p_(p), world_(world), camera_(camera), rng_(seed) {
+    : p_(p), world_(world), camera_(camera), rng_(seed),
+      delay_(p.timing.latency_s, p.timing.period_s) {
   CheckTiming(p.timing, "radius estimator");
 }
 
 void VisionRadiusEstimator::Poll(TimeNs t, const PlantOutputs& y, RadiusMeasurement* out) {
   const double noise = rng_.Normal(0.0, p_.noise_m);
+  const bool dropped = rng_.Uniform() < p_.timing.dropout_probability;
   const Vec2 pc = MountPoint(y, camera_);
-  if (world_.feeding_area.size() >= 3 && PointInPolygon(world_.feeding_area, pc)) return;
+  const bool outside =
+      !(world_.feeding_area.size() >= 3 && PointInPolygon(world_.feeding_area, pc));
   const double r = 0.5 * (y.wheel_radius_m[kRearLeft] + y.wheel_radius_m[kRearRight]);
-  if (!std::isfinite(r)) return;
-  out->stamp_ns = t;
-  out->valid = true;
-  out->radius_m = r + p_.bias_m + noise;
-  ++out->seq;
+  if (outside && !dropped && std::isfinite(r)) delay_.Push(t, r + p_.bias_m + noise);
+  TimeNs stamp = 0;
+  double value = 0.0;
+  if (delay_.PopDue(t - FromSeconds(p_.timing.latency_s), &stamp, &value)) {
+    out->stamp_ns = stamp;
+    out->valid = true;
+    out->radius_m = value;
+    ++out->seq;
+  }
 }
 
 // ---- vision ----------------------------------------------------------------

@@ -53,6 +53,7 @@ class VisionRadiusEstimator {
   const World& world_;
   Vec2 camera_;
   Random rng_;
+  DelayLine<double> delay_;
 };
 
 class VisionSensor {
