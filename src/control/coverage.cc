@@ -70,7 +70,6 @@ bool Chord(const std::vector<Vec2>& q, double c, double* x0, double* x1) {
 // (left = true) or right: a semicircle or a bulb.
 void AppendTurn(std::vector<RouteElement>* out, Vec2* p, double* h, double w,
                 double R, bool left) {
-  const double sgn = left ? 1.0 : -1.0;
   auto arc = [&](double radius, double sweep, bool ccw) {
     const Vec2 n = ccw ? Vec2(-std::sin(*h), std::cos(*h))
                        : Vec2(std::sin(*h), -std::cos(*h));
@@ -87,7 +86,6 @@ void AppendTurn(std::vector<RouteElement>* out, Vec2* p, double* h, double w,
   arc(R, theta, !left);
   arc(R, kPi + 2 * theta, left);
   arc(R, theta, !left);
-  (void)sgn;
 }
 
 }  // namespace

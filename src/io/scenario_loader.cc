@@ -501,13 +501,10 @@ void ReadWorld(const Value& v, World* w) {
       spec.num_cages = static_cast<int>(n->AsInt(1, 10000));
     }
     spec.cage_length_m = c.Double("cage_length_m", Range::Positive(), spec.cage_length_m);
-    const Value* pl = nullptr;
-    std::optional<Value> plv = c.Optional("placement_length_m");
-    if (plv) pl = &*plv;
+    const std::optional<Value> plv = c.Optional("placement_length_m");
     spec.placement_length_m =
         plv ? plv->AsDouble(Range::OpenClosed(0.0, spec.cage_length_m))
             : std::min(spec.placement_length_m, spec.cage_length_m);
-    (void)pl;
     spec.portion_kg = c.Double("portion_kg", Range::Closed(0.08, 0.3), spec.portion_kg);
     spec.tag_spacing_m = c.Double("tag_spacing_m", Range::Positive(), spec.tag_spacing_m);
     spec.tag_offset_m = c.Double("tag_offset_m", Range::Positive(), spec.tag_offset_m);
@@ -871,13 +868,11 @@ LoadedScenario LoadScenario(const std::string& path) {
     pose.yaw_rad =
         DegToRad(pm.Double("yaw_deg", Range::Closed(-360.0, 360.0), 0.0));
   }
-  const Value* speed_v = nullptr;
-  std::optional<Value> speed_opt = m.Optional("initial_speed_mps");
+  const std::optional<Value> speed_opt = m.Optional("initial_speed_mps");
   const double speed = speed_opt ? speed_opt->AsDouble(Range::Any()) : 0.0;
-  if (speed_opt) speed_v = &*speed_opt;
-  if (speed_v != nullptr && std::fabs(speed) > vs.max_speed_mps()) {
-    speed_v->Fail("value " + Fmt(speed) + " exceeds the vehicle's "
-                  "drive.max_speed_mps " + Fmt(vs.max_speed_mps()));
+  if (speed_opt && std::fabs(speed) > vs.max_speed_mps()) {
+    speed_opt->Fail("value " + Fmt(speed) + " exceeds the vehicle's "
+                    "drive.max_speed_mps " + Fmt(vs.max_speed_mps()));
   }
   vs.SetInitial(pose, speed);
 
@@ -1112,17 +1107,8 @@ LoadedScenario LoadScenario(const std::string& path) {
                   Fmt(vs.max_speed_mps()) + "; expected <= " +
                   Fmt(vs.max_speed_mps()));
       }
-      if (auto c = cm.Optional("commands")) {
-        c->Fail("commands apply to controller type playback");
-      }
     } else {
       sc.controller = ControllerKind::kPlayback;
-      for (const char* k : {"lookahead_m", "heading_gain", "cruise_speed_mps",
-                            "goal_tolerance_m", "localization"}) {
-        if (auto x = cm.Optional(k)) {
-          x->Fail(std::string(k) + " applies to controller type heading_error");
-        }
-      }
       sc.control_period_s = cm.Double("period_s", kPeriodRange, 0.05);
       const Value f = cm.Required("commands");
       const std::string cmd_path = Resolve(path, f.AsString());

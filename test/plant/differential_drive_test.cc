@@ -23,23 +23,14 @@
 #include <vector>
 
 #include "furrow/sim/cvode_integrator.h"
+#include "plant_test_util.h"
 
 namespace furrow {
 namespace {
 
 using DD = DifferentialDrive;
 
-class PlantOde final : public OdeSystem {
- public:
-  explicit PlantOde(Plant& p) : p_(p) {}
-  int num_states() const override { return p_.num_states(); }
-  void Rhs(double t, const double* x, double* xd) override {
-    p_.Derivatives(t, x, xd);
-  }
-
- private:
-  Plant& p_;
-};
+using testing_util::PlantOde;
 
 IntegratorOptions Tight() {
   IntegratorOptions o;
