@@ -84,7 +84,7 @@ if(NOT FURROW_CONTROL_ONLY)
 
   # ---- layer: dse (sim, NLopt) ---------------------------------------------
   furrow_add_library(dse
-    SOURCES src/dse/parameter_range.cc
+    SOURCES src/dse/parameter_range.cc src/dse/search.cc
     PUBLIC_LINKS furrow::sim
     PRIVATE_LINKS NLopt::nlopt_cxx)
 
