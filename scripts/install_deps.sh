@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package Furrow needs to build, test and run.
+# Installs every Debian 12 package Furrow needs to build, test and run,
+# then the Python venv for plotting studies (scripts/setup_plot_env.sh).
 # Idempotent and non-interactive: safe to re-run. Needs root (or sudo).
 set -euo pipefail
 
@@ -14,7 +15,7 @@ PACKAGES=(
   liblcm-dev liblcm-bin liblcm-java
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
   libjchart2d-java default-jre-headless
-  python3
+  python3 python3-venv
 )
 
 SUDO=""
@@ -31,10 +32,20 @@ done
 
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "install_deps: all ${#PACKAGES[@]} packages already installed"
-  exit 0
+else
+  echo "install_deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-echo "install_deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -q
-$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+# The Python venv of `furrow plot` (pinned matplotlib from PyPI); a no-op
+# when it is up to date. Under sudo it is made as the invoking user, so the
+# venv in the work tree is not root's.
+plot_env="$(dirname "${BASH_SOURCE[0]}")/setup_plot_env.sh"
+if [ "$(id -u)" -eq 0 ] && [ -n "${SUDO_USER:-}" ] && [ "$SUDO_USER" != root ]; then
+  sudo -u "$SUDO_USER" env ${FURROW_VENV:+FURROW_VENV="$FURROW_VENV"} \
+    ${FURROW_PYTHON:+FURROW_PYTHON="$FURROW_PYTHON"} bash "$plot_env"
+else
+  bash "$plot_env"
+fi

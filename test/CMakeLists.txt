@@ -81,3 +81,17 @@ furrow_add_test(control_speed_control_test control/speed_control_test.cc
 furrow_add_test(control_feeding_test control/feeding_test.cc LIBS furrow::control)
 furrow_add_test(estimation_wheel_radius_estimator_test
   estimation/wheel_radius_estimator_test.cc LIBS furrow::control)
+
+# scripts/plot_study.py (`furrow plot`) on synthetic study directories, with
+# the plotting venv's Python. The venv is looked for when the test runs: a
+# missing one fails the test and says how to make it (never a silent skip).
+if(DEFINED ENV{FURROW_VENV} AND NOT "$ENV{FURROW_VENV}" STREQUAL "")
+  set(FURROW_PLOT_VENV "$ENV{FURROW_VENV}")
+else()
+  set(FURROW_PLOT_VENV "${PROJECT_SOURCE_DIR}/.venv-plot")
+endif()
+add_test(NAME scripts.plot_study
+  COMMAND sh -c "if [ -x \"$0\" ]; then exec \"$0\" \"$1\"; fi; echo \"scripts.plot_study: FAILED: no plotting venv (no $0): run scripts/setup_plot_env.sh\" >&2; exit 1"
+    ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_study_test.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.plot_study PROPERTIES TIMEOUT 300)
