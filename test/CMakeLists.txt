@@ -72,6 +72,7 @@ furrow_add_test(world_world_test world/world_test.cc LIBS furrow::plant)
 furrow_add_test(sensors_sensors_test sensors/sensors_test.cc LIBS furrow::sim)
 furrow_add_test(io_scenario_sections_test io/scenario_sections_test.cc
   LIBS furrow::io)
+furrow_add_test(io_scenario_overrides_test io/scenario_overrides_test.cc LIBS furrow::io)
 furrow_add_test(control_route_test control/route_test.cc LIBS furrow::control)
 furrow_add_test(control_path_trackers_test control/path_trackers_test.cc
   LIBS furrow::sim)

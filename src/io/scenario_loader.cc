@@ -1,17 +1,21 @@
 #include "furrow/io/scenario_loader.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 #include "furrow/control/speed_control.h"
 #include "furrow/io/csv_table.h"
 #include "furrow/plant/four_wheel_vehicle.h"
+#include "furrow/plant/plant.h"
 #include "furrow/world/world.h"
 #include "yaml_reader.h"
 
@@ -40,12 +44,112 @@ std::string Resolve(const std::string& base_file, const std::string& rel) {
   return (fs::path(base_file).parent_path() / p).lexically_normal().string();
 }
 
-void ReadTyre(const Value& v, TyreParams* t) {
-  MapReader m(v, {"cornering_stiffness_n_per_rad", "vertical_stiffness_n_per_m"});
+// A tyre: the cornering stiffness, and either the vertical stiffness or
+// (four_wheel only) the fall of the effective radius from the empty to the
+// full payload, returned in *radius_change to be turned into k_z once the
+// payload is known (ResolveRadiusChange).
+void ReadTyre(const Value& v, const std::string& model, TyreParams* t,
+              std::optional<Value>* radius_change) {
+  MapReader m(v, {"cornering_stiffness_n_per_rad", "vertical_stiffness_n_per_m",
+                  "radius_change_full_load_m"});
   t->cornering_stiffness_n_per_rad =
       m.Double("cornering_stiffness_n_per_rad", Range::Positive());
-  t->vertical_stiffness_n_per_m =
-      m.Double("vertical_stiffness_n_per_m", Range::Positive());
+  const std::optional<Value> kz = m.Optional("vertical_stiffness_n_per_m");
+  const std::optional<Value> rc = m.Optional("radius_change_full_load_m");
+  if (kz && rc) {
+    rc->Fail("give either vertical_stiffness_n_per_m or "
+             "radius_change_full_load_m, not both");
+  }
+  if (!kz && !rc) {
+    v.Fail("missing required key 'vertical_stiffness_n_per_m' (or, for "
+           "model four_wheel, 'radius_change_full_load_m')");
+  }
+  if (kz) {
+    t->vertical_stiffness_n_per_m = kz->AsDouble(Range::Positive());
+    return;
+  }
+  if (model != "four_wheel") {
+    rc->Fail("radius_change_full_load_m needs model four_wheel (the fall of "
+             "the effective radius from the empty to the full payload); "
+             "model " + model + " has no payload: give "
+             "vertical_stiffness_n_per_m");
+  }
+  rc->AsDouble(Range::Positive());
+  *radius_change = rc;
+}
+
+// The plant's static state (at rest, level, no drive force) of a four-wheel
+// vehicle carrying payload_kg: its wheel loads and effective radii.
+struct StaticWheels {
+  std::array<double, 4> fz{};
+  std::array<double, 4> radius_m{};
+};
+StaticWheels StaticWheelsAt(const FourWheelParams& params, double payload_kg) {
+  FourWheelParams p = params;
+  p.payload_initial_kg = payload_kg;
+  p.initial_speed_mps = 0.0;
+  p.initial_steer_rad = 0.0;
+  const FourWheelVehicle v(p);
+  std::array<double, FourWheelVehicle::kNumStates> x{};
+  v.InitialState(x.data());
+  StaticWheels s;
+  s.fz = v.ComputeWheels(x.data()).fz;
+  PlantOutputs y;
+  v.Outputs(0.0, x.data(), &y);
+  s.radius_m = y.wheel_radius_m;
+  return s;
+}
+
+// The mean effective radius of the two rear tyres at rest with payload_kg.
+double RearRadiusAt(const FourWheelParams& p, double payload_kg) {
+  const StaticWheels s = StaticWheelsAt(p, payload_kg);
+  return 0.5 * (s.radius_m[kRearLeft] + s.radius_m[kRearRight]);
+}
+
+// radius_change_full_load_m -> k_z: with R_e = R0 - Fz / (3 k_z) per tyre,
+// R_e(empty) - R_e(full) = (Fz_full - Fz_empty) / (3 k_z) = change, so
+// k_z = (Fz_full - Fz_empty) / (3 change), Fz the tyre's static load (half
+// its axle's) at payload 0 and payload.max_mass_kg.
+void ResolveRadiusChange(const Value& vehicle, const std::optional<Value>& front_rc,
+                         const std::optional<Value>& rear_rc, FourWheelParams* p) {
+  if (!front_rc && !rear_rc) return;
+  for (const auto* rc : {&front_rc, &rear_rc}) {
+    if (*rc && !(p->payload_max_kg > 0.0)) {
+      (*rc)->Fail("radius_change_full_load_m needs a payload to change the "
+                  "load: payload.max_mass_kg is " + Fmt(p->payload_max_kg) +
+                  "; give vertical_stiffness_n_per_m");
+    }
+  }
+  // Placeholders: the static loads do not depend on k_z.
+  if (front_rc) p->front_tyre.vertical_stiffness_n_per_m = 1.0;
+  if (rear_rc) p->rear_tyre.vertical_stiffness_n_per_m = 1.0;
+  std::string why;
+  if (!p->IsValid(&why)) vehicle.Fail("vehicle: " + why);
+  const StaticWheels empty = StaticWheelsAt(*p, 0.0);
+  const StaticWheels full = StaticWheelsAt(*p, p->payload_max_kg);
+  auto resolve = [&](const Value& rc, int left, int right, TyreParams* t,
+                     const char* axle) {
+    const double change = rc.AsDouble(Range::Positive());
+    const double fz0 = 0.5 * (empty.fz[left] + empty.fz[right]);
+    const double fz1 = 0.5 * (full.fz[left] + full.fz[right]);
+    if (!(fz1 > fz0)) {
+      rc.Fail(std::string("the payload does not load the ") + axle +
+              " tyres (" + Fmt(fz0) + " N empty, " + Fmt(fz1) +
+              " N full); give vertical_stiffness_n_per_m");
+    }
+    const double kz = (fz1 - fz0) / (3.0 * change);
+    const double r_full = t->unloaded_radius_m - fz1 / (3.0 * kz);
+    if (!(r_full > 0.0)) {
+      rc.Fail("value " + Fmt(change) + " gives the " + axle +
+              " tyres k_z = " + Fmt(kz) + " N/m and an effective radius of " +
+              Fmt(r_full) + " m at full load (R0 " + Fmt(t->unloaded_radius_m) +
+              " m, " + Fmt(fz0) + " N empty, " + Fmt(fz1) +
+              " N full); expected a radius > 0");
+    }
+    t->vertical_stiffness_n_per_m = kz;
+  };
+  if (front_rc) resolve(*front_rc, kFrontLeft, kFrontRight, &p->front_tyre, "front");
+  if (rear_rc) resolve(*rear_rc, kRearLeft, kRearRight, &p->rear_tyre, "rear");
 }
 
 // What the model needs from the URDF, with an error at the urdf key.
@@ -186,6 +290,7 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
 
   // Tyres.
   TyreParams front, rear;
+  std::optional<Value> front_change, rear_change;  // radius_change_full_load_m
   TyreModel tyre_model = TyreModel::kFiala;
   double mu = 0.7;
   if (!kin) {
@@ -200,11 +305,11 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
     if (diff) {
       // The skid-steer model uses friction only; stiffnesses may be given
       // for documentation but are not needed.
-      if (auto f = tm.Optional("front")) ReadTyre(*f, &front);
-      if (auto r = tm.Optional("rear")) ReadTyre(*r, &rear);
+      if (auto f = tm.Optional("front")) ReadTyre(*f, model, &front, &front_change);
+      if (auto r = tm.Optional("rear")) ReadTyre(*r, model, &rear, &rear_change);
     } else {
-      ReadTyre(tm.Required("front"), &front);
-      ReadTyre(tm.Required("rear"), &rear);
+      ReadTyre(tm.Required("front"), model, &front, &front_change);
+      ReadTyre(tm.Required("rear"), model, &rear, &rear_change);
     }
     front.unloaded_radius_m =
         u.front_wheel_radius_m > 0 ? u.front_wheel_radius_m : u.rear_wheel_radius_m;
@@ -320,6 +425,7 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
       urdf.Fail("the URDF's CG is " + Fmt(cg_ahead_of_rear) +
                 " m ahead of the rear axle; expected between the axles");
     }
+    ResolveRadiusChange(v, front_change, rear_change, &p);
   } else {
     forbid("roll", "only model four_wheel has roll");
     forbid("payload", "only model four_wheel carries a payload");
@@ -719,9 +825,9 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
 // The EKF controller's configuration: its map is the world, its sensor
 // geometry and noise those fitted (a well-calibrated robot).
 void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
-                      EkfTrackerConfig* c) {
+                      const Pose2& initial_pose, EkfTrackerConfig* c) {
   const SensorSuite& ss = sc.sensors;
-  c->initial_pose = Pose2{};
+  c->initial_pose = initial_pose;
   c->wheel_radius_m = wheel_radius;
   c->initial_payload_kg = sc.vehicle.model == VehicleModel::kFourWheel
                               ? sc.vehicle.four_wheel.payload_initial_kg
@@ -763,7 +869,33 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
                    "initial_yaw_sigma_deg", "speed_noise_mps",
                    "yaw_rate_noise_radps", "use_vision", "use_tags", "use_gnss",
                    "tag_along_sigma_m", "radius_mode", "precalibration",
-                   "precalibration_error_m", "dual_tag"});
+                   "precalibration_error_m", "dual_tag", "initial_pose"});
+  // `auto` radii come from the plant's own model of the rear tyres, which
+  // needs a four-wheel vehicle with a payload to vary.
+  auto need_payload = [&](const Value& at, const std::string& what,
+                          const std::string& instead) {
+    if (vs.model != VehicleModel::kFourWheel) {
+      at.Fail(what + " needs a vehicle of model four_wheel (the rear "
+              "effective radius by payload), not " +
+              std::string(VehicleModelName(vs.model)) + "; give " + instead);
+    }
+    if (!(vs.four_wheel.payload_max_kg > 0.0)) {
+      at.Fail(what + " needs a payload to vary: the vehicle's "
+              "payload.max_mass_kg is " + Fmt(vs.four_wheel.payload_max_kg));
+    }
+  };
+  auto is_auto = [](const Value& x) {
+    return x.IsScalar() && x.node().Tag() != "!" && x.node().Scalar() == "auto";
+  };
+  // The believed start: the scenario's initial_pose unless given here, key
+  // by key (the operator's nominal placement where the robot is misplaced).
+  if (auto ip = m.Optional("initial_pose")) {
+    MapReader pm(*ip, {"x_m", "y_m", "yaw_deg"});
+    c->initial_pose.x_m = pm.Double("x_m", Range::Any(), initial_pose.x_m);
+    c->initial_pose.y_m = pm.Double("y_m", Range::Any(), initial_pose.y_m);
+    c->initial_pose.yaw_rad = DegToRad(pm.Double(
+        "yaw_deg", Range::Closed(-360.0, 360.0), RadToDeg(initial_pose.yaw_rad)));
+  }
   if (auto rm = m.Optional("radius_mode")) {
     const std::string mode =
         rm->AsEnum({"static", "precalibration", "estimator", "dual_tag"});
@@ -784,7 +916,16 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
                "more than their zones' half lengths");
     }
   }
-  if (auto pt = m.Optional("precalibration")) {
+  if (auto pt = m.Optional("precalibration"); pt && is_auto(*pt)) {
+    // The true rear effective radius at 0, 10, ..., 100 % of the payload
+    // capacity (the thesis' pre-measured table).
+    need_payload(*pt, "precalibration: auto", "a table of [kg, m] rows");
+    const double max_kg = vs.four_wheel.payload_max_kg;
+    for (int k = 0; k <= 10; ++k) {
+      const double kg = k == 10 ? max_kg : max_kg * k / 10.0;
+      c->precalibration.emplace_back(kg, RearRadiusAt(vs.four_wheel, kg));
+    }
+  } else if (pt) {
     for (const Value& row : pt->AsSequence(1)) {
       const auto xy = row.AsSequence(2, 2);
       const double kg = xy[0].AsDouble(Range::NonNegative());
@@ -810,7 +951,15 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
     c->dual_tag.edge_sigma_m =
         dm.Double("edge_sigma_m", Range::Positive(), c->dual_tag.edge_sigma_m);
   }
-  c->wheel_radius_m = m.Double("wheel_radius_m", Range::Positive(), c->wheel_radius_m);
+  if (auto wr = m.Optional("wheel_radius_m"); wr && is_auto(*wr)) {
+    // The thesis' Static estimate: the mean of the rear effective radius
+    // with the empty and with the full payload.
+    need_payload(*wr, "wheel_radius_m: auto", "a radius in m");
+    c->wheel_radius_m = 0.5 * (RearRadiusAt(vs.four_wheel, 0.0) +
+                               RearRadiusAt(vs.four_wheel, vs.four_wheel.payload_max_kg));
+  } else if (wr) {
+    c->wheel_radius_m = wr->AsDouble(Range::Positive());
+  }
   c->initial_position_sigma_m = m.Double("initial_position_sigma_m", Range::Positive(),
                                          c->initial_position_sigma_m);
   c->initial_yaw_sigma_rad = DegToRad(m.Double(
@@ -828,10 +977,69 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
 
 }  // namespace
 
-LoadedScenario LoadScenario(const std::string& path) {
+namespace {
+
+// The vehicle file a scenario names, parsed (with the load's override set),
+// or an error at the `vehicle` key if it cannot be opened.
+Value LoadVehicleFile(const Value& veh, const std::string& file) {
+  try {
+    const Value v = io::LoadYamlFile(file);
+    return Value(v.node(), v.file(), "", veh.overrides());
+  } catch (const InputError& e) {
+    if (e.where().line == 0) veh.Fail(e.what());  // missing file
+    throw;
+  }
+}
+
+// The value of key `key` of a mapping node, or an undefined node.
+YAML::Node MapChild(const YAML::Node& map, const std::string& key) {
+  if (map.IsMap()) {
+    for (const auto& kv : map) {
+      if (kv.first.IsScalar() && kv.first.Scalar() == key) return kv.second;
+    }
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+LoadedScenario LoadScenarioTree(const std::string& path,
+                                const std::vector<ScenarioOverride>& overrides,
+                                const std::shared_ptr<io::OverrideSet>& set) {
   LoadedScenario out;
   out.scenario_path = path;
-  const Value root = io::LoadYamlFile(path);
+  const Value root = [&] {
+    const Value r = io::LoadYamlFile(path);  // a fresh tree of our own
+    return Value(r.node(), r.file(), "", set);
+  }();
+  // Overrides: those into the vehicle (`vehicle.` and more) after the rest,
+  // so that a replaced `vehicle` decides where they go.
+  std::optional<Value> vehicle_file;
+  if (set) {
+    std::vector<std::pair<std::vector<std::string>, const io::OverrideNote*>> into_vehicle;
+    for (const ScenarioOverride& o : overrides) {
+      const io::OverrideNote* note = set->Add({o.path, o.yaml, o.origin});
+      std::vector<std::string> keys = io::SplitOverridePath(root, *note);
+      if (keys.size() > 1 && keys[0] == "vehicle") {
+        into_vehicle.emplace_back(std::move(keys), note);
+      } else {
+        io::ApplyOverride(root, keys, 0, note);
+      }
+    }
+    if (!into_vehicle.empty()) {
+      const YAML::Node vn = MapChild(root.node(), "vehicle");
+      if (vn.IsDefined() && vn.IsScalar()) {
+        const Value veh = root.Child(vn, "vehicle");
+        out.vehicle_path = Resolve(path, veh.AsString());
+        vehicle_file = LoadVehicleFile(veh, out.vehicle_path);
+        for (const auto& [keys, note] : into_vehicle) {
+          io::ApplyOverride(*vehicle_file, keys, 1, note);
+        }
+      } else {
+        for (const auto& [keys, note] : into_vehicle) {
+          io::ApplyOverride(root, keys, 0, note);
+        }
+      }
+    }
+  }
   MapReader m(root, {"name", "description", "vehicle", "initial_pose",
                      "initial_speed_mps", "payload", "cg_shift_back_m",
                      "terrain", "world",
@@ -846,15 +1054,8 @@ LoadedScenario LoadScenario(const std::string& path) {
   const Value veh = m.Required("vehicle");
   if (veh.IsScalar()) {
     out.vehicle_path = Resolve(path, veh.AsString());
-    Value vfile = [&]() {
-      try {
-        return io::LoadYamlFile(out.vehicle_path);
-      } catch (const InputError& e) {
-        if (e.where().line == 0) veh.Fail(e.what());  // missing file
-        throw;
-      }
-    }();
-    ReadVehicle(vfile, &out);
+    if (!vehicle_file) vehicle_file = LoadVehicleFile(veh, out.vehicle_path);
+    ReadVehicle(*vehicle_file, &out);
   } else {
     ReadVehicle(veh, &out);
   }
@@ -972,7 +1173,7 @@ LoadedScenario LoadScenario(const std::string& path) {
         const std::string k = kv.first.Scalar();
         if (std::find(common.begin(), common.end(), k) == common.end() &&
             std::find(own.begin(), own.end(), k) == own.end()) {
-          io::Value(kv.first, cv.file(), "controller." + k)
+          cv.Child(kv.first, "controller." + k)
               .Fail("key '" + k + "' does not apply to controller type " + type);
         }
       }
@@ -1037,9 +1238,8 @@ LoadedScenario LoadScenario(const std::string& path) {
                   "dynamic model)");
         }
         std::optional<Value> lv = cm.Optional("localization");
-        ReadLocalization(lv ? &*lv : nullptr, sc, out.wheel_radius_m,
+        ReadLocalization(lv ? &*lv : nullptr, sc, out.wheel_radius_m, pose,
                          &sc.localization);
-        sc.localization.initial_pose = pose;
         if (auto fv = cm.Optional("feeding")) {
           if (sc.world.cages.empty()) {
             fv->Fail("feeding needs cages: give world.cage_row");
@@ -1256,6 +1456,28 @@ LoadedScenario LoadScenario(const std::string& path) {
   std::string why;
   if (!vs.IsValid(&why)) veh.Fail("vehicle: " + why);
   return out;
+}
+
+}  // namespace
+
+LoadedScenario LoadScenario(const std::string& path) {
+  return LoadScenarioTree(path, {}, nullptr);
+}
+
+LoadedScenario LoadScenario(const std::string& path,
+                            const std::vector<ScenarioOverride>& overrides) {
+  if (overrides.empty()) return LoadScenario(path);
+  // One set per load: the loads of several threads share nothing.
+  const auto set = std::make_shared<io::OverrideSet>();
+  try {
+    return LoadScenarioTree(path, overrides, set);
+  } catch (const InputError& e) {
+    if (set->blamed()) throw;
+    // Not on an overridden value, but perhaps because of one (a limit
+    // another override changed): say what was overridden.
+    throw InputError(e.where(), e.field(),
+                     e.problem() + " (loaded with overrides: " + set->Summary() + ")");
+  }
 }
 
 }  // namespace furrow

@@ -1,7 +1,9 @@
 #include "yaml_reader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <iterator>
 #include <filesystem>
 #include <stdexcept>
 #include <fstream>
@@ -43,9 +45,59 @@ std::string Range::Describe() const {
          ", " + FormatNumber(*hi) + (hi_open ? ")" : "]");
 }
 
+std::string OverrideNote::Describe() const {
+  std::string s = "override " + path + " = " + yaml;
+  if (!origin.empty()) s += " from " + origin;
+  return s;
+}
+
+const OverrideNote* OverrideSet::Add(OverrideNote note) {
+  notes_.push_back(std::move(note));
+  return &notes_.back();
+}
+
+void OverrideSet::Record(const YAML::Node& n, const OverrideNote* note) {
+  nodes_.emplace_back(n, note);
+}
+
+const OverrideNote* OverrideSet::Find(const YAML::Node& n) const {
+  if (!n.IsDefined()) return nullptr;
+  // Latest first: a later override of the same place wins.
+  for (auto it = nodes_.rbegin(); it != nodes_.rend(); ++it) {
+    if (it->first.is(n)) return it->second;
+  }
+  return nullptr;
+}
+
+std::string OverrideSet::Summary() const {
+  std::string s;
+  for (const OverrideNote& n : notes_) {
+    if (!s.empty()) s += "; ";
+    s += n.path + " = " + n.yaml;
+    if (!n.origin.empty()) s += " from " + n.origin;
+  }
+  return s;
+}
+
+Value::Value(YAML::Node node, std::string file, std::string path,
+             std::shared_ptr<OverrideSet> overrides)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      overrides_(std::move(overrides)) {
+  if (overrides_) note_ = overrides_->Find(node_);
+}
+
+Value Value::Child(const YAML::Node& n, std::string path) const {
+  Value c(n, file_, std::move(path), overrides_);
+  if (c.note_ == nullptr) c.note_ = note_;
+  return c;
+}
+
 SourceLocation Value::location() const {
   SourceLocation loc;
   loc.file = file_;
+  if (note_ != nullptr) return loc;
   const YAML::Mark m = node_.Mark();
   if (m.line >= 0) {
     loc.line = m.line + 1;
@@ -55,6 +107,11 @@ SourceLocation Value::location() const {
 }
 
 void Value::Fail(const std::string& problem) const {
+  if (note_ != nullptr) {
+    overrides_->set_blamed();
+    throw InputError(location(), path_,
+                     problem + " (set by " + note_->Describe() + ")");
+  }
   throw InputError(location(), path_, problem);
 }
 
@@ -161,7 +218,7 @@ std::vector<Value> Value::AsSequence(std::size_t min_len,
   std::vector<Value> out;
   out.reserve(node_.size());
   for (std::size_t i = 0; i < node_.size(); ++i) {
-    out.emplace_back(node_[i], file_, path_ + "[" + std::to_string(i) + "]");
+    out.push_back(Child(node_[i], path_ + "[" + std::to_string(i) + "]"));
   }
   return out;
 }
@@ -190,12 +247,12 @@ MapReader::MapReader(const Value& v, std::vector<std::string> allowed)
   }
   std::set<std::string> seen;
   for (const auto& kv : v.node()) {
-    Value key(kv.first, v.file(), v.path());
+    const Value key = v.Child(kv.first, v.path());
     if (!kv.first.IsScalar()) key.Fail("a key is not a plain word");
     const std::string& k = kv.first.Scalar();
     const std::string path = v.path().empty() ? k : v.path() + "." + k;
     if (!seen.insert(k).second) {
-      Value(kv.first, v.file(), path).Fail("duplicate key '" + k + "'");
+      v.Child(kv.first, path).Fail("duplicate key '" + k + "'");
     }
     if (std::find(allowed_.begin(), allowed_.end(), k) == allowed_.end()) {
       std::string best;
@@ -211,7 +268,7 @@ MapReader::MapReader(const Value& v, std::vector<std::string> allowed)
       if (!best.empty() && best_d <= std::max<std::size_t>(2, k.size() / 3)) {
         hint = "did you mean '" + best + "'? ";
       }
-      Value(kv.first, v.file(), path)
+      v.Child(kv.first, path)
           .Fail("unknown key '" + k + "'; " + hint + "allowed keys here: " +
                 Join(allowed_));
     }
@@ -226,7 +283,7 @@ void MapReader::CheckAllowed(const std::string& key) const {
 }
 
 Value MapReader::Child(const std::string& key, const YAML::Node& n) const {
-  return Value(n, v_.file(), v_.path().empty() ? key : v_.path() + "." + key);
+  return v_.Child(n, v_.path().empty() ? key : v_.path() + "." + key);
 }
 
 std::optional<Value> MapReader::Optional(const std::string& key) {
@@ -294,6 +351,177 @@ Value LoadYamlFile(const std::string& path) {
     SourceLocation loc{path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
                        e.mark.column >= 0 ? e.mark.column + 1 : 0};
     throw InputError(loc, "", "YAML syntax error: " + e.msg);
+  }
+}
+
+namespace {
+
+// An error in an override itself (its path or its text), at `file` (with
+// the line of `at`, a node of the file the path runs into, if known).
+[[noreturn]] void OverrideFail(const Value& root, const YAML::Node* at,
+                               const OverrideNote& note,
+                               const std::string& problem) {
+  SourceLocation loc{root.file(), 0, 0};
+  if (at != nullptr && root.overrides() && root.overrides()->Find(*at) == nullptr) {
+    const YAML::Mark m = at->Mark();
+    if (m.line >= 0) {
+      loc.line = m.line + 1;
+      loc.column = m.column + 1;
+    }
+  }
+  if (root.overrides()) root.overrides()->set_blamed();
+  std::string s = "cannot apply override";
+  if (!note.origin.empty()) s += " from " + note.origin;
+  throw InputError(loc, note.path, s + " (value '" + note.yaml + "'): " + problem);
+}
+
+std::string Shown(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a sequence";
+  if (n.IsMap()) return "a mapping";
+  return "null";
+}
+
+bool ParseIndex(const std::string& s, std::size_t* out) {
+  if (s.empty() || s.size() > 9) return false;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+  }
+  *out = static_cast<std::size_t>(std::stoul(s));
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::string> SplitOverridePath(const Value& where,
+                                           const OverrideNote& note) {
+  if (note.path.empty()) {
+    OverrideFail(where, nullptr, note,
+                 "the path is empty; expected dotted keys from the scenario "
+                 "root, e.g. controller.cruise_speed_mps");
+  }
+  std::vector<std::string> keys;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = note.path.find('.', start);
+    const std::string key = note.path.substr(
+        start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) {
+      OverrideFail(where, nullptr, note,
+                   "the path has an empty key (at character " +
+                       std::to_string(start + 1) +
+                       "); expected dotted keys such as a.b.0.c");
+    }
+    keys.push_back(key);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return keys;
+}
+
+void ApplyOverride(const Value& root, const std::vector<std::string>& keys,
+                   std::size_t skip, const OverrideNote* note) {
+  OverrideSet* set = root.overrides().get();
+  if (set == nullptr) {
+    throw std::logic_error("ApplyOverride: the root carries no OverrideSet");
+  }
+  const bool blank = std::all_of(note->yaml.begin(), note->yaml.end(), [](char c) {
+    return std::isspace(static_cast<unsigned char>(c)) != 0;
+  });
+  if (blank) {
+    OverrideFail(root, nullptr, *note,
+                 "the YAML text is empty; expected a value (write null to "
+                 "remove the key)");
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(note->yaml);
+  } catch (const YAML::Exception& e) {
+    OverrideFail(root, nullptr, *note, "the YAML text is not valid YAML: " + e.msg);
+  }
+  const bool remove = value.IsNull();
+
+  YAML::Node cur = root.node();
+  std::string walked;
+  for (std::size_t i = 0; i < skip && i < keys.size(); ++i) {
+    walked += (walked.empty() ? "" : ".") + keys[i];
+  }
+  auto name = [&]() { return walked.empty() ? std::string("the root") : "'" + walked + "'"; };
+  for (std::size_t i = skip; i < keys.size(); ++i) {
+    const std::string& key = keys[i];
+    const bool last = i + 1 == keys.size();
+    if (cur.IsSequence()) {
+      std::size_t idx = 0;
+      const std::string indices =
+          cur.size() == 0 ? std::string("it is empty")
+                          : "indices 0 to " + std::to_string(cur.size() - 1);
+      if (!ParseIndex(key, &idx)) {
+        OverrideFail(root, &cur, *note,
+                     name() + " is a sequence; key '" + key +
+                         "' is not an index (" + indices + ")");
+      }
+      if (idx >= cur.size()) {
+        OverrideFail(root, &cur, *note,
+                     "index " + key + " is out of range: " + name() +
+                         " has " + std::to_string(cur.size()) + " entries (" +
+                         indices + ")");
+      }
+      auto it = cur.begin();
+      std::advance(it, static_cast<std::ptrdiff_t>(idx));
+      YAML::Node child = *it;
+      if (last) {
+        if (remove) {
+          OverrideFail(root, &cur, *note,
+                       "null removes a mapping key, but " + name() +
+                           " is a sequence; an entry cannot be removed");
+        }
+        child = value;  // replaces the entry in place (the sequence's node)
+        set->Record(value, note);
+        return;
+      }
+      cur.reset(child);
+    } else if (cur.IsMap() || cur.IsNull()) {
+      YAML::Node found_key, found;
+      bool has = false;
+      if (cur.IsMap()) {
+        for (auto kv : cur) {
+          if (kv.first.IsScalar() && kv.first.Scalar() == key) {
+            found_key.reset(kv.first);
+            found.reset(kv.second);
+            has = true;
+            break;
+          }
+        }
+      }
+      if (has) {
+        if (last) {
+          if (remove) {
+            cur.remove(found_key);
+          } else {
+            found = value;  // replaces the value in place (the map's node)
+            set->Record(value, note);
+          }
+          return;
+        }
+        cur.reset(found);
+      } else {
+        if (remove) return;  // nothing to remove
+        const bool was_null = cur.IsNull();
+        YAML::Node k(key);
+        YAML::Node child = last ? value : YAML::Node(YAML::NodeType::Map);
+        cur.force_insert(k, child);
+        set->Record(k, note);
+        set->Record(child, note);
+        if (was_null) set->Record(cur, note);
+        if (last) return;
+        cur.reset(child);
+      }
+    } else {
+      OverrideFail(root, &cur, *note,
+                   name() + " is " + Shown(cur) + ", not a mapping or a sequence, "
+                   "so it has no key '" + key + "'");
+    }
+    walked += (walked.empty() ? "" : ".") + key;
   }
 }
 

@@ -8,12 +8,23 @@
 // misspelt key is named as such. Numbers are range-checked on read, and a
 // quoted scalar is a string, never a number. Errors throw InputError naming file:line:column, the dotted field
 // path, the value and what was expected.
+//
+// Overrides (ApplyOverride) replace nodes of a parsed tree before it is
+// read. The nodes they put into the tree are recorded in the load's
+// OverrideSet, which every Value of that tree shares; an error on such a
+// node (or below it) names the override and its origin instead of a line
+// of the override's own one-line document. An OverrideSet belongs to one
+// load on one thread; nothing here has static mutable state.
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
+#include <deque>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "furrow/core/error.h"
@@ -39,17 +50,61 @@ struct Range {
   std::string Describe() const;
 };
 
+/// One override as applied: its dotted path, its YAML text and its origin.
+struct OverrideNote {
+  std::string path;
+  std::string yaml;
+  std::string origin;
+  /// "override controller.cruise_speed_mps = 0.3 from <origin>".
+  std::string Describe() const;
+};
+
+/// The overrides of one load and the nodes they put into its trees (their
+/// values, and the keys and mappings created on the way to them).
+class OverrideSet {
+ public:
+  /// Stores a note; the pointer stays valid as long as the set.
+  const OverrideNote* Add(OverrideNote note);
+  /// Records that node n came from the override `note`.
+  void Record(const YAML::Node& n, const OverrideNote* note);
+  /// The override node n came from, or nullptr (identity, not equality).
+  const OverrideNote* Find(const YAML::Node& n) const;
+  bool empty() const { return notes_.empty(); }
+  /// "a.b = 1 from X; c = 2 from Y".
+  std::string Summary() const;
+  /// Whether an error was already attributed to an override.
+  bool blamed() const { return blamed_; }
+  void set_blamed() { blamed_ = true; }
+
+ private:
+  std::deque<OverrideNote> notes_;
+  std::vector<std::pair<YAML::Node, const OverrideNote*>> nodes_;
+  bool blamed_ = false;
+};
+
 /// A YAML node with the file it came from and its dotted path.
 class Value {
  public:
-  Value(YAML::Node node, std::string file, std::string path)
-      : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+  /// `overrides` (may be null) is the load's set of override nodes; if
+  /// `node` is one of them the value is marked as coming from it.
+  Value(YAML::Node node, std::string file, std::string path,
+        std::shared_ptr<OverrideSet> overrides = nullptr);
 
   const YAML::Node& node() const { return node_; }
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
+  /// A node below this one (a key or value of this mapping, an entry of
+  /// this sequence) at dotted path `path`: same file and override set. It
+  /// comes from an override if it was recorded as one, or if this does.
+  Value Child(const YAML::Node& n, std::string path) const;
+  /// The override this value came from, or nullptr.
+  const OverrideNote* override_note() const { return note_; }
+  const std::shared_ptr<OverrideSet>& overrides() const { return overrides_; }
+  /// file:line:column; only the file for a value from an override (its
+  /// line would be one of the override's own text).
   SourceLocation location() const;
-  /// Throws InputError at this node with the given problem.
+  /// Throws InputError at this node with the given problem; for a value
+  /// from an override the problem ends with "(set by override ...)".
   [[noreturn]] void Fail(const std::string& problem) const;
 
   double AsDouble(const Range& range = Range::Any()) const;
@@ -70,6 +125,8 @@ class Value {
   YAML::Node node_;
   std::string file_;
   std::string path_;
+  std::shared_ptr<OverrideSet> overrides_;
+  const OverrideNote* note_ = nullptr;
 };
 
 /// Reads the keys of one mapping, rejecting unknown and duplicate keys.
@@ -100,7 +157,25 @@ class MapReader {
 };
 
 /// Parses a YAML file; throws InputError naming the file (and the line and
-/// column of a syntax error).
+/// column of a syntax error). Every call parses the file afresh, so the
+/// tree is the caller's own to override.
 Value LoadYamlFile(const std::string& path);
+
+/// Splits a dotted override path into its keys; throws InputError (naming
+/// where's file, the path and the origin) for an empty path or an empty key.
+std::vector<std::string> SplitOverridePath(const Value& where,
+                                           const OverrideNote& note);
+
+/// Applies one override to the tree under `root` (which must carry an
+/// OverrideSet): walks keys[skip..] from root, creating missing mapping
+/// keys (as mappings on the way, a null on the way becomes a mapping), an
+/// integer key indexing a sequence; then replaces the node there by the
+/// parsed `note.yaml`, or, if that is null (`~`, `null`), removes the key
+/// (a no-op if it is absent). The new nodes are recorded in root's set.
+/// Throws InputError naming the file, the path, the origin and what is
+/// wrong for: a key through a scalar, a non-integer or out-of-range index
+/// into a sequence, removing a sequence entry, empty or unparsable YAML.
+void ApplyOverride(const Value& root, const std::vector<std::string>& keys,
+                   std::size_t skip, const OverrideNote* note);
 
 }  // namespace furrow::io

@@ -8,11 +8,11 @@
 /// Relative paths inside a file are relative to that file's directory.
 /// The schema is documented in config/scenarios/README.md.
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "furrow/io/urdf_vehicle.h"
-#include <optional>
-
 #include "furrow/sim/path_comparison.h"
 #include "furrow/sim/scenario_runner.h"
 
@@ -41,5 +41,35 @@ struct LoadedScenario {
 
 /// Loads and checks a scenario file. Throws InputError.
 LoadedScenario LoadScenario(const std::string& path);
+
+/// One replaced field of a scenario: `path` is dotted keys from the scenario
+/// root ("controller.cruise_speed_mps", "world.cage_row.tag_spacing_m",
+/// "sensors.tag_readers.0.half_length_m": an integer segment indexes a
+/// sequence; "vehicle.tyres.rear.radius_change_full_load_m" reaches into the
+/// vehicle file when `vehicle:` names a file). `yaml` is the new value as YAML
+/// text ("0.3", "static", "[1.0, 2.0]", "{x_m: 1}"; `null` or `~` removes the
+/// key). `origin` says where the override came from, for error messages (e.g.
+/// "study.yaml:12 design parameter 'speed'").
+struct ScenarioOverride {
+  std::string path;
+  std::string yaml;
+  std::string origin;
+};
+
+/// Loads a scenario with some fields replaced: the overrides are applied, in
+/// order, to freshly parsed YAML trees (the files are not changed) before the
+/// strict reader reads them, so every check applies to the new values. A
+/// `vehicle.` path goes into the vehicle file's tree when `vehicle` names a
+/// file (after the overrides of the other paths, so `vehicle` itself may be
+/// replaced first), and into the inline mapping otherwise. Missing mapping
+/// keys along a path are created. Throws InputError naming the override's
+/// origin, its path and the problem for a path through a scalar, an index
+/// that is not an integer or out of range, an empty path or key, and empty
+/// or unparsable YAML text; an error on an overridden value names the field,
+/// the value and the override's origin ("(set by override ...)"), and any
+/// other error ends with the list of overrides applied. Thread-safe: several
+/// threads may load the same file at once (no shared mutable state).
+LoadedScenario LoadScenario(const std::string& path,
+                            const std::vector<ScenarioOverride>& overrides);
 
 }  // namespace furrow
