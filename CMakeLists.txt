@@ -35,6 +35,7 @@ if(NOT FURROW_CONTROL_ONLY)
   find_package(yaml-cpp REQUIRED)
   find_package(LCM REQUIRED)
   find_package(CLI11 REQUIRED)
+  find_package(Threads REQUIRED)
 endif()
 
 # ---- layer: core (Eigen) ---------------------------------------------------
@@ -85,14 +86,16 @@ if(NOT FURROW_CONTROL_ONLY)
   # ---- layer: dse (sim, NLopt) ---------------------------------------------
   furrow_add_library(dse
     SOURCES src/dse/parameter_range.cc src/dse/search.cc
-    PUBLIC_LINKS furrow::sim
+            src/dse/design_space.cc src/dse/criterion.cc
+            src/dse/task_pool.cc src/dse/study.cc
+    PUBLIC_LINKS furrow::sim Threads::Threads
     PRIVATE_LINKS NLopt::nlopt_cxx)
 
   # ---- layer: io (sim, dse, yaml-cpp, urdfdom) -----------------------------
   furrow_add_library(io
     SOURCES src/io/yaml_reader.cc src/io/scenario_loader.cc
             src/io/urdf_vehicle.cc src/io/outputs.cc
-            src/io/csv_table.cc
+            src/io/csv_table.cc src/io/study_loader.cc src/io/study_io.cc
     PUBLIC_LINKS furrow::sim furrow::dse
     PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
 

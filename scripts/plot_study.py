@@ -654,10 +654,12 @@ class Plotter:
         if bad:
             ax.scatter(*zip(*bad), marker="x", s=60, color="tab:red", linewidths=2,
                        zorder=3, label=f"not viable ({len(bad)})")
-        px, py = border_polyline(viable_border(cx, cy, s.cand_viable))
+        # The border the study's tables write: the largest y at which it
+        # and every smaller y at that x are viable.
+        px, py = border_polyline(viable_border(cx, cy, s.cand_viable, contiguous=True))
         if px:
             ax.plot(px, py, color="tab:green", lw=2, zorder=2,
-                    label="border (largest viable y per x)")
+                    label="border (largest y viable with every smaller y)")
         elif points:
             ax.plot([], [], " ", label="no viable point: no border")
         rows = s.candidate_row()

@@ -96,3 +96,7 @@ add_test(NAME scripts.plot_study
     ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_study_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.plot_study PROPERTIES TIMEOUT 300)
+
+# furrow study: --jobs independence, kill and resume, recorded failures.
+furrow_add_test(apps_furrow_study_cli_test apps/furrow_study_cli_test.cc LIBS furrow::io)
+add_dependencies(apps_furrow_study_cli_test furrow)

@@ -1,6 +1,8 @@
 // furrow: the command-line simulator. A thin layer over the library:
 //   furrow run SCENARIO.yaml [--out DIR] [--duration S] [--seed N] [--lcm [URL]]
 //   furrow validate SCENARIO.yaml
+//   furrow study STUDY.yaml --out DIR [--jobs N] [--resume]
+//   furrow plot DIR [--out PLOTDIR] [--metric NAME]...
 // Exit codes: 0 success, 1 the simulation failed, 2 bad input.
 
 #include <CLI/CLI.hpp>
@@ -20,12 +22,13 @@
 #include "furrow/io/scenario_loader.h"
 #include "furrow/lcm/lcm_bridge.h"
 #include "furrow/sim/scenario_runner.h"
+#include "study_command.h"
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitSimFailed = 1;
-constexpr int kExitBadInput = 2;
+using furrow_cli::kExitBadInput;
+using furrow_cli::kExitOk;
+using furrow_cli::kExitSimFailed;
 
 // Publishes the true vehicle state and the commands on LCM.
 class LcmStateObserver final : public furrow::ObserverTask {
@@ -224,6 +227,25 @@ int main(int argc, char** argv) {
   validate->add_option("scenario", validate_path, "Scenario YAML file")
       ->required();
 
+  furrow_cli::StudyArgs study_args;
+  CLI::App* study = app.add_subcommand(
+      "study", "Explore a design space: run a study over its test set");
+  study->add_option("study", study_args.study, "Study YAML file")->required();
+  study->add_option("--out", study_args.out_dir,
+                    "Study directory (runs.csv, candidates.csv, summary.json, ...)")
+      ->required();
+  study->add_option("--jobs,-j", study_args.jobs,
+                    "Parallel runs (default: all cores); results do not depend on it");
+  study->add_flag("--resume", study_args.resume,
+                  "Continue a study in --out, skipping the runs already in runs.csv");
+  study->add_flag("--quiet", study_args.quiet, "No progress and no report");
+
+  furrow_cli::PlotArgs plot_args;
+  CLI::App* plot = app.add_subcommand("plot", "Render a study directory's figures (PNG)");
+  plot->add_option("dir", plot_args.dir, "Study directory")->required();
+  plot->add_option("--out", plot_args.out_dir, "Figure directory (default DIR/plots)");
+  plot->add_option("--metric", plot_args.metrics, "Metric for the box plots (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -238,6 +260,8 @@ int main(int argc, char** argv) {
   try {
     if (*run) return Run(run_args);
     if (*validate) return Validate(validate_path);
+    if (*study) return furrow_cli::StudyCommand(study_args);
+    if (*plot) return furrow_cli::PlotCommand(plot_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitSimFailed;

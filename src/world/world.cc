@@ -49,6 +49,7 @@ World GenerateCageRow(const CageRowSpec& s) {
   World w;
   w.row_origin = s.origin;
   w.row_angle_rad = s.angle_rad;
+  w.tag_spacing_m = s.tag_spacing_m;
   const double row_len = s.num_cages * s.cage_length_m;
   w.walls.push_back({RowPoint(w, -s.lane_entry_m - s.wall_extension_m, 0.0),
                      RowPoint(w, row_len + s.wall_extension_m, 0.0)});

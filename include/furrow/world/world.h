@@ -56,6 +56,8 @@ struct World {
   /// Start and direction of the cage row (the row's x axis), for cages.
   Vec2 row_origin;
   double row_angle_rad = 0.0;
+  /// The cage row's tag spacing d_t (0 without a generated row).
+  double tag_spacing_m = 0.0;
 
   /// Index of the tag with this id, or -1.
   int FindTag(int id) const;

@@ -1,0 +1,33 @@
+#pragma once
+// `furrow study` and `furrow plot` (see study_command.cc).
+
+#include <string>
+#include <vector>
+
+namespace furrow_cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitSimFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct StudyArgs {
+  std::string study;
+  std::string out_dir;
+  int jobs = 0;  ///< 0: all hardware threads.
+  bool resume = false;
+  bool quiet = false;
+};
+
+/// Runs a study file into out_dir. 0 done, 1 output failure, 2 bad input.
+int StudyCommand(const StudyArgs& args);
+
+struct PlotArgs {
+  std::string dir;
+  std::string out_dir;  ///< Empty: DIR/plots.
+  std::vector<std::string> metrics;
+};
+
+/// Renders a study directory's figures with scripts/plot_study.py.
+int PlotCommand(const PlotArgs& args);
+
+}  // namespace furrow_cli

@@ -1,0 +1,185 @@
+#pragma once
+/// @file
+/// A design-space study: candidates from the design parameters, each run
+/// over the test set, summarised min-mean-max, judged by a criterion, and
+/// searched by a grid, coarse-to-fine refinement, golden-section search or
+/// NLopt.
+///
+/// Runs are independent: each is a pure function of its settings and seed,
+/// so a study gives identical results whatever the number of threads and
+/// whatever order the runs finish in. A run's seed is the test instance's
+/// own `simulation.seed` when the test set sets one, else
+/// DeriveSeed(study seed, instance index): every candidate meets the same
+/// noise in the same condition (common random numbers), which makes their
+/// comparison fair and a search's cost smooth in its parameter.
+///
+/// Run ids are deterministic: ((candidate * E) + evaluation) * I + instance
+/// for E evaluations per search (1 for grids) and I test instances.
+///
+/// Methods:
+///   - kGrid: every combination of the design parameters' values.
+///   - kRefine: the grid, then `refine_levels` passes that halve the step
+///     of each refined range parameter and add the midpoint between every
+///     two neighbouring candidates (all other values equal) of which one
+///     is viable and the other is not (the thesis' 0.2 m/s, then 0.1 m/s).
+///     New points are min + k * step / 2^level: exact grid values.
+///   - kGoldenSection: over one range parameter in [min, max], for every
+///     combination of the other parameters, either per test instance (the
+///     thesis' d_t search: a best value per condition, shown as box plots)
+///     or per candidate on the aggregated cost.
+///   - kNlopt: an NLopt method over one or more range parameters, bounded
+///     by their ranges, per candidate or per instance.
+/// A failed run's cost is +infinity to a search.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "furrow/dse/criterion.h"
+#include "furrow/dse/design_space.h"
+#include "furrow/dse/search.h"
+
+namespace furrow {
+
+/// How the design space is explored.
+enum class SearchMethod { kGrid, kRefine, kGoldenSection, kNlopt };
+const char* SearchMethodName(SearchMethod m);
+
+/// Options of the search methods (see the file comment).
+struct SearchSpec {
+  SearchMethod method = SearchMethod::kGrid;
+  std::vector<std::string> refine_parameters;  ///< kRefine: range names.
+  int refine_levels = 1;                       ///< kRefine: >= 1.
+  std::vector<std::string> parameters;  ///< Searched range parameters.
+  bool per_instance = false;            ///< Search each test instance.
+  double tolerance = 1e-3;              ///< Golden section: bracket width.
+  int max_evaluations = 100;            ///< Per search.
+  NloptAlgorithm algorithm = NloptAlgorithm::kBobyqa;
+  double xtol_rel = 1e-4;               ///< NLopt.
+};
+
+/// A study: what to vary, over which conditions, judged how.
+struct Study {
+  std::string name = "study";
+  std::string scenario_path;        ///< The base scenario.
+  std::uint64_t seed = 1;           ///< Study seed.
+  std::vector<DesignParameter> design;
+  TestSet test_set;
+  Criterion criterion;
+  SearchSpec search;
+  std::vector<std::string> metrics;  ///< Recorded metric columns.
+
+  /// Throws ArgumentError naming what is inconsistent (unknown searched
+  /// parameter, a search over a non-range parameter, no cost, ...).
+  void Check() const;
+  /// Index of the design parameter `name`, or -1.
+  int DesignIndex(const std::string& name) const;
+};
+
+/// One run to execute.
+struct RunRequest {
+  long run_id = 0;
+  std::size_t candidate = 0;
+  std::size_t instance = 0;
+  int evaluation = 0;
+  std::vector<ParameterValue> design;       ///< One per design parameter.
+  std::uint64_t seed = 1;
+  std::vector<ParameterSetting> settings;   ///< Design, test, then seed.
+  std::string key;  ///< Content key: design labels, instance and seed.
+};
+
+/// What a run produced.
+struct RunOutcome {
+  std::string status = "ok";  ///< "ok", "failed" (solver) or "load_error".
+  std::string message;
+  MetricMap metrics;
+  double wall_time_s = 0.0;
+  std::vector<std::pair<double, double>> path;  ///< Decimated x, y (m).
+  bool ok() const { return status == "ok"; }
+};
+
+/// A finished run.
+struct RunRecord {
+  RunRequest request;
+  RunOutcome outcome;
+  double cost = 0.0;     ///< Criterion cost (NaN if not computable).
+  bool viable = false;   ///< ok and every constraint holds.
+  bool cached = false;   ///< Taken from a previous (resumed) study.
+};
+
+/// Runs one request; must be thread-safe. Throwing is reported as a
+/// failed run with the exception's message, never stops the study.
+using RunFunction = std::function<RunOutcome(const RunRequest&)>;
+
+/// Per-candidate summary over its test-set runs.
+struct CandidateSummary {
+  std::size_t index = 0;
+  std::vector<ParameterValue> design;  ///< Searched parameters: the best
+                                       ///< value (per-candidate search) or
+                                       ///< an empty label (per instance).
+  int runs = 0;
+  int failed = 0;
+  bool viable = false;
+  int rank = 0;                        ///< 1 = best viable; 0 = not viable.
+  double cost = 0.0;                   ///< Aggregated over the test set.
+  Stats cost_stats;
+  std::map<std::string, Stats> metrics;
+  std::vector<long> run_ids;           ///< The runs summarised.
+  /// Per-instance searches: the best value of each searched parameter.
+  std::map<std::string, Stats> best;
+};
+
+/// The outcome of one search.
+struct SearchOutcome {
+  std::size_t candidate = 0;
+  long instance = -1;                  ///< -1 for a per-candidate search.
+  std::vector<double> x_best;          ///< One per searched parameter.
+  double f_best = 0.0;
+  int evaluations = 0;
+  bool converged = false;
+  std::string message;
+};
+
+/// Called once per finished run, serialised (never concurrently).
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void OnRun(const RunRecord& record) = 0;
+};
+
+/// Running options (these do not change results).
+struct StudyOptions {
+  int jobs = 0;  ///< Threads; 0 = all hardware threads.
+  /// Outcomes of earlier runs by RunRequest::key (resume); may be null.
+  const std::map<std::string, RunOutcome>* cache = nullptr;
+  RunObserver* observer = nullptr;  ///< Journal, progress; may be null.
+};
+
+/// Everything a study found.
+struct StudyResult {
+  std::vector<CandidateSummary> candidates;
+  std::vector<SearchOutcome> searches;
+  std::vector<RunRecord> runs;  ///< Sorted by run id.
+  int failed = 0;
+  int viable = 0;
+  std::optional<std::size_t> best;  ///< Candidate of rank 1.
+  int executed = 0;                 ///< Runs executed now.
+  int cached = 0;                   ///< Runs taken from the cache.
+};
+
+/// The resume key of a run: its design labels, test labels and seed.
+std::string RunKey(const std::vector<std::string>& design_labels,
+                   const std::vector<std::string>& test_labels, std::uint64_t seed);
+
+/// An estimate of the runs a study makes (exact for grids), for progress.
+long EstimateRuns(const Study& study);
+
+/// Runs the study. Throws ArgumentError for an inconsistent study.
+StudyResult RunStudy(const Study& study, const RunFunction& run,
+                     const StudyOptions& options);
+
+}  // namespace furrow

@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// A fixed pool of threads for independent study runs.
+///
+/// ParallelFor(n, fn) calls fn(0..n-1) on the pool and returns when all
+/// have finished. It may be called from inside a task (a search that runs
+/// its test set in parallel): the calling thread then works through its own
+/// batch while it waits, so nested batches never deadlock and never use
+/// more than `threads` threads in all. Exceptions thrown by tasks are kept
+/// and the one of the lowest index is rethrown once the batch is done.
+/// With threads == 1 everything runs on the calling thread, in order.
+
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace furrow {
+
+class TaskPool {
+ public:
+  /// threads >= 1: the caller plus threads - 1 workers.
+  explicit TaskPool(int threads);
+  ~TaskPool();
+  TaskPool(const TaskPool&) = delete;
+  TaskPool& operator=(const TaskPool&) = delete;
+
+  /// Runs fn(i) for i in [0, n) and waits for all of them.
+  void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn);
+
+  /// Threads in use, including the caller.
+  int threads() const { return threads_; }
+
+  /// The default job count: the hardware's threads (at least 1).
+  static int DefaultThreads();
+
+ private:
+  struct Batch;
+  void WorkerLoop();
+  // Runs the next unclaimed index of `b`; false if none is left.
+  bool RunOne(Batch* b, std::unique_lock<std::mutex>* lock);
+
+  int threads_;
+  std::mutex mutex_;
+  std::condition_variable work_cv_;   // new work or shutdown
+  std::condition_variable done_cv_;   // some task finished
+  std::deque<Batch*> open_;           // batches with unclaimed indices
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace furrow

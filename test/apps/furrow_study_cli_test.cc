@@ -1,0 +1,246 @@
+// Tests of `furrow study` (FURROW_CLI) on the ASuBot route: results do not
+// depend on --jobs, a killed study resumes to the uninterrupted results, an
+// impossible combination is recorded and does not stop the study, an
+// existing study directory is never overwritten, and the bundled studies
+// load.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "furrow/io/study_io.h"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kSourceDir = FURROW_SOURCE_DIR;
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream os;
+  os << f.rdbuf();
+  return os.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream is(text);
+  for (std::string l; std::getline(is, l);) out.push_back(l);
+  return out;
+}
+
+// runs.csv without its last column (wall_time_s, the one column that may
+// differ between runs of the same study).
+std::string WithoutWallTime(const std::string& csv) {
+  std::string out;
+  for (const auto& l : Lines(csv)) out += l.substr(0, l.rfind(',')) + "\n";
+  return out;
+}
+
+struct Cli {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+class FurrowStudyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("furrow_study_") + info->name() + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A study over the ASuBot route shortened to `duration_s`: CG shift x
+  // speed, over two frictions.
+  fs::path WriteStudy(const std::string& name, int n_cg, double duration_s,
+                      const std::string& extra_design = "") {
+    std::ostringstream s;
+    s << "name: " << name << "\n"
+      << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
+      << "seed: 3\n"
+      << "design:\n"
+      << "  - name: cg_shift_back_m\n    path: cg_shift_back_m\n"
+      << "    range: {min: 0.0, max: " << 0.1 * (n_cg - 1) << ", step: 0.1}\n"
+      << "  - name: speed_mps\n    path: controller.cruise_speed_mps\n"
+      << "    values: [1.0, 2.0]\n"
+      << "  - name: length\n    alternatives:\n"
+      << "      - {name: short, set: {simulation.duration_s: " << duration_s << "}}\n"
+      << extra_design
+      << "test_set:\n  product:\n"
+      << "    - {name: friction, path: terrain.default_friction, values: [0.55, 0.7]}\n"
+      << "criterion:\n  constraints:\n    - {metric: xte_max_m, le: 0.2}\n"
+      << "  cost: {metric: xte_max_m}\n  over_test_set: max\n"
+      << "tables:\n  - {x: cg_shift_back_m, y: speed_mps, file: speed_schedule.yaml}\n";
+    const fs::path p = dir_ / (name + ".yaml");
+    std::ofstream(p) << s.str();
+    return p;
+  }
+
+  Cli Run(const std::vector<std::string>& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    std::string cmd = "exec '" + std::string(FURROW_CLI) + "'";
+    for (const auto& a : args) cmd += " '" + a + "'";
+    cmd += " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    Cli r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadFile(out);
+    r.err = ReadFile(err);
+    return r;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(FurrowStudyTest, ResultsDoNotDependOnTheJobCount) {
+  const fs::path study = WriteStudy("jobs", 3, 20.0);
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  const Cli r1 = Run({"study", study.string(), "--out", a.string(), "--jobs", "1"});
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  const Cli r2 = Run({"study", study.string(), "--out", b.string(), "--jobs", "2"});
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_THAT(r1.out, HasSubstr("12 runs"));
+  for (const char* f : {"candidates.csv", "summary.json", "paths.csv", "route.csv",
+                        "speed_schedule.yaml"}) {
+    EXPECT_EQ(ReadFile(a / f), ReadFile(b / f)) << f;
+    EXPECT_FALSE(ReadFile(a / f).empty()) << f;
+  }
+  EXPECT_EQ(WithoutWallTime(ReadFile(a / "runs.csv")),
+            WithoutWallTime(ReadFile(b / "runs.csv")));
+  // 3 CG shifts x 2 speeds x 1 length = 6 candidates, x 2 frictions.
+  EXPECT_EQ(Lines(ReadFile(a / "runs.csv")).size(), 13u);
+  EXPECT_EQ(Lines(ReadFile(a / "candidates.csv")).size(), 7u);
+}
+
+TEST_F(FurrowStudyTest, AKilledStudyResumesToTheUninterruptedResults) {
+  const fs::path study = WriteStudy("resume", 5, 60.0);
+  const fs::path full = dir_ / "full", part = dir_ / "part";
+  ASSERT_EQ(Run({"study", study.string(), "--out", full.string(), "--jobs", "2"}).exit_code, 0);
+
+  // Start the same study, kill it (SIGKILL: no clean-up) once a few runs
+  // are in its journal.
+  std::vector<std::string> args = {FURROW_CLI, "study", study.string(), "--out",
+                                   part.string(), "--jobs", "1", "--quiet"};
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, FURROW_CLI, nullptr, nullptr, argv.data(), environ), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::size_t rows = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    rows = Lines(ReadFile(part / "runs.csv")).size();
+    if (rows >= 4) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the study finished before it could be killed";
+  const std::size_t journal_rows = Lines(ReadFile(part / "runs.csv")).size() - 1;
+  ASSERT_GE(journal_rows, 3u);
+  ASSERT_LT(journal_rows, 20u);
+  EXPECT_FALSE(fs::exists(part / "summary.json"));
+
+  // Without --resume the directory is refused; with it the study finishes.
+  const Cli refused = Run({"study", study.string(), "--out", part.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("--resume"));
+  const Cli resumed = Run({"study", study.string(), "--out", part.string(), "--resume",
+                           "--jobs", "2"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(resumed.out, HasSubstr(std::to_string(journal_rows) + " resumed"));
+  for (const char* f : {"candidates.csv", "summary.json", "paths.csv", "speed_schedule.yaml"}) {
+    EXPECT_EQ(ReadFile(full / f), ReadFile(part / f)) << f;
+  }
+  EXPECT_EQ(WithoutWallTime(ReadFile(full / "runs.csv")),
+            WithoutWallTime(ReadFile(part / "runs.csv")));
+}
+
+TEST_F(FurrowStudyTest, AnImpossibleCombinationIsRecordedNotFatal) {
+  // Each value loads on its own; cruise 2.0 m/s with a 1.8 m/s top speed
+  // does not.
+  const fs::path study = WriteStudy(
+      "impossible", 2, 10.0,
+      "  - name: top_speed_mps\n    path: vehicle.drive.max_speed_mps\n"
+      "    values: [2.5, 1.8]\n");
+  const fs::path out = dir_ / "out";
+  const Cli r = Run({"study", study.string(), "--out", out.string(), "--jobs", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string runs = ReadFile(out / "runs.csv");
+  int load_errors = 0, ok = 0;
+  for (const auto& l : Lines(runs)) {
+    if (l.find(",load_error,") != std::string::npos) {
+      ++load_errors;
+      EXPECT_THAT(l, HasSubstr("max_speed_mps"));
+    }
+    if (l.find(",ok,") != std::string::npos) ++ok;
+  }
+  // 2 CG x (speed 2.0, top 1.8) x 2 frictions.
+  EXPECT_EQ(load_errors, 4);
+  EXPECT_EQ(ok, 12);
+  EXPECT_THAT(r.out, HasSubstr("4 failed"));
+}
+
+TEST_F(FurrowStudyTest, BadStudyFilesExitTwoNamingTheLine) {
+  const fs::path study = dir_ / "bad.yaml";
+  std::ofstream(study) << "name: bad\n"
+                       << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
+                       << "design:\n"
+                       << "  - name: speed_mps\n"
+                       << "    path: controller.cruise_sped_mps\n"
+                       << "    values: [1.0]\n"
+                       << "criterion:\n  cost: {metric: xte_max_m}\n";
+  const Cli r = Run({"study", study.string(), "--out", (dir_ / "o").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("cruise_sped_mps"));
+  EXPECT_THAT(r.err, HasSubstr("bad.yaml:4"));
+  EXPECT_THAT(r.err, HasSubstr("cruise_speed_mps"));  // the suggestion
+
+  std::ofstream(study) << "name: bad\n"
+                       << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
+                       << "design:\n"
+                       << "  - {name: speed_mps, path: controller.cruise_speed_mps, values: [1.0]}\n"
+                       << "criterion:\n  cost: {metric: xte_maxx_m}\n";
+  const Cli r2 = Run({"study", study.string(), "--out", (dir_ / "o").string()});
+  EXPECT_EQ(r2.exit_code, 2);
+  EXPECT_THAT(r2.err, HasSubstr("bad.yaml:6"));
+  EXPECT_THAT(r2.err, HasSubstr("xte_maxx_m"));
+}
+
+TEST(BundledStudies, EveryStudyFileLoads) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(kSourceDir + "/config/studies")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const furrow::LoadedStudy s = furrow::LoadStudy(e.path().string());
+    EXPECT_GE(furrow::EstimateRuns(s.study), 1);
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+  for (const char* f : {"asubot_speed_cg.yaml", "mink_tag_spacing.yaml",
+                        "mink_tag_spacing_quick.yaml"}) {
+    EXPECT_TRUE(fs::exists(kSourceDir + "/config/studies/" + std::string(f))) << f;
+  }
+}
+
+}  // namespace
