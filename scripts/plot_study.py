@@ -818,19 +818,28 @@ class Plotter:
         sc = t.ints("candidate")
         sb = t.floats(p)
         conv = t.flags("converged") if t.has("converged") else [True] * len(t)
+        # Only searches whose best point is viable give a "largest viable"
+        # value; the others are counted under the box.
+        good = t.flags("viable") if t.has("viable") else [True] * len(t)
         rows = s.candidate_row()
         per = {}
-        for c, b, ok in zip(sc, sb, conv):
-            per.setdefault(c, []).append((b, ok))
+        for c, b, ok, v in zip(sc, sb, conv, good):
+            per.setdefault(c, []).append((b, ok, v))
         groups = []
         for c in sorted(per):
-            data = [b for b, _ in per[c] if math.isfinite(b)]
-            not_conv = sum(1 for _, ok in per[c] if not ok)
+            data = [b for b, _, v in per[c] if v and math.isfinite(b)]
+            not_conv = sum(1 for _, ok, _ in per[c] if not ok)
+            not_viable = sum(1 for _, _, v in per[c] if not v)
             label = s.candidate_label(rows[c], (p,)) if c in rows else f"#{c}"
             viable = s.cand_viable[rows[c]] if c in rows else None
-            extra = f"{not_conv} not converged" if not_conv else ""
+            notes = []
+            if not_viable:
+                notes.append(f"{not_viable} of {len(per[c])} not viable")
+            if not_conv:
+                notes.append(f"{not_conv} not converged")
+            extra = ", ".join(notes)
             if not data:
-                extra = "no value found"
+                extra = "no viable value"
             groups.append((label, data, viable, extra))
         if not groups:
             groups = [("(no searches)", [], None, "")]

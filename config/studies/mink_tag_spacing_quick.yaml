@@ -6,6 +6,18 @@
 name: mink_tag_spacing_quick
 scenario: ../scenarios/mink_feeding.yaml
 seed: 1
+# Changes to mink_feeding.yaml for every run:
+set:
+  # The EKF believes the robot starts at the nominal place, wherever the
+  # test set really puts it (the operator's placement error).
+  controller.localization.initial_pose: {x_m: -8.0, y_m: 0.8, yaw_deg: 0}
+  # Innovations up to 10 sigma pass the EKF's gate (chi-square 100, 2 dof).
+  # With the default 99.9 % gate (13.8) an odometry scale error of a few
+  # per cent, which its speed noise does not describe, outgrows the
+  # covariance on the 8 m approach; the door poles and then every tag are
+  # gated out and the estimate never recovers (0 of 20 portions placed at
+  # any spacing), so the search would only measure that divergence.
+  controller.localization.gate_chi2: 100
 design:
   # Rear tyre radius change from the empty to the full (600 kg) robot: the
   # thesis' three tyres. Each replaces the rear tyre mapping of
@@ -38,9 +50,6 @@ design:
         set:
           controller.localization.radius_mode: dual_tag
           controller.localization.wheel_radius_m: auto
-  - name: believed_start
-    alternatives:
-      - {name: nominal, set: {controller.localization.initial_pose: {x_m: -8.0, y_m: 0.8, yaw_deg: 0}}}
   # The tag spacing d_t, searched per test instance.
   - name: d_t_m
     path: world.cage_row.tag_spacing_m
@@ -56,16 +65,21 @@ test_set:
       paths: [initial_pose.x_m, initial_pose.y_m, initial_pose.yaw_deg]
       tuples: [[-8.5, 0.7, -15], [-8.0, 0.8, 0], [-7.5, 0.9, 15]]
 criterion:
-  # Every portion within its placement tolerance and no wall touched.
+  # No wall touched, the row finished and nearly every portion within its
+  # placement tolerance (+-0.08 m).
   constraints:
     - {metric: collisions, le: 0}
     - {metric: route_complete, ge: 1}
+    - {metric: success_rate, ge: 0.9}   # at least 90 % of the portions placed
   cost: {feeding_success: {per_tag_interval: true}}
   over_test_set: mean
 search:
   method: golden_section
   parameters: [d_t_m]
   per: instance
+  # The cost is flat (0) where every placement fails, at spacings beyond
+  # the best: a tie between two probes means the minimum lies to the left.
+  ties: smaller
   tolerance: 0.4
 plots:
   metrics: [cost, b_suc, loc_error_max_m]

@@ -56,11 +56,12 @@ GoldenPlan PlanGolden(const GoldenSectionOptions& o, const char* caller) {
   return plan;
 }
 
-/// True if (x1, f1) beats (x2, f2): lower f, ties to the larger x, NaN last.
-bool GoldenBetter(double x1, double f1, double x2, double f2) {
+/// True if (x1, f1) beats (x2, f2): lower f, ties to the larger x (or the
+/// smaller with !larger), NaN last.
+bool GoldenBetter(double x1, double f1, double x2, double f2, bool larger) {
   if (std::isnan(f1)) return false;
   if (std::isnan(f2)) return true;
-  return f1 < f2 || (f1 == f2 && x1 > x2);
+  return f1 < f2 || (f1 == f2 && (larger ? x1 > x2 : x1 < x2));
 }
 
 std::optional<nlopt::algorithm> ToNlopt(NloptAlgorithm a) {
@@ -196,8 +197,8 @@ GoldenSectionResult GoldenSectionSearch(const std::function<double(double)>& f,
   double fc = eval(c);
   double fd = eval(d);
   for (int n = 2;; ++n) {
-    // Ties go right: [c, b] keeps the larger x.
-    const bool go_left = fc < fd;
+    // Ties go right ([c, b] keeps the larger x), or left if asked.
+    const bool go_left = options.ties_prefer_larger ? fc < fd : !(fc > fd);
     if (go_left) {
       b = d;
     } else {
@@ -221,7 +222,7 @@ GoldenSectionResult GoldenSectionSearch(const std::function<double(double)>& f,
   result.x_best = result.evaluated.front().first;
   result.f_best = result.evaluated.front().second;
   for (const auto& [x, v] : result.evaluated) {
-    if (GoldenBetter(x, v, result.x_best, result.f_best)) {
+    if (GoldenBetter(x, v, result.x_best, result.f_best, options.ties_prefer_larger)) {
       result.x_best = x;
       result.f_best = v;
     }

@@ -110,6 +110,7 @@ GoldenSectionOptions GoldenOptions(const Study& st, const DesignParameter& p) {
   o.upper = p.range.max;
   o.tolerance = st.search.tolerance;
   o.max_evaluations = st.search.max_evaluations;
+  o.ties_prefer_larger = st.search.ties_prefer_larger;
   return o;
 }
 
@@ -190,6 +191,7 @@ class Engine {
                static_cast<long>(inst);
     r.design = design;
     r.seed = seeds_[inst];
+    r.settings = st_.fixed;
     for (const auto& v : design) {
       r.settings.insert(r.settings.end(), v.settings.begin(), v.settings.end());
     }
@@ -530,6 +532,8 @@ StudyResult RunSearch(const Study& st, Engine* eng) {
         break;
       }
     }
+    so.viable = !results[t].best_runs.empty();
+    for (const auto& r : results[t].best_runs) so.viable = so.viable && r.viable;
     results[t].outcome = so;
   });
 
@@ -547,7 +551,7 @@ StudyResult RunSearch(const Study& st, Engine* eng) {
       recs.insert(recs.end(), tr.best_runs.begin(), tr.best_runs.end());
       for (std::size_t j = 0; j < axes.size(); ++j) {
         if (j < tr.outcome.x_best.size()) {
-          best[st.design[axes[j]].name].push_back(tr.outcome.x_best[j]);
+          if (tr.outcome.viable) best[st.design[axes[j]].name].push_back(tr.outcome.x_best[j]);
           if (!per_instance) design[axes[j]] = st.design[axes[j]].Numeric(tr.outcome.x_best[j]);
         }
       }

@@ -868,7 +868,7 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
   MapReader m(*v, {"wheel_radius_m", "initial_position_sigma_m",
                    "initial_yaw_sigma_deg", "speed_noise_mps",
                    "yaw_rate_noise_radps", "use_vision", "use_tags", "use_gnss",
-                   "tag_along_sigma_m", "radius_mode", "precalibration",
+                   "tag_along_sigma_m", "gate_chi2", "radius_mode", "precalibration",
                    "precalibration_error_m", "dual_tag", "initial_pose"});
   // `auto` radii come from the plant's own model of the rear tyres, which
   // needs a four-wheel vehicle with a payload to vary.
@@ -970,6 +970,7 @@ void ReadLocalization(const Value* v, const Scenario& sc, double wheel_radius,
                                          c->ekf.yaw_rate_noise_radps);
   c->tag_along_sigma_m =
       m.Double("tag_along_sigma_m", Range::Positive(), c->tag_along_sigma_m);
+  c->ekf.gate_2d = m.Double("gate_chi2", Range::Positive(), c->ekf.gate_2d);
   c->use_vision = m.Bool("use_vision", c->use_vision);
   c->use_tags = m.Bool("use_tags", c->use_tags);
   c->use_gnss = m.Bool("use_gnss", c->use_gnss);

@@ -121,6 +121,13 @@ std::string ReadAll(const std::string& path) {
   return os.str();
 }
 
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream is(text);
+  for (std::string l; std::getline(is, l);) out.push_back(l);
+  return out;
+}
+
 double ParseCellNumber(const std::string& s) {
   if (s.empty()) return kNaN;
   char* end = nullptr;
@@ -179,6 +186,33 @@ void WriteText(const std::string& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+// What a journal's runs depend on, beyond their keys: the scenario, the
+// fixed settings and the settings behind every design and test label.
+std::string Fingerprint(const Study& st) {
+  std::string f = "scenario " + st.scenario_path + "\n";
+  auto settings = [&f](const std::vector<ParameterSetting>& v) {
+    for (const auto& s : v) f += "  " + s.path + " = " + s.yaml + "\n";
+  };
+  f += "set\n";
+  settings(st.fixed);
+  for (const auto& p : st.design) {
+    f += "design " + p.name + "\n";
+    for (const auto& v : p.values) {
+      f += " " + v.label + "\n";
+      settings(v.settings);
+    }
+    for (const auto& path : p.paths) f += " path " + path + "\n";
+  }
+  for (const auto& p : st.test_set.parameters) {
+    f += "test " + p.name + "\n";
+    for (const auto& v : p.values) {
+      f += " " + v.label + "\n";
+      settings(v.settings);
+    }
+  }
+  return f;
+}
+
 }  // namespace
 
 const std::vector<std::string>& StudyMetricNames() {
@@ -186,7 +220,7 @@ const std::vector<std::string>& StudyMetricNames() {
       "route_complete", "end_time_s", "distance_m", "route_length_m",
       "xte_mean_m", "xte_rms_m", "xte_max_m",
       "loc_error_mean_m", "loc_error_rms_m", "loc_error_max_m",
-      "b_tot", "b_suc", "feeding_cost", "landed_kg", "max_placement_error_m",
+      "b_tot", "b_suc", "success_rate", "feeding_cost", "landed_kg", "max_placement_error_m",
       "collisions", "tag_spacing_m", "row_length_m",
       "radius_rms_error_m", "radius_final_error_m",
       "coverage_worked_m2", "coverage_missed_m2", "coverage_overlapped_m2",
@@ -220,6 +254,7 @@ MetricMap ScenarioMetrics(const LoadedScenario& ls, const ScenarioResult& r) {
     const auto& f = r.feeding;
     m["b_tot"] = f.b_tot;
     m["b_suc"] = f.b_suc;
+    if (f.b_tot > 0) m["success_rate"] = static_cast<double>(f.b_suc) / f.b_tot;
     m["feeding_cost"] = f.cost;
     m["landed_kg"] = f.landed_kg;
     m["max_placement_error_m"] = f.max_placement_error_m;
@@ -313,6 +348,23 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
                      "a study has already run here; pass --resume to continue it, or "
                      "choose another --out directory (nothing is overwritten)");
   }
+  const std::string fp_path = (fs::path(dir) / "study_fingerprint.txt").string();
+  const std::string fp = Fingerprint(st);
+  if (exists && fs::exists(fp_path)) {
+    const std::string old = ReadAll(fp_path);
+    if (old != fp) {
+      const auto a = Lines(old), b = Lines(fp);
+      std::size_t i = 0;
+      while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+      throw InputError(
+          SourceLocation{fp_path, static_cast<int>(i + 1), 1}, "",
+          "the study's scenario, 'set' fields, parameters or test set changed since its "
+          "runs were journalled (was '" + (i < a.size() ? a[i] : "") + "', now '" +
+              (i < b.size() ? b[i] : "") + "'); resume only an unchanged study, or use "
+              "another --out directory");
+    }
+  }
+  if (!exists) WriteText(fp_path, fp);
   std::map<long, std::string> key_of_run;
   if (exists) {
     const std::string text = ReadAll(runs_path);
@@ -480,7 +532,7 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
     }
     if (search && st.search.per_instance) {
       for (const auto& n : st.search.parameters) {
-        for (const char* s : {"_min", "_q1", "_median", "_q3", "_max"}) {
+        for (const char* s : {"_viable", "_min", "_q1", "_median", "_q3", "_max"}) {
           h.push_back("best_" + n + s);
         }
       }
@@ -501,8 +553,8 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
       if (search && st.search.per_instance) {
         for (const auto& n : st.search.parameters) {
           const auto it = c.best.find(n);
-          const Stats s = it == c.best.end() ? Stats{} : it->second;
-          line += ',' + Num(s.min) + ',' + Num(s.q1) + ',' + Num(s.median) + ',' +
+          const Stats s = it == c.best.end() ? ComputeStats({}) : it->second;
+          line += ',' + std::to_string(s.count) + ',' + Num(s.min) + ',' + Num(s.q1) + ',' + Num(s.median) + ',' +
                   Num(s.q3) + ',' + Num(s.max);
         }
       }
@@ -516,7 +568,7 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
   if (search) {
     std::vector<std::string> h = {"candidate", "instance"};
     for (const auto& p : st.design) h.push_back(p.name);
-    h.insert(h.end(), {"best_cost", "evaluations", "converged", "message"});
+    h.insert(h.end(), {"best_cost", "viable", "evaluations", "converged", "message"});
     std::string text = Row(h);
     for (const auto& s : res.searches) {
       std::vector<std::string> row = {std::to_string(s.candidate),
@@ -533,6 +585,7 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
         }
       }
       row.push_back(Num(s.f_best));
+      row.push_back(s.viable ? "1" : "0");
       row.push_back(std::to_string(s.evaluations));
       row.push_back(s.converged ? "1" : "0");
       row.push_back(s.message);

@@ -292,7 +292,7 @@ std::shared_ptr<const CostFunction> ReadCost(const Value& v) {
 }
 
 void ReadSearch(const Value& v, Study* st) {
-  MapReader m(v, {"method", "parameters", "levels", "per", "tolerance",
+  MapReader m(v, {"method", "parameters", "levels", "per", "tolerance", "ties",
                   "max_evaluations", "algorithm", "xtol_rel"});
   SearchSpec& s = st->search;
   const std::string method =
@@ -324,8 +324,8 @@ void ReadSearch(const Value& v, Study* st) {
     if (auto x = m.Optional(key)) x->Fail(std::string("'") + key + "' " + why);
   };
   if (s.method == SearchMethod::kGrid) {
-    for (const char* k : {"parameters", "levels", "per", "tolerance", "max_evaluations",
-                          "algorithm", "xtol_rel"}) {
+    for (const char* k : {"parameters", "levels", "per", "tolerance", "ties",
+                          "max_evaluations", "algorithm", "xtol_rel"}) {
       forbid(k, "does not apply to method grid");
     }
     return;
@@ -335,7 +335,8 @@ void ReadSearch(const Value& v, Study* st) {
   if (s.method == SearchMethod::kRefine) {
     s.refine_parameters = params;
     if (auto l = m.Optional("levels")) s.refine_levels = static_cast<int>(l->AsInt(1, 10));
-    for (const char* k : {"per", "tolerance", "max_evaluations", "algorithm", "xtol_rel"}) {
+    for (const char* k : {"per", "tolerance", "ties", "max_evaluations", "algorithm",
+                          "xtol_rel"}) {
       forbid(k, "does not apply to method refine");
     }
     return;
@@ -346,12 +347,14 @@ void ReadSearch(const Value& v, Study* st) {
   if (s.method == SearchMethod::kGoldenSection) {
     if (params.size() != 1) pv->Fail("golden-section search takes exactly one parameter");
     s.tolerance = m.Double("tolerance", Range::Positive(), s.tolerance);
+    if (auto t = m.Optional("ties")) s.ties_prefer_larger = t->AsEnum({"larger", "smaller"}) == "larger";
     if (auto e = m.Optional("max_evaluations")) s.max_evaluations = static_cast<int>(e->AsInt(3, 100000));
     forbid("algorithm", "applies to method nlopt only");
     forbid("xtol_rel", "applies to method nlopt only");
     return;
   }
   forbid("tolerance", "applies to method golden_section (use xtol_rel for nlopt)");
+  forbid("ties", "applies to method golden_section");
   if (auto a = m.Optional("algorithm")) {
     const auto alg = ParseNloptAlgorithm(a->AsString());
     if (!alg) {
@@ -371,8 +374,10 @@ void ReadSearch(const Value& v, Study* st) {
 
 // Loads the scenario with one parameter value's settings, so that a bad
 // path or value is reported against the study file now.
-void CheckValue(const std::string& scenario, const ParameterValue& v) {
+void CheckValue(const std::string& scenario, const std::vector<ParameterSetting>& fixed,
+                const ParameterValue& v) {
   std::vector<ScenarioOverride> ov;
+  for (const auto& s : fixed) ov.push_back({s.path, s.yaml, s.origin});
   for (const auto& s : v.settings) ov.push_back({s.path, s.yaml, s.origin});
   LoadScenario(scenario, ov);
 }
@@ -383,7 +388,7 @@ LoadedStudy LoadStudy(const std::string& path) {
   LoadedStudy out;
   out.study_path = path;
   const Value root = io::LoadYamlFile(path);
-  MapReader m(root, {"name", "description", "scenario", "seed", "design", "test_set",
+  MapReader m(root, {"name", "description", "scenario", "seed", "set", "design", "test_set",
                      "criterion", "search", "tables", "plots", "path_spacing_m"});
   Study& st = out.study;
   st.name = m.String("name");
@@ -405,6 +410,18 @@ LoadedStudy LoadStudy(const std::string& path) {
     st.seed = static_cast<std::uint64_t>(s->AsInt(0, std::numeric_limits<long long>::max()));
   }
   st.metrics = StudyMetricNames();
+  if (auto fv = m.Optional("set")) {
+    if (!fv->IsMap() || fv->node().size() == 0) {
+      fv->Fail("expected a mapping of field paths to values");
+    }
+    ParameterValue all;
+    for (const auto& kv : fv->node()) {
+      const Value val(kv.second, fv->file(), fv->path() + "." + kv.first.Scalar());
+      all.settings.push_back({kv.first.Scalar(), ValueText(val), Origin(val, "study 'set'")});
+    }
+    CheckValue(st.scenario_path, {}, all);
+    st.fixed = all.settings;
+  }
 
   const Value dv = m.Required("design");
   const auto& metric_names = StudyMetricNames();
@@ -503,14 +520,14 @@ LoadedStudy LoadStudy(const std::string& path) {
   }
   // Every value on its own against the base scenario.
   for (const auto& p : st.design) {
-    for (const auto& v : p.values) CheckValue(st.scenario_path, v);
+    for (const auto& v : p.values) CheckValue(st.scenario_path, st.fixed, v);
     if (p.kind == ParameterKind::kRange) {
-      CheckValue(st.scenario_path, p.Numeric(p.range.min));
-      CheckValue(st.scenario_path, p.Numeric(p.range.max));
+      CheckValue(st.scenario_path, st.fixed, p.Numeric(p.range.min));
+      CheckValue(st.scenario_path, st.fixed, p.Numeric(p.range.max));
     }
   }
   for (const auto& p : st.test_set.parameters) {
-    for (const auto& v : p.values) CheckValue(st.scenario_path, v);
+    for (const auto& v : p.values) CheckValue(st.scenario_path, st.fixed, v);
   }
   return out;
 }

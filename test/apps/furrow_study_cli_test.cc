@@ -176,6 +176,21 @@ TEST_F(FurrowStudyTest, AKilledStudyResumesToTheUninterruptedResults) {
             WithoutWallTime(ReadFile(part / "runs.csv")));
 }
 
+TEST_F(FurrowStudyTest, ResumeRefusesAChangedStudy) {
+  const fs::path study = WriteStudy("changed", 2, 10.0);
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run({"study", study.string(), "--out", out.string()}).exit_code, 0);
+  // The same columns, other friction values: the journalled runs no longer
+  // belong to this study.
+  std::string text = ReadFile(study);
+  text.replace(text.find("[0.55, 0.7]"), 11, "[0.5, 0.7]");
+  std::ofstream(study) << text;
+  const Cli r = Run({"study", study.string(), "--out", out.string(), "--resume"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("changed since"));
+  EXPECT_THAT(r.err, HasSubstr("0.55"));
+}
+
 TEST_F(FurrowStudyTest, AnImpossibleCombinationIsRecordedNotFatal) {
   // Each value loads on its own; cruise 2.0 m/s with a 1.8 m/s top speed
   // does not.

@@ -131,6 +131,30 @@ TEST(GoldenSectionSearchTest, TiesPreferTheLargerX) {
   EXPECT_NEAR(c.x_best, 1.0, 1e-3);
 }
 
+TEST(GoldenSectionSearchTest, TiesCanPreferTheSmallerX) {
+  // The same flat bottom on [1, 3] ends at its left edge.
+  const auto flat = [](double x) {
+    return std::max(0.0, std::fabs(x - 2.0) - 1.0);
+  };
+  GoldenSectionOptions o = Golden(0.0, 5.0, 1e-4);
+  o.ties_prefer_larger = false;
+  const GoldenSectionResult r = GoldenSectionSearch(flat, o);
+  EXPECT_EQ(r.f_best, 0.0);
+  EXPECT_GE(r.x_best, 1.0);
+  EXPECT_NEAR(r.x_best, 1.0, 1e-4);
+
+  // A cost falling linearly to x = 12 and flat (0) beyond, like the
+  // per-tag-interval feeding cost where every placement fails: both first
+  // probes (15.5 and 24.8) lie on the plateau; a right-going tie loses the
+  // minimum, a left-going one finds it.
+  const auto cliff = [](double x) { return x <= 12.0 ? -x : 0.0; };
+  GoldenSectionOptions c = Golden(0.3, 40.0, 1e-3);
+  c.ties_prefer_larger = false;
+  EXPECT_NEAR(GoldenSectionSearch(cliff, c).x_best, 12.0, 1e-3);
+  c.ties_prefer_larger = true;
+  EXPECT_GT(GoldenSectionSearch(cliff, c).x_best, 20.0);  // lost on the plateau
+}
+
 TEST(GoldenSectionSearchTest, RespectsMaxEvaluations) {
   int calls = 0;
   const auto f = [&calls](double x) {

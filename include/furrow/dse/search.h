@@ -25,6 +25,12 @@ struct GoldenSectionOptions {
   /// Stop when the bracket is this narrow (> 0), in x units.
   double tolerance = 1e-3;
   int max_evaluations = 100;  ///< Hard cap on evaluations of f (>= 3).
+  /// Which way a tie f(c) == f(d) moves the bracket: true keeps [c, b]
+  /// (the larger x wins among equals: a plateau of equally good costs is
+  /// left to its right end), false keeps [a, d] (a plateau is treated as
+  /// lying right of the minimum, as for a cost that is flat where
+  /// everything fails). x_best's ties follow the same rule.
+  bool ties_prefer_larger = true;
 
   /// True if the options are usable. Otherwise false and, if error is not
   /// null, *error names the field, its value and what was expected, e.g.
@@ -34,7 +40,8 @@ struct GoldenSectionOptions {
 
 /// Outcome of GoldenSectionSearch.
 struct GoldenSectionResult {
-  /// Evaluated point with the lowest f (ties: the larger x). NaN values of f
+  /// Evaluated point with the lowest f (ties: the larger x, or the smaller
+  /// with ties_prefer_larger = false). NaN values of f
   /// are never best unless every value is NaN.
   double x_best = 0.0;
   double f_best = 0.0;     ///< f(x_best).
@@ -56,11 +63,13 @@ struct GoldenSectionResult {
 /// After n >= 2 evaluations the bracket has width (upper - lower) r^(n-1);
 /// the search makes exactly GoldenSectionEvaluations(options) evaluations.
 ///
-/// Ties f(c) == f(d) keep the right-hand bracket [c, b], so among equal
-/// costs the largest x wins (for the tag-spacing cost the largest spacing
-/// among equals is wanted). For a cost with plateaus this means a plateau
-/// is treated as if the minimum lay to its right. NaN compares as not less,
-/// so it also moves the bracket right.
+/// Ties f(c) == f(d) keep the right-hand bracket [c, b] by default, so
+/// among equal costs the largest x wins (for the thesis' whole-row feeding
+/// cost the largest spacing among equals is wanted); a plateau is then
+/// treated as if the minimum lay to its right. With ties_prefer_larger =
+/// false they keep [a, d] instead. NaN compares as not less (and, with
+/// ties_prefer_larger = false, as not greater), so it moves the bracket
+/// right (left).
 ///
 /// Only interior points are evaluated, never lower or upper themselves: a
 /// minimum at an end is approached to within the final bracket width.

@@ -57,6 +57,7 @@ struct SearchSpec {
   std::vector<std::string> parameters;  ///< Searched range parameters.
   bool per_instance = false;            ///< Search each test instance.
   double tolerance = 1e-3;              ///< Golden section: bracket width.
+  bool ties_prefer_larger = true;       ///< Golden section: tie rule.
   int max_evaluations = 100;            ///< Per search.
   NloptAlgorithm algorithm = NloptAlgorithm::kBobyqa;
   double xtol_rel = 1e-4;               ///< NLopt.
@@ -67,6 +68,9 @@ struct Study {
   std::string name = "study";
   std::string scenario_path;        ///< The base scenario.
   std::uint64_t seed = 1;           ///< Study seed.
+  /// Settings applied to every run before the design and test values
+  /// (the study's fixed changes to the base scenario).
+  std::vector<ParameterSetting> fixed;
   std::vector<DesignParameter> design;
   TestSet test_set;
   Criterion criterion;
@@ -88,7 +92,7 @@ struct RunRequest {
   int evaluation = 0;
   std::vector<ParameterValue> design;       ///< One per design parameter.
   std::uint64_t seed = 1;
-  std::vector<ParameterSetting> settings;   ///< Design, test, then seed.
+  std::vector<ParameterSetting> settings;   ///< Fixed, design, test, seed.
   std::string key;  ///< Content key: design labels, instance and seed.
 };
 
@@ -129,7 +133,8 @@ struct CandidateSummary {
   Stats cost_stats;
   std::map<std::string, Stats> metrics;
   std::vector<long> run_ids;           ///< The runs summarised.
-  /// Per-instance searches: the best value of each searched parameter.
+  /// Per-instance searches: the best value of each searched parameter,
+  /// over the instances whose best runs are viable (count: how many).
   std::map<std::string, Stats> best;
 };
 
@@ -139,6 +144,7 @@ struct SearchOutcome {
   long instance = -1;                  ///< -1 for a per-candidate search.
   std::vector<double> x_best;          ///< One per searched parameter.
   double f_best = 0.0;
+  bool viable = false;                 ///< The runs at x_best are viable.
   int evaluations = 0;
   bool converged = false;
   std::string message;
