@@ -1326,7 +1326,19 @@ LoadedScenario LoadScenarioTree(const std::string& path,
 
   // Adaptive speed: the cruise speed from a table over a design parameter
   // (the thesis' ASuBot result: the viable speed for each CG shift).
-  if (auto ss = cv_speed_schedule) {
+  if (auto ss_in = cv_speed_schedule) {
+    // A mapping, or the name of a file holding one (as `furrow study`
+    // writes its viable-speed tables).
+    std::optional<Value> ss = ss_in;
+    if (ss_in->IsScalar()) {
+      const std::string file = Resolve(path, ss_in->AsString());
+      try {
+        ss = io::LoadYamlFile(file);
+      } catch (const InputError& e) {
+        if (e.where().line == 0) ss_in->Fail(e.what());
+        throw;
+      }
+    }
     MapReader sm(*ss, {"parameter", "table"});
     const Value pv = sm.Required("parameter");
     const std::string param = pv.AsString();

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -129,6 +130,39 @@ TEST_F(FurrowStudyTest, ResultsDoNotDependOnTheJobCount) {
   // 3 CG shifts x 2 speeds x 1 length = 6 candidates, x 2 frictions.
   EXPECT_EQ(Lines(ReadFile(a / "runs.csv")).size(), 13u);
   EXPECT_EQ(Lines(ReadFile(a / "candidates.csv")).size(), 7u);
+}
+
+TEST_F(FurrowStudyTest, TheSpeedTableIsAScheduleTheScenarioReads) {
+  const fs::path study = WriteStudy("table", 3, 20.0);
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run({"study", study.string(), "--out", out.string()}).exit_code, 0);
+  // The table's first row, [x, v].
+  const std::string table = ReadFile(out / "speed_schedule.yaml");
+  const auto row = table.find("  - [");
+  ASSERT_NE(row, std::string::npos) << table;
+  double x = 0.0, v = 0.0;
+  ASSERT_EQ(std::sscanf(table.c_str() + row, "  - [%lf, %lf]", &x, &v), 2);
+  // The same x and v in candidates.csv: viable, and no viable candidate at
+  // that x is faster with every slower one viable (only 1.0 and 2.0 here).
+  const std::string cands = ReadFile(out / "candidates.csv");
+  char want[64];
+  std::snprintf(want, sizeof(want), "%g,%g,short,2,0,1,", x, v);
+  EXPECT_THAT(cands, HasSubstr(want));
+
+  // A scenario at that CG shift reading the file cruises at v.
+  std::string scen = ReadFile(kSourceDir + "/config/scenarios/asubot_route.yaml");
+  auto replace = [&scen](const std::string& from, const std::string& to) {
+    const auto at = scen.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    scen.replace(at, from.size(), to);
+  };
+  replace("../vehicles/", kSourceDir + "/config/vehicles/");
+  replace("cg_shift_back_m: 0.0", "cg_shift_back_m: " + std::to_string(x));
+  replace("  cruise_speed_mps: 1.5",
+          "  cruise_speed_mps: 1.5\n  speed_schedule: out/speed_schedule.yaml");
+  std::ofstream(dir_ / "scheduled.yaml") << scen;
+  const furrow::LoadedScenario ls = furrow::LoadScenario((dir_ / "scheduled.yaml").string());
+  EXPECT_DOUBLE_EQ(ls.scenario.tracker.cruise_speed_mps, v);
 }
 
 TEST_F(FurrowStudyTest, AKilledStudyResumesToTheUninterruptedResults) {
