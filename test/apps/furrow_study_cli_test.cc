@@ -165,6 +165,23 @@ TEST_F(FurrowStudyTest, TheSpeedTableIsAScheduleTheScenarioReads) {
   EXPECT_DOUBLE_EQ(ls.scenario.tracker.cruise_speed_mps, v);
 }
 
+TEST_F(FurrowStudyTest, PlotRendersTheFigures) {
+  const fs::path study = WriteStudy("plot", 3, 20.0);
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run({"study", study.string(), "--out", out.string()}).exit_code, 0);
+  const Cli r = Run({"plot", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"paths.png", "viable_map.png", "boxplot_cost.png",
+                        "boxplot_xte_max_m.png"}) {
+    const fs::path png = out / "plots" / f;
+    ASSERT_TRUE(fs::exists(png)) << f << "\n" << r.out << r.err;
+    EXPECT_EQ(ReadFile(png).substr(1, 3), "PNG") << f;
+  }
+  const Cli missing = Run({"plot", (dir_ / "nothing").string()});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("nothing"));
+}
+
 TEST_F(FurrowStudyTest, AKilledStudyResumesToTheUninterruptedResults) {
   const fs::path study = WriteStudy("resume", 5, 60.0);
   const fs::path full = dir_ / "full", part = dir_ / "part";
