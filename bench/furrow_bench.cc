@@ -1,14 +1,17 @@
 // Benchmarks: the default scenario end to end (reported as a real-time
-// factor), and the hot pieces of the step loop. Run with repetitions and
-// read medians:  build/bench/furrow_bench --benchmark_repetitions=5
+// factor), the hot pieces of the step loop, and a small study's throughput.
+// Run with repetitions and read medians:
+//                build/bench/furrow_bench --benchmark_repetitions=5
 //                --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "furrow/core/angles.h"
+#include "furrow/dse/study.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/plant/kinematic_bicycle.h"
 #include "furrow/plant/vehicle.h"
@@ -218,6 +221,75 @@ BENCHMARK_CAPTURE(BM_OpenLoop300s, four_wheel, VehicleModel::kFourWheel)
 BENCHMARK_CAPTURE(BM_OpenLoop300s, differential_drive,
                   VehicleModel::kDifferentialDrive)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---- a study: runs per second with 1 and 2 jobs ---------------------------
+
+// A 4 x 4 grid (heading gain 1-2.5, cruise speed 0.1-0.25 m/s) over 3
+// initial lateral offsets: 48 runs of the LEGO tractor's scenario, each cut
+// to its first 20 simulated seconds, per iteration. runs_per_s = runs per
+// wall second (compare the two job counts for the parallel speed-up).
+void BM_StudyThroughput(benchmark::State& state) {
+  const LoadedScenario loaded =
+      LoadScenario(FURROW_SOURCE_DIR "/config/scenarios/lego_tractor.yaml");
+  Study study;
+  study.name = "bench";
+  study.design = {
+      MakeRangeParameter("heading_gain", {"controller.heading_gain"},
+                         ParameterRange{1.0, 2.5, 0.5}),
+      MakeRangeParameter("cruise_speed_mps", {"controller.cruise_speed_mps"},
+                         ParameterRange{0.1, 0.25, 0.05})};
+  const DesignParameter y0 =
+      MakeValuesParameter("y0_m", {"initial_pose.y_m"}, {"-0.05", "0", "0.05"});
+  study.test_set =
+      TestSet::Product({TestParameter{y0.name, y0.paths, y0.values}});
+  study.criterion.constraints = {{"xte_max_m", Constraint::Op::kLe, 0.1}};
+  study.criterion.cost = std::make_shared<WeightedSumCost>(
+      std::vector<WeightedSumCost::Term>{{"xte_mean_m", 1.0}});
+  study.metrics = {"xte_max_m", "xte_mean_m"};
+
+  const RunFunction run = [&loaded](const RunRequest& r) {
+    Scenario s = loaded.scenario;
+    s.tracker.heading_gain = r.design.at(0).number;
+    s.tracker.cruise_speed_mps = r.design.at(1).number;
+    double y0_m = 0.0;
+    for (const auto& setting : r.settings) {
+      if (setting.path == "initial_pose.y_m") y0_m = std::stod(setting.yaml);
+    }
+    s.vehicle.SetInitial(Pose2{0.0, y0_m, 0.0}, 0.0);
+    s.sim.duration_ns = 20 * kNsPerSec;
+    s.seed = r.seed;
+    const ScenarioResult res = RunScenario(s);
+    RunOutcome o;
+    if (!res.run.ok()) {
+      o.status = "failed";
+      o.message = res.run.message;
+    }
+    o.metrics = {{"xte_max_m", res.xte.max_abs_m},
+                 {"xte_mean_m", res.xte.mean_m()}};
+    return o;
+  };
+
+  StudyOptions options;
+  options.jobs = static_cast<int>(state.range(0));
+  double runs = 0.0;
+  for (auto _ : state) {
+    const StudyResult r = RunStudy(study, run, options);
+    if (r.failed > 0) {
+      state.SkipWithError("a benchmark run failed");
+      break;
+    }
+    runs += static_cast<double>(r.runs.size());
+    benchmark::DoNotOptimize(r.best);
+  }
+  state.counters["runs_per_s"] =
+      benchmark::Counter(runs, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_StudyThroughput)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("jobs")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace furrow

@@ -31,6 +31,10 @@ furrow_add_test(sim_scenario_runner_test sim/scenario_runner_test.cc LIBS furrow
 furrow_add_test(dse_parameter_range_test dse/parameter_range_test.cc
   LIBS furrow::dse)
 furrow_add_test(dse_search_test dse/search_test.cc LIBS furrow::dse)
+furrow_add_test(dse_design_space_test dse/design_space_test.cc LIBS furrow::dse)
+furrow_add_test(dse_criterion_test dse/criterion_test.cc LIBS furrow::dse)
+furrow_add_test(dse_task_pool_test dse/task_pool_test.cc LIBS furrow::dse)
+furrow_add_test(dse_study_test dse/study_test.cc LIBS furrow::dse)
 furrow_add_test(io_scenario_loader_test io/scenario_loader_test.cc
   LIBS furrow::io)
 furrow_add_test(lcm_lcm_bridge_test lcm/lcm_bridge_test.cc LIBS furrow::lcm)

@@ -171,7 +171,19 @@ class Engine {
       std::uint64_t seed = DeriveSeed(st.seed, i) >> 1;
       if (seed_from_test_) {
         for (const auto& s : test_settings_.back()) {
-          if (s.path == kSeedPath) seed = std::stoull(s.yaml);
+          if (s.path != kSeedPath) continue;
+          std::size_t used = 0;
+          long long v = -1;
+          try {
+            v = std::stoll(s.yaml, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (used != s.yaml.size() || v < 0) {
+            throw ArgumentError("test seed '" + s.yaml + "' (" + s.origin +
+                                "): expected an integer >= 0");
+          }
+          seed = static_cast<std::uint64_t>(v);
         }
       }
       seeds_.push_back(seed);

@@ -112,7 +112,8 @@ struct RunRecord {
   RunOutcome outcome;
   double cost = 0.0;     ///< Criterion cost (NaN if not computable).
   bool viable = false;   ///< ok and every constraint holds.
-  bool cached = false;   ///< Taken from a previous (resumed) study.
+  bool cached = false;   ///< Not run: taken from the resume cache or from
+                         ///< an identical earlier run of this study.
 };
 
 /// Runs one request; must be thread-safe. Throwing is reported as a
@@ -174,7 +175,7 @@ struct StudyResult {
   int viable = 0;
   std::optional<std::size_t> best;  ///< Candidate of rank 1.
   int executed = 0;                 ///< Runs executed now.
-  int cached = 0;                   ///< Runs taken from the cache.
+  int cached = 0;                   ///< Runs not run (see RunRecord::cached).
 };
 
 /// The resume key of a run: its design labels, test labels and seed.

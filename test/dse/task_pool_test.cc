@@ -1,0 +1,209 @@
+// TaskPool: every index runs exactly once, nested ParallelFor from inside
+// tasks completes without deadlock and within the thread budget, and the
+// lowest-index exception is rethrown once the whole batch has finished.
+#include "furrow/dse/task_pool.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+namespace {
+
+using ::testing::ContainsRegex;
+
+// Tracks how many tasks run at once and on how many threads.
+class Occupancy {
+ public:
+  void Enter() {
+    const int now = ++active_;
+    int seen = peak_.load();
+    while (now > seen && !peak_.compare_exchange_weak(seen, now)) {
+    }
+    std::lock_guard<std::mutex> g(mutex_);
+    ids_.insert(std::this_thread::get_id());
+  }
+  void Leave() { --active_; }
+  int peak() const { return peak_.load(); }
+  std::size_t thread_count() {
+    std::lock_guard<std::mutex> g(mutex_);
+    return ids_.size();
+  }
+
+ private:
+  std::atomic<int> active_{0}, peak_{0};
+  std::mutex mutex_;
+  std::set<std::thread::id> ids_;
+};
+
+// A few microseconds of work that differs by index, so that the threads
+// interleave.
+void Jitter(std::size_t i) {
+  std::this_thread::sleep_for(std::chrono::microseconds((i * 37) % 50));
+}
+
+TEST(TaskPoolTest, RejectsFewerThanOneThread) {
+  try {
+    TaskPool p(0);
+    FAIL() << "did not throw";
+  } catch (const ArgumentError& e) {
+    EXPECT_THAT(e.what(), ContainsRegex("threads = 0; expected >= 1"));
+  }
+  EXPECT_GE(TaskPool::DefaultThreads(), 1);
+  EXPECT_EQ(TaskPool(3).threads(), 3);
+}
+
+TEST(TaskPoolTest, EmptyBatchCallsNothing) {
+  TaskPool pool(2);
+  int calls = 0;
+  pool.ParallelFor(0, [&](std::size_t) { ++calls; });
+  EXPECT_EQ(calls, 0);
+}
+
+TEST(TaskPoolTest, OneThreadRunsInOrderOnTheCaller) {
+  TaskPool pool(1);
+  std::vector<std::size_t> order;
+  const auto caller = std::this_thread::get_id();
+  bool same_thread = true;
+  pool.ParallelFor(10, [&](std::size_t i) {
+    order.push_back(i);
+    same_thread = same_thread && std::this_thread::get_id() == caller;
+  });
+  EXPECT_EQ(order, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  EXPECT_TRUE(same_thread);
+}
+
+TEST(TaskPoolTest, EveryIndexRunsExactlyOnce) {
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    TaskPool pool(threads);
+    constexpr std::size_t kN = 500;
+    std::vector<std::atomic<int>> count(kN);
+    Occupancy occ;
+    pool.ParallelFor(kN, [&](std::size_t i) {
+      occ.Enter();
+      Jitter(i);
+      ++count[i];
+      occ.Leave();
+    });
+    for (std::size_t i = 0; i < kN; ++i)
+      ASSERT_EQ(count[i].load(), 1) << "index " << i;
+    EXPECT_LE(occ.peak(), threads);
+    EXPECT_LE(occ.thread_count(), static_cast<std::size_t>(threads));
+  }
+}
+
+TEST(TaskPoolTest, TwoThreadsRunTwoTasksAtOnce) {
+  TaskPool pool(2);
+  std::atomic<int> started{0};
+  std::atomic<bool> both{true};
+  pool.ParallelFor(2, [&](std::size_t) {
+    ++started;
+    // Each task waits (bounded) until the other has started too.
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (started.load() < 2 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::yield();
+    }
+    if (started.load() < 2) both = false;
+  });
+  EXPECT_TRUE(both.load());
+}
+
+TEST(TaskPoolTest, NestedBatchesCompleteWithinTheThreadBudget) {
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    TaskPool pool(threads);
+    constexpr std::size_t kOuter = 8, kMiddle = 6, kInner = 5;
+    std::vector<std::atomic<int>> count(kOuter * kMiddle * kInner);
+    std::vector<std::atomic<int>> middle_done(kOuter * kMiddle);
+    Occupancy occ;
+    pool.ParallelFor(kOuter, [&](std::size_t o) {
+      pool.ParallelFor(kMiddle, [&](std::size_t m) {
+        pool.ParallelFor(kInner, [&](std::size_t i) {
+          occ.Enter();
+          Jitter(o + m + i);
+          ++count[(o * kMiddle + m) * kInner + i];
+          occ.Leave();
+        });
+        // The inner batch is complete when ParallelFor returns.
+        for (std::size_t i = 0; i < kInner; ++i) {
+          EXPECT_EQ(count[(o * kMiddle + m) * kInner + i].load(), 1);
+        }
+        ++middle_done[o * kMiddle + m];
+      });
+      for (std::size_t m = 0; m < kMiddle; ++m) {
+        EXPECT_EQ(middle_done[o * kMiddle + m].load(), 1);
+      }
+    });
+    for (std::size_t k = 0; k < count.size(); ++k) {
+      ASSERT_EQ(count[k].load(), 1) << "index " << k;
+    }
+    EXPECT_LE(occ.peak(), threads);
+    EXPECT_LE(occ.thread_count(), static_cast<std::size_t>(threads));
+  }
+}
+
+TEST(TaskPoolTest, LowestIndexExceptionIsRethrownAfterAllTasksFinish) {
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    TaskPool pool(threads);
+    constexpr std::size_t kN = 40;
+    std::atomic<int> finished{0};
+    try {
+      pool.ParallelFor(kN, [&](std::size_t i) {
+        // Later indices fail sooner, so the lowest is not the first thrown.
+        std::this_thread::sleep_for(std::chrono::microseconds(20 * (kN - i)));
+        ++finished;
+        if (i == 7 || i == 12 || i == 31)
+          throw std::runtime_error("task " + std::to_string(i));
+      });
+      FAIL() << "did not rethrow";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "task 7");
+      EXPECT_EQ(finished.load(), static_cast<int>(kN));
+    }
+    // The pool is usable afterwards.
+    std::atomic<int> calls{0};
+    pool.ParallelFor(10, [&](std::size_t) { ++calls; });
+    EXPECT_EQ(calls.load(), 10);
+  }
+}
+
+TEST(TaskPoolTest, NestedExceptionsReachTheOuterCaller) {
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    TaskPool pool(threads);
+    std::atomic<int> inner_runs{0};
+    try {
+      pool.ParallelFor(6, [&](std::size_t o) {
+        pool.ParallelFor(4, [&](std::size_t i) {
+          ++inner_runs;
+          Jitter(o * 4 + i);
+          if (o >= 2 && i == 3) {
+            throw std::logic_error("inner " + std::to_string(o) + "." +
+                                   std::to_string(i));
+          }
+        });
+      });
+      FAIL() << "did not rethrow";
+    } catch (const std::logic_error& e) {
+      EXPECT_STREQ(e.what(), "inner 2.3");
+    }
+    EXPECT_EQ(inner_runs.load(), 24);
+  }
+}
+
+}  // namespace
+}  // namespace furrow
