@@ -432,9 +432,14 @@ LoadedStudy LoadStudy(const std::string& path) {
       if (name == c) item.Fail("parameter name '" + name + "' is a column of the study's files; choose another");
     }
     if (std::find(metric_names.begin(), metric_names.end(), name) != metric_names.end()) {
+      // Suggest the name with "_set" before its unit suffix ("xte_max_m"
+      // -> "xte_max_set_m"), or after it when it has none ("collisions").
+      const std::size_t u = name.rfind('_');
+      const std::string suggestion = u == std::string::npos
+                                         ? name + "_set"
+                                         : name.substr(0, u) + "_set" + name.substr(u);
       item.Fail("parameter name '" + name + "' is also a metric column; choose another name "
-                "(e.g. '" + name.substr(0, name.rfind('_')) + "_set" +
-                name.substr(name.rfind('_')) + "')");
+                "(e.g. '" + suggestion + "')");
     }
   };
   for (const Value& item : dv.AsSequence(1)) {

@@ -293,6 +293,22 @@ TEST_F(FurrowStudyTest, BadStudyFilesExitTwoNamingTheLine) {
   EXPECT_THAT(r2.err, HasSubstr("xte_maxx_m"));
 }
 
+TEST_F(FurrowStudyTest, AParameterNamedLikeAMetricWithoutUnitIsRejectedAtItsLine) {
+  // "collisions" has no unit suffix: the suggested name must still be
+  // formed (it once threw std::out_of_range and exited 1 without a line).
+  const fs::path study = dir_ / "metric_name.yaml";
+  std::ofstream(study) << "name: metric_name\n"
+                       << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
+                       << "design:\n"
+                       << "  - {name: collisions, path: controller.cruise_speed_mps, values: [1.0]}\n"
+                       << "criterion:\n  cost: {metric: xte_max_m}\n";
+  const Cli r = Run({"study", study.string(), "--out", (dir_ / "o").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("metric_name.yaml:4"));
+  EXPECT_THAT(r.err, HasSubstr("collisions_set"));
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "runs.csv"));
+}
+
 TEST(BundledStudies, EveryStudyFileLoads) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(kSourceDir + "/config/studies")) {
