@@ -49,15 +49,25 @@ void Study::Check() const {
   }
   if (test_set.size() == 0) throw ArgumentError("the test set has no instances");
   if (!criterion.cost) throw ArgumentError("the study has no cost");
-  auto need_range = [this](const std::string& n, const char* what) {
+  std::set<std::string> listed;
+  auto need_range = [this, &listed](const std::string& n, const char* what) {
     const int i = DesignIndex(n);
     if (i < 0) {
       throw ArgumentError(std::string(what) + " parameter '" + n +
                           "' is not a design parameter");
     }
-    if (design[static_cast<std::size_t>(i)].kind != ParameterKind::kRange) {
+    const DesignParameter& p = design[static_cast<std::size_t>(i)];
+    if (p.kind != ParameterKind::kRange) {
       throw ArgumentError(std::string(what) + " parameter '" + n +
                           "' must be a range (min, max, step)");
+    }
+    if (!listed.insert(n).second) {
+      throw ArgumentError(std::string(what) + " parameter '" + n + "' is listed twice");
+    }
+    // A search's bounds are the range: it needs an interval to search.
+    if (std::string(what) == "searched" && !(p.range.max > p.range.min)) {
+      throw ArgumentError("searched parameter '" + n + "' has min = max = " +
+                          FormatExact(p.range.min) + "; expected max > min");
     }
   };
   switch (search.method) {

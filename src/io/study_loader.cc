@@ -313,9 +313,17 @@ void ReadSearch(const Value& v, Study* st) {
         x.Fail("'" + n + "' is not a design parameter; expected one of: " +
                Suggest(names));
       }
-      if (st->design[static_cast<std::size_t>(i)].kind != ParameterKind::kRange) {
+      const DesignParameter& d = st->design[static_cast<std::size_t>(i)];
+      if (d.kind != ParameterKind::kRange) {
         x.Fail("'" + n + "' must be a range parameter (min, max, step) to be " +
                (method == "refine" ? "refined" : "searched"));
+      }
+      if (std::find(params.begin(), params.end(), n) != params.end()) {
+        x.Fail("'" + n + "' is listed twice");
+      }
+      if (method != "refine" && !(d.range.max > d.range.min)) {
+        x.Fail("'" + n + "' has min = max = " + FormatExact(d.range.min) +
+               "; a searched range needs max > min");
       }
       params.push_back(n);
     }

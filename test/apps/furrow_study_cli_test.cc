@@ -309,6 +309,30 @@ TEST_F(FurrowStudyTest, AParameterNamedLikeAMetricWithoutUnitIsRejectedAtItsLine
   EXPECT_FALSE(fs::exists(dir_ / "o" / "runs.csv"));
 }
 
+TEST_F(FurrowStudyTest, ASearchOverAOneValueRangeIsRejectedAtItsLine) {
+  // It used to exit 1 (golden section) or 2 without a line (NLopt), after
+  // creating the study directory's journal.
+  for (const char* method : {"golden_section", "nlopt"}) {
+    SCOPED_TRACE(method);
+    const fs::path study = dir_ / "one_value.yaml";
+    std::ofstream(study) << "name: one_value\n"
+                         << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
+                         << "design:\n"
+                         << "  - name: speed_mps\n"
+                         << "    path: controller.cruise_speed_mps\n"
+                         << "    range: {min: 1.0, max: 1.0, step: 0.1}\n"
+                         << "criterion:\n  cost: {metric: xte_max_m}\n"
+                         << "search:\n  method: " << method << "\n"
+                         << "  parameters: [speed_mps]\n";
+    const fs::path out = dir_ / (std::string("o_") + method);
+    const Cli r = Run({"study", study.string(), "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("one_value.yaml:11"));
+    EXPECT_THAT(r.err, HasSubstr("max > min"));
+    EXPECT_FALSE(fs::exists(out / "runs.csv"));
+  }
+}
+
 TEST(BundledStudies, EveryStudyFileLoads) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(kSourceDir + "/config/studies")) {

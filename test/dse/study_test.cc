@@ -1253,6 +1253,29 @@ TEST(StudyCheckTest, InconsistentStudiesAreRejected) {
   st.test_set.parameters[0].name = "b";
   EXPECT_THAT(StudyError(st), ContainsRegex("test parameter 'b'"));
 
+  // NLopt over a parameter listed twice would search two copies of it and
+  // report the first while running the second.
+  st = GridStudy();
+  st.search.method = SearchMethod::kNlopt;
+  st.search.parameters = {"a", "a"};
+  EXPECT_THAT(StudyError(st), ContainsRegex("'a' is listed twice"));
+
+  // A searched range needs an interval: min = max used to throw from the
+  // golden-section planner only once the study was running.
+  for (SearchMethod m : {SearchMethod::kGoldenSection, SearchMethod::kNlopt}) {
+    st = GridStudy();
+    st.design[0] = Range("a", 2.0, 2.0, 1.0);
+    st.search.method = m;
+    st.search.parameters = {"a"};
+    EXPECT_THAT(StudyError(st), ContainsRegex("'a' has min = max = 2; expected max > min"));
+  }
+  // Refining a one-value range is harmless.
+  st = GridStudy();
+  st.design[0] = Range("a", 2.0, 2.0, 1.0);
+  st.search.method = SearchMethod::kRefine;
+  st.search.refine_parameters = {"a"};
+  EXPECT_NO_THROW(st.Check());
+
   EXPECT_THROW(RunStudy(GridStudy(), RunFunction{}, Jobs(1)), ArgumentError);
 }
 
