@@ -197,9 +197,16 @@ std::string Fingerprint(const Study& st) {
   settings(st.fixed);
   for (const auto& p : st.design) {
     f += "design " + p.name + "\n";
-    for (const auto& v : p.values) {
-      f += " " + v.label + "\n";
-      settings(v.settings);
+    if (p.kind == ParameterKind::kRange && p.values.size() > 1000) {
+      // A long range is its bounds and step (its values follow from them),
+      // not up to 1e7 lines.
+      f += " range " + FormatExact(p.range.min) + " " + FormatExact(p.range.max) + " " +
+           FormatExact(p.range.step) + "\n";
+    } else {
+      for (const auto& v : p.values) {
+        f += " " + v.label + "\n";
+        settings(v.settings);
+      }
     }
     for (const auto& path : p.paths) f += " path " + path + "\n";
   }

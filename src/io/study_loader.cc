@@ -531,9 +531,21 @@ LoadedStudy LoadStudy(const std::string& path) {
   } catch (const ArgumentError& e) {
     root.Fail(e.what());
   }
-  // Every value on its own against the base scenario.
+  // Every value on its own against the base scenario. A range may have up
+  // to 1e7 grid values (and a searched one uses none of them): a scenario
+  // load each would take hours, so a long range is checked at its first two
+  // and last grid values and at min and max (the scenario's bounds on a
+  // field are intervals; the second value catches a step an integer field
+  // rejects).
+  constexpr std::size_t kCheckEveryValueUpTo = 1000;
   for (const auto& p : st.design) {
-    for (const auto& v : p.values) CheckValue(st.scenario_path, st.fixed, v);
+    const std::size_t n = p.values.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.kind == ParameterKind::kRange && n > kCheckEveryValueUpTo && i >= 2 && i + 1 < n) {
+        continue;
+      }
+      CheckValue(st.scenario_path, st.fixed, p.values[i]);
+    }
     if (p.kind == ParameterKind::kRange) {
       CheckValue(st.scenario_path, st.fixed, p.Numeric(p.range.min));
       CheckValue(st.scenario_path, st.fixed, p.Numeric(p.range.max));

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "furrow/core/error.h"
 #include "furrow/io/study_io.h"
 
 extern char** environ;
@@ -330,6 +331,43 @@ TEST_F(FurrowStudyTest, ASearchOverAOneValueRangeIsRejectedAtItsLine) {
     EXPECT_THAT(r.err, HasSubstr("one_value.yaml:11"));
     EXPECT_THAT(r.err, HasSubstr("max > min"));
     EXPECT_FALSE(fs::exists(out / "runs.csv"));
+  }
+}
+
+TEST_F(FurrowStudyTest, ALongRangeLoadsWithoutAScenarioLoadPerValue) {
+  // 100 001 grid values of a searched range (whose step a search does not
+  // use): loading each against the scenario took minutes (hours at the
+  // 1e7 limit), and the journal's fingerprint listed every value.
+  const fs::path study = dir_ / "long_range.yaml";
+  std::ofstream(study) << "name: long_range\n"
+                       << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
+                       << "design:\n"
+                       << "  - name: speed_mps\n"
+                       << "    path: controller.cruise_speed_mps\n"
+                       << "    range: {min: 1.0, max: 2.0, step: 1.0e-5}\n"
+                       << "criterion:\n  cost: {metric: xte_max_m}\n"
+                       << "search:\n  method: golden_section\n"
+                       << "  parameters: [speed_mps]\n  tolerance: 0.3\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const furrow::LoadedStudy loaded = furrow::LoadStudy(study.string());
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(loaded.study.design[0].values.size(), 100001u);
+  EXPECT_LT(load_s, 20.0);
+  {
+    furrow::StudyJournal journal(loaded, (dir_ / "o").string(), false);
+  }
+  EXPECT_LT(fs::file_size(dir_ / "o" / "study_fingerprint.txt"), 1000u);
+
+  // Its ends are still checked against the scenario.
+  std::string text = ReadFile(study);
+  text.replace(text.find("max: 2.0"), 8, "max: 3.0");
+  std::ofstream(study) << text;
+  try {
+    furrow::LoadStudy(study.string());
+    ADD_FAILURE() << "a range beyond the vehicle's top speed loaded";
+  } catch (const furrow::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("max_speed_mps"));
   }
 }
 
