@@ -66,17 +66,21 @@ std::string Row(const std::vector<std::string>& cells) {
 }
 
 // Parses CSV text into records. `complete` receives the byte offset after
-// the last complete record (one ending in a line break outside quotes).
+// the last complete record (one ending in a line break outside quotes);
+// `lines`, if given, the 1-based line on which each record starts.
 std::vector<std::vector<std::string>> ParseCsv(const std::string& text,
-                                               std::size_t* complete) {
+                                               std::size_t* complete,
+                                               std::vector<int>* lines = nullptr) {
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> row;
   std::string cell;
   bool quoted = false, in_quotes = false, any = false;
+  int line = 1, row_line = 1;
   *complete = 0;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_quotes) {
+      if (c == '\n') ++line;
       if (c == '"') {
         if (i + 1 < text.size() && text[i + 1] == '"') {
           cell += '"';
@@ -101,11 +105,13 @@ std::vector<std::vector<std::string>> ParseCsv(const std::string& text,
       if (any || !cell.empty()) {
         row.push_back(cell);
         rows.push_back(row);
+        if (lines != nullptr) lines->push_back(row_line);
       }
       row.clear();
       cell.clear();
       quoted = any = false;
       *complete = i + 1;
+      row_line = ++line;
     } else {
       cell += c;
       any = true;
@@ -376,7 +382,8 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
   if (exists) {
     const std::string text = ReadAll(runs_path);
     std::size_t complete = 0;
-    const auto rows = ParseCsv(text, &complete);
+    std::vector<int> row_lines;
+    const auto rows = ParseCsv(text, &complete, &row_lines);
     if (rows.empty() || rows[0] != header) {
       std::string found = rows.empty() ? "no header" : "";
       if (!rows.empty()) {
@@ -390,6 +397,23 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
                            "' (use another --out directory)");
     }
     const std::size_t nd = st.design.size(), nt = st.test_set.parameters.size();
+    // A journal row that is complete but unreadable was not written by a
+    // study: name it rather than fail with a bare "stoull".
+    auto integer = [&](const std::string& cell, std::size_t row, const char* column) {
+      std::size_t used = 0;
+      unsigned long long v = 0;
+      try {
+        if (!cell.empty() && cell[0] != '-') v = std::stoull(cell, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != cell.size()) {
+        throw InputError(SourceLocation{runs_path, row_lines[row], 1}, column,
+                         "value '" + cell + "' is not an integer >= 0; this runs.csv was "
+                         "edited or damaged (use another --out directory, or remove the row)");
+      }
+      return v;
+    };
     for (std::size_t i = 1; i < rows.size(); ++i) {
       const auto& r = rows[i];
       if (r.size() != header.size()) continue;  // a torn row: run it again
@@ -397,7 +421,8 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
       std::vector<std::string> tl(r.begin() + 4 + static_cast<long>(nd),
                                   r.begin() + 4 + static_cast<long>(nd + nt));
       std::size_t k = 4 + nd + nt;
-      const std::uint64_t seed = std::stoull(r[k++]);
+      const long run_id = static_cast<long>(integer(r[0], i, "run_id"));
+      const std::uint64_t seed = integer(r[k++], i, "seed");
       RunOutcome o;
       o.status = r[k++];
       o.message = r[k++];
@@ -408,7 +433,7 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
       k += 2;  // cost and viable are recomputed
       o.wall_time_s = ParseCellNumber(r[k]);
       const std::string key = RunKey(dl, tl, seed);
-      key_of_run[std::stol(r[0])] = key;
+      key_of_run[run_id] = key;
       cache_[key] = std::move(o);
     }
     // Drop a torn last line so that appending continues cleanly.
@@ -416,13 +441,21 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
     if (fs::exists(paths_path)) {
       const std::string ptext = ReadAll(paths_path);
       std::size_t pcomplete = 0;
-      const auto prow = ParseCsv(ptext, &pcomplete);
+      std::vector<int> plines;
+      const auto prow = ParseCsv(ptext, &pcomplete, &plines);
       long prev = -1;
       std::set<long> seen;
       std::map<long, std::vector<std::pair<double, double>>> paths;
       for (std::size_t i = 1; i < prow.size(); ++i) {
         if (prow[i].size() != 3) continue;
-        const long id = std::stol(prow[i][0]);
+        char* end = nullptr;
+        const long id = prow[i][0].empty() ? -1 : std::strtol(prow[i][0].c_str(), &end, 10);
+        if (end == nullptr || *end != '\0' || id < 0) {
+          throw InputError(SourceLocation{paths_path, plines[i], 1}, "run_id",
+                           "expected run_id,x_m,y_m with an integer run_id; this paths.csv "
+                           "was edited or damaged (use another --out directory, or remove "
+                           "the row)");
+        }
         if (id != prev && seen.count(id)) paths[id].clear();  // a re-run: keep the last
         seen.insert(id);
         prev = id;

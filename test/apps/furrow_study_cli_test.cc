@@ -228,6 +228,38 @@ TEST_F(FurrowStudyTest, AKilledStudyResumesToTheUninterruptedResults) {
             WithoutWallTime(ReadFile(part / "runs.csv")));
 }
 
+TEST_F(FurrowStudyTest, ADamagedJournalIsNamedNotACrash) {
+  const fs::path study = WriteStudy("damaged", 2, 10.0);
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run({"study", study.string(), "--out", out.string(), "--jobs", "1"}).exit_code, 0);
+  // The seed of the second run (line 3), a complete row: not torn, damaged.
+  std::vector<std::string> lines = Lines(ReadFile(out / "runs.csv"));
+  const std::vector<std::string> header = {"run_id", "candidate", "instance", "evaluation",
+                                           "cg_shift_back_m", "speed_mps", "length", "friction",
+                                           "seed"};
+  std::string& row = lines[2];
+  std::size_t at = 0;
+  for (std::size_t k = 0; k + 1 < header.size(); ++k) at = row.find(',', at) + 1;
+  row.replace(at, row.find(',', at) - at, "12x");
+  {
+    std::ofstream f(out / "runs.csv");
+    for (const auto& l : lines) f << l << "\n";
+  }
+  const Cli r = Run({"study", study.string(), "--out", out.string(), "--resume"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("runs.csv:3"));
+  EXPECT_THAT(r.err, HasSubstr("'seed'"));
+  EXPECT_THAT(r.err, HasSubstr("12x"));
+
+  // A damaged paths.csv row likewise.
+  ASSERT_EQ(Run({"study", study.string(), "--out", (dir_ / "out2").string()}).exit_code, 0);
+  std::ofstream(dir_ / "out2" / "paths.csv", std::ios::app) << "x7,1,2\n";
+  const Cli r2 = Run({"study", study.string(), "--out", (dir_ / "out2").string(), "--resume"});
+  EXPECT_EQ(r2.exit_code, 2) << r2.err;
+  EXPECT_THAT(r2.err, HasSubstr("paths.csv:"));
+  EXPECT_THAT(r2.err, HasSubstr("run_id"));
+}
+
 TEST_F(FurrowStudyTest, ResumeRefusesAChangedStudy) {
   const fs::path study = WriteStudy("changed", 2, 10.0);
   const fs::path out = dir_ / "out";
