@@ -438,35 +438,47 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
     }
     // Drop a torn last line so that appending continues cleanly.
     if (complete < text.size()) fs::resize_file(runs_path, complete);
+    // Keep the paths of journalled runs only. A run's path is written before
+    // its row, so a study killed in between leaves an orphan path; were it
+    // kept, the run's re-run could append its path right after it and the
+    // two would read back as one path with every point twice.
+    const std::vector<std::string> path_header = {"run_id", "x_m", "y_m"};
+    std::string kept = Row(path_header);
+    bool rewrite = true;  // a missing file gets its header
     if (fs::exists(paths_path)) {
       const std::string ptext = ReadAll(paths_path);
       std::size_t pcomplete = 0;
       std::vector<int> plines;
       const auto prow = ParseCsv(ptext, &pcomplete, &plines);
+      const bool has_header = !prow.empty() && prow[0] == path_header;
+      rewrite = !has_header;
       long prev = -1;
       std::set<long> seen;
       std::map<long, std::vector<std::pair<double, double>>> paths;
-      for (std::size_t i = 1; i < prow.size(); ++i) {
-        if (prow[i].size() != 3) continue;
+      for (std::size_t i = has_header ? 1 : 0; i < prow.size(); ++i) {
+        const auto& pr = prow[i];
         char* end = nullptr;
-        const long id = prow[i][0].empty() ? -1 : std::strtol(prow[i][0].c_str(), &end, 10);
+        const long id = pr.size() == 3 && !pr[0].empty() ? std::strtol(pr[0].c_str(), &end, 10) : -1;
         if (end == nullptr || *end != '\0' || id < 0) {
           throw InputError(SourceLocation{paths_path, plines[i], 1}, "run_id",
                            "expected run_id,x_m,y_m with an integer run_id; this paths.csv "
                            "was edited or damaged (use another --out directory, or remove "
                            "the row)");
         }
+        if (key_of_run.count(id) == 0) {  // an orphan: its run is not journalled
+          rewrite = true;
+          continue;
+        }
         if (id != prev && seen.count(id)) paths[id].clear();  // a re-run: keep the last
         seen.insert(id);
         prev = id;
-        paths[id].emplace_back(ParseCellNumber(prow[i][1]), ParseCellNumber(prow[i][2]));
+        paths[id].emplace_back(ParseCellNumber(pr[1]), ParseCellNumber(pr[2]));
+        kept += Row(pr);
       }
-      for (auto& [id, p] : paths) {
-        const auto it = key_of_run.find(id);
-        if (it != key_of_run.end()) cache_[it->second].path = std::move(p);
-      }
-      if (pcomplete < ptext.size()) fs::resize_file(paths_path, pcomplete);
+      for (auto& [id, p] : paths) cache_[key_of_run.at(id)].path = std::move(p);
+      if (!rewrite && pcomplete < ptext.size()) fs::resize_file(paths_path, pcomplete);
     }
+    if (rewrite) WriteText(paths_path, kept);
   }
   runs_ = std::fopen(runs_path.c_str(), "ab");
   paths_ = std::fopen(paths_path.c_str(), "ab");

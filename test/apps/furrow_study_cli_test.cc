@@ -228,6 +228,52 @@ TEST_F(FurrowStudyTest, AKilledStudyResumesToTheUninterruptedResults) {
             WithoutWallTime(ReadFile(part / "runs.csv")));
 }
 
+// Lines of `text` whose first cell is `id` (paths.csv rows of one run).
+std::string RowsOfRun(const std::string& text, const std::string& id) {
+  std::string out;
+  for (const auto& l : Lines(text)) {
+    if (l.rfind(id + ",", 0) == 0) out += l + "\n";
+  }
+  return out;
+}
+
+TEST_F(FurrowStudyTest, AnOrphanPathDoesNotDoubleTheRerunsPath) {
+  const fs::path study = WriteStudy("orphan", 2, 10.0);
+  const fs::path full = dir_ / "full", part = dir_ / "part";
+  ASSERT_EQ(Run({"study", study.string(), "--out", full.string(), "--jobs", "1"}).exit_code, 0);
+  const std::string full_runs = ReadFile(full / "runs.csv");
+  const std::string full_paths = ReadFile(full / "paths.csv");
+  const std::vector<std::string> run_lines = Lines(full_runs);
+  ASSERT_GE(run_lines.size(), 4u);
+  ASSERT_FALSE(RowsOfRun(full_paths, "2").empty());
+
+  // Killed after run 2's path was written, before its row: runs 0 and 1
+  // journalled, paths of 0, 1 and 2.
+  fs::create_directories(part);
+  fs::copy_file(full / "study_fingerprint.txt", part / "study_fingerprint.txt");
+  std::ofstream(part / "runs.csv") << run_lines[0] << "\n" << run_lines[1] << "\n"
+                                   << run_lines[2] << "\n";
+  std::ofstream(part / "paths.csv") << "run_id,x_m,y_m\n" << RowsOfRun(full_paths, "0")
+                                    << RowsOfRun(full_paths, "1")
+                                    << RowsOfRun(full_paths, "2");
+  // Opening the journal drops the orphan path ...
+  {
+    const furrow::LoadedStudy loaded = furrow::LoadStudy(study.string());
+    furrow::StudyJournal journal(loaded, part.string(), true);
+    EXPECT_EQ(journal.cache().size(), 2u);
+  }
+  EXPECT_EQ(ReadFile(part / "paths.csv"), "run_id,x_m,y_m\n" + RowsOfRun(full_paths, "0") +
+                                              RowsOfRun(full_paths, "1"));
+  // ... so that when the resumed study journals run 2 again (and is killed
+  // once more), run 2 has its path once, not twice.
+  std::ofstream(part / "paths.csv", std::ios::app) << RowsOfRun(full_paths, "2");
+  std::ofstream(part / "runs.csv", std::ios::app) << run_lines[3] << "\n";
+  const Cli resumed = Run({"study", study.string(), "--out", part.string(), "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(ReadFile(part / "paths.csv"), full_paths);
+  EXPECT_EQ(WithoutWallTime(ReadFile(part / "runs.csv")), WithoutWallTime(full_runs));
+}
+
 TEST_F(FurrowStudyTest, ADamagedJournalIsNamedNotACrash) {
   const fs::path study = WriteStudy("damaged", 2, 10.0);
   const fs::path out = dir_ / "out";
