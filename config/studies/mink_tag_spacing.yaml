@@ -18,6 +18,12 @@ set:
   # The EKF believes the robot starts at the nominal place, wherever the
   # test set really puts it (the operator's placement error).
   controller.localization.initial_pose: {x_m: -8.0, y_m: 0.8, yaw_deg: 0}
+  # Its initial uncertainty covers that placement error (0.5 m, 15 deg as
+  # 1.5 sigma). With mink_feeding.yaml's 0.05 m and 2 deg, a start 15 deg
+  # towards the wall is a 7-sigma surprise: the landmark corrections that
+  # would reveal it are gated out and the robot drives into the wall.
+  controller.localization.initial_position_sigma_m: 0.5
+  controller.localization.initial_yaw_sigma_deg: 10
   # Innovations up to 10 sigma pass the EKF's gate (chi-square 100, 2 dof).
   # With the default 99.9 % gate (13.8) an odometry scale error of a few
   # per cent, which its speed noise does not describe, outgrows the
