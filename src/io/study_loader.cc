@@ -425,6 +425,10 @@ LoadedStudy LoadStudy(const std::string& path) {
     ParameterValue all;
     for (const auto& kv : fv->node()) {
       const Value val(kv.second, fv->file(), fv->path() + "." + kv.first.Scalar());
+      if (kv.first.Scalar() == "simulation.seed") {
+        val.Fail("every run's simulation.seed comes from the study's 'seed' (or from a test "
+                 "parameter that sets simulation.seed), which would replace this value");
+      }
       all.settings.push_back({kv.first.Scalar(), ValueText(val), Origin(val, "study 'set'")});
     }
     CheckValue(st.scenario_path, {}, all);
@@ -450,6 +454,7 @@ LoadedStudy LoadStudy(const std::string& path) {
                 "(e.g. '" + suggestion + "')");
     }
   };
+  std::vector<Value> design_items;
   for (const Value& item : dv.AsSequence(1)) {
     DesignParameter p = ReadDesignParameter(item);
     not_a_metric(item, p.name);
@@ -457,6 +462,7 @@ LoadedStudy LoadStudy(const std::string& path) {
       item.Fail("design parameter '" + p.name + "' is defined twice");
     }
     st.design.push_back(std::move(p));
+    design_items.push_back(item);
   }
   if (auto tv = m.Optional("test_set")) {
     st.test_set = ReadTestSet(*tv);
@@ -468,6 +474,51 @@ LoadedStudy LoadStudy(const std::string& path) {
     }
   } else {
     st.test_set = TestSet::Product({});
+  }
+  {
+    // A run applies 'set', then the design parameters in order, then the
+    // test set, then its seed. A later setting of the same field, or of a
+    // mapping that holds it, replaces an earlier one in every run, so the
+    // earlier parameter would silently do nothing.
+    auto replaces = [](const std::string& later, const std::string& earlier) {
+      return earlier == later || (earlier.size() > later.size() &&
+                                  earlier.compare(0, later.size(), later) == 0 &&
+                                  earlier[later.size()] == '.');
+    };
+    auto fields = [](const std::vector<std::string>& paths,
+                     const std::vector<ParameterValue>& values) {
+      std::set<std::string> f(paths.begin(), paths.end());
+      for (const auto& v : values) {
+        for (const auto& s : v.settings) f.insert(s.path);
+      }
+      return f;
+    };
+    for (std::size_t i = 0; i < st.design.size(); ++i) {
+      const DesignParameter& d = st.design[i];
+      const std::set<std::string> mine = fields(d.paths, d.values);
+      if (mine.count("simulation.seed") != 0) {
+        design_items[i].Fail("every run's simulation.seed comes from the study's 'seed' (or "
+                             "from a test parameter that sets simulation.seed), which would "
+                             "replace this parameter's value; vary the seed in the test set");
+      }
+      auto clash = [&](const std::set<std::string>& later, const std::string& who) {
+        for (const auto& l : later) {
+          for (const auto& e : mine) {
+            if (replaces(l, e)) {
+              design_items[i].Fail(who + " sets '" + l + "', which replaces this parameter's '" +
+                                   e + "' in every run; a field is set by one parameter");
+            }
+          }
+        }
+      };
+      for (std::size_t j = i + 1; j < st.design.size(); ++j) {
+        clash(fields(st.design[j].paths, st.design[j].values),
+              "design parameter '" + st.design[j].name + "' (" + st.design[j].origin + ")");
+      }
+      for (const auto& t : st.test_set.parameters) {
+        clash(fields(t.paths, t.values), "test parameter '" + t.name + "'");
+      }
+    }
   }
 
   {

@@ -449,6 +449,53 @@ TEST_F(FurrowStudyTest, ALongRangeLoadsWithoutAScenarioLoadPerValue) {
   }
 }
 
+TEST_F(FurrowStudyTest, AFieldReplacedByALaterParameterIsRejected) {
+  // A run applies 'set', the design parameters, the test set and then its
+  // seed; a later one that sets the same field made the earlier one do
+  // nothing, silently (every candidate ran the test set's speed).
+  const std::string head = "name: overlap\nscenario: " + kSourceDir +
+                           "/config/scenarios/asubot_route.yaml\n"
+                           "criterion:\n  cost: {metric: xte_max_m}\n";
+  const std::string speed =
+      "  - {name: speed_mps, path: controller.cruise_speed_mps, values: [1.0, 2.0]}\n";
+  const struct {
+    std::string body, line, what;
+  } cases[] = {
+      {"design:\n" + speed +
+           "  - {name: again, path: controller.cruise_speed_mps, values: [1.5]}\n",
+       "overlap.yaml:6", "design parameter 'again'"},
+      {"design:\n" + speed + "test_set:\n  product:\n"
+           "    - {name: s, path: controller.cruise_speed_mps, values: [1.5]}\n",
+       "overlap.yaml:6", "test parameter 's'"},
+      {"design:\n" + speed + "test_set:\n  product:\n"
+           "    - {name: s, path: controller, values: [{cruise_speed_mps: 1.5}]}\n",
+       "overlap.yaml:6", "test parameter 's' sets 'controller'"},
+      {"design:\n" + speed + "  - {name: seed_set, path: simulation.seed, values: [1, 2]}\n",
+       "overlap.yaml:7", "simulation.seed"},
+      {"set: {simulation.seed: 4}\ndesign:\n" + speed, "overlap.yaml:5", "simulation.seed"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.body);
+    const fs::path study = dir_ / "overlap.yaml";
+    std::ofstream(study) << head << c.body;
+    const Cli r = Run({"study", study.string(), "--out", (dir_ / "o").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.line));
+    EXPECT_THAT(r.err, HasSubstr(c.what));
+  }
+  // Distinct fields are fine ('set' is meant to be overridden and is not
+  // checked against the parameters).
+  const fs::path study = dir_ / "nested.yaml";
+  std::ofstream(study) << head << "set: {simulation.duration_s: 2}\n"
+                       << "design:\n"
+                       << "  - name: tracker\n    alternatives:\n"
+                       << "      - {name: slow, set: {controller.cruise_speed_mps: 1.0}}\n"
+                       << "test_set:\n  product:\n"
+                       << "    - {name: f, path: terrain.default_friction, values: [0.6]}\n";
+  const Cli ok = Run({"study", study.string(), "--out", (dir_ / "nested").string()});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
 TEST(BundledStudies, EveryStudyFileLoads) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(kSourceDir + "/config/studies")) {
