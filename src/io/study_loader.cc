@@ -155,11 +155,17 @@ TestSet ReadTestSet(const Value& v) {
   if ((prod ? 1 : 0) + (list ? 1 : 0) != 1) {
     v.Fail("a test set has one of: product (all combinations), list (given instances)");
   }
+  std::set<std::string> names;
+  auto need_name = [&names](const Value& item, const std::string& name) {
+    if (name.empty()) item.Fail("a test parameter needs a non-empty name");
+    if (!names.insert(name).second) item.Fail("test parameter '" + name + "' is defined twice");
+  };
   if (prod) {
     std::vector<TestParameter> params;
     for (const Value& item : prod->AsSequence(1)) {
       MapReader im(item, {"name", "path", "paths", "values", "tuples"});
       const std::string name = im.Required("name").AsString();
+      need_name(item, name);
       const std::vector<std::string> paths = ReadPaths(im, item);
       if (paths.empty()) item.Fail("missing key 'path' (the scenario field it sets)");
       if (auto tv = im.Optional("tuples")) {
@@ -203,6 +209,7 @@ TestSet ReadTestSet(const Value& v) {
     MapReader im(item, {"name", "path", "paths"});
     TestParameter p;
     p.name = im.Required("name").AsString();
+    need_name(item, p.name);
     p.paths = ReadPaths(im, item);
     if (p.paths.empty()) item.Fail("missing key 'path' (the scenario field it sets)");
     origins.push_back(item.location().ToString());

@@ -496,6 +496,23 @@ TEST_F(FurrowStudyTest, AFieldReplacedByALaterParameterIsRejected) {
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
+TEST_F(FurrowStudyTest, ATestParameterDefinedTwiceIsNamedAtItsLine) {
+  // It was reported by Study::Check at the file's first line.
+  const fs::path study = dir_ / "twice.yaml";
+  std::ofstream(study) << "name: twice\n"
+                       << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
+                       << "design:\n"
+                       << "  - {name: speed_mps, path: controller.cruise_speed_mps, values: [1.0]}\n"
+                       << "test_set:\n  product:\n"
+                       << "    - {name: f, path: terrain.default_friction, values: [0.5]}\n"
+                       << "    - {name: f, path: initial_pose.x_m, values: [0.0]}\n"
+                       << "criterion:\n  cost: {metric: xte_max_m}\n";
+  const Cli r = Run({"study", study.string(), "--out", (dir_ / "o").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("twice.yaml:8"));
+  EXPECT_THAT(r.err, HasSubstr("'f' is defined twice"));
+}
+
 TEST(BundledStudies, EveryStudyFileLoads) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(kSourceDir + "/config/studies")) {
