@@ -55,6 +55,7 @@ class ProgressJournal final : public furrow::RunObserver {
     ++done_;
     if (!r.outcome.ok()) ++failed_;
     if (r.cached) ++cached_;
+    if (r.resumed) ++resumed_;
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
@@ -94,7 +95,7 @@ class ProgressJournal final : public furrow::RunObserver {
     } else {
       std::snprintf(line, sizeof(line),
                     "study: %ld of ~%ld runs done (%ld resumed, %ld failed), %.2f runs/s, %s %s\n",
-                    done_, total, cached_, failed_, rate, final ? "took" : "about",
+                    done_, total, resumed_, failed_, rate, final ? "took" : "about",
                     final ? Duration(el).c_str() : (Duration(left) + " left").c_str());
       std::fputs(line, stderr);
     }
@@ -105,7 +106,7 @@ class ProgressJournal final : public furrow::RunObserver {
   long estimate_;
   bool quiet_;
   bool tty_;
-  long done_ = 0, failed_ = 0, cached_ = 0;
+  long done_ = 0, failed_ = 0, cached_ = 0, resumed_ = 0;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

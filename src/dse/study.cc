@@ -241,6 +241,7 @@ class Engine {
       if (it != opt_.cache->end()) {
         rec.outcome = it->second;
         have = true;
+        rec.resumed = true;
       }
     }
     rec.cached = have;
@@ -272,6 +273,7 @@ class Engine {
     memo_.emplace(r.key, rec.outcome);
     if (rec.cached) {
       ++cached_;
+      if (rec.resumed) ++resumed_;
     } else {
       ++executed_;
     }
@@ -372,6 +374,7 @@ class Engine {
     }
     res.executed = executed_;
     res.cached = cached_;
+    res.resumed = resumed_;
     return res;
   }
 
@@ -389,7 +392,7 @@ class Engine {
   std::mutex mutex_;
   std::map<std::string, RunOutcome> memo_;
   std::vector<RunRecord> records_;
-  int executed_ = 0, cached_ = 0;
+  int executed_ = 0, cached_ = 0, resumed_ = 0;
 };
 
 StudyResult RunGrid(const Study& st, Engine* eng) {

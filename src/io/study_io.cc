@@ -766,8 +766,12 @@ std::string StudyBriefReport(const LoadedStudy& study, const StudyResult& res) {
   const Study& st = study.study;
   std::ostringstream o;
   o << "study " << st.name << " (" << SearchMethodName(st.search.method) << "): "
-    << res.runs.size() << " runs (" << res.executed << " run now, " << res.cached
-    << " resumed), " << res.failed << " failed; " << res.candidates.size() << " candidates, "
+    << res.runs.size() << " runs (" << res.executed << " run now, " << res.resumed
+    << " resumed"
+    << (res.cached > res.resumed
+            ? ", " + std::to_string(res.cached - res.resumed) + " repeated"
+            : std::string())
+    << "), " << res.failed << " failed; " << res.candidates.size() << " candidates, "
     << res.viable << " viable\n";
   if (res.best) {
     const auto& c = res.candidates.at(*res.best);

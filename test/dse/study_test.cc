@@ -1124,9 +1124,27 @@ TEST(StudyResumeTest, PartialCacheRunsTheRest) {
   EXPECT_EQ(log.keys, rest);
   EXPECT_EQ(r2.executed, 9);
   EXPECT_EQ(r2.cached, 9);
-  for (const auto& rec : r2.runs)
+  EXPECT_EQ(r2.resumed, 9);
+  for (const auto& rec : r2.runs) {
     EXPECT_EQ(rec.cached, rec.request.run_id % 2 == 0);
+    EXPECT_EQ(rec.resumed, rec.cached);
+  }
   EXPECT_EQ(Diff(r1, r2, false), "");
+}
+
+TEST(StudyResumeTest, RepeatedRunsAreNotCountedAsResumed) {
+  // Two identical test instances: the second of each pair repeats the first
+  // (cached), which a fresh study must not report as resumed.
+  Study st = GridStudy();
+  st.test_set = TestSet::Product({TestParam("load_kg", kLoadPath, {"0"})});
+  st.test_set.instances.push_back(st.test_set.instances[0]);
+  st.test_set.parameters.push_back(TestParam("seed", "simulation.seed", {"7"}));
+  for (auto& inst : st.test_set.instances) inst.push_back(0);
+  const StudyResult r = RunStudy(st, GridRun, Jobs(1));
+  EXPECT_EQ(r.executed, 6);
+  EXPECT_EQ(r.cached, 6);
+  EXPECT_EQ(r.resumed, 0);
+  for (const auto& rec : r.runs) EXPECT_FALSE(rec.resumed);
 }
 
 TEST(StudyResumeTest, CachedFailuresStayFailures) {

@@ -114,6 +114,7 @@ struct RunRecord {
   bool viable = false;   ///< ok and every constraint holds.
   bool cached = false;   ///< Not run: taken from the resume cache or from
                          ///< an identical earlier run of this study.
+  bool resumed = false;  ///< Cached from the resume cache (StudyOptions::cache).
 };
 
 /// Runs one request; must be thread-safe. Throwing is reported as a
@@ -176,6 +177,8 @@ struct StudyResult {
   std::optional<std::size_t> best;  ///< Candidate of rank 1.
   int executed = 0;                 ///< Runs executed now.
   int cached = 0;                   ///< Runs not run (see RunRecord::cached).
+  int resumed = 0;                  ///< Of those, from the resume cache; the
+                                    ///< rest repeat a run of this study.
 };
 
 /// The resume key of a run: its design labels, test labels and seed.
