@@ -100,9 +100,14 @@ if(NOT FURROW_CONTROL_ONLY)
     PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
 
   # ---- LCM message types and layer: lcm (core, LCM) ------------------------
-  furrow_lcm_types(furrow_lcmtypes lcmtypes/vehicle_state_t.lcm)
+  furrow_lcm_types(furrow_lcmtypes
+    lcmtypes/vehicle_state_t.lcm lcmtypes/pose_t.lcm lcmtypes/gnss_t.lcm
+    lcmtypes/imu_t.lcm lcmtypes/encoders_t.lcm lcmtypes/tag_edge_t.lcm
+    lcmtypes/landmark_t.lcm lcmtypes/vision_t.lcm lcmtypes/radius_t.lcm
+    lcmtypes/command_t.lcm lcmtypes/estimator_state_t.lcm
+    lcmtypes/event_t.lcm lcmtypes/control_tick_t.lcm)
   furrow_add_library(lcm
-    SOURCES src/lcm/lcm_bridge.cc
+    SOURCES src/lcm/lcm_bridge.cc src/lcm/contract_messages.cc
     PUBLIC_LINKS furrow::core furrow_lcmtypes
     PRIVATE_LINKS LCM::lcm)
 

@@ -15,6 +15,7 @@ PACKAGES=(
   liblcm-dev liblcm-bin liblcm-java
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
   libjchart2d-java default-jre-headless
+  default-jdk-headless  # javac, jar: the Java LCM types jar for lcm-spy
   python3 python3-venv
 )
 

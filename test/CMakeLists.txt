@@ -39,6 +39,29 @@ furrow_add_test(io_scenario_loader_test io/scenario_loader_test.cc
   LIBS furrow::io)
 furrow_add_test(lcm_lcm_bridge_test lcm/lcm_bridge_test.cc LIBS furrow::lcm)
 add_dependencies(lcm_lcm_bridge_test furrow)
+furrow_add_test(lcm_contract_messages_test lcm/contract_messages_test.cc
+  LIBS furrow::lcm furrow::io)
+# The Java types jar (built when a JDK is found) holds every message type,
+# and scripts/lcm_spy.sh finds it or says clearly that it is missing.
+if(FURROW_LCMTYPES_JAR)
+  find_package(Java QUIET COMPONENTS Runtime)
+  add_test(NAME lcm_types_jar_has_every_type
+    COMMAND ${Java_JAVA_EXECUTABLE} -cp ${LCM_JAR}:${FURROW_LCMTYPES_JAR}
+            lcm.util.ClassDiscoverer)
+  set_tests_properties(lcm_types_jar_has_every_type PROPERTIES
+    PASS_REGULAR_EXPRESSION "furrow_lcm\\.vision_t"
+    TIMEOUT 60)
+  add_test(NAME lcm_spy_script_dry_run
+    COMMAND ${CMAKE_COMMAND} -E env FURROW_LCMTYPES_JAR=${FURROW_LCMTYPES_JAR}
+            ${PROJECT_SOURCE_DIR}/scripts/lcm_spy.sh --dry-run memq://)
+  set_tests_properties(lcm_spy_script_dry_run PROPERTIES
+    PASS_REGULAR_EXPRESSION "lcm\\.spy\\.Spy --lcm-url memq://")
+endif()
+add_test(NAME lcm_spy_script_missing_jar
+  COMMAND ${CMAKE_COMMAND} -E env FURROW_LCMTYPES_JAR=/nonexistent/x.jar
+          ${PROJECT_SOURCE_DIR}/scripts/lcm_spy.sh --dry-run)
+set_tests_properties(lcm_spy_script_missing_jar PROPERTIES
+  PASS_REGULAR_EXPRESSION "no Furrow types jar at /nonexistent/x.jar")
 furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_cli_test furrow)
 

@@ -194,8 +194,32 @@ void WriteText(const std::string& path, const std::string& text) {
 
 // What a journal's runs depend on, beyond their keys: the scenario, the
 // fixed settings and the settings behind every design and test label.
+std::string FileHash(const std::string& path) {
+  // FNV-1a 64 of the bytes: enough to notice an edited input file.
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : ReadAll(path)) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char b[24];
+  std::snprintf(b, sizeof(b), "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
 std::string Fingerprint(const Study& st) {
   std::string f = "scenario " + st.scenario_path + "\n";
+  // The contents of the base scenario and every file it reads, so that a
+  // resumed study notices an edited input.
+  try {
+    const LoadedScenario base = LoadScenario(st.scenario_path);
+    for (const std::string& file :
+         {base.scenario_path, base.vehicle_path, base.urdf_path, base.commands_path,
+          base.recorded_path_file}) {
+      if (!file.empty()) f += "file " + file + " " + FileHash(file) + "\n";
+    }
+  } catch (const std::exception&) {
+    f += "file " + st.scenario_path + " unreadable\n";
+  }
   auto settings = [&f](const std::vector<ParameterSetting>& v) {
     for (const auto& s : v) f += "  " + s.path + " = " + s.yaml + "\n";
   };

@@ -1,7 +1,8 @@
 #include "furrow/lcm/lcm_bridge.h"
 
+#include <chrono>
+#include <exception>
 #include <lcm/lcm-cpp.hpp>
-
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -10,28 +11,65 @@ namespace furrow {
 
 struct LcmBridge::Impl {
   explicit Impl(const std::string& url) : lcm(url) {}
+
+  struct Subscription {
+    LcmBridge* bridge = nullptr;
+    RawHandler handler;
+  };
+
+  // Called by LCM (through its C core) for each message on a subscribed
+  // channel. Nothing may throw across it: a handler's exception is kept
+  // and rethrown by Handle() once LCM has returned.
+  static void Dispatch(const ::lcm::ReceiveBuffer* rbuf,
+                       const std::string& channel, Subscription* sub) {
+    LcmBridge& b = *sub->bridge;
+    ++b.received_;
+    if (b.impl_->pending) return;  // drop until the error is rethrown
+    try {
+      const bool ok = rbuf != nullptr && rbuf->data_size <= 0x7fffffffu &&
+                      sub->handler(static_cast<const std::uint8_t*>(rbuf->data),
+                                   static_cast<int>(rbuf->data_size));
+      if (!ok) {
+        ++b.decode_failures_;
+        ++b.decode_failures_by_channel_[channel];
+      }
+    } catch (...) {
+      b.impl_->pending = std::current_exception();
+    }
+  }
+
+  void RethrowPending() {
+    if (pending) {
+      std::exception_ptr e = std::move(pending);
+      pending = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+
   ::lcm::LCM lcm;
-  // unique_ptr keeps each handler's address stable for LCM's context.
-  std::vector<std::unique_ptr<
-      std::function<void(const furrow_lcm::vehicle_state_t&)>>>
-      handlers;
+  // unique_ptr keeps each subscription's address stable for LCM's context.
+  std::vector<std::unique_ptr<Subscription>> subscriptions;
+  std::exception_ptr pending;
 };
 
 LcmBridge::LcmBridge(const std::string& url)
     : impl_(std::make_unique<Impl>(url)), url_(url) {
   if (!impl_->lcm.good()) {
-    throw std::runtime_error(
-        "LCM could not start on '" + url +
-        "' (for udpm:// a multicast route is needed, e.g. "
-        "'ip route add 224.0.0.0/4 dev lo')");
+    throw std::runtime_error("LCM could not start on '" + url +
+                             "' (for udpm:// a multicast route is needed, e.g. "
+                             "'ip route add 224.0.0.0/4 dev lo')");
   }
 }
 
 LcmBridge::~LcmBridge() = default;
 
-bool LcmBridge::Publish(const std::string& channel,
-                        const furrow_lcm::vehicle_state_t& msg) {
-  const int rc = impl_->lcm.publish(channel, &msg);
+bool LcmBridge::PublishRaw(const std::string& channel, const void* data,
+                           int size) {
+  if (size < 0 || (data == nullptr && size > 0)) {
+    ++send_failures_;
+    return false;
+  }
+  const int rc = impl_->lcm.publish(channel, data, static_cast<unsigned>(size));
   if (rc != 0) {
     ++send_failures_;
     return false;
@@ -40,23 +78,92 @@ bool LcmBridge::Publish(const std::string& channel,
   return true;
 }
 
-namespace {
-using StateHandler = std::function<void(const furrow_lcm::vehicle_state_t&)>;
-void DispatchState(const ::lcm::ReceiveBuffer*, const std::string&,
-                   const furrow_lcm::vehicle_state_t* msg,
-                   StateHandler* handler) {
-  (*handler)(*msg);
+void LcmBridge::Subscribe(
+    const std::string& channel,
+    std::function<void(const furrow_lcm::vehicle_state_t&)> handler) {
+  Subscribe<furrow_lcm::vehicle_state_t>(channel, std::move(handler));
 }
-}  // namespace
 
-void LcmBridge::Subscribe(const std::string& channel, StateHandler handler) {
-  impl_->handlers.push_back(std::make_unique<StateHandler>(std::move(handler)));
-  impl_->lcm.subscribeFunction<furrow_lcm::vehicle_state_t, StateHandler*>(
-      channel, &DispatchState, impl_->handlers.back().get());
+void LcmBridge::SubscribeRaw(const std::string& channel, RawHandler handler) {
+  auto sub = std::make_unique<Impl::Subscription>();
+  sub->bridge = this;
+  sub->handler = std::move(handler);
+  impl_->lcm.subscribeFunction<Impl::Subscription*>(channel, &Impl::Dispatch,
+                                                    sub.get());
+  impl_->subscriptions.push_back(std::move(sub));
 }
 
 int LcmBridge::Handle(int timeout_ms) {
-  return impl_->lcm.handleTimeout(timeout_ms);
+  const int rc = impl_->lcm.handleTimeout(timeout_ms < 0 ? 0 : timeout_ms);
+  impl_->RethrowPending();
+  return rc;
+}
+
+int LcmBridge::HandleFor(int duration_ms) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point end =
+      Clock::now() +
+      std::chrono::milliseconds(duration_ms < 0 ? 0 : duration_ms);
+  int n = 0;
+  for (;;) {
+    const auto left =
+        std::chrono::ceil<std::chrono::milliseconds>(end - Clock::now());
+    if (left.count() <= 0) break;
+    const int rc = impl_->lcm.handleTimeout(static_cast<int>(left.count()));
+    impl_->RethrowPending();
+    if (rc < 0) return rc;
+    if (rc > 0) ++n;
+  }
+  return n;
+}
+
+int LcmBridge::HandlePending() {
+  int n = 0;
+  for (;;) {
+    const int rc = impl_->lcm.handleTimeout(0);
+    impl_->RethrowPending();
+    if (rc < 0) return rc;
+    if (rc == 0) return n;
+    ++n;
+  }
+}
+
+long LcmBridge::decode_failures(const std::string& channel) const {
+  const auto it = decode_failures_by_channel_.find(channel);
+  return it == decode_failures_by_channel_.end() ? 0 : it->second;
+}
+
+// ---- the contract over the bridge
+// ----------------------------------------------
+
+namespace {
+template <class Msg>
+void SubscribePart(LcmBridge* bridge, const std::string& channel,
+                   MonitoredAssembler* assembler) {
+  bridge->Subscribe<Msg>(channel,
+                         [assembler](const Msg& m) { assembler->Apply(m); });
+}
+}  // namespace
+
+void SubscribeMonitored(LcmBridge* bridge, MonitoredAssembler* assembler,
+                        const ContractChannels& channels) {
+  SubscribePart<furrow_lcm::pose_t>(bridge, channels.pose, assembler);
+  SubscribePart<furrow_lcm::gnss_t>(bridge, channels.gnss, assembler);
+  SubscribePart<furrow_lcm::imu_t>(bridge, channels.imu, assembler);
+  SubscribePart<furrow_lcm::encoders_t>(bridge, channels.encoders, assembler);
+  SubscribePart<furrow_lcm::tag_edge_t>(bridge, channels.tag_edge, assembler);
+  SubscribePart<furrow_lcm::vision_t>(bridge, channels.vision, assembler);
+  SubscribePart<furrow_lcm::radius_t>(bridge, channels.radius, assembler);
+}
+
+int PublishMonitored(LcmBridge* bridge, MonitoredPublisher* publisher,
+                     const Monitored& cur, TimeNs now_ns) {
+  int ok = 0;
+  publisher->Publish(
+      cur, now_ns, [bridge, &ok](const std::string& channel, const auto& msg) {
+        if (bridge->Publish(channel, msg)) ++ok;
+      });
+  return ok;
 }
 
 }  // namespace furrow

@@ -321,6 +321,24 @@ TEST_F(FurrowStudyTest, ResumeRefusesAChangedStudy) {
   EXPECT_THAT(r.err, HasSubstr("0.55"));
 }
 
+TEST_F(FurrowStudyTest, ResumeRefusesAnEditedScenario) {
+  std::string scen = ReadFile(kSourceDir + "/config/scenarios/asubot_route.yaml");
+  scen.replace(scen.find("../vehicles/"), 12, kSourceDir + "/config/vehicles/");
+  std::ofstream(dir_ / "base.yaml") << scen;
+  std::string study = ReadFile(WriteStudy("edited", 2, 10.0));
+  const std::string from = kSourceDir + "/config/scenarios/asubot_route.yaml";
+  study.replace(study.find(from), from.size(), (dir_ / "base.yaml").string());
+  std::ofstream(dir_ / "edited.yaml") << study;
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run({"study", (dir_ / "edited.yaml").string(), "--out", out.string()}).exit_code, 0);
+  scen.replace(scen.find("lookahead_m: 2.0"), 16, "lookahead_m: 2.5");
+  std::ofstream(dir_ / "base.yaml") << scen;
+  const Cli r = Run({"study", (dir_ / "edited.yaml").string(), "--out", out.string(), "--resume"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("changed since"));
+  EXPECT_THAT(r.err, HasSubstr("base.yaml"));
+}
+
 TEST_F(FurrowStudyTest, AnImpossibleCombinationIsRecordedNotFatal) {
   // Each value loads on its own; cruise 2.0 m/s with a 1.8 m/s top speed
   // does not.

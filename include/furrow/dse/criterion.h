@@ -65,9 +65,9 @@ class WeightedSumCost : public CostFunction {
 /// The thesis' feeding cost f = -b_suc^2 / b_tot (Eq. costfunc), with
 /// b_tot the placement positions and b_suc the successful placements.
 /// With `per_tag_interval`, both count the positions between two tags:
-/// b_tot_i = b_tot * d_t / L and b_suc_i = b_suc * d_t / L for a tag
+/// b_tot_i = b_tot * d / L and b_suc_i = b_suc * d / L, d = min(d_t, L), for a tag
 /// spacing d_t ("tag_spacing_m") over a row of length L
-/// ("row_length_m"), so f = -(b_suc^2 / b_tot) * d_t / L: lower for a
+/// ("row_length_m"), so f = -(b_suc^2 / b_tot) * d / L: lower for a
 /// larger spacing while every portion lands, higher as placements fail.
 /// This is the form that makes the thesis' search favour the largest d_t.
 class FeedingSuccessCost : public CostFunction {
