@@ -78,7 +78,7 @@ if(NOT FURROW_CONTROL_ONLY)
   furrow_add_library(sim
     SOURCES src/sim/scheduler.cc src/sim/cvode_integrator.cc
             src/sim/cosimulator.cc src/sim/metrics.cc src/sim/scenario_runner.cc
-            src/sim/path_comparison.cc
+            src/sim/path_comparison.cc src/sim/realtime_pacer.cc
     PUBLIC_LINKS furrow::control furrow::plant
     PRIVATE_LINKS SUNDIALS::cvode SUNDIALS::nvecserial
                   SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

@@ -1,5 +1,6 @@
 // furrow: the command-line simulator. A thin layer over the library:
 //   furrow run SCENARIO.yaml [--out DIR] [--duration S] [--seed N] [--lcm [URL]]
+//              [--realtime [FACTOR]]
 //   furrow validate SCENARIO.yaml
 //   furrow study STUDY.yaml --out DIR [--jobs N] [--resume]
 //   furrow plot DIR [--out PLOTDIR] [--metric NAME]...
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -94,8 +96,32 @@ struct RunArgs {
   std::optional<unsigned long long> seed;
   std::optional<std::string> lcm_url;
   std::optional<double> lcm_rate_hz;
+  /// --realtime's value as given ("" for the flag alone: factor 1).
+  std::optional<std::string> realtime;
   bool quiet = false;
 };
+
+// The real-time factor of `--realtime [FACTOR]`: a finite number > 0, 1 when
+// omitted. Returns false, having printed the value and what was expected.
+bool ParseRealtime(const std::string& text, double* factor) {
+  if (text.empty()) {
+    *factor = 1.0;
+    return true;
+  }
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0) ||
+      v > 1e9) {
+    std::fprintf(stderr,
+                 "error: --realtime %s: expected a real-time factor, a "
+                 "number in (0, 1e9] of simulated seconds per wall-clock "
+                 "second (1 = real time, 2 = twice as fast)\n",
+                 text.c_str());
+    return false;
+  }
+  *factor = v;
+  return true;
+}
 
 int Run(const RunArgs& a) {
   furrow::LoadedScenario loaded;
@@ -113,6 +139,11 @@ int Run(const RunArgs& a) {
       loaded.scenario.sim.duration_ns = furrow::FromSeconds(*a.duration_s);
     }
     if (a.seed) loaded.scenario.seed = *a.seed;
+    if (a.realtime) {
+      double factor = 1.0;
+      if (!ParseRealtime(*a.realtime, &factor)) return kExitBadInput;
+      loaded.scenario.sim.realtime_factor = factor;
+    }
     if (a.lcm_rate_hz && !a.lcm_url) {
       std::fprintf(stderr, "error: --lcm-rate needs --lcm\n");
       return kExitBadInput;
@@ -220,6 +251,13 @@ int main(int argc, char** argv) {
           ->expected(0, 1);
   run->add_option("--lcm-rate", run_args.lcm_rate_hz,
                   "LCM publishing rate, Hz (default from the scenario)");
+  std::string realtime_text;
+  CLI::Option* realtime_opt =
+      run->add_option("--realtime", realtime_text,
+                      "Pace simulated time to the wall clock: FACTOR "
+                      "simulated seconds per wall second (default 1, real "
+                      "time); put it after the scenario path")
+          ->expected(0, 1);
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
 
   std::string validate_path;
@@ -253,6 +291,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitBadInput;
   }
 
+  if (realtime_opt->count() > 0) run_args.realtime = realtime_text;
   if (lcm_opt->count() > 0) {
     run_args.lcm_url = lcm_url.empty() ? std::string(furrow::kDefaultLcmUrl)
                                        : lcm_url;

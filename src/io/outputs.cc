@@ -232,6 +232,24 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
       << Num(val->has_heading ? val->final_heading_error_rad : nan) << "\n";
     j << "  },\n";
   }
+  if (s.pacing) {
+    const PacingStats& p = *s.pacing;
+    j << "  \"pacing\": {\n";
+    j << "    \"target_factor\": " << Num(p.target_factor) << ",\n";
+    j << "    \"deadline_tolerance_s\": " << Num(p.deadline_tolerance_s) << ",\n";
+    j << "    \"instants\": " << p.instants << ",\n";
+    j << "    \"missed_deadlines\": " << p.missed_deadlines << ",\n";
+    j << "    \"lateness_mean_s\": " << Num(p.lateness_mean_s) << ",\n";
+    j << "    \"lateness_p50_s\": " << Num(p.lateness_p50_s) << ",\n";
+    j << "    \"lateness_p99_s\": " << Num(p.lateness_p99_s) << ",\n";
+    j << "    \"lateness_max_s\": " << Num(p.lateness_max_s) << ",\n";
+    j << "    \"achieved_factor\": " << Num(p.achieved_factor) << ",\n";
+    j << "    \"window_s\": " << Num(p.window_s) << ",\n";
+    j << "    \"window_factor\": " << Num(p.window_factor) << ",\n";
+    j << "    \"window_factor_min\": " << Num(p.window_factor_min) << ",\n";
+    j << "    \"paced_wall_s\": " << Num(p.paced_wall_s) << "\n";
+    j << "  },\n";
+  }
   j << "  \"instants\": " << s.instants << ",\n";
   j << "  \"task_firings\": " << s.firings << ",\n";
   j << "  \"input_changes\": " << s.input_changes << ",\n";
@@ -294,6 +312,20 @@ std::string HumanSummary(const LoadedScenario& loaded,
       r.route_length_m, xte.c_str(), s.integrator.steps, s.integrator.rhs_evals,
       s.integrator.reinits, s.integrator.error_test_failures);
   std::string out = buf;
+  if (s.pacing) {
+    const PacingStats& p = *s.pacing;
+    std::snprintf(buf, sizeof(buf),
+                  "pacing        x%g target: lateness p50 %.3f ms, p99 %.3f ms, "
+                  "max %.3f ms; %ld of %ld instants late by more than %g ms; "
+                  "achieved x%.3f overall, x%.3f over the last %g s "
+                  "(min x%.3f)\n",
+                  p.target_factor, p.lateness_p50_s * 1e3,
+                  p.lateness_p99_s * 1e3, p.lateness_max_s * 1e3,
+                  p.missed_deadlines, p.instants, p.deadline_tolerance_s * 1e3,
+                  p.achieved_factor, p.window_factor, p.window_s,
+                  p.window_factor_min);
+    out += buf;
+  }
   for (const HealthWarning& w : r.warnings) {
     std::snprintf(buf, sizeof(buf), "warning       t = %.2f s: %s\n",
                   ToSeconds(w.t_ns), w.message.c_str());

@@ -1,6 +1,7 @@
 #include "furrow/sim/cosimulator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -22,6 +23,29 @@ bool CoSimOptions::IsValid(std::string* error) const {
     if (error != nullptr) {
       *error = "duration = " + std::to_string(ToSeconds(duration_ns)) +
                " s, expected > 0";
+    }
+    return false;
+  }
+  if (!std::isfinite(realtime_factor) || realtime_factor < 0.0) {
+    if (error != nullptr) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf),
+                    "realtime_factor = %g, expected a finite number >= 0 "
+                    "(0: as fast as possible)",
+                    realtime_factor);
+      *error = buf;
+    }
+    return false;
+  }
+  if (!std::isfinite(deadline_tolerance_s) || !(deadline_tolerance_s > 0.0) ||
+      deadline_tolerance_s > 1e6) {
+    if (error != nullptr) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf),
+                    "deadline_tolerance_s = %g, expected a finite number of "
+                    "seconds in (0, 1e6]",
+                    deadline_tolerance_s);
+      *error = buf;
     }
     return false;
   }
@@ -50,6 +74,7 @@ std::string RunSummary::BriefReport() const {
                 integrator.error_test_failures,
                 integrator.nonlinear_conv_failures);
   std::string s = buf;
+  if (pacing) s += "; pacing " + pacing->BriefReport();
   if (!message.empty()) s += "; " + message;
   return s;
 }
@@ -244,6 +269,15 @@ RunSummary CoSimulator::Run() {
   const TimeNs t_end = options_.duration_ns;
   TimeNs t_ns = 0;
   PlantOutputs y;
+  // Real-time pacing: built here (its statistics are fixed-size members),
+  // started just before the loop.
+  std::optional<RealtimePacer> pacer;
+  if (options_.realtime_factor > 0.0) {
+    PacerOptions po;
+    po.realtime_factor = options_.realtime_factor;
+    po.deadline_tolerance_s = options_.deadline_tolerance_s;
+    pacer.emplace(po, pacer_clock_);
+  }
 
   auto restart = [&]() {
     integrator.Reinitialize(integrator.time(), integrator.state());
@@ -277,6 +311,7 @@ RunSummary CoSimulator::Run() {
     return true;
   };
 
+  if (pacer) pacer->Start(0);
   while (true) {
     const TimeNs next_task = scheduler_.NextTime();
     TimeNs next = std::min(next_task, t_end);
@@ -350,6 +385,8 @@ RunSummary CoSimulator::Run() {
       continue;  // a delivery instant only
     }
 
+    // Hold the instant to its wall-clock deadline before its tasks run.
+    if (pacer) pacer->WaitUntil(t_ns);
     plant_->Outputs(ToSeconds(t_ns), integrator.state(), &y);
     scheduler_.PopDue(&due);
     ++summary.instants;
@@ -393,6 +430,7 @@ RunSummary CoSimulator::Run() {
 
   summary.end_time_ns = t_ns;
   summary.integrator = integrator.stats();
+  if (pacer) summary.pacing = pacer->Stats();
   summary.wall_time_s = std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - wall_start)
                             .count();

@@ -370,6 +370,8 @@ void CheckPlayback(const CommandPlayback& p) {
   }
 }
 
+// The scenario's simulation options (duration, integrator, stop rule and
+// real-time pacing, passed through as given) with the vehicle's dead times.
 CoSimOptions SimOptions(const Scenario& sc) {
   CoSimOptions o = sc.sim;
   o.steer_dead_time_ns = sc.vehicle.steer_dead_time_ns;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -158,10 +159,20 @@ class FurrowCliTest : public ::testing::Test {
   CliResult Cli(const std::vector<std::string>& args) {
     const fs::path out = dir_ / "stdout.txt";
     const fs::path err = dir_ / "stderr.txt";
-    std::string cmd = "exec " + ShellQuote(FURROW_CLI);
-    for (const auto& a : args) cmd += " " + ShellQuote(a);
-    cmd += " <" + ShellQuote("/dev/null") + " >" + ShellQuote(out.string()) +
-           " 2>" + ShellQuote(err.string());
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on
+    // operator+(const char*, std::string&&) once this is inlined enough.
+    std::string cmd = "exec ";
+    cmd += ShellQuote(FURROW_CLI);
+    for (const auto& a : args) {
+      cmd += ' ';
+      cmd += ShellQuote(a);
+    }
+    for (const auto& [redirect, path] :
+         {std::pair<const char*, std::string>{" <", "/dev/null"},
+          {" >", out.string()}, {" 2>", err.string()}}) {
+      cmd += redirect;
+      cmd += ShellQuote(path);
+    }
     const int status = std::system(cmd.c_str());
     CliResult r;
     r.out = ReadFile(out);
@@ -218,7 +229,7 @@ TEST_F(FurrowCliTest, RunHelpListsOptions) {
   const CliResult r = Cli({"run", "--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* opt :
-       {"--out", "--duration", "--seed", "--lcm", "--quiet"}) {
+       {"--out", "--duration", "--seed", "--lcm", "--realtime", "--quiet"}) {
     EXPECT_THAT(r.out, HasSubstr(opt));
   }
 }
@@ -490,6 +501,100 @@ TEST_F(FurrowCliTest, BadDurationExitsTwo) {
     EXPECT_EQ(r.exit_code, 2) << "--duration " << d;
     EXPECT_THAT(r.err, HasSubstr("--duration")) << "--duration " << d;
     EXPECT_FALSE(fs::exists(out)) << "--duration " << d;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// --realtime [FACTOR]: real-time pacing.
+
+// The "pacing" object of a summary.json (empty if there is none).
+std::string PacingBlock(const std::string& json) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"pacing\": *\\{([^}]*)\\}"))) {
+    return "";
+  }
+  return m[1].str();
+}
+
+// Pins that `--realtime 20` paces a 2 s run (at least 0.1 s of wall time: a
+// lower bound, safe on a loaded machine) and reports the pacing in
+// summary.json and in the printed summary.
+TEST_F(FurrowCliTest, RealtimeRunIsPacedAndReportsPacing) {
+  const std::string out = Path("out");
+  const auto start = std::chrono::steady_clock::now();
+  const CliResult r = Cli({"run", kDefaultScenario, "--duration", "2",
+                           "--realtime", "20", "--out", out});
+  const double elapsed_s = std::chrono::duration<double>(
+                               std::chrono::steady_clock::now() - start)
+                               .count();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(elapsed_s, 0.1);
+  EXPECT_THAT(r.out, ContainsRegex("\npacing +x20 target: lateness p50 "
+                                   "[0-9.]+ ms, p99 [0-9.]+ ms, max [0-9.]+ ms; "
+                                   "[0-9]+ of [0-9]+ instants late by more "
+                                   "than 1 ms; achieved x[0-9.]+ overall"));
+  const std::string json = ReadFile(fs::path(out) / "summary.json");
+  EXPECT_EQ(JsonNumber(json, "sim_time_s"), 2.0);
+  EXPECT_GE(JsonNumber(json, "wall_time_s"), 0.1);
+  const std::string pacing = PacingBlock(json);
+  ASSERT_FALSE(pacing.empty()) << json;
+  EXPECT_EQ(JsonNumber(pacing, "target_factor"), 20.0);
+  EXPECT_EQ(JsonNumber(pacing, "deadline_tolerance_s"), 1e-3);
+  EXPECT_EQ(JsonNumber(pacing, "instants"), 41.0);  // every 0.05 s, 0 to 2 s
+  EXPECT_GE(JsonNumber(pacing, "missed_deadlines"), 0.0);
+  const double p50 = JsonNumber(pacing, "lateness_p50_s");
+  const double p99 = JsonNumber(pacing, "lateness_p99_s");
+  const double max = JsonNumber(pacing, "lateness_max_s");
+  EXPECT_GE(p50, 0.0);
+  EXPECT_LE(p50, p99);
+  EXPECT_LE(p99, max * (1.0 + 1e-12));
+  EXPECT_GE(JsonNumber(pacing, "lateness_mean_s"), 0.0);
+  // No instant runs early, so the overall factor cannot exceed the target.
+  const double achieved = JsonNumber(pacing, "achieved_factor");
+  EXPECT_GT(achieved, 0.0);
+  EXPECT_LE(achieved, 20.0 * (1.0 + 1e-9));
+  EXPECT_EQ(JsonNumber(pacing, "window_s"), 5.0);
+  EXPECT_GT(JsonNumber(pacing, "window_factor"), 0.0);
+  EXPECT_GT(JsonNumber(pacing, "window_factor_min"), 0.0);
+  EXPECT_GE(JsonNumber(pacing, "paced_wall_s"), 0.1);
+}
+
+// Pins that --realtime alone is real time (factor 1) and does not swallow
+// the option after it; and that an unpaced run has no "pacing".
+TEST_F(FurrowCliTest, RealtimeWithoutValueIsRealTime) {
+  const std::string out = Path("out");
+  const auto start = std::chrono::steady_clock::now();
+  const CliResult r = Cli({"run", kDefaultScenario, "--duration", "0.3",
+                           "--realtime", "--out", out});
+  const double elapsed_s = std::chrono::duration<double>(
+                               std::chrono::steady_clock::now() - start)
+                               .count();
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(elapsed_s, 0.3);
+  const std::string json = ReadFile(fs::path(out) / "summary.json");
+  EXPECT_EQ(JsonNumber(PacingBlock(json), "target_factor"), 1.0);
+
+  const std::string fast = Path("fast");
+  ASSERT_EQ(Cli({"run", kDefaultScenario, "--duration", "0.3", "--out", fast})
+                .exit_code,
+            0);
+  const std::string fast_json = ReadFile(fs::path(fast) / "summary.json");
+  EXPECT_THAT(fast_json, ::testing::Not(HasSubstr("\"pacing\"")));
+}
+
+// Pins that a --realtime value that is not a positive number is bad input,
+// named with what was expected.
+TEST_F(FurrowCliTest, BadRealtimeExitsTwo) {
+  for (const char* v : {"-1", "abc", "0", "inf", "nan", "2x"}) {
+    const std::string out = Path(std::string("out_") + v);
+    const CliResult r = Cli({"run", kDefaultScenario, "--duration", "1",
+                             "--realtime", v, "--out", out});
+    EXPECT_EQ(r.exit_code, 2) << "--realtime " << v;
+    EXPECT_THAT(r.err, HasSubstr(std::string("error: --realtime ") + v +
+                                 ": expected a real-time factor, a number in "
+                                 "(0, 1e9]"))
+        << "--realtime " << v;
+    EXPECT_FALSE(fs::exists(out)) << "--realtime " << v;
   }
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// Run outputs: trace.csv (one row per logging period, SI units) and
-/// summary.json (status, times, tracking metrics, integrator counters,
-/// design parameters).
+/// summary.json (status, times, tracking metrics, real-time pacing when
+/// paced, integrator counters, design parameters).
 
 #include <cstdint>
 #include <string>
@@ -27,13 +27,18 @@ inline constexpr const char* kTraceHeader =
 void WriteTraceCsv(const std::string& path, const ScenarioResult& result);
 
 /// Writes summary.json. Throws std::runtime_error naming the path on failure.
+/// A paced run (RunSummary::pacing) adds "pacing": {target_factor,
+/// deadline_tolerance_s, instants, missed_deadlines, lateness_mean_s,
+/// lateness_p50_s, lateness_p99_s, lateness_max_s, achieved_factor,
+/// window_s, window_factor, window_factor_min, paced_wall_s}.
 /// `validation` is the model-versus-recording comparison, when the
 /// scenario has a recorded path.
 void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
                       const ScenarioResult& result,
                       const PathComparison* validation = nullptr);
 
-/// The short human summary printed by `furrow run`.
+/// The short human summary printed by `furrow run` (with a `pacing` line
+/// for a paced run).
 std::string HumanSummary(const LoadedScenario& loaded,
                          const ScenarioResult& result,
                          const PathComparison* validation = nullptr);

@@ -24,12 +24,22 @@
 /// t + drive_dead_time; each delivery is an instant of its own (with a
 /// re-initialisation), so the delay is exact. The payload outflow command
 /// is never delayed.
-/// After its set-up at the start of Run() the loop allocates no heap memory
-/// (pinned by CoSimulatorTest.StepLoopDoesNotAllocate).
+/// Real-time pacing (CoSimOptions::realtime_factor > 0): before step 2 of
+/// each instant t at which tasks run, the loop sleeps until the absolute
+/// wall-clock deadline wall_start + t / realtime_factor (RealtimePacer,
+/// furrow/sim/realtime_pacer.h; wall_start is taken after the set-up, just
+/// before the loop). A late instant runs late and later instants keep their
+/// own deadlines. Instants of state events and of dead-time deliveries
+/// alone are not paced. Pacing changes wall-clock timing only, never the
+/// results: a paced run is bit-identical to an unpaced one.
+/// After its set-up at the start of Run() the loop allocates no heap memory,
+/// paced or not (pinned by CoSimulatorTest.StepLoopDoesNotAllocate and
+/// PacedStepLoopAllocationTest.PacedStepLoopDoesNotAllocate).
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +47,7 @@
 #include "furrow/core/time.h"
 #include "furrow/plant/plant.h"
 #include "furrow/sim/cvode_integrator.h"
+#include "furrow/sim/realtime_pacer.h"
 #include "furrow/sim/scheduler.h"
 
 namespace furrow {
@@ -106,7 +117,15 @@ struct CoSimOptions {
   TimeNs steer_dead_time_ns = 0;
   /// Dead time of the drive actuator(s), >= 0.
   TimeNs drive_dead_time_ns = 0;
+  /// Real-time pacing: simulated seconds per wall-clock second (1 real
+  /// time, 2 twice as fast); 0 runs as fast as possible. Finite, >= 0.
+  double realtime_factor = 0.0;
+  /// With pacing, an instant later than its deadline by more than this is a
+  /// missed deadline, seconds. Finite, in (0, 1e6].
+  double deadline_tolerance_s = 1e-3;
 
+  /// False, with the field, its value and what was expected in `error`,
+  /// when an option is out of range.
   bool IsValid(std::string* error) const;
 };
 
@@ -131,13 +150,16 @@ struct RunSummary {
   long firings = 0;              ///< Task firings.
   long input_changes = 0;        ///< Instants where Controlled changed.
   long state_events = 0;         ///< State events handled.
+  /// Real-time pacing measures; present only when the run was paced
+  /// (CoSimOptions::realtime_factor > 0).
+  std::optional<PacingStats> pacing;
 
   bool ok() const { return status != RunStatus::kFailed; }
   /// Realtime factor: simulated seconds per wall-clock second.
   double realtime_factor() const {
     return wall_time_s > 0.0 ? ToSeconds(end_time_ns) / wall_time_s : 0.0;
   }
-  /// One line: status, times, counters.
+  /// One line: status, times, counters (and pacing, when paced).
   std::string BriefReport() const;
 };
 
@@ -179,6 +201,11 @@ class CoSimulator {
   /// outlive Run()).
   void AddRootSource(RootSource* source);
 
+  /// The clock of real-time pacing (kept by pointer: it must outlive Run());
+  /// nullptr, the default, is std::chrono::steady_clock. For tests and for
+  /// hosts with a clock of their own. Used only when realtime_factor > 0.
+  void set_pacer_clock(PacerClock* clock) { pacer_clock_ = clock; }
+
   /// Runs from t = 0 to the duration (or until controllers are done, or the
   /// integrator fails). Never throws for a solver failure: the summary says.
   RunSummary Run();
@@ -208,6 +235,7 @@ class CoSimulator {
   Controlled controlled_;
   Controlled applied_;
   Monitored monitored_;
+  PacerClock* pacer_clock_ = nullptr;
   bool ran_ = false;
 };
 

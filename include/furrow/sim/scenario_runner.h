@@ -101,7 +101,9 @@ struct Scenario {
   std::vector<Vec2> coverage_field;
   double working_width_m = 0.0;
   double max_accel_mps2 = 0.5;      ///< Speed ramp of kPathTracker.
-  CoSimOptions sim;                ///< Duration, integrator, stop rule.
+  /// Duration, integrator, stop rule, real-time pacing (realtime_factor,
+  /// deadline_tolerance_s; the actuator dead times come from the vehicle).
+  CoSimOptions sim;
   std::uint64_t seed = 1;          ///< Seed of every random stream.
   World world;                     ///< Tags, landmarks, walls, cages.
   SensorSuite sensors;
@@ -183,7 +185,9 @@ void CheckScenario(const Scenario& scenario);
 
 /// Builds and runs the co-model. Throws ArgumentError for an invalid
 /// scenario; a solver failure is reported in the result, with the trace up
-/// to the failure kept.
+/// to the failure kept. With sim.realtime_factor > 0 the run is paced to the
+/// wall clock (steady_clock) and result.run.pacing holds the lateness and
+/// achieved-factor measures; the results are otherwise the same.
 ScenarioResult RunScenario(const Scenario& scenario,
                            std::vector<ExtraObserver> extra = {});
 
