@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "furrow/core/angles.h"
+#include "json_text.h"
 
 namespace furrow {
 namespace {
@@ -19,27 +20,7 @@ std::string Num(double v) {
   return buf;
 }
 
-std::string Quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          o += buf;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o + "\"";
-}
+std::string Quote(const std::string& s) { return io::JsonQuote(s); }
 
 void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);

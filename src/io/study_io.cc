@@ -12,6 +12,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/io/study_io.h"
+#include "json_text.h"
 
 namespace furrow {
 namespace {
@@ -23,27 +24,7 @@ std::string Num(double v) { return std::isfinite(v) ? FormatExact(v) : std::stri
 
 std::string JsonNum(double v) { return std::isfinite(v) ? FormatExact(v) : "null"; }
 
-std::string JsonStr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\r': o += "\\r"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof(b), "\\u%04x", c);
-          o += b;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o + "\"";
-}
+std::string JsonStr(const std::string& s) { return io::JsonQuote(s); }
 
 // A CSV cell: quoted when it holds a comma, quote or line break.
 std::string Cell(const std::string& s) {
