@@ -50,7 +50,7 @@ furrow_add_library(control
           src/control/route.cc src/control/path_trackers.cc
           src/control/coverage.cc src/control/speed_control.cc
           src/control/feeding.cc src/estimation/wheel_radius_estimator.cc
-          src/estimation/reader_health.cc
+          src/estimation/reader_health.cc src/control/mission_controller.cc
   PUBLIC_LINKS furrow::core
   PRIVATE_LINKS Ceres::ceres)
 

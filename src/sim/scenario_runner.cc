@@ -5,7 +5,6 @@
 #include <limits>
 #include <utility>
 
-#include "furrow/control/speed_control.h"
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 
@@ -24,19 +23,6 @@ class PoseSensorTask final : public SensorTask {
   PoseSensor sensor_;
 };
 
-class TrackerTask final : public ControllerTask {
- public:
-  TrackerTask(const HeadingErrorTrackerParams& p, std::vector<Vec2> wps)
-      : tracker_(p, std::move(wps)) {}
-  void Step(TimeNs, const Monitored& m, Controlled* c) override {
-    tracker_.Step(m, c);
-  }
-  bool done() const override { return tracker_.done(); }
-
- private:
-  HeadingErrorTracker tracker_;
-};
-
 // Writes the k-th recorded command at the k-th recorded instant.
 class PlaybackTask final : public ControllerTask {
  public:
@@ -50,62 +36,46 @@ class PlaybackTask final : public ControllerTask {
   std::size_t k_ = 0;
 };
 
-class EkfTrackerTask final : public ControllerTask {
+// The scenario's MissionController, in process.
+class InProcessMission final : public MissionTask {
  public:
-  EkfTrackerTask(const EkfTrackerConfig& c, const HeadingErrorTrackerParams& p,
-                 std::vector<Vec2> wps, const FeedingParams* feeding)
-      : ctl_(c, p, std::move(wps)), initial_payload_kg_(c.initial_payload_kg) {
-    if (feeding != nullptr) seq_ = std::make_unique<FeedingSequencer>(*feeding);
+  explicit InProcessMission(const MissionConfig& c) : ctl_(c) {
+    report_ = ctl_.report();
   }
   void Step(TimeNs t, const Monitored& m, Controlled* c) override {
-    if (seq_ == nullptr) {
-      ctl_.Step(t, m, c);
-      return;
-    }
-    // The controller's own payload bookkeeping: what it has dispensed.
-    if (have_t_) dispensed_kg_ += last_rate_ * ToSeconds(t - last_t_);
-    ctl_.set_payload_kg(initial_payload_kg_ - dispensed_kg_);
-    Controlled tracked = *c;
-    ctl_.Step(t, m, &tracked);
-    seq_->Step(t, ctl_.estimate(), tracked, c);
-    last_rate_ = c->dispense_rate_kgps;
-    last_t_ = t;
-    have_t_ = true;
+    ctl_.Step(t, m, c);
+    report_ = ctl_.report();
   }
-  bool done() const override {
-    return ctl_.done() && (seq_ == nullptr || seq_->phase() == FeedingPhase::kDone ||
-                           seq_->phase() == FeedingPhase::kApproach);
+  bool done() const override { return ctl_.done(); }
+  const MissionReport& report() const override { return report_; }
+  std::vector<HealthWarning> warnings() const override {
+    return ctl_.warnings();
   }
-  const EkfTrackerController& controller() const { return ctl_; }
-  const FeedingSequencer* sequencer() const { return seq_.get(); }
 
  private:
-  EkfTrackerController ctl_;
-  std::unique_ptr<FeedingSequencer> seq_;
-  double initial_payload_kg_ = 0.0, dispensed_kg_ = 0.0, last_rate_ = 0.0;
-  TimeNs last_t_ = 0;
-  bool have_t_ = false;
+  MissionController ctl_;
+  MissionReport report_;
 };
 
 // The odometry radius against the true rear rolling radius (mean of the
 // two rear wheels), from the third dual-tag pass on.
 class RadiusRecorder final : public ObserverTask {
  public:
-  explicit RadiusRecorder(const EkfTrackerTask* task) : task_(task) {}
+  explicit RadiusRecorder(const MissionTask* task) : task_(task) {}
   void Observe(const Snapshot& s) override {
     const double truth = 0.5 * (s.truth->wheel_radius_m[kRearLeft] +
                                 s.truth->wheel_radius_m[kRearRight]);
     if (!std::isfinite(truth)) return;
-    const EkfTrackerController& c = task_->controller();
-    const double e = c.wheel_radius_m() - truth;
+    const MissionReport& c = task_->report();
+    const double e = c.wheel_radius_m - truth;
     ++n_all_;
     sum2_all_ += e * e;
-    if (c.radius_estimate().passes >= 3) {
+    if (c.radius_passes >= 3) {
       ++n_;
       sum2_ += e * e;
     }
     last_truth_ = truth;
-    last_used_ = c.wheel_radius_m();
+    last_used_ = c.wheel_radius_m;
     if (first_truth_ == 0.0) first_truth_ = truth;
   }
   WheelRadiusStats stats() const {
@@ -116,13 +86,13 @@ class RadiusRecorder final : public ObserverTask {
     w.final_true_m = last_truth_;
     w.initial_true_m = first_truth_;
     w.final_used_m = last_used_;
-    w.passes = task_->controller().radius_estimate().passes;
-    w.final_sigma_m = task_->controller().radius_estimate().sigma_m;
+    w.passes = task_->report().radius_passes;
+    w.final_sigma_m = task_->report().wheel_radius_sigma_m;
     return w;
   }
 
  private:
-  const EkfTrackerTask* task_;
+  const MissionTask* task_;
   long n_ = 0, n_all_ = 0;
   double sum2_ = 0.0, sum2_all_ = 0.0, last_truth_ = 0.0, last_used_ = 0.0,
          first_truth_ = 0.0;
@@ -132,24 +102,24 @@ class RadiusRecorder final : public ObserverTask {
 // collisions of the footprint.
 class FeedingRecorder final : public ObserverTask {
  public:
-  FeedingRecorder(const Scenario& sc, const EkfTrackerTask* task, double period_s)
-      : sc_(sc), task_(task), period_(period_s),
+  FeedingRecorder(const Scenario& sc, const MissionTask* task, double period_s)
+      : sc_(sc), task_(task), geometry_(sc.feeding), period_(period_s),
         mass_(sc.feeding.targets.size(), 0.0), moment_(sc.feeding.targets.size(), 0.0) {}
   void Observe(const Snapshot& s) override {
     const PlantOutputs& y = *s.truth;
     const Pose2 truth{y.x_m, y.y_m, y.yaw_rad};
-    const FeedingSequencer* seq = task_->sequencer();
+    const MissionReport& rep = task_->report();
     // The portions' flow: the command less any bulk discharge.
     double q = s.controlled->dispense_rate_kgps;
-    if (seq != nullptr && seq->phase() == FeedingPhase::kFeeding) {
+    if (rep.has_feeding && rep.feeding_phase == FeedingPhase::kFeeding) {
       q -= sc_.feeding.bulk_rate_kgps;
     }
-    if (q > 1e-12 && seq != nullptr) {
-      std::size_t k = seq->next_target();
+    if (q > 1e-12 && rep.has_feeding) {
+      std::size_t k = rep.next_target;
       if (k >= mass_.size()) k = mass_.size() - 1;
       // The flow over the coming period, landing as the outlet moves.
       const double m = q * period_;
-      const double s0 = seq->OutletS(truth) + 0.5 * y.speed_mps * period_;
+      const double s0 = geometry_.OutletS(truth) + 0.5 * y.speed_mps * period_;
       mass_[k] += m;
       moment_[k] += m * s0;
     }
@@ -195,69 +165,12 @@ class FeedingRecorder final : public ObserverTask {
 
  private:
   const Scenario& sc_;
-  const EkfTrackerTask* task_;
+  const MissionTask* task_;
+  FeedingSequencer geometry_;  // for the outlet's row coordinate only
   double period_;
   std::vector<double> mass_, moment_;
   int collisions_ = 0;
   bool in_contact_ = false;
-};
-
-// Route trackers, one per method in use, chosen by the element the vehicle
-// is on; the speed ramps to the cruise speed at max_accel and the task is
-// done within the goal tolerance of the route's end (or past it).
-class RouteTrackerTask final : public ControllerTask {
- public:
-  RouteTrackerTask(const Scenario& sc, const Route& route)
-      : route_(route), methods_(sc.element_methods), cruise_(sc.tracker.cruise_speed_mps),
-        tol_(sc.tracker.goal_tolerance_m), period_(sc.control_period_s),
-        follower_(route), ramp_(sc.max_accel_mps2, sc.max_accel_mps2) {
-    for (int m = 0; m < 5; ++m) {
-      trackers_.push_back(std::make_unique<PathTracker>(
-          static_cast<TrackerMethod>(m), sc.tracker_params, route));
-    }
-    default_ = sc.tracker_method;
-  }
-  void Step(TimeNs, const Monitored& m, Controlled* c) override {
-    if (done_ || !m.pose.valid) {
-      c->speed_cmd_mps = 0.0;
-      c->steer_cmd_rad = 0.0;
-      ramp_.Reset(0.0);
-      return;
-    }
-    const Pose2 pose{m.pose.x_m, m.pose.y_m, m.pose.yaw_rad};
-    const RouteProjection pr = follower_.Update(Vec2(pose.x_m, pose.y_m));
-    const Vec2 end = route_.elements().back().stop;
-    if (pr.s_m >= route_.length_m() - 1e-9 ||
-        (pr.element + 1 == route_.elements().size() &&
-         (Vec2(pose.x_m, pose.y_m) - end).norm() < tol_)) {
-      done_ = true;
-      c->speed_cmd_mps = 0.0;
-      c->steer_cmd_rad = 0.0;
-      return;
-    }
-    const TrackerMethod method =
-        methods_.empty() ? default_ : methods_[pr.element];
-    const double speed = ramp_.Step(cruise_, period_);
-    // Every tracker sees every step, so each keeps its own progress.
-    double steer = 0.0;
-    for (int k = 0; k < 5; ++k) {
-      const double s = trackers_[static_cast<std::size_t>(k)]->Steer(pose, speed);
-      if (k == static_cast<int>(method)) steer = s;
-    }
-    c->speed_cmd_mps = speed;
-    c->steer_cmd_rad = steer;
-  }
-  bool done() const override { return done_; }
-
- private:
-  const Route& route_;
-  std::vector<TrackerMethod> methods_;
-  TrackerMethod default_;
-  double cruise_, tol_, period_;
-  RouteFollower follower_;
-  SpeedRamp ramp_;
-  std::vector<std::unique_ptr<PathTracker>> trackers_;
-  bool done_ = false;
 };
 
 // Sensor adapters: each model polled at its own period.
@@ -301,9 +214,9 @@ class TagReaderPoll final : public SensorTask {
 
 class LocalizationRecorder final : public ObserverTask {
  public:
-  explicit LocalizationRecorder(const EkfTrackerTask* task) : task_(task) {}
+  explicit LocalizationRecorder(const MissionTask* task) : task_(task) {}
   void Observe(const Snapshot& s) override {
-    const Pose2 e = task_->controller().estimate();
+    const Pose2 e = task_->report().estimate;
     const double d = std::hypot(e.x_m - s.truth->x_m, e.y_m - s.truth->y_m);
     ++st_.samples;
     sum_ += d;
@@ -318,12 +231,12 @@ class LocalizationRecorder final : public ObserverTask {
       o.mean_m = sum_ / static_cast<double>(o.samples);
       o.rms_m = std::sqrt(sum2_ / static_cast<double>(o.samples));
     }
-    o.ekf = task_->controller().stats();
+    o.ekf = task_->report().stats;
     return o;
   }
 
  private:
-  const EkfTrackerTask* task_;
+  const MissionTask* task_;
   LocalizationStats st_;
   double sum_ = 0.0, sum2_ = 0.0;
 };
@@ -469,8 +382,30 @@ void CheckScenario(const Scenario& sc) {
   }
 }
 
+std::unique_ptr<MissionTask> MakeInProcessMission(const Scenario& sc) {
+  return std::make_unique<InProcessMission>(ScenarioMission(sc));
+}
+
+MissionConfig ScenarioMission(const Scenario& sc) {
+  MissionConfig c;
+  c.kind = sc.controller;
+  c.tracker = sc.tracker;
+  c.waypoints = sc.waypoints;
+  c.route_elements = sc.route_elements;
+  c.element_methods = sc.element_methods;
+  c.tracker_method = sc.tracker_method;
+  c.tracker_params = sc.tracker_params;
+  c.control_period_s = sc.control_period_s;
+  c.max_accel_mps2 = sc.max_accel_mps2;
+  c.localization = sc.localization;
+  c.has_feeding = sc.has_feeding;
+  c.feeding = sc.feeding;
+  return c;
+}
+
 ScenarioResult RunScenario(const Scenario& sc,
-                           std::vector<ExtraObserver> extra) {
+                           std::vector<ExtraObserver> extra,
+                           std::unique_ptr<MissionTask> mission) {
   CheckScenario(sc);
   std::optional<Route> route;
   if (!sc.waypoints.empty() || !sc.route_elements.empty()) {
@@ -546,26 +481,22 @@ ScenarioResult RunScenario(const Scenario& sc,
                   PeriodNs(ss.radius_estimator.timing.period_s, "radius estimator period_s"));
   }
 
-  const EkfTrackerTask* ekf_task = nullptr;
-  if (sc.controller == ControllerKind::kHeadingError) {
-    sim.AddController("heading_error_tracker",
-                      std::make_unique<TrackerTask>(sc.tracker, sc.waypoints),
-                      control_ns);
-  } else if (sc.controller == ControllerKind::kPathTracker) {
-    sim.AddController("route_tracker",
-                      std::make_unique<RouteTrackerTask>(sc, *route), control_ns);
-  } else if (sc.controller == ControllerKind::kEkfHeadingError) {
-    ekf_task = static_cast<const EkfTrackerTask*>(sim.AddController(
-        "ekf_heading_error_tracker",
-        std::make_unique<EkfTrackerTask>(sc.localization, sc.tracker,
-                                         sc.waypoints,
-                                         sc.has_feeding ? &sc.feeding : nullptr),
-        control_ns));
-  } else {
+  const MissionTask* mission_task = nullptr;
+  if (sc.controller == ControllerKind::kPlayback) {
+    if (mission != nullptr) {
+      throw ArgumentError(
+          "a playback scenario has no mission controller to stand in for");
+    }
     sim.AddTimedController("playback",
                            std::make_unique<PlaybackTask>(sc.playback),
                            sc.playback.times_ns);
+  } else {
+    if (mission == nullptr) mission = MakeInProcessMission(sc);
+    mission_task = static_cast<const MissionTask*>(sim.AddController(
+        "mission_controller", std::move(mission), control_ns));
   }
+  const bool ekf = sc.controller == ControllerKind::kEkfHeadingError &&
+                   mission_task != nullptr;
   const auto rows = static_cast<std::size_t>(sc.sim.duration_ns / log_ns + 2);
   auto* rec = static_cast<TrackingRecorder*>(sim.AddObserver(
       "tracking_recorder",
@@ -578,21 +509,21 @@ ScenarioResult RunScenario(const Scenario& sc,
         log_ns));
   }
   RadiusRecorder* rad = nullptr;
-  if (ekf_task != nullptr) {
+  if (ekf) {
     rad = static_cast<RadiusRecorder*>(sim.AddObserver(
-        "radius_recorder", std::make_unique<RadiusRecorder>(ekf_task), log_ns));
+        "radius_recorder", std::make_unique<RadiusRecorder>(mission_task), log_ns));
   }
   FeedingRecorder* feed = nullptr;
-  if (ekf_task != nullptr && sc.has_feeding) {
+  if (ekf && sc.has_feeding) {
     feed = static_cast<FeedingRecorder*>(sim.AddObserver(
         "feeding_recorder",
-        std::make_unique<FeedingRecorder>(sc, ekf_task, sc.control_period_s),
+        std::make_unique<FeedingRecorder>(sc, mission_task, sc.control_period_s),
         control_ns));
   }
   LocalizationRecorder* loc = nullptr;
-  if (ekf_task != nullptr) {
+  if (ekf) {
     loc = static_cast<LocalizationRecorder*>(sim.AddObserver(
-        "localization_recorder", std::make_unique<LocalizationRecorder>(ekf_task),
+        "localization_recorder", std::make_unique<LocalizationRecorder>(mission_task),
         log_ns));
   }
   for (auto& e : extra) {
@@ -607,7 +538,7 @@ ScenarioResult RunScenario(const Scenario& sc,
   r.distance_m = rec->distance_m();
   r.route_complete = sc.controller != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
-  if (ekf_task != nullptr) r.warnings = ekf_task->controller().warnings();
+  if (mission_task != nullptr) r.warnings = mission_task->warnings();
   if (rad != nullptr) {
     r.has_wheel_radius = true;
     r.wheel_radius = rad->stats();

@@ -17,6 +17,7 @@
 #include "furrow/control/coverage.h"
 #include "furrow/control/feeding.h"
 #include "furrow/control/heading_error_tracker.h"
+#include "furrow/control/mission_controller.h"
 #include "furrow/control/path_trackers.h"
 #include "furrow/control/route.h"
 #include "furrow/sensors/gnss.h"
@@ -38,15 +39,6 @@ namespace furrow {
 struct CommandPlayback {
   std::vector<TimeNs> times_ns;      ///< Strictly increasing, >= 0.
   std::vector<Controlled> commands;  ///< Same length as times_ns.
-};
-
-/// Which controller drives the vehicle.
-enum class ControllerKind {
-  kHeadingError,     ///< Thesis method 1 on the route, on the pose sensor.
-  kPlayback,         ///< Recorded commands (open loop).
-  kEkfHeadingError,  ///< Method 1 steering on the EKF's estimate.
-  kPathTracker,      ///< Methods 2, 3, pure pursuit or Stanley on the
-                     ///< route's elements (per element if given).
 };
 
 /// The sensors fitted, beyond the pose sensor. Each has its own period and
@@ -175,6 +167,26 @@ struct ExtraObserver {
   std::unique_ptr<ObserverTask> task;
 };
 
+/// The scenario's mission controller as a co-simulation task at the control
+/// period: in process (the scenario's MissionController) or a stand-in that
+/// exchanges the contract with a controller elsewhere (software in the
+/// loop). The recorders read its report after each of its steps.
+class MissionTask : public ControllerTask {
+ public:
+  /// The report as of the last step.
+  virtual const MissionReport& report() const = 0;
+  /// Reader-health warnings raised so far, in time order.
+  virtual std::vector<HealthWarning> warnings() const = 0;
+};
+
+/// The scenario's controller configuration (its kind, trackers, route,
+/// localisation and feeding), as MissionController takes it.
+MissionConfig ScenarioMission(const Scenario& scenario);
+
+/// The scenario's own MissionController as a task (what RunScenario uses
+/// when given no `mission`); throws ArgumentError for a playback scenario.
+std::unique_ptr<MissionTask> MakeInProcessMission(const Scenario& scenario);
+
 /// The scenario's route (its elements, or lines through its waypoints);
 /// throws ArgumentError if it has neither.
 Route ScenarioRoute(const Scenario& scenario);
@@ -188,7 +200,13 @@ void CheckScenario(const Scenario& scenario);
 /// to the failure kept. With sim.realtime_factor > 0 the run is paced to the
 /// wall clock (steady_clock) and result.run.pacing holds the lateness and
 /// achieved-factor measures; the results are otherwise the same.
+///
+/// `mission`, when given, stands in for the scenario's own controller (which
+/// must not be a playback): it runs at the control period in the controller
+/// stage, and the localisation, wheel-radius and feeding metrics come from
+/// its report and warnings.
 ScenarioResult RunScenario(const Scenario& scenario,
-                           std::vector<ExtraObserver> extra = {});
+                           std::vector<ExtraObserver> extra = {},
+                           std::unique_ptr<MissionTask> mission = nullptr);
 
 }  // namespace furrow
