@@ -108,6 +108,7 @@ if(NOT FURROW_CONTROL_ONLY)
     lcmtypes/event_t.lcm lcmtypes/control_tick_t.lcm)
   furrow_add_library(lcm
     SOURCES src/lcm/lcm_bridge.cc src/lcm/contract_messages.cc
+            src/lcm/event_log.cc
     PUBLIC_LINKS furrow::core furrow_lcmtypes
     PRIVATE_LINKS LCM::lcm)
 

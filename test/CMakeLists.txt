@@ -43,6 +43,7 @@ furrow_add_test(lcm_lcm_bridge_test lcm/lcm_bridge_test.cc LIBS furrow::lcm)
 add_dependencies(lcm_lcm_bridge_test furrow)
 furrow_add_test(lcm_contract_messages_test lcm/contract_messages_test.cc
   LIBS furrow::lcm furrow::io)
+furrow_add_test(lcm_event_log_test lcm/event_log_test.cc LIBS furrow::lcm)
 # The Java types jar (built when a JDK is found) holds every message type,
 # and scripts/lcm_spy.sh finds it or says clearly that it is missing.
 if(FURROW_LCMTYPES_JAR)

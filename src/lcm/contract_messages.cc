@@ -213,8 +213,10 @@ bool FromMessage(const furrow_lcm::radius_t& msg, RadiusMeasurement* out) {
 // ---- commands and ticks
 // --------------------------------------------------------
 
-furrow_lcm::command_t ToMessage(const Controlled& c, long tick, TimeNs t_ns) {
+furrow_lcm::command_t ToMessage(const Controlled& c, long tick, TimeNs t_ns,
+                                bool done) {
   furrow_lcm::command_t msg{};
+  msg.done = done;
   msg.utime = UtimeFromNs(t_ns);
   msg.tick = tick;
   msg.t_ns = t_ns;
@@ -248,6 +250,16 @@ furrow_lcm::control_tick_t MakeControlTick(long tick, TimeNs t_ns) {
 // ---- estimator state and events
 // ------------------------------------------------
 
+namespace {
+// -1 for values outside int8's range.
+std::int8_t NarrowToInt8(int v) {
+  return (v >= std::numeric_limits<std::int8_t>::min() &&
+          v <= std::numeric_limits<std::int8_t>::max())
+             ? static_cast<std::int8_t>(v)
+             : std::int8_t{-1};
+}
+}  // namespace
+
 furrow_lcm::estimator_state_t ToMessage(const EstimatorState& s,
                                         TimeNs now_ns) {
   furrow_lcm::estimator_state_t msg{};
@@ -262,10 +274,16 @@ furrow_lcm::estimator_state_t ToMessage(const EstimatorState& s,
   msg.cov_xy_m2 = s.cov_xy_m2;
   msg.wheel_radius_m = s.wheel_radius_m;
   msg.wheel_radius_sigma_m = s.wheel_radius_sigma_m;
-  msg.radius_mode = (s.radius_mode >= std::numeric_limits<std::int8_t>::min() &&
-                     s.radius_mode <= std::numeric_limits<std::int8_t>::max())
-                        ? static_cast<std::int8_t>(s.radius_mode)
-                        : std::int8_t{-1};
+  msg.radius_mode = NarrowToInt8(s.radius_mode);
+  msg.radius_passes = s.radius_passes;
+  msg.predictions = s.predictions;
+  msg.landmark_updates = s.landmark_updates;
+  msg.wall_updates = s.wall_updates;
+  msg.tag_updates = s.tag_updates;
+  msg.gnss_updates = s.gnss_updates;
+  msg.rejected = s.rejected;
+  msg.feeding_phase = NarrowToInt8(s.feeding_phase);
+  msg.next_target = s.next_target;
   return msg;
 }
 
@@ -282,6 +300,15 @@ bool FromMessage(const furrow_lcm::estimator_state_t& msg,
   out->wheel_radius_m = msg.wheel_radius_m;
   out->wheel_radius_sigma_m = msg.wheel_radius_sigma_m;
   out->radius_mode = msg.radius_mode;
+  out->radius_passes = msg.radius_passes;
+  out->predictions = msg.predictions;
+  out->landmark_updates = msg.landmark_updates;
+  out->wall_updates = msg.wall_updates;
+  out->tag_updates = msg.tag_updates;
+  out->gnss_updates = msg.gnss_updates;
+  out->rejected = msg.rejected;
+  out->feeding_phase = msg.feeding_phase;
+  out->next_target = msg.next_target;
   return true;
 }
 

@@ -61,14 +61,16 @@ TEST(ContractMessagesTest, EveryPartConvertsExactly) {
     const Controlled c = RandomControlled(v);
     const long tick = v.I64();
     const TimeNs t = v.I64();
-    const auto cm = ToMessage(c, tick, t);
+    const bool done = (v.rng()() & 1) != 0;
+    const auto cm = ToMessage(c, tick, t, done);
+    EXPECT_EQ(cm.done, done);
     EXPECT_EQ(cm.tick, tick);
     EXPECT_EQ(cm.t_ns, t);
     EXPECT_EQ(cm.utime, UtimeFromNs(t));
     Controlled c2;
     ASSERT_TRUE(FromMessage(cm, &c2));
     EXPECT_EQ(c, c2);
-    EXPECT_EQ(Encode(ToMessage(c2, tick, t)), Encode(cm));
+    EXPECT_EQ(Encode(ToMessage(c2, tick, t, cm.done)), Encode(cm));
 
     EstimatorState s{v.I64(),
                      v.D(),
@@ -81,6 +83,15 @@ TEST(ContractMessagesTest, EveryPartConvertsExactly) {
                      v.D(),
                      v.D(),
                      static_cast<int>(v.rng()() % 4)};
+    s.radius_passes = v.I32();
+    s.predictions = v.I64();
+    s.landmark_updates = v.I64();
+    s.wall_updates = v.I64();
+    s.tag_updates = v.I64();
+    s.gnss_updates = v.I64();
+    s.rejected = v.I64();
+    s.feeding_phase = static_cast<int>(v.rng()() % 6) - 1;
+    s.next_target = v.I32();
     ExpectExact(s, now);
 
     EventReport ev{v.I64(), "tag_misplaced", "tag " + std::to_string(i),
@@ -174,7 +185,20 @@ TEST(ContractMessagesTest, RadiusModeValuesFollowTheControllerEnum) {
             furrow_lcm::estimator_state_t::RADIUS_ESTIMATOR);
   EstimatorState s;
   s.radius_mode = 1000;  // does not fit int8
+  s.feeding_phase = -200;
   EXPECT_EQ(ToMessage(s, 0).radius_mode, -1);
+  EXPECT_EQ(ToMessage(s, 0).feeding_phase, -1);
+}
+
+// The int8 feeding phase follows furrow::FeedingPhase's order.
+TEST(ContractMessagesTest, FeedingPhaseValuesFollowTheSequencerEnum) {
+  using M = furrow_lcm::estimator_state_t;
+  EXPECT_EQ(static_cast<int>(FeedingPhase::kApproach), M::FEEDING_APPROACH);
+  EXPECT_EQ(static_cast<int>(FeedingPhase::kDeploying), M::FEEDING_DEPLOYING);
+  EXPECT_EQ(static_cast<int>(FeedingPhase::kFeeding), M::FEEDING_FEEDING);
+  EXPECT_EQ(static_cast<int>(FeedingPhase::kRetracting),
+            M::FEEDING_RETRACTING);
+  EXPECT_EQ(static_cast<int>(FeedingPhase::kDone), M::FEEDING_DONE);
 }
 
 TEST(ContractMessagesTest, ChannelsTakeAPrefix) {

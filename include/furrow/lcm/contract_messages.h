@@ -124,8 +124,10 @@ bool FromMessage(const furrow_lcm::radius_t& msg, RadiusMeasurement* out);
 // ---- commands and lockstep ticks --------------------------------------------
 
 /// Controlled <-> command_t: the commands a controller wrote at control
-/// tick `tick`, instant t_ns (utime = UtimeFromNs(t_ns)).
-furrow_lcm::command_t ToMessage(const Controlled& c, long tick, TimeNs t_ns);
+/// tick `tick`, instant t_ns (utime = UtimeFromNs(t_ns)); `done` says the
+/// controller's mission is over.
+furrow_lcm::command_t ToMessage(const Controlled& c, long tick, TimeNs t_ns,
+                                bool done = false);
 /// Overwrites *out with the commands; always true. The tick and instant are
 /// msg.tick and msg.t_ns.
 bool FromMessage(const furrow_lcm::command_t& msg, Controlled* out);
@@ -146,12 +148,20 @@ struct EstimatorState {
   double wheel_radius_m = 0.0;        ///< Radius the odometry uses now.
   double wheel_radius_sigma_m = 0.0;  ///< Its standard deviation, 0 if none.
   int radius_mode = 0;                ///< estimator_state_t::RADIUS_*.
+  int radius_passes = 0;              ///< Dual-tag passes in the estimate.
+  /// Corrections applied so far, and measurements rejected.
+  std::int64_t predictions = 0, landmark_updates = 0, wall_updates = 0,
+               tag_updates = 0, gnss_updates = 0, rejected = 0;
+  /// estimator_state_t::FEEDING_* (the order of furrow::FeedingPhase), -1
+  /// without a feeding sequence.
+  int feeding_phase = -1;
+  int next_target = -1;  ///< Next cage to feed, -1 without a sequence.
   friend bool operator==(const EstimatorState&,
                          const EstimatorState&) = default;
 };
 
-/// EstimatorState <-> estimator_state_t. ToMessage narrows radius_mode to
-/// int8 (values outside [-128, 127] become -1).
+/// EstimatorState <-> estimator_state_t. ToMessage narrows radius_mode and
+/// feeding_phase to int8 (values outside [-128, 127] become -1).
 furrow_lcm::estimator_state_t ToMessage(const EstimatorState& s, TimeNs now_ns);
 bool FromMessage(const furrow_lcm::estimator_state_t& msg, EstimatorState* out);
 
