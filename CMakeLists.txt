@@ -108,9 +108,18 @@ if(NOT FURROW_CONTROL_ONLY)
     lcmtypes/event_t.lcm lcmtypes/control_tick_t.lcm)
   furrow_add_library(lcm
     SOURCES src/lcm/lcm_bridge.cc src/lcm/contract_messages.cc
-            src/lcm/event_log.cc
+            src/lcm/event_log.cc src/lcm/message_catalog.cc
     PUBLIC_LINKS furrow::core furrow_lcmtypes
     PRIVATE_LINKS LCM::lcm)
+
+  # ---- deployment: the controller as an LCM node (control, lcm), and the
+  # simulator's side of software in the loop (sim, deploy) -----------------
+  furrow_add_library(deploy
+    SOURCES src/deploy/controller_node.cc src/deploy/replay.cc
+    PUBLIC_LINKS furrow::control furrow::lcm)
+  furrow_add_library(sil
+    SOURCES src/deploy/software_in_the_loop.cc
+    PUBLIC_LINKS furrow::deploy furrow::sim)
 
   install(TARGETS furrow_plant furrow_sim furrow_dse furrow_io
     EXPORT furrowSimTargets

@@ -43,7 +43,13 @@ furrow_add_test(lcm_lcm_bridge_test lcm/lcm_bridge_test.cc LIBS furrow::lcm)
 add_dependencies(lcm_lcm_bridge_test furrow)
 furrow_add_test(lcm_contract_messages_test lcm/contract_messages_test.cc
   LIBS furrow::lcm furrow::io)
+furrow_add_test(lcm_message_catalog_test lcm/message_catalog_test.cc
+  LIBS furrow::lcm)
 furrow_add_test(lcm_event_log_test lcm/event_log_test.cc LIBS furrow::lcm)
+furrow_add_test(deploy_controller_node_test deploy/controller_node_test.cc
+  LIBS furrow::sil furrow::io)
+furrow_add_test(deploy_replay_test deploy/replay_test.cc
+  LIBS furrow::sil furrow::io)
 # The Java types jar (built when a JDK is found) holds every message type,
 # and scripts/lcm_spy.sh finds it or says clearly that it is missing.
 if(FURROW_LCMTYPES_JAR)

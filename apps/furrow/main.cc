@@ -1,9 +1,12 @@
 // furrow: the command-line simulator. A thin layer over the library:
 //   furrow run SCENARIO.yaml [--out DIR] [--duration S] [--seed N] [--lcm [URL]]
-//              [--realtime [FACTOR]]
+//              [--realtime [FACTOR]] [--controller in-process|lcm]
+//              [--controller-timeout S] [--lcm-log FILE]
 //   furrow validate SCENARIO.yaml
 //   furrow study STUDY.yaml --out DIR [--jobs N] [--resume]
 //   furrow plot DIR [--out PLOTDIR] [--metric NAME]...
+//   furrow spy [URL] [--channels REGEX] [--duration S] [--refresh S] [--once]
+//   furrow replay LOG SCENARIO.yaml [--tolerance X] [--watchdog S]
 // Exit codes: 0 success, 1 the simulation failed, 2 bad input.
 
 #include <CLI/CLI.hpp>
@@ -20,10 +23,14 @@
 #include <string>
 
 #include "furrow/core/error.h"
+#include "furrow/deploy/replay.h"
+#include "furrow/deploy/software_in_the_loop.h"
+#include "furrow/lcm/event_log.h"
 #include "furrow/io/outputs.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/lcm/lcm_bridge.h"
 #include "furrow/sim/scenario_runner.h"
+#include "spy_command.h"
 #include "study_command.h"
 
 namespace {
@@ -35,9 +42,9 @@ using furrow_cli::kExitSimFailed;
 // Publishes the true vehicle state and the commands on LCM.
 class LcmStateObserver final : public furrow::ObserverTask {
  public:
-  LcmStateObserver(furrow::LcmBridge* bridge, std::string channel,
+  LcmStateObserver(furrow::ContractOutlet outlet, std::string channel,
                    const furrow::Polyline* route)
-      : bridge_(bridge), channel_(std::move(channel)) {
+      : outlet_(outlet), channel_(std::move(channel)) {
     if (route != nullptr) xte_.emplace(*route);
   }
   void Observe(const furrow::Snapshot& s) override {
@@ -54,11 +61,11 @@ class LcmStateObserver final : public furrow::ObserverTask {
     msg_.speed_cmd_mps = s.controlled->speed_cmd_mps;
     msg_.steer_cmd_rad = s.controlled->steer_cmd_rad;
     msg_.segment = static_cast<int32_t>(seg);
-    bridge_->Publish(channel_, msg_);
+    outlet_.Send(channel_, msg_);
   }
 
  private:
-  furrow::LcmBridge* bridge_;
+  furrow::ContractOutlet outlet_;
   std::string channel_;
   std::optional<furrow::CrossTrackTracker> xte_;
   furrow_lcm::vehicle_state_t msg_{};
@@ -98,6 +105,9 @@ struct RunArgs {
   std::optional<double> lcm_rate_hz;
   /// --realtime's value as given ("" for the flag alone: factor 1).
   std::optional<std::string> realtime;
+  std::string controller = "in-process";  ///< or "lcm"
+  double controller_timeout_s = 5.0;
+  std::optional<std::string> lcm_log;
   bool quiet = false;
 };
 
@@ -166,31 +176,128 @@ int Run(const RunArgs& a) {
     return kExitBadInput;
   }
 
+  const bool sil = a.controller == "lcm";
+  if (a.controller != "in-process" && !sil) {
+    std::fprintf(stderr,
+                 "error: --controller %s: expected in-process (the default) or "
+                 "lcm (software in the loop: furrow-controller answers over "
+                 "LCM)\n",
+                 a.controller.c_str());
+    return kExitBadInput;
+  }
+  const bool playback =
+      loaded.scenario.controller == furrow::ControllerKind::kPlayback;
+  if (sil && playback) {
+    std::fprintf(stderr,
+                 "error: --controller lcm: %s replays recorded commands "
+                 "(controller type playback); there is no controller to run "
+                 "elsewhere\n",
+                 a.scenario.c_str());
+    return kExitBadInput;
+  }
+  if (!(a.controller_timeout_s > 0.0 && a.controller_timeout_s <= 1e6)) {
+    std::fprintf(stderr,
+                 "error: --controller-timeout %g: expected seconds in (0, "
+                 "1e6]\n",
+                 a.controller_timeout_s);
+    return kExitBadInput;
+  }
+
   std::unique_ptr<furrow::LcmBridge> bridge;
+  std::unique_ptr<furrow::LcmLogWriter> log;
   std::unique_ptr<furrow::Polyline> route;
   std::vector<furrow::ExtraObserver> extra;
-  if (a.lcm_url) {
+  const std::string url =
+      a.lcm_url.value_or(std::string(furrow::kDefaultLcmUrl));
+  if (a.lcm_url || sil) {
     try {
-      bridge = std::make_unique<furrow::LcmBridge>(*a.lcm_url);
+      bridge = std::make_unique<furrow::LcmBridge>(url);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: --lcm: %s\n", e.what());
       return kExitBadInput;
     }
+  }
+  if (a.lcm_log) {
+    try {
+      log = std::make_unique<furrow::LcmLogWriter>(*a.lcm_log);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: --lcm-log: %s\n", e.what());
+      return kExitBadInput;
+    }
+  }
+  const furrow::ContractOutlet outlet(bridge.get(), log.get());
+  if (bridge || log) {
     if (loaded.scenario.waypoints.size() >= 2) {
       route = std::make_unique<furrow::Polyline>(loaded.scenario.waypoints);
     }
     const double rate = a.lcm_rate_hz.value_or(loaded.lcm.rate_hz);
     extra.push_back({"lcm_state_publisher", furrow::FromSeconds(1.0 / rate),
                      std::make_unique<LcmStateObserver>(
-                         bridge.get(), loaded.lcm.channel, route.get())});
+                         outlet, loaded.lcm.channel, route.get())});
+  }
+  std::unique_ptr<furrow::MissionTask> mission;
+  furrow::RemoteMission* remote = nullptr;
+  furrow::ContractStreamObserver* stream = nullptr;
+  try {
+    if (sil) {
+      furrow::RemoteMissionOptions ro;
+      ro.lockstep = !a.realtime.has_value();
+      ro.timeout_s = a.controller_timeout_s;
+      ro.expect_estimate = loaded.scenario.controller ==
+                           furrow::ControllerKind::kEkfHeadingError;
+      auto r = std::make_unique<furrow::RemoteMission>(bridge.get(), log.get(),
+                                                       ro);
+      remote = r.get();
+      mission = std::move(r);
+    } else if ((bridge || log) && !playback) {
+      // The in-process controller's contract stream, for monitoring and
+      // for replay.
+      mission = furrow::MakeInProcessMission(loaded.scenario);
+      auto obs = std::make_unique<furrow::ContractStreamObserver>(
+          bridge.get(), log.get(), mission.get());
+      stream = obs.get();
+      // First among the observers: the stream is logged in the order a
+      // software-in-the-loop run logs it (monitored, tick, the controller's
+      // answer, then the vehicle state).
+      extra.insert(extra.begin(),
+                   {"contract_stream",
+                    furrow::FromSeconds(loaded.scenario.control_period_s),
+                    std::move(obs)});
+    }
+  } catch (const furrow::ArgumentError& e) {
+    std::fprintf(stderr, "error: %s: %s\n", a.scenario.c_str(), e.what());
+    return kExitBadInput;
+  }
+  if (sil && !a.quiet) {
+    std::printf("controller    waiting for furrow-controller on %s (%s)\n",
+                url.c_str(), a.realtime ? "real time" : "lockstep");
+    std::fflush(stdout);
   }
 
   furrow::ScenarioResult result;
   try {
-    result = furrow::RunScenario(loaded.scenario, std::move(extra));
+    result = furrow::RunScenario(loaded.scenario, std::move(extra),
+                                 std::move(mission));
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", a.scenario.c_str(), e.what());
     return kExitBadInput;
+  } catch (const std::runtime_error& e) {
+    // A log that cannot be written: the run is stopped there.
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitSimFailed;
+  }
+  if (remote != nullptr && remote->timed_out()) {
+    result.run.status = furrow::RunStatus::kFailed;
+    result.run.message = remote->message();
+    result.route_complete = false;
+  }
+  if (log) {
+    try {
+      log->Close();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: --lcm-log: %s\n", e.what());
+      return kExitSimFailed;
+    }
   }
 
   const std::string trace = (std::filesystem::path(a.out_dir) / "trace.csv").string();
@@ -211,9 +318,30 @@ int Run(const RunArgs& a) {
   if (!a.quiet) {
     std::fputs(furrow::HumanSummary(loaded, result, val).c_str(), stdout);
     if (bridge) {
-      std::printf("lcm           %ld messages on %s via %s (%ld send failures)\n",
-                  bridge->published(), loaded.lcm.channel.c_str(),
-                  bridge->url().c_str(), bridge->send_failures());
+      std::printf("lcm           %ld messages via %s (%ld send failures)\n",
+                  bridge->published(), bridge->url().c_str(),
+                  bridge->send_failures());
+    }
+    if (remote != nullptr) {
+      const furrow::RemoteMissionStats& st = remote->stats();
+      std::printf("controller    lcm %s: %ld ticks, %ld commands (%ld stale), "
+                  "%ld resends, longest wait %.1f ms, %ld instants without a "
+                  "command\n",
+                  a.realtime ? "real time" : "lockstep", st.ticks, st.commands,
+                  st.stale_commands, st.resends, 1e3 * st.max_wait_s,
+                  st.instants_without_command);
+      for (const furrow::EventReport& e : remote->events()) {
+        std::printf("controller    %.3f s %s: %s\n", furrow::ToSeconds(e.t_ns),
+                    e.kind.c_str(), e.text.c_str());
+      }
+    }
+    if (stream != nullptr && bridge) {
+      std::printf("contract      %ld control ticks published\n",
+                  stream->ticks());
+    }
+    if (log) {
+      std::printf("lcm log       %s: %lld events\n", a.lcm_log->c_str(),
+                  static_cast<long long>(log->events_written()));
     }
     std::printf("outputs       %s, %s\n", trace.c_str(), summary.c_str());
   }
@@ -223,6 +351,66 @@ int Run(const RunArgs& a) {
     return kExitSimFailed;
   }
   return kExitOk;
+}
+
+struct ReplayArgs {
+  std::string log;
+  std::string scenario;
+  double tolerance = 0.0;
+  double watchdog_s = 0.0;
+  std::string prefix;
+};
+
+// Exit 0 when every command agrees, 1 when some differ, 2 for bad input
+// (including a log with nothing to compare).
+int Replay(const ReplayArgs& a) {
+  furrow::LoadedScenario loaded;
+  try {
+    loaded = furrow::LoadScenario(a.scenario);
+  } catch (const furrow::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!(a.tolerance >= 0.0) || !std::isfinite(a.tolerance)) {
+    std::fprintf(stderr, "error: --tolerance %g: expected a finite number >= 0\n",
+                 a.tolerance);
+    return kExitBadInput;
+  }
+  if (!(a.watchdog_s >= 0.0) || !std::isfinite(a.watchdog_s)) {
+    std::fprintf(stderr, "error: --watchdog %g: expected seconds >= 0\n",
+                 a.watchdog_s);
+    return kExitBadInput;
+  }
+  furrow::ReplayOptions o;
+  o.channels = furrow::ContractChannels::WithPrefix(a.prefix);
+  o.tolerance = a.tolerance;
+  o.watchdog_max_age_s = a.watchdog_s;
+  furrow::ReplayReport r;
+  try {
+    r = furrow::ReplayLog(a.log, furrow::ScenarioMission(loaded.scenario), o);
+  } catch (const furrow::ArgumentError& e) {
+    std::fprintf(stderr, "error: %s: %s\n", a.scenario.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  std::fputs(r.BriefReport().c_str(), stdout);
+  if (r.compared == 0) {
+    std::fprintf(stderr,
+                 "error: %s: no command to compare (no %s messages%s)\n",
+                 a.log.c_str(), o.channels.command.c_str(),
+                 r.log_complete ? "" : " before the damage");
+    return kExitBadInput;
+  }
+  if (!r.log_complete) {
+    std::fprintf(stderr, "error: %s\n", r.log_error.c_str());
+  }
+  if (r.same()) {
+    std::printf("same decisions: all %ld commands agree\n", r.compared);
+    return kExitOk;
+  }
+  return kExitSimFailed;
 }
 
 }  // namespace
@@ -258,6 +446,20 @@ int main(int argc, char** argv) {
                       "simulated seconds per wall second (default 1, real "
                       "time); put it after the scenario path")
           ->expected(0, 1);
+  run->add_option("--controller", run_args.controller,
+                  "Where the controller runs: in-process (default) or lcm "
+                  "(software in the loop: furrow-controller answers on LCM; "
+                  "lockstep, or real time with --realtime)")
+      ->capture_default_str();
+  run->add_option("--controller-timeout", run_args.controller_timeout_s,
+                  "Lockstep: seconds to wait for the controller's answer to "
+                  "a tick before the run fails (the first tick waits 30 s)")
+      ->capture_default_str();
+  std::string lcm_log_path;
+  CLI::Option* lcm_log_opt = run->add_option(
+      "--lcm-log", lcm_log_path,
+      "Write the run's LCM messages (contract stream and vehicle state) to "
+      "this LCM event log, stamped with simulated time");
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
 
   std::string validate_path;
@@ -284,6 +486,26 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_args.out_dir, "Figure directory (default DIR/plots)");
   plot->add_option("--metric", plot_args.metrics, "Metric for the box plots (repeatable)");
 
+  furrow_cli::SpyArgs spy_args;
+  CLI::App* spy = furrow_cli::AddSpyCommand(&app, &spy_args);
+
+  ReplayArgs replay_args;
+  CLI::App* replay = app.add_subcommand(
+      "replay",
+      "Feed a logged monitored stream to a scenario's controller and report "
+      "where its commands differ from the logged ones");
+  replay->add_option("log", replay_args.log, "LCM event log")->required();
+  replay->add_option("scenario", replay_args.scenario,
+                     "Scenario YAML file whose controller is replayed")
+      ->required();
+  replay->add_option("--tolerance", replay_args.tolerance,
+                     "Largest accepted |logged - replayed| per command field "
+                     "(default 0: bit for bit)");
+  replay->add_option("--watchdog", replay_args.watchdog_s,
+                     "The logged controller's watchdog age, seconds (0: off)");
+  replay->add_option("--prefix", replay_args.prefix,
+                     "Channel prefix of the logged stream");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -292,6 +514,7 @@ int main(int argc, char** argv) {
   }
 
   if (realtime_opt->count() > 0) run_args.realtime = realtime_text;
+  if (lcm_log_opt->count() > 0) run_args.lcm_log = lcm_log_path;
   if (lcm_opt->count() > 0) {
     run_args.lcm_url = lcm_url.empty() ? std::string(furrow::kDefaultLcmUrl)
                                        : lcm_url;
@@ -301,6 +524,8 @@ int main(int argc, char** argv) {
     if (*validate) return Validate(validate_path);
     if (*study) return furrow_cli::StudyCommand(study_args);
     if (*plot) return furrow_cli::PlotCommand(plot_args);
+    if (*spy) return furrow_cli::SpyCommand(spy_args);
+    if (*replay) return Replay(replay_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitSimFailed;

@@ -396,6 +396,36 @@ TEST(LcmBridgeTest, LogWrittenThroughTheBridgeReadsBack) {
 namespace furrow {
 namespace {
 
+// A string length of INT32_MIN would make the generated decoder read far
+// past the buffer: the bridge rejects it before decoding.
+TEST(LcmBridgeTest, AnEventWithAnImpossibleStringLengthIsRejected) {
+  LcmBridge bridge("memq://");
+  int delivered = 0;
+  bridge.Subscribe<furrow_lcm::event_t>(
+      "FURROW_EVENT", [&](const furrow_lcm::event_t&) { ++delivered; });
+  EventReport e;
+  e.kind = "watchdog_stop";
+  e.text = "x";
+  const furrow_lcm::event_t msg = ToMessage(e, 0);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
+  ASSERT_EQ(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())),
+            static_cast<int>(bytes.size()));
+  ASSERT_TRUE(bridge.PublishRaw("FURROW_EVENT", bytes.data(),
+                                static_cast<int>(bytes.size())));
+  std::vector<std::uint8_t> bad = bytes;
+  const std::size_t at = lcm_detail::kEventKindOffset;
+  bad[at] = 0x80;  // kind's length: INT32_MIN
+  bad[at + 1] = bad[at + 2] = bad[at + 3] = 0;
+  ASSERT_TRUE(bridge.PublishRaw("FURROW_EVENT", bad.data(),
+                                static_cast<int>(bad.size())));
+  bridge.HandlePending();
+  EXPECT_EQ(delivered, 1);
+  EXPECT_EQ(bridge.decode_failures("FURROW_EVENT"), 1);
+  // The offset is where the kind's length is: the intact message says 14
+  // ("watchdog_stop" and its NUL).
+  EXPECT_EQ(bytes[at + 3], 14);
+}
+
 TEST(LcmBridgeTest, CliPublishesStateToAnLcmLog) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "furrow_lcm_log_test";
@@ -415,8 +445,13 @@ TEST(LcmBridgeTest, CliPublishesStateToAnLcmLog) {
   long n = 0;
   std::int64_t last_utime = -1;
   double last_x = -1.0;
+  std::map<std::string, long> others;
   while (const ::lcm::LogEvent* ev = file.readNextEvent()) {
-    ASSERT_EQ(ev->channel, std::string(kStateChannel));
+    if (ev->channel != std::string(kStateChannel)) {
+      // The in-process controller's contract stream goes along.
+      ++others[ev->channel];
+      continue;
+    }
     furrow_lcm::vehicle_state_t msg;
     ASSERT_GE(msg.decode(ev->data, 0, ev->datalen), 0);
     // 10 Hz: utime = 100 ms steps from 0.
@@ -428,6 +463,9 @@ TEST(LcmBridgeTest, CliPublishesStateToAnLcmLog) {
     ++n;
   }
   EXPECT_EQ(n, 101);                      // t = 0, 0.1, ..., 10 s
+  EXPECT_EQ(others["FURROW_TICK"], 201);  // control period 0.05 s
+  EXPECT_EQ(others["FURROW_COMMAND"], 201);
+  EXPECT_EQ(others["FURROW_POSE"], 201);
   EXPECT_NEAR(last_x, 10.0 * 0.2, 0.05);  // 0.2 m/s for 10 s, less the lag
   fs::remove_all(dir);
 }

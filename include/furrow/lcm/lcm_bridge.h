@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <functional>
 #include <furrow_lcm/vehicle_state_t.hpp>
+#include <furrow_lcm/event_t.hpp>
 #include <furrow_lcm/vision_t.hpp>
 #include <map>
 #include <memory>
@@ -59,6 +60,32 @@ inline bool PlausibleEncoding(const furrow_lcm::vision_t*,
   return count >= 0 &&
          static_cast<std::int64_t>(count) * kLandmarkEncodedSize <=
              size - kVisionCountOffset - 4;
+}
+/// The `n` strings encoded back to back from byte `offset` each have a
+/// length (int32, counting the terminating NUL) in [1, bytes left]. The
+/// generated decoder checks only the upper bound and computes `length - 1`:
+/// for a length of INT32_MIN that overflows and it would read 2 GiB past
+/// the buffer.
+inline bool StringsFit(const std::uint8_t* data, int size, int offset, int n) {
+  long pos = offset;
+  for (int k = 0; k < n; ++k) {
+    if (pos + 4 > size) return false;
+    const std::uint8_t* p = data + pos;
+    const auto length = static_cast<std::int32_t>(
+        (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) |
+        (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]});
+    pos += 4;
+    if (length < 1 || length > size - pos) return false;
+    pos += length;
+  }
+  return true;
+}
+/// event_t: kind and text follow the fingerprint, utime and t_ns (pinned by
+/// a test).
+inline constexpr int kEventKindOffset = 8 + 8 + 8;
+inline bool PlausibleEncoding(const furrow_lcm::event_t*,
+                              const std::uint8_t* data, int size) {
+  return StringsFit(data, size, kEventKindOffset, 2);
 }
 /// Consistency a message must have to be encoded (the generated encoder
 /// trusts array lengths).

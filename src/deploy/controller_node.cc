@@ -1,0 +1,266 @@
+#include "furrow/deploy/controller_node.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <thread>
+#include <utility>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+
+EstimatorState ToEstimatorState(const MissionReport& r, TimeNs t_ns) {
+  EstimatorState s;
+  s.t_ns = t_ns;
+  s.x_m = r.estimate.x_m;
+  s.y_m = r.estimate.y_m;
+  s.yaw_rad = r.estimate.yaw_rad;
+  s.var_x_m2 = r.var_x_m2;
+  s.var_y_m2 = r.var_y_m2;
+  s.var_yaw_rad2 = r.var_yaw_rad2;
+  s.cov_xy_m2 = r.cov_xy_m2;
+  s.wheel_radius_m = r.wheel_radius_m;
+  s.wheel_radius_sigma_m = r.wheel_radius_sigma_m;
+  s.radius_mode = static_cast<int>(r.radius_mode);
+  s.radius_passes = r.radius_passes;
+  s.predictions = r.stats.predictions;
+  s.landmark_updates = r.stats.landmark_updates;
+  s.wall_updates = r.stats.wall_updates;
+  s.tag_updates = r.stats.tag_updates;
+  s.gnss_updates = r.stats.gnss_updates;
+  s.rejected = r.stats.rejected;
+  s.feeding_phase = r.has_feeding ? static_cast<int>(r.feeding_phase) : -1;
+  s.next_target = r.has_feeding ? static_cast<int>(r.next_target) : -1;
+  return s;
+}
+
+EventReport ToEventReport(const HealthWarning& w) {
+  EventReport e;
+  e.t_ns = w.t_ns;
+  switch (w.kind) {
+    case HealthWarning::Kind::kReaderMissing: e.kind = "reader_missing"; break;
+    case HealthWarning::Kind::kTagMisplaced: e.kind = "tag_misplaced"; break;
+    case HealthWarning::Kind::kTagUnread: e.kind = "tag_unread"; break;
+  }
+  e.text = w.message;
+  e.reader = w.reader;
+  e.tag_id = w.tag_id;
+  e.value = w.value;
+  return e;
+}
+
+void SendControllerOutputs(ContractOutlet* outlet, const ContractChannels& ch,
+                           long tick, TimeNs t_ns, const MissionReport& report,
+                           const std::vector<HealthWarning>& warnings,
+                           std::size_t* warnings_sent,
+                           const Controlled& command, bool done) {
+  for (; *warnings_sent < warnings.size(); ++*warnings_sent) {
+    outlet->Send(ch.event, ToMessage(ToEventReport(warnings[*warnings_sent]),
+                                     t_ns));
+  }
+  if (report.has_estimate) {
+    outlet->Send(ch.estimate, ToMessage(ToEstimatorState(report, t_ns), t_ns));
+  }
+  outlet->Send(ch.command, ToMessage(command, tick, t_ns, done));
+}
+
+bool ControllerNodeOptions::IsValid(std::string* error) const {
+  char buf[200];
+  if (!lockstep &&
+      (!(control_period_s > 0.0) || !std::isfinite(control_period_s) ||
+       control_period_s > 3600.0)) {
+    std::snprintf(buf, sizeof buf,
+                  "control_period_s = %g, expected a period in (0, 3600] s",
+                  control_period_s);
+    if (error != nullptr) *error = buf;
+    return false;
+  }
+  if (!(watchdog_max_age_s >= 0.0) || !std::isfinite(watchdog_max_age_s)) {
+    std::snprintf(buf, sizeof buf,
+                  "watchdog_max_age_s = %g, expected a finite age >= 0 s "
+                  "(0 disables the watchdog)",
+                  watchdog_max_age_s);
+    if (error != nullptr) *error = buf;
+    return false;
+  }
+  return true;
+}
+
+ControllerNode::ControllerNode(LcmBridge* bridge, LcmLogWriter* log,
+                               const MissionConfig& mission,
+                               const ControllerNodeOptions& options)
+    : bridge_(bridge), outlet_(bridge, log), options_(options) {
+  if (bridge_ == nullptr) throw ArgumentError("controller node: null bridge");
+  std::string why;
+  if (!options_.IsValid(&why)) throw ArgumentError("controller node: " + why);
+  mission_ = std::make_unique<MissionController>(mission);
+  const ContractChannels& ch = options_.channels;
+  auto part = [this](const std::string& channel, auto tag) {
+    using Msg = decltype(tag);
+    bridge_->Subscribe<Msg>(channel, [this, channel](const Msg& m) {
+      outlet_.Record(channel, m);
+      if (assembler_.Apply(m)) OnMonitored(m.utime);
+    });
+  };
+  part(ch.pose, furrow_lcm::pose_t{});
+  part(ch.gnss, furrow_lcm::gnss_t{});
+  part(ch.imu, furrow_lcm::imu_t{});
+  part(ch.encoders, furrow_lcm::encoders_t{});
+  part(ch.tag_edge, furrow_lcm::tag_edge_t{});
+  part(ch.vision, furrow_lcm::vision_t{});
+  part(ch.radius, furrow_lcm::radius_t{});
+  if (options_.lockstep) {
+    bridge_->Subscribe<furrow_lcm::control_tick_t>(
+        ch.tick, [this, channel = ch.tick](const furrow_lcm::control_tick_t& t) {
+          outlet_.Record(channel, t);
+          ++stats_.ticks;
+          if (t.tick <= last_tick_) {
+            // A repeated tick (the simulator resends when an answer is
+            // late): answer again without stepping, so the mission steps
+            // exactly once per tick.
+            if (t.tick == last_tick_) Resend(t.t_ns);
+            ++stats_.repeated_ticks;
+            return;
+          }
+          last_tick_ = t.tick;
+          const double age =
+              have_input_ ? ToSeconds(t.t_ns - newest_input_utime_ * 1000)
+                          : std::numeric_limits<double>::infinity();
+          StepAt(static_cast<long>(t.tick), t.t_ns, age);
+        });
+  }
+}
+
+ControllerNode::~ControllerNode() = default;
+
+void ControllerNode::OnMonitored(std::int64_t utime) {
+  ++stats_.monitored_messages;
+  if (!have_input_ || utime >= newest_input_utime_) {
+    newest_input_utime_ = utime;
+    newest_input_wall_ = std::chrono::steady_clock::now();
+  }
+  have_input_ = true;
+}
+
+double ControllerNode::FreeRunningAge() const {
+  if (!have_input_) return std::numeric_limits<double>::infinity();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                       newest_input_wall_)
+      .count();
+}
+
+TimeNs ControllerNode::FreeRunningNow() const {
+  if (!have_input_) return 0;
+  const auto since = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::steady_clock::now() - newest_input_wall_);
+  return newest_input_utime_ * 1000 + since.count();
+}
+
+void ControllerNode::StepAt(long tick, TimeNs t_ns, double input_age_s) {
+  ++stats_.steps;
+  const ContractChannels& ch = options_.channels;
+  const bool stale = !have_input_ || (options_.watchdog_max_age_s > 0.0 &&
+                                      input_age_s > options_.watchdog_max_age_s);
+  if (stale) {
+    command_.speed_cmd_mps = 0.0;
+    command_.left_speed_cmd_mps = 0.0;
+    command_.right_speed_cmd_mps = 0.0;
+    command_.drive_torque_cmd_nm = 0.0;
+    command_.dispense_rate_kgps = 0.0;
+    if (!stop_announced_) {
+      EventReport e;
+      e.t_ns = t_ns;
+      e.kind = "watchdog_stop";
+      char buf[200];
+      if (have_input_) {
+        std::snprintf(buf, sizeof buf,
+                      "no monitored input for %.3f s (limit %.3f s): safe "
+                      "stop",
+                      input_age_s, options_.watchdog_max_age_s);
+        e.value = input_age_s;
+      } else {
+        std::snprintf(buf, sizeof buf,
+                      "no monitored input yet: holding the vehicle stopped");
+        e.value = -1.0;
+      }
+      e.text = buf;
+      outlet_.Send(ch.event, ToMessage(e, t_ns));
+      stop_announced_ = true;
+      ++stats_.watchdog_stops;
+    }
+    stopped_ = true;
+    outlet_.Send(ch.command, ToMessage(command_, tick, t_ns, false));
+    return;
+  }
+  if (stopped_ && stop_announced_) {
+    EventReport e;
+    e.t_ns = t_ns;
+    e.kind = "watchdog_resume";
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "monitored input is back (age %.3f s): control resumed",
+                  input_age_s);
+    e.text = buf;
+    e.value = input_age_s;
+    outlet_.Send(ch.event, ToMessage(e, t_ns));
+    ++stats_.watchdog_resumes;
+  }
+  stopped_ = false;
+  stop_announced_ = false;
+  mission_->Step(t_ns, assembler_.monitored(), &command_);
+  ++stats_.mission_steps;
+  const bool done = mission_->done();
+  SendControllerOutputs(&outlet_, ch, tick, t_ns, mission_->report(),
+                        mission_->warnings(), &warnings_sent_, command_, done);
+  done_sent_ = done;
+}
+
+void ControllerNode::Resend(TimeNs t_ns) {
+  const ContractChannels& ch = options_.channels;
+  if (!stopped_) {
+    const MissionReport r = mission_->report();
+    if (r.has_estimate) {
+      outlet_.Send(ch.estimate, ToMessage(ToEstimatorState(r, t_ns), t_ns));
+    }
+  }
+  outlet_.Send(ch.command,
+               ToMessage(command_, static_cast<long>(last_tick_), t_ns,
+                         !stopped_ && done_sent_));
+}
+
+void ControllerNode::Spin(const std::function<bool()>& keep_going,
+                          bool exit_when_done) {
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(options_.control_period_s));
+  const Clock::time_point start = Clock::now();
+  long k = 0;
+  while (keep_going()) {
+    if (exit_when_done && done_sent_) break;
+    if (options_.lockstep) {
+      bridge_->Handle(50);
+    } else {
+      const Clock::time_point deadline = start + k * period;
+      for (;;) {
+        const auto left = std::chrono::ceil<std::chrono::milliseconds>(
+            deadline - Clock::now());
+        if (left.count() <= 0) break;
+        bridge_->Handle(static_cast<int>(std::min<long>(left.count(), 50)));
+        if (!keep_going()) break;
+      }
+      if (!keep_going()) break;
+      bridge_->HandlePending();
+      StepAt(tick_++, FreeRunningNow(), FreeRunningAge());
+      ++k;
+      // A step later than a whole period skips the missed deadlines rather
+      // than bursting to catch up.
+      const long behind = static_cast<long>((Clock::now() - start) / period);
+      if (behind > k) k = behind;
+    }
+    stats_.decode_failures = bridge_->decode_failures();
+  }
+  stats_.decode_failures = bridge_->decode_failures();
+}
+
+}  // namespace furrow

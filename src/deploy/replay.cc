@@ -1,0 +1,276 @@
+#include "furrow/deploy/replay.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <utility>
+
+#include "furrow/core/error.h"
+#include "furrow/deploy/controller_node.h"
+#include "furrow/lcm/event_log.h"
+#include "furrow/lcm/lcm_bridge.h"
+
+namespace furrow {
+namespace {
+
+bool Same(double a, double b, double tol) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  if (tol == 0.0) return a == b;
+  return std::fabs(a - b) <= tol;
+}
+
+// Compares one logged and one replayed command; appends the differing
+// fields (up to the report's limit). True if they agree.
+bool Compare(const furrow_lcm::command_t& logged,
+             const furrow_lcm::command_t& replayed, long tick, double tol,
+             std::size_t max_kept, ReplayReport* r) {
+  const std::pair<const char*, double furrow_lcm::command_t::*> fields[] = {
+      {"speed_cmd_mps", &furrow_lcm::command_t::speed_cmd_mps},
+      {"steer_cmd_rad", &furrow_lcm::command_t::steer_cmd_rad},
+      {"left_speed_cmd_mps", &furrow_lcm::command_t::left_speed_cmd_mps},
+      {"right_speed_cmd_mps", &furrow_lcm::command_t::right_speed_cmd_mps},
+      {"dispense_rate_kgps", &furrow_lcm::command_t::dispense_rate_kgps},
+      {"drive_torque_cmd_nm", &furrow_lcm::command_t::drive_torque_cmd_nm},
+  };
+  bool same = true;
+  auto keep = [&](const char* field, double a, double b) {
+    same = false;
+    if (r->differences.size() < max_kept) {
+      r->differences.push_back({tick, logged.t_ns, field, a, b});
+    }
+  };
+  for (const auto& [name, member] : fields) {
+    if (!Same(logged.*member, replayed.*member, tol)) {
+      keep(name, logged.*member, replayed.*member);
+    }
+  }
+  if (logged.done != replayed.done) {
+    keep("done", logged.done ? 1.0 : 0.0, replayed.done ? 1.0 : 0.0);
+  }
+  ++r->compared;
+  if (!same) ++r->differing;
+  return same;
+}
+
+bool IsMonitoredChannel(const ContractChannels& ch, const std::string& c) {
+  return c == ch.pose || c == ch.gnss || c == ch.imu || c == ch.encoders ||
+         c == ch.tag_edge || c == ch.vision || c == ch.radius;
+}
+
+// Applies a monitored record to the assembler; false if it did not decode.
+bool ApplyRecord(const ContractChannels& ch, const LogRecord& rec,
+                 MonitoredAssembler* a) {
+  auto apply = [&](auto msg) {
+    if (!Decode(rec, &msg)) return false;
+    a->Apply(msg);
+    return true;
+  };
+  if (rec.channel == ch.pose) return apply(furrow_lcm::pose_t{});
+  if (rec.channel == ch.gnss) return apply(furrow_lcm::gnss_t{});
+  if (rec.channel == ch.imu) return apply(furrow_lcm::imu_t{});
+  if (rec.channel == ch.encoders) return apply(furrow_lcm::encoders_t{});
+  if (rec.channel == ch.tag_edge) return apply(furrow_lcm::tag_edge_t{});
+  if (rec.channel == ch.vision) return apply(furrow_lcm::vision_t{});
+  if (rec.channel == ch.radius) return apply(furrow_lcm::radius_t{});
+  return false;
+}
+
+// Whether the log has control ticks (scans it once).
+bool HasTicks(const std::string& path, const ContractChannels& ch) {
+  LcmLogReader reader(path);
+  LogRecord rec;
+  furrow_lcm::control_tick_t tick{};
+  while (reader.Next(&rec)) {
+    if (rec.channel == ch.tick && Decode(rec, &tick)) return true;
+  }
+  return false;
+}
+
+void ReplayTicks(const std::string& path, const MissionConfig& mission,
+                 const ReplayOptions& o, ReplayReport* r) {
+  // The logged stream, in order, into a lockstep node on an in-process LCM.
+  // The node answers on prefixed channels so that its commands are not
+  // confused with the logged ones.
+  LcmBridge bridge("memq://");
+  ControllerNodeOptions node_options;
+  node_options.channels = o.channels;
+  node_options.channels.command = "FURROW_REPLAY_" + o.channels.command;
+  node_options.channels.estimate = "FURROW_REPLAY_" + o.channels.estimate;
+  node_options.channels.event = "FURROW_REPLAY_" + o.channels.event;
+  node_options.lockstep = true;
+  node_options.watchdog_max_age_s = o.watchdog_max_age_s;
+  ControllerNode node(&bridge, nullptr, mission, node_options);
+  std::map<long, furrow_lcm::command_t> replayed;
+  bridge.Subscribe<furrow_lcm::command_t>(
+      node_options.channels.command, [&](const furrow_lcm::command_t& m) {
+        replayed.emplace(static_cast<long>(m.tick), m);
+      });
+  std::map<long, furrow_lcm::command_t> logged;
+  std::map<long, TimeNs> tick_times;
+
+  LcmLogReader reader(path);
+  LogRecord rec;
+  while (reader.Next(&rec)) {
+    ++r->records;
+    const ContractChannels& ch = o.channels;
+    if (IsMonitoredChannel(ch, rec.channel) || rec.channel == ch.tick) {
+      if (rec.channel == ch.tick) {
+        furrow_lcm::control_tick_t t{};
+        if (!Decode(rec, &t)) {
+          ++r->undecodable;
+          continue;
+        }
+        ++r->ticks;
+        tick_times.emplace(static_cast<long>(t.tick), t.t_ns);
+      } else {
+        ++r->monitored_messages;
+      }
+      bridge.PublishRaw(rec.channel, rec.data.data(),
+                        static_cast<int>(rec.data.size()));
+      bridge.HandlePending();
+    } else if (rec.channel == ch.command) {
+      furrow_lcm::command_t c{};
+      if (!Decode(rec, &c)) {
+        ++r->undecodable;
+        continue;
+      }
+      ++r->logged_commands;
+      logged.emplace(static_cast<long>(c.tick), c);
+    }
+  }
+  bridge.HandlePending();
+  r->undecodable += node.stats().decode_failures;
+  if (reader.failed()) {
+    r->log_complete = false;
+    r->log_error = reader.error();
+  }
+  for (const auto& [tick, t_ns] : tick_times) {
+    const auto lg = logged.find(tick);
+    const auto rp = replayed.find(tick);
+    if (lg == logged.end()) {
+      ++r->without_logged_command;
+      continue;
+    }
+    if (rp == replayed.end()) {
+      ++r->compared;
+      ++r->differing;
+      if (r->differences.size() < o.max_differences) {
+        r->differences.push_back({tick, t_ns, "missing", 0.0, 0.0});
+      }
+      continue;
+    }
+    Compare(lg->second, rp->second, tick, o.tolerance, o.max_differences, r);
+  }
+}
+
+void ReplayFreeRunning(const std::string& path, const MissionConfig& mission,
+                       const ReplayOptions& o, ReplayReport* r) {
+  MissionController ctl(mission);
+  MonitoredAssembler assembler;
+  Controlled command;
+  bool held = false;  // the logged controller's watchdog holds the vehicle
+  LcmLogReader reader(path);
+  LogRecord rec;
+  const ContractChannels& ch = o.channels;
+  long n = 0;
+  while (reader.Next(&rec)) {
+    ++r->records;
+    if (IsMonitoredChannel(ch, rec.channel)) {
+      if (ApplyRecord(ch, rec, &assembler)) {
+        ++r->monitored_messages;
+      } else {
+        ++r->undecodable;
+      }
+    } else if (rec.channel == ch.event) {
+      furrow_lcm::event_t e{};
+      if (!Decode(rec, &e)) {
+        ++r->undecodable;
+        continue;
+      }
+      if (e.kind == "watchdog_stop") held = true;
+      if (e.kind == "watchdog_resume") held = false;
+    } else if (rec.channel == ch.command) {
+      furrow_lcm::command_t c{};
+      if (!Decode(rec, &c)) {
+        ++r->undecodable;
+        continue;
+      }
+      ++r->logged_commands;
+      const long k = n++;
+      if (held) {
+        ++r->skipped_watchdog;
+        continue;
+      }
+      ctl.Step(c.t_ns, assembler.monitored(), &command);
+      Compare(c, ToMessage(command, c.tick, c.t_ns, ctl.done()), k,
+              o.tolerance, o.max_differences, r);
+    }
+  }
+  if (reader.failed()) {
+    r->log_complete = false;
+    r->log_error = reader.error();
+  }
+}
+
+}  // namespace
+
+std::string ReplayReport::BriefReport() const {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%s: %ld records, %ld monitored messages, %ld ticks, %ld "
+                "logged commands; %ld compared, %ld differ",
+                ticks_mode ? "lockstep log" : "free-running log", records,
+                monitored_messages, ticks, logged_commands, compared,
+                differing);
+  std::string s = buf;
+  if (skipped_watchdog > 0) {
+    s += "; " + std::to_string(skipped_watchdog) +
+         " not compared (watchdog stop)";
+  }
+  if (without_logged_command > 0) {
+    s += "; " + std::to_string(without_logged_command) +
+         " ticks without a logged command";
+  }
+  if (undecodable > 0) {
+    s += "; " + std::to_string(undecodable) + " undecodable records ignored";
+  }
+  s += "\n";
+  for (const CommandDifference& d : differences) {
+    if (d.field == "missing") {
+      std::snprintf(buf, sizeof buf,
+                    "  tick %ld (t = %.6f s): the replayed controller sent no "
+                    "command\n",
+                    d.tick, ToSeconds(d.t_ns));
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "  %s %ld (t = %.6f s): %s logged %.17g, replayed %.17g\n",
+                    ticks_mode ? "tick" : "command", d.tick, ToSeconds(d.t_ns),
+                    d.field.c_str(), d.logged, d.replayed);
+    }
+    s += buf;
+  }
+  if (static_cast<long>(differences.size()) < differing) {
+    s += "  ... (" + std::to_string(differing) +
+         " commands differ in all; the first are listed)\n";
+  }
+  if (!log_complete) s += "  log damaged: " + log_error + "\n";
+  return s;
+}
+
+ReplayReport ReplayLog(const std::string& path, const MissionConfig& mission,
+                       const ReplayOptions& o) {
+  if (!(o.tolerance >= 0.0) || !(o.watchdog_max_age_s >= 0.0)) {
+    throw ArgumentError("replay: tolerance and watchdog age must be >= 0");
+  }
+  ReplayReport r;
+  r.ticks_mode = HasTicks(path, o.channels);
+  if (r.ticks_mode) {
+    ReplayTicks(path, mission, o, &r);
+  } else {
+    ReplayFreeRunning(path, mission, o, &r);
+  }
+  return r;
+}
+
+}  // namespace furrow

@@ -1,0 +1,227 @@
+#include "furrow/deploy/software_in_the_loop.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+namespace {
+
+void ApplyEstimate(const EstimatorState& s, MissionReport* r) {
+  r->has_estimate = true;
+  r->estimate = Pose2{s.x_m, s.y_m, s.yaw_rad};
+  r->var_x_m2 = s.var_x_m2;
+  r->var_y_m2 = s.var_y_m2;
+  r->var_yaw_rad2 = s.var_yaw_rad2;
+  r->cov_xy_m2 = s.cov_xy_m2;
+  r->wheel_radius_m = s.wheel_radius_m;
+  r->wheel_radius_sigma_m = s.wheel_radius_sigma_m;
+  r->radius_passes = s.radius_passes;
+  r->radius_mode = static_cast<RadiusMode>(s.radius_mode);
+  r->stats.predictions = static_cast<long>(s.predictions);
+  r->stats.landmark_updates = static_cast<long>(s.landmark_updates);
+  r->stats.wall_updates = static_cast<long>(s.wall_updates);
+  r->stats.tag_updates = static_cast<long>(s.tag_updates);
+  r->stats.gnss_updates = static_cast<long>(s.gnss_updates);
+  r->stats.rejected = static_cast<long>(s.rejected);
+  r->has_feeding = s.feeding_phase >= 0;
+  if (r->has_feeding) {
+    r->feeding_phase = static_cast<FeedingPhase>(s.feeding_phase);
+    r->next_target = static_cast<std::size_t>(s.next_target < 0 ? 0 : s.next_target);
+  }
+}
+
+// A reader-health event back as the warning it came from; false for other
+// kinds (watchdog events).
+bool ToHealthWarning(const EventReport& e, HealthWarning* w) {
+  if (e.kind == "reader_missing") {
+    w->kind = HealthWarning::Kind::kReaderMissing;
+  } else if (e.kind == "tag_misplaced") {
+    w->kind = HealthWarning::Kind::kTagMisplaced;
+  } else if (e.kind == "tag_unread") {
+    w->kind = HealthWarning::Kind::kTagUnread;
+  } else {
+    return false;
+  }
+  w->t_ns = e.t_ns;
+  w->reader = e.reader;
+  w->tag_id = e.tag_id;
+  w->value = e.value;
+  w->message = e.text;
+  return true;
+}
+
+}  // namespace
+
+bool RemoteMissionOptions::IsValid(std::string* error) const {
+  auto bad = [error](const char* field, double v) {
+    if (error != nullptr) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s = %g, expected seconds in (0, 1e6]",
+                    field, v);
+      *error = buf;
+    }
+    return false;
+  };
+  for (auto [name, v] : {std::pair{"timeout_s", timeout_s},
+                         std::pair{"first_timeout_s", first_timeout_s},
+                         std::pair{"resend_s", resend_s}}) {
+    if (!(v > 0.0) || !std::isfinite(v) || v > 1e6) return bad(name, v);
+  }
+  return true;
+}
+
+RemoteMission::RemoteMission(LcmBridge* bridge, LcmLogWriter* log,
+                             const RemoteMissionOptions& options)
+    : bridge_(bridge), outlet_(bridge, log), options_(options),
+      publisher_(options.channels) {
+  if (bridge_ == nullptr) throw ArgumentError("remote controller: null bridge");
+  std::string why;
+  if (!options_.IsValid(&why)) throw ArgumentError("remote controller: " + why);
+  const ContractChannels& ch = options_.channels;
+  bridge_->Subscribe<furrow_lcm::command_t>(
+      ch.command, [this, c = ch.command](const furrow_lcm::command_t& m) {
+        outlet_.Record(c, m);
+        ++stats_.commands;
+        if (have_command_ && m.tick < command_.tick) {
+          ++stats_.stale_commands;
+          return;
+        }
+        command_ = m;
+        have_command_ = true;
+      });
+  bridge_->Subscribe<furrow_lcm::estimator_state_t>(
+      ch.estimate,
+      [this, c = ch.estimate](const furrow_lcm::estimator_state_t& m) {
+        outlet_.Record(c, m);
+        ++stats_.estimates;
+        EstimatorState s;
+        FromMessage(m, &s);
+        ApplyEstimate(s, &report_);
+        have_estimate_ = true;
+        estimate_t_ns_ = s.t_ns;
+      });
+  bridge_->Subscribe<furrow_lcm::event_t>(
+      ch.event, [this, c = ch.event](const furrow_lcm::event_t& m) {
+        outlet_.Record(c, m);
+        ++stats_.events;
+        EventReport e;
+        FromMessage(m, &e);
+        HealthWarning w;
+        if (ToHealthWarning(e, &w)) {
+          warnings_.push_back(std::move(w));
+        } else {
+          events_.push_back(std::move(e));
+        }
+      });
+}
+
+bool RemoteMission::Answered(long tick, TimeNs t_ns) const {
+  if (!have_command_ || command_.tick != tick) return false;
+  return !options_.expect_estimate || (have_estimate_ && estimate_t_ns_ == t_ns);
+}
+
+// Every monitored part and the edges still in the ring, whether changed or
+// not: a resend that lets a controller which missed messages catch up (it
+// ignores edges it has, and scalar parts are overwritten by equal values).
+void RemoteMission::SendAll(const Monitored& m, TimeNs t) {
+  const ContractChannels& ch = options_.channels;
+  outlet_.Send(ch.pose, ToMessage(m.pose, t));
+  outlet_.Send(ch.gnss, ToMessage(m.gnss, t));
+  outlet_.Send(ch.imu, ToMessage(m.imu, t));
+  outlet_.Send(ch.encoders, ToMessage(m.encoders, t));
+  const long first =
+      m.tags.total > TagEdges::kCapacity ? m.tags.total - TagEdges::kCapacity : 0;
+  for (long k = first; k < m.tags.total; ++k) {
+    outlet_.Send(ch.tag_edge, ToMessage(m.tags.at(k), k, t));
+  }
+  outlet_.Send(ch.vision, ToMessage(m.vision, t));
+  outlet_.Send(ch.radius, ToMessage(m.radius, t));
+  stats_.monitored_messages += 6 + (m.tags.total - first);
+}
+
+void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {
+  const ContractChannels& ch = options_.channels;
+  const long tick = tick_++;
+  stats_.monitored_messages += publisher_.Publish(
+      m, t, [this](const std::string& channel, const auto& msg) {
+        outlet_.Send(channel, msg);
+      });
+  outlet_.Send(ch.tick, MakeControlTick(tick, t));
+  ++stats_.ticks;
+  if (options_.lockstep) {
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point start = Clock::now();
+    const double limit = tick == 0 ? options_.first_timeout_s : options_.timeout_s;
+    Clock::time_point next_resend =
+        start + std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(options_.resend_s));
+    while (!Answered(tick, t)) {
+      const Clock::time_point now = Clock::now();
+      const double waited = std::chrono::duration<double>(now - start).count();
+      if (waited >= limit) {
+        timed_out_ = true;
+        char buf[240];
+        std::snprintf(buf, sizeof buf,
+                      "the controller did not answer control tick %ld "
+                      "(t = %.3f s) within %.3f s on channel %s",
+                      tick, ToSeconds(t), limit, ch.command.c_str());
+        message_ = buf;
+        c->speed_cmd_mps = 0.0;
+        c->left_speed_cmd_mps = 0.0;
+        c->right_speed_cmd_mps = 0.0;
+        c->drive_torque_cmd_nm = 0.0;
+        c->dispense_rate_kgps = 0.0;
+        return;
+      }
+      if (now >= next_resend) {
+        SendAll(m, t);
+        outlet_.Send(ch.tick, MakeControlTick(tick, t));
+        ++stats_.resends;
+        next_resend = now + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(options_.resend_s));
+      }
+      const auto until = std::min(next_resend, start + std::chrono::duration_cast<Clock::duration>(
+                                                           std::chrono::duration<double>(limit)));
+      const auto ms = std::chrono::ceil<std::chrono::milliseconds>(until - now).count();
+      bridge_->Handle(static_cast<int>(ms < 1 ? 1 : ms));
+    }
+    const double waited =
+        std::chrono::duration<double>(Clock::now() - start).count();
+    if (waited > stats_.max_wait_s) stats_.max_wait_s = waited;
+  } else {
+    bridge_->HandlePending();
+    if (!have_command_) {
+      ++stats_.instants_without_command;
+      return;
+    }
+  }
+  FromMessage(command_, c);
+  done_ = command_.done;
+}
+
+ContractStreamObserver::ContractStreamObserver(LcmBridge* bridge,
+                                               LcmLogWriter* log,
+                                               const MissionTask* mission,
+                                               ContractChannels channels)
+    : outlet_(bridge, log), mission_(mission), channels_(std::move(channels)),
+      publisher_(channels_) {
+  if (mission_ == nullptr) throw ArgumentError("contract stream: null mission");
+}
+
+void ContractStreamObserver::Observe(const Snapshot& s) {
+  const long tick = tick_++;
+  publisher_.Publish(*s.monitored, s.t_ns,
+                     [this](const std::string& channel, const auto& msg) {
+                       outlet_.Send(channel, msg);
+                     });
+  outlet_.Send(channels_.tick, MakeControlTick(tick, s.t_ns));
+  SendControllerOutputs(&outlet_, channels_, tick, s.t_ns, mission_->report(),
+                        mission_->warnings(), &warnings_sent_, *s.controlled,
+                        mission_->done());
+}
+
+}  // namespace furrow
