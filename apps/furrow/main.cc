@@ -237,7 +237,6 @@ int Run(const RunArgs& a) {
   }
   std::unique_ptr<furrow::MissionTask> mission;
   furrow::RemoteMission* remote = nullptr;
-  furrow::ContractStreamObserver* stream = nullptr;
   try {
     if (sil) {
       furrow::RemoteMissionOptions ro;
@@ -255,7 +254,6 @@ int Run(const RunArgs& a) {
       mission = furrow::MakeInProcessMission(loaded.scenario);
       auto obs = std::make_unique<furrow::ContractStreamObserver>(
           bridge.get(), log.get(), mission.get());
-      stream = obs.get();
       // First among the observers: the stream is logged in the order a
       // software-in-the-loop run logs it (monitored, tick, the controller's
       // answer, then the vehicle state).
@@ -277,7 +275,7 @@ int Run(const RunArgs& a) {
   furrow::ScenarioResult result;
   try {
     result = furrow::RunScenario(loaded.scenario, std::move(extra),
-                                 std::move(mission));
+                                 mission.get());
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", a.scenario.c_str(), e.what());
     return kExitBadInput;
@@ -334,10 +332,6 @@ int Run(const RunArgs& a) {
         std::printf("controller    %.3f s %s: %s\n", furrow::ToSeconds(e.t_ns),
                     e.kind.c_str(), e.text.c_str());
       }
-    }
-    if (stream != nullptr && bridge) {
-      std::printf("contract      %ld control ticks published\n",
-                  stream->ticks());
     }
     if (log) {
       std::printf("lcm log       %s: %lld events\n", a.lcm_log->c_str(),

@@ -57,6 +57,19 @@ class InProcessMission final : public MissionTask {
   MissionReport report_;
 };
 
+// A task the caller owns, stepped through this forwarder.
+class BorrowedTask final : public ControllerTask {
+ public:
+  explicit BorrowedTask(ControllerTask* task) : task_(task) {}
+  void Step(TimeNs t, const Monitored& m, Controlled* c) override {
+    task_->Step(t, m, c);
+  }
+  bool done() const override { return task_->done(); }
+
+ private:
+  ControllerTask* task_;
+};
+
 // The odometry radius against the true rear rolling radius (mean of the
 // two rear wheels), from the third dual-tag pass on.
 class RadiusRecorder final : public ObserverTask {
@@ -405,7 +418,7 @@ MissionConfig ScenarioMission(const Scenario& sc) {
 
 ScenarioResult RunScenario(const Scenario& sc,
                            std::vector<ExtraObserver> extra,
-                           std::unique_ptr<MissionTask> mission) {
+                           MissionTask* mission) {
   CheckScenario(sc);
   std::optional<Route> route;
   if (!sc.waypoints.empty() || !sc.route_elements.empty()) {
@@ -491,9 +504,16 @@ ScenarioResult RunScenario(const Scenario& sc,
                            std::make_unique<PlaybackTask>(sc.playback),
                            sc.playback.times_ns);
   } else {
-    if (mission == nullptr) mission = MakeInProcessMission(sc);
-    mission_task = static_cast<const MissionTask*>(sim.AddController(
-        "mission_controller", std::move(mission), control_ns));
+    std::unique_ptr<ControllerTask> task;
+    if (mission == nullptr) {
+      std::unique_ptr<MissionTask> own = MakeInProcessMission(sc);
+      mission_task = own.get();
+      task = std::move(own);
+    } else {
+      mission_task = mission;
+      task = std::make_unique<BorrowedTask>(mission);
+    }
+    sim.AddController("mission_controller", std::move(task), control_ns);
   }
   const bool ekf = sc.controller == ControllerKind::kEkfHeadingError &&
                    mission_task != nullptr;

@@ -67,7 +67,7 @@ SilRun RunLockstep(const Scenario& sc, LcmLogWriter* log = nullptr) {
   auto remote = std::make_unique<RemoteMission>(&bridge, log, ro);
   const RemoteMission* r = remote.get();
   SilRun out;
-  out.result = RunScenario(sc, {}, std::move(remote));
+  out.result = RunScenario(sc, {}, remote.get());
   EXPECT_FALSE(r->timed_out()) << r->message();
   out.remote = r->stats();
   out.node = node.stats();
@@ -141,7 +141,7 @@ TEST(SoftwareInTheLoopTest, InProcessAndLockstepLogsAreIdentical) {
     extra.push_back({"contract_stream", FromSeconds(sc.control_period_s),
                      std::make_unique<ContractStreamObserver>(nullptr, &log,
                                                               m.get())});
-    RunScenario(sc, std::move(extra), std::move(m));
+    RunScenario(sc, std::move(extra), m.get());
     log.Close();
   }
   {
@@ -181,7 +181,7 @@ TEST(SoftwareInTheLoopTest, AMissingControllerTimesOutAndTheRunKeepsItsTrace) {
   ro.resend_s = 0.05;
   auto remote = std::make_unique<RemoteMission>(&bridge, nullptr, ro);
   const RemoteMission* r = remote.get();
-  const ScenarioResult res = RunScenario(sc, {}, std::move(remote));
+  const ScenarioResult res = RunScenario(sc, {}, remote.get());
   EXPECT_TRUE(r->timed_out());
   EXPECT_NE(r->message().find("did not answer control tick 0"),
             std::string::npos)

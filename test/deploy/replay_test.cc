@@ -38,7 +38,7 @@ class ReplayTest : public ::testing::Test {
     extra.push_back({"contract_stream", FromSeconds(sc_.control_period_s),
                      std::make_unique<ContractStreamObserver>(nullptr, &log,
                                                               m.get())});
-    RunScenario(sc_, std::move(extra), std::move(m));
+    RunScenario(sc_, std::move(extra), m.get());
     log.Close();
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }

@@ -204,9 +204,10 @@ void CheckScenario(const Scenario& scenario);
 /// `mission`, when given, stands in for the scenario's own controller (which
 /// must not be a playback): it runs at the control period in the controller
 /// stage, and the localisation, wheel-radius and feeding metrics come from
-/// its report and warnings.
+/// its report and warnings. It is kept by pointer (it must outlive the
+/// call), so the caller can read it afterwards.
 ScenarioResult RunScenario(const Scenario& scenario,
                            std::vector<ExtraObserver> extra = {},
-                           std::unique_ptr<MissionTask> mission = nullptr);
+                           MissionTask* mission = nullptr);
 
 }  // namespace furrow
