@@ -6,13 +6,17 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "furrow/core/angles.h"
+#include "furrow/deploy/controller_node.h"
+#include "furrow/deploy/software_in_the_loop.h"
 #include "furrow/dse/study.h"
 #include "furrow/io/scenario_loader.h"
+#include "furrow/lcm/event_log.h"
 #include "furrow/plant/kinematic_bicycle.h"
 #include "furrow/plant/vehicle.h"
 #include "furrow/sim/cosimulator.h"
@@ -288,6 +292,64 @@ BENCHMARK(BM_StudyThroughput)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("jobs")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The mink-feeding scenario's first 30 simulated seconds (EKF, tag
+// readers, vision, feeding; 601 control ticks) with its controller in
+// process (arg 0), behind LCM in lockstep over memq:// (arg 1: the
+// monitored parts, tick, estimate and command of every tick encoded,
+// queued and decoded; the controller node steps in the same thread), or in
+// process with the contract stream logged to an LCM event log (arg 2).
+// Compare the times: what lockstep software in the loop and --lcm-log cost
+// over the in-process run.
+void BM_ControllerTransport(benchmark::State& state) {
+  Scenario sc =
+      LoadScenario(FURROW_SOURCE_DIR "/config/scenarios/mink_feeding.yaml")
+          .scenario;
+  sc.sim.duration_ns = 30 * kNsPerSec;
+  const std::string log_path =
+      (std::filesystem::temp_directory_path() / "furrow_bench_stream.lcmlog")
+          .string();
+  long ticks = 0;
+  for (auto _ : state) {
+    ScenarioResult r;
+    if (state.range(0) == 0) {
+      r = RunScenario(sc);
+    } else if (state.range(0) == 1) {
+      LcmBridge bridge("memq://");
+      ControllerNodeOptions no;
+      no.lockstep = true;
+      ControllerNode node(&bridge, nullptr, ScenarioMission(sc), no);
+      RemoteMissionOptions ro;
+      ro.expect_estimate = true;
+      RemoteMission remote(&bridge, nullptr, ro);
+      r = RunScenario(sc, {}, &remote);
+      ticks += remote.stats().ticks;
+    } else {
+      LcmLogWriter log(log_path);
+      std::unique_ptr<MissionTask> m = MakeInProcessMission(sc);
+      std::vector<ExtraObserver> extra;
+      extra.push_back({"contract_stream", FromSeconds(sc.control_period_s),
+                       std::make_unique<ContractStreamObserver>(
+                           nullptr, &log, m.get())});
+      r = RunScenario(sc, std::move(extra), m.get());
+      log.Close();
+    }
+    benchmark::DoNotOptimize(r.trace.data());
+  }
+  std::filesystem::remove(log_path);
+  if (ticks > 0) {
+    state.counters["ticks_per_s"] =
+        benchmark::Counter(static_cast<double>(ticks),
+                           benchmark::Counter::kIsRate);
+  }
+}
+BENCHMARK(BM_ControllerTransport)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("mode")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -17,6 +17,7 @@ PACKAGES=(
   libjchart2d-java default-jre-headless
   default-jdk-headless  # javac, jar: the Java LCM types jar for lcm-spy
   python3 python3-venv
+  iproute2  # ip: the multicast route udpm:// needs on hosts without one
 )
 
 SUDO=""
