@@ -284,11 +284,6 @@ int Run(const RunArgs& a) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitSimFailed;
   }
-  if (remote != nullptr && remote->timed_out()) {
-    result.run.status = furrow::RunStatus::kFailed;
-    result.run.message = remote->message();
-    result.route_complete = false;
-  }
   if (log) {
     try {
       log->Close();
@@ -324,10 +319,11 @@ int Run(const RunArgs& a) {
       const furrow::RemoteMissionStats& st = remote->stats();
       std::printf("controller    lcm %s: %ld ticks, %ld commands (%ld stale), "
                   "%ld resends, longest wait %.1f ms, %ld instants without a "
-                  "command\n",
+                  "command, %ld with a command older than %g s (safe stop)\n",
                   a.realtime ? "real time" : "lockstep", st.ticks, st.commands,
                   st.stale_commands, st.resends, 1e3 * st.max_wait_s,
-                  st.instants_without_command);
+                  st.instants_without_command, st.instants_stale,
+                  a.controller_timeout_s);
       for (const furrow::EventReport& e : remote->events()) {
         std::printf("controller    %.3f s %s: %s\n", furrow::ToSeconds(e.t_ns),
                     e.kind.c_str(), e.text.c_str());

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   std::string config;
   std::string url = furrow::kDefaultLcmUrl;
   bool lockstep = false;
-  double watchdog_s = 0.5;
+  std::optional<double> watchdog_opt;
   std::optional<double> period_s;
   std::string prefix;
   double duration_s = 0.0;
@@ -64,10 +64,11 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", lockstep,
                "Step on the simulator's control ticks (software in the loop) "
                "instead of the own clock");
-  app.add_option("--watchdog", watchdog_s,
+  app.add_option("--watchdog", watchdog_opt,
                  "Monitored input older than this many seconds commands a "
-                 "safe stop (0: off)")
-      ->capture_default_str();
+                 "safe stop (0: off; default 0.5 free running, off with "
+                 "--lockstep, where a stop would make the run differ from "
+                 "the in-process one)");
   app.add_option("--period", period_s,
                  "Control period, seconds (default: the scenario's "
                  "controller.period_s)");
@@ -101,6 +102,7 @@ int main(int argc, char** argv) {
                  duration_s);
     return kExitBadInput;
   }
+  const double watchdog_s = watchdog_opt.value_or(lockstep ? 0.0 : 0.5);
   furrow::ControllerNodeOptions options;
   options.channels = furrow::ContractChannels::WithPrefix(prefix);
   options.lockstep = lockstep;
@@ -182,9 +184,10 @@ int main(int argc, char** argv) {
   if (!quiet) {
     const furrow::ControllerNodeStats& st = node->stats();
     std::printf("furrow-controller: %ld steps (%ld ran the mission), %ld "
-                "ticks (%ld repeated), %ld monitored messages, %ld decode "
-                "failures, watchdog %ld stops / %ld resumes, mission %s\n",
-                st.steps, st.mission_steps, st.ticks, st.repeated_ticks,
+                "ticks (%ld repeated, %ld new runs), %ld monitored messages, "
+                "%ld decode failures, watchdog %ld stops / %ld resumes, "
+                "mission %s\n",
+                st.steps, st.mission_steps, st.ticks, st.repeated_ticks, st.runs,
                 st.monitored_messages, st.decode_failures, st.watchdog_stops,
                 st.watchdog_resumes, node->mission().done() ? "done" : "not done");
   }

@@ -27,6 +27,15 @@ double FeedingSequencer::OutletS(const Pose2& q) const {
   return (o - p_.row_origin).dot(Vec2(std::cos(p_.row_angle_rad), std::sin(p_.row_angle_rad)));
 }
 
+void FeedingSequencer::Hold(TimeNs t) {
+  if (!started_) return;
+  if (phase_ == FeedingPhase::kFeeding && dispensing_) {
+    dispensed_kg_ += rate_prev_ * ToSeconds(t - last_t_);
+  }
+  rate_prev_ = 0.0;
+  last_t_ = t;
+}
+
 void FeedingSequencer::Step(TimeNs t, const Pose2& est, const Controlled& tracked,
                             Controlled* out) {
   if (!started_) {

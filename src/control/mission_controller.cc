@@ -39,6 +39,7 @@ class MissionController::Impl {
   virtual ~Impl() = default;
   virtual void Step(TimeNs t, const Monitored& m, Controlled* c) = 0;
   virtual bool done() const = 0;
+  virtual void Hold(TimeNs) {}
   virtual void Report(MissionReport*) const {}
   virtual const EkfTrackerController* ekf() const { return nullptr; }
   virtual const FeedingSequencer* sequencer() const { return nullptr; }
@@ -83,6 +84,14 @@ class EkfMission final : public MissionController::Impl {
     last_rate_ = c->dispense_rate_kgps;
     last_t_ = t;
     have_t_ = true;
+  }
+  void Hold(TimeNs t) override {
+    if (seq_ == nullptr) return;
+    if (have_t_) dispensed_kg_ += last_rate_ * ToSeconds(t - last_t_);
+    last_rate_ = 0.0;
+    last_t_ = t;
+    have_t_ = true;
+    seq_->Hold(t);
   }
   bool done() const override {
     return ctl_.done() &&
@@ -172,6 +181,7 @@ class PathTrackerMission final : public MissionController::Impl {
     c->steer_cmd_rad = steer;
   }
   bool done() const override { return done_; }
+  void Hold(TimeNs) override { ramp_.Reset(0.0); }
 
  private:
   static constexpr int kMethods = 5;
@@ -218,6 +228,8 @@ void MissionController::Step(TimeNs t_ns, const Monitored& m, Controlled* c) {
 }
 
 bool MissionController::done() const { return impl_->done(); }
+
+void MissionController::Hold(TimeNs t_ns) { impl_->Hold(t_ns); }
 
 MissionReport MissionController::report() const {
   MissionReport r;

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <limits>
+#include <optional>
 #include <thread>
 #include <utility>
 
@@ -90,18 +92,20 @@ bool ControllerNodeOptions::IsValid(std::string* error) const {
 ControllerNode::ControllerNode(LcmBridge* bridge, LcmLogWriter* log,
                                const MissionConfig& mission,
                                const ControllerNodeOptions& options)
-    : bridge_(bridge), outlet_(bridge, log), options_(options) {
+    : bridge_(bridge), outlet_(bridge, log), options_(options),
+      config_(mission) {
   if (bridge_ == nullptr) throw ArgumentError("controller node: null bridge");
   std::string why;
   if (!options_.IsValid(&why)) throw ArgumentError("controller node: " + why);
-  mission_ = std::make_unique<MissionController>(mission);
+  mission_ = std::make_unique<MissionController>(config_);
   const ContractChannels& ch = options_.channels;
   auto part = [this](const std::string& channel, auto tag) {
     using Msg = decltype(tag);
-    bridge_->Subscribe<Msg>(channel, [this, channel](const Msg& m) {
-      outlet_.Record(channel, m);
-      if (assembler_.Apply(m)) OnMonitored(m.utime);
-    });
+    subscriptions_.push_back(
+        bridge_->Subscribe<Msg>(channel, [this, channel](const Msg& m) {
+          outlet_.Record(channel, m);
+          if (assembler_.Apply(m)) OnMonitored(m.utime);
+        }));
   };
   part(ch.pose, furrow_lcm::pose_t{});
   part(ch.gnss, furrow_lcm::gnss_t{});
@@ -111,10 +115,14 @@ ControllerNode::ControllerNode(LcmBridge* bridge, LcmLogWriter* log,
   part(ch.vision, furrow_lcm::vision_t{});
   part(ch.radius, furrow_lcm::radius_t{});
   if (options_.lockstep) {
-    bridge_->Subscribe<furrow_lcm::control_tick_t>(
+    subscriptions_.push_back(bridge_->Subscribe<furrow_lcm::control_tick_t>(
         ch.tick, [this, channel = ch.tick](const furrow_lcm::control_tick_t& t) {
           outlet_.Record(channel, t);
           ++stats_.ticks;
+          if (t.tick == kNewRunTick) {
+            NewRun();
+            return;
+          }
           if (t.tick <= last_tick_) {
             // A repeated tick (the simulator resends when an answer is
             // late): answer again without stepping, so the mission steps
@@ -128,15 +136,37 @@ ControllerNode::ControllerNode(LcmBridge* bridge, LcmLogWriter* log,
               have_input_ ? ToSeconds(t.t_ns - newest_input_utime_ * 1000)
                           : std::numeric_limits<double>::infinity();
           StepAt(static_cast<long>(t.tick), t.t_ns, age);
-        });
+        }));
   }
 }
 
-ControllerNode::~ControllerNode() = default;
+ControllerNode::~ControllerNode() {
+  for (long id : subscriptions_) bridge_->Unsubscribe(id);
+}
+
+void ControllerNode::NewRun() {
+  if (!stepped_ && !have_input_) return;  // nothing to forget
+  mission_ = std::make_unique<MissionController>(config_);
+  assembler_.Reset();
+  command_ = Controlled{};
+  stopped_ = true;
+  stop_announced_ = false;
+  have_input_ = false;
+  newest_input_utime_ = 0;
+  warnings_sent_ = 0;
+  last_tick_ = -1;
+  stepped_ = false;
+  done_sent_ = false;
+  ++stats_.runs;
+}
 
 void ControllerNode::OnMonitored(std::int64_t utime) {
+  // Bounded so that utime * 1000 (ns) cannot overflow (about 285 years).
+  constexpr std::int64_t kMaxUtime = 9'000'000'000'000'000;
+  utime = std::clamp(utime, -kMaxUtime, kMaxUtime);
   ++stats_.monitored_messages;
-  if (!have_input_ || utime >= newest_input_utime_) {
+  if (!have_input_ || utime >= newest_input_utime_ ||
+      utime < newest_input_utime_ - 1'000'000) {
     newest_input_utime_ = utime;
     newest_input_wall_ = std::chrono::steady_clock::now();
   }
@@ -151,23 +181,28 @@ double ControllerNode::FreeRunningAge() const {
 }
 
 TimeNs ControllerNode::FreeRunningNow() const {
-  if (!have_input_) return 0;
+  if (!have_input_) return last_t_ns_;
   const auto since = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::steady_clock::now() - newest_input_wall_);
-  return newest_input_utime_ * 1000 + since.count();
+  const TimeNs t = newest_input_utime_ * 1000 + since.count();
+  return stepped_ ? std::max(t, last_t_ns_) : t;
 }
 
 void ControllerNode::StepAt(long tick, TimeNs t_ns, double input_age_s) {
   ++stats_.steps;
   const ContractChannels& ch = options_.channels;
-  const bool stale = !have_input_ || (options_.watchdog_max_age_s > 0.0 &&
-                                      input_age_s > options_.watchdog_max_age_s);
+  const bool watchdog = options_.watchdog_max_age_s > 0.0;
+  const bool stale =
+      watchdog && (!have_input_ || input_age_s > options_.watchdog_max_age_s);
+  last_t_ns_ = t_ns;
+  stepped_ = true;
   if (stale) {
     command_.speed_cmd_mps = 0.0;
     command_.left_speed_cmd_mps = 0.0;
     command_.right_speed_cmd_mps = 0.0;
     command_.drive_torque_cmd_nm = 0.0;
     command_.dispense_rate_kgps = 0.0;
+    mission_->Hold(t_ns);
     if (!stop_announced_) {
       EventReport e;
       e.t_ns = t_ns;
@@ -190,6 +225,11 @@ void ControllerNode::StepAt(long tick, TimeNs t_ns, double input_age_s) {
       ++stats_.watchdog_stops;
     }
     stopped_ = true;
+    done_sent_ = false;
+    const MissionReport r = mission_->report();
+    if (r.has_estimate) {
+      outlet_.Send(ch.estimate, ToMessage(ToEstimatorState(r, t_ns), t_ns));
+    }
     outlet_.Send(ch.command, ToMessage(command_, tick, t_ns, false));
     return;
   }
@@ -218,15 +258,12 @@ void ControllerNode::StepAt(long tick, TimeNs t_ns, double input_age_s) {
 
 void ControllerNode::Resend(TimeNs t_ns) {
   const ContractChannels& ch = options_.channels;
-  if (!stopped_) {
-    const MissionReport r = mission_->report();
-    if (r.has_estimate) {
-      outlet_.Send(ch.estimate, ToMessage(ToEstimatorState(r, t_ns), t_ns));
-    }
+  const MissionReport r = mission_->report();
+  if (r.has_estimate) {
+    outlet_.Send(ch.estimate, ToMessage(ToEstimatorState(r, t_ns), t_ns));
   }
-  outlet_.Send(ch.command,
-               ToMessage(command_, static_cast<long>(last_tick_), t_ns,
-                         !stopped_ && done_sent_));
+  outlet_.Send(ch.command, ToMessage(command_, static_cast<long>(last_tick_),
+                                     t_ns, done_sent_));
 }
 
 void ControllerNode::Spin(const std::function<bool()>& keep_going,
@@ -236,8 +273,15 @@ void ControllerNode::Spin(const std::function<bool()>& keep_going,
       std::chrono::duration<double>(options_.control_period_s));
   const Clock::time_point start = Clock::now();
   long k = 0;
+  std::optional<Clock::time_point> done_at;
   while (keep_going()) {
-    if (exit_when_done && done_sent_) break;
+    if (exit_when_done && done_sent_) {
+      // Linger for a second, answering a resent last tick.
+      if (!done_at) done_at = Clock::now();
+      if (Clock::now() - *done_at >= std::chrono::seconds(1)) break;
+    } else {
+      done_at.reset();
+    }
     if (options_.lockstep) {
       bridge_->Handle(50);
     } else {
@@ -256,7 +300,7 @@ void ControllerNode::Spin(const std::function<bool()>& keep_going,
       // A step later than a whole period skips the missed deadlines rather
       // than bursting to catch up.
       const long behind = static_cast<long>((Clock::now() - start) / period);
-      if (behind > k) k = behind;
+      if (behind >= k) k = behind + 1;
     }
     stats_.decode_failures = bridge_->decode_failures();
   }

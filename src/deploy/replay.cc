@@ -121,8 +121,10 @@ void ReplayTicks(const std::string& path, const MissionConfig& mission,
           ++r->undecodable;
           continue;
         }
-        ++r->ticks;
-        tick_times.emplace(static_cast<long>(t.tick), t.t_ns);
+        if (t.tick != kNewRunTick) {
+          ++r->ticks;
+          tick_times.emplace(static_cast<long>(t.tick), t.t_ns);
+        }
       } else {
         ++r->monitored_messages;
       }
@@ -199,7 +201,15 @@ void ReplayFreeRunning(const std::string& path, const MissionConfig& mission,
       ++r->logged_commands;
       const long k = n++;
       if (held) {
+        // As the logged node did: hold the mission, zero what a safe stop
+        // zeroes (the steer is held).
         ++r->skipped_watchdog;
+        command.speed_cmd_mps = 0.0;
+        command.left_speed_cmd_mps = 0.0;
+        command.right_speed_cmd_mps = 0.0;
+        command.drive_torque_cmd_nm = 0.0;
+        command.dispense_rate_kgps = 0.0;
+        ctl.Hold(c.t_ns);
         continue;
       }
       ctl.Step(c.t_ns, assembler.monitored(), &command);

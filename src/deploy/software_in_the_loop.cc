@@ -1,5 +1,6 @@
 #include "furrow/deploy/software_in_the_loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -82,7 +83,7 @@ RemoteMission::RemoteMission(LcmBridge* bridge, LcmLogWriter* log,
   std::string why;
   if (!options_.IsValid(&why)) throw ArgumentError("remote controller: " + why);
   const ContractChannels& ch = options_.channels;
-  bridge_->Subscribe<furrow_lcm::command_t>(
+  subscriptions_.push_back(bridge_->Subscribe<furrow_lcm::command_t>(
       ch.command, [this, c = ch.command](const furrow_lcm::command_t& m) {
         outlet_.Record(c, m);
         ++stats_.commands;
@@ -92,8 +93,9 @@ RemoteMission::RemoteMission(LcmBridge* bridge, LcmLogWriter* log,
         }
         command_ = m;
         have_command_ = true;
-      });
-  bridge_->Subscribe<furrow_lcm::estimator_state_t>(
+        command_wall_ = std::chrono::steady_clock::now();
+      }));
+  subscriptions_.push_back(bridge_->Subscribe<furrow_lcm::estimator_state_t>(
       ch.estimate,
       [this, c = ch.estimate](const furrow_lcm::estimator_state_t& m) {
         outlet_.Record(c, m);
@@ -103,8 +105,8 @@ RemoteMission::RemoteMission(LcmBridge* bridge, LcmLogWriter* log,
         ApplyEstimate(s, &report_);
         have_estimate_ = true;
         estimate_t_ns_ = s.t_ns;
-      });
-  bridge_->Subscribe<furrow_lcm::event_t>(
+      }));
+  subscriptions_.push_back(bridge_->Subscribe<furrow_lcm::event_t>(
       ch.event, [this, c = ch.event](const furrow_lcm::event_t& m) {
         outlet_.Record(c, m);
         ++stats_.events;
@@ -116,7 +118,11 @@ RemoteMission::RemoteMission(LcmBridge* bridge, LcmLogWriter* log,
         } else {
           events_.push_back(std::move(e));
         }
-      });
+      }));
+}
+
+RemoteMission::~RemoteMission() {
+  for (long id : subscriptions_) bridge_->Unsubscribe(id);
 }
 
 bool RemoteMission::Answered(long tick, TimeNs t_ns) const {
@@ -146,6 +152,7 @@ void RemoteMission::SendAll(const Monitored& m, TimeNs t) {
 void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {
   const ContractChannels& ch = options_.channels;
   const long tick = tick_++;
+  if (tick == 0) outlet_.Send(ch.tick, MakeControlTick(kNewRunTick, t));
   stats_.monitored_messages += publisher_.Publish(
       m, t, [this](const std::string& channel, const auto& msg) {
         outlet_.Send(channel, msg);
@@ -155,7 +162,9 @@ void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {
   if (options_.lockstep) {
     using Clock = std::chrono::steady_clock;
     const Clock::time_point start = Clock::now();
-    const double limit = tick == 0 ? options_.first_timeout_s : options_.timeout_s;
+    const double limit =
+        tick == 0 ? std::max(options_.first_timeout_s, options_.timeout_s)
+                  : options_.timeout_s;
     Clock::time_point next_resend =
         start + std::chrono::duration_cast<Clock::duration>(
                     std::chrono::duration<double>(options_.resend_s));
@@ -164,11 +173,25 @@ void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {
       const double waited = std::chrono::duration<double>(now - start).count();
       if (waited >= limit) {
         timed_out_ = true;
-        char buf[240];
-        std::snprintf(buf, sizeof buf,
-                      "the controller did not answer control tick %ld "
-                      "(t = %.3f s) within %.3f s on channel %s",
-                      tick, ToSeconds(t), limit, ch.command.c_str());
+        if (waited > stats_.max_wait_s) stats_.max_wait_s = waited;
+        char buf[320];
+        const bool got_command = have_command_ && command_.tick == tick;
+        std::snprintf(
+            buf, sizeof buf,
+            "the controller did not answer control tick %ld (t = %.3f s) "
+            "within %.3f s: %s",
+            tick, ToSeconds(t), limit,
+            got_command
+                ? ("no estimate on " + ch.estimate + " for that instant")
+                      .c_str()
+                : ("no command on " + ch.command +
+                   (have_command_
+                        ? " (the last answered tick " +
+                              std::to_string(command_.tick) + ")"
+                        : std::string(" (none received yet: is "
+                                      "furrow-controller --lockstep "
+                                      "running on the same URL?)")))
+                      .c_str());
         message_ = buf;
         c->speed_cmd_mps = 0.0;
         c->left_speed_cmd_mps = 0.0;
@@ -198,6 +221,18 @@ void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {
       ++stats_.instants_without_command;
       return;
     }
+    const double age = std::chrono::duration<double>(
+                           std::chrono::steady_clock::now() - command_wall_)
+                           .count();
+    if (age > options_.timeout_s) {
+      ++stats_.instants_stale;
+      c->speed_cmd_mps = 0.0;
+      c->left_speed_cmd_mps = 0.0;
+      c->right_speed_cmd_mps = 0.0;
+      c->drive_torque_cmd_nm = 0.0;
+      c->dispense_rate_kgps = 0.0;
+      return;
+    }
   }
   FromMessage(command_, c);
   done_ = command_.done;
@@ -207,18 +242,21 @@ ContractStreamObserver::ContractStreamObserver(LcmBridge* bridge,
                                                LcmLogWriter* log,
                                                const MissionTask* mission,
                                                ContractChannels channels)
-    : outlet_(bridge, log), mission_(mission), channels_(std::move(channels)),
-      publisher_(channels_) {
+    : outlet_(bridge, log), log_only_(nullptr, log), mission_(mission),
+      channels_(std::move(channels)), publisher_(channels_) {
   if (mission_ == nullptr) throw ArgumentError("contract stream: null mission");
 }
 
 void ContractStreamObserver::Observe(const Snapshot& s) {
   const long tick = tick_++;
+  if (tick == 0) {
+    log_only_.Send(channels_.tick, MakeControlTick(kNewRunTick, s.t_ns));
+  }
   publisher_.Publish(*s.monitored, s.t_ns,
                      [this](const std::string& channel, const auto& msg) {
                        outlet_.Send(channel, msg);
                      });
-  outlet_.Send(channels_.tick, MakeControlTick(tick, s.t_ns));
+  log_only_.Send(channels_.tick, MakeControlTick(tick, s.t_ns));
   SendControllerOutputs(&outlet_, channels_, tick, s.t_ns, mission_->report(),
                         mission_->warnings(), &warnings_sent_, *s.controlled,
                         mission_->done());

@@ -15,6 +15,8 @@ struct LcmBridge::Impl {
   struct Subscription {
     LcmBridge* bridge = nullptr;
     RawHandler handler;
+    long id = 0;
+    ::lcm::Subscription* lcm_subscription = nullptr;
   };
 
   // Called by LCM (through its C core) for each message on a subscribed
@@ -49,6 +51,7 @@ struct LcmBridge::Impl {
   ::lcm::LCM lcm;
   // unique_ptr keeps each subscription's address stable for LCM's context.
   std::vector<std::unique_ptr<Subscription>> subscriptions;
+  long next_id = 1;
   std::exception_ptr pending;
 };
 
@@ -78,19 +81,34 @@ bool LcmBridge::PublishRaw(const std::string& channel, const void* data,
   return true;
 }
 
-void LcmBridge::Subscribe(
+long LcmBridge::Subscribe(
     const std::string& channel,
     std::function<void(const furrow_lcm::vehicle_state_t&)> handler) {
-  Subscribe<furrow_lcm::vehicle_state_t>(channel, std::move(handler));
+  return Subscribe<furrow_lcm::vehicle_state_t>(channel, std::move(handler));
 }
 
-void LcmBridge::SubscribeRaw(const std::string& channel, RawHandler handler) {
+long LcmBridge::SubscribeRaw(const std::string& channel, RawHandler handler) {
   auto sub = std::make_unique<Impl::Subscription>();
   sub->bridge = this;
   sub->handler = std::move(handler);
-  impl_->lcm.subscribeFunction<Impl::Subscription*>(channel, &Impl::Dispatch,
-                                                    sub.get());
+  sub->id = impl_->next_id++;
+  sub->lcm_subscription = impl_->lcm.subscribeFunction<Impl::Subscription*>(
+      channel, &Impl::Dispatch, sub.get());
   impl_->subscriptions.push_back(std::move(sub));
+  return impl_->subscriptions.back()->id;
+}
+
+bool LcmBridge::Unsubscribe(long id) {
+  auto& subs = impl_->subscriptions;
+  for (auto it = subs.begin(); it != subs.end(); ++it) {
+    if ((*it)->id != id) continue;
+    if ((*it)->lcm_subscription != nullptr) {
+      impl_->lcm.unsubscribe((*it)->lcm_subscription);
+    }
+    subs.erase(it);
+    return true;
+  }
+  return false;
 }
 
 int LcmBridge::Handle(int timeout_ms) {

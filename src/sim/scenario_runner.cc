@@ -48,7 +48,7 @@ class InProcessMission final : public MissionTask {
   }
   bool done() const override { return ctl_.done(); }
   const MissionReport& report() const override { return report_; }
-  std::vector<HealthWarning> warnings() const override {
+  const std::vector<HealthWarning>& warnings() const override {
     return ctl_.warnings();
   }
 
@@ -556,6 +556,10 @@ ScenarioResult RunScenario(const Scenario& sc,
   r.xte_per_element = rec->xte_per_element();
   r.has_route = route.has_value();
   r.distance_m = rec->distance_m();
+  if (mission_task != nullptr && mission_task->failed()) {
+    r.run.status = RunStatus::kFailed;
+    r.run.message = mission_task->failure_message();
+  }
   r.route_complete = sc.controller != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
   if (mission_task != nullptr) r.warnings = mission_task->warnings();

@@ -59,6 +59,7 @@ SilRun RunLockstep(const Scenario& sc, LcmLogWriter* log = nullptr) {
   LcmBridge bridge("memq://");
   ControllerNodeOptions no;
   no.lockstep = true;
+  no.watchdog_max_age_s = 0.0;  // furrow-controller --lockstep's default
   ControllerNode node(&bridge, nullptr, ScenarioMission(sc), no);
   RemoteMissionOptions ro;
   ro.lockstep = true;
@@ -85,6 +86,18 @@ TEST(SoftwareInTheLoopTest, LockstepTraceEqualsInProcessForMethodOne) {
   EXPECT_EQ(sil.remote.commands, sil.remote.ticks);
   EXPECT_EQ(sil.node.mission_steps, sil.remote.ticks);
   EXPECT_EQ(sil.remote.resends, 0);
+}
+
+// A pose sensor at 1 Hz: most ticks carry no monitored message at all, and
+// the controller still steps as the in-process one does.
+TEST(SoftwareInTheLoopTest, LockstepTraceEqualsInProcessWithASlowSensor) {
+  Scenario sc = LoadShort("lego_tractor.yaml", 20.0);
+  sc.pose_sensor.period_s = 1.0;
+  const ScenarioResult in_process = RunScenario(sc);
+  const SilRun sil = RunLockstep(sc);
+  ExpectSameTrace(sil.result.trace, in_process.trace);
+  EXPECT_LT(sil.remote.monitored_messages, 30);  // one pose a second
+  EXPECT_EQ(sil.node.watchdog_stops, 0);
 }
 
 TEST(SoftwareInTheLoopTest, LockstepTraceEqualsInProcessForRouteTrackers) {
@@ -178,6 +191,7 @@ TEST(SoftwareInTheLoopTest, AMissingControllerTimesOutAndTheRunKeepsItsTrace) {
   LcmBridge bridge("memq://");
   RemoteMissionOptions ro;
   ro.first_timeout_s = 0.2;
+  ro.timeout_s = 0.2;
   ro.resend_s = 0.05;
   auto remote = std::make_unique<RemoteMission>(&bridge, nullptr, ro);
   const RemoteMission* r = remote.get();
@@ -188,9 +202,14 @@ TEST(SoftwareInTheLoopTest, AMissingControllerTimesOutAndTheRunKeepsItsTrace) {
       << r->message();
   EXPECT_NE(r->message().find("FURROW_COMMAND"), std::string::npos);
   EXPECT_GE(r->stats().resends, 2);  // 0.2 s at 0.05 s
-  // The run stopped at the first instant, with what it had recorded.
+  // The run stopped at the first instant, failed, with what it had
+  // recorded.
   EXPECT_EQ(res.run.end_time_ns, 0);
+  EXPECT_EQ(res.run.status, RunStatus::kFailed);
+  EXPECT_EQ(res.run.message, r->message());
+  EXPECT_FALSE(res.route_complete);
   EXPECT_FALSE(res.trace.empty());
+  EXPECT_NE(r->message().find("none received yet"), std::string::npos);
 }
 
 TEST(SoftwareInTheLoopTest, RemoteOptionsAreChecked) {
@@ -209,8 +228,10 @@ TEST(SoftwareInTheLoopTest, RemoteOptionsAreChecked) {
 // Drives a lockstep node by hand: pose messages and ticks on memq.
 class NodeHarness {
  public:
-  explicit NodeHarness(double watchdog_s) : bridge_("memq://") {
-    const Scenario sc = LoadShort("lego_tractor.yaml", 10.0);
+  explicit NodeHarness(double watchdog_s,
+                       const std::string& scenario = "lego_tractor.yaml")
+      : bridge_("memq://") {
+    const Scenario sc = LoadShort(scenario, 10.0);
     ControllerNodeOptions o;
     o.lockstep = true;
     o.watchdog_max_age_s = watchdog_s;
@@ -219,6 +240,11 @@ class NodeHarness {
     bridge_.Subscribe<furrow_lcm::command_t>(
         "FURROW_COMMAND",
         [this](const furrow_lcm::command_t& c) { commands.push_back(c); });
+    bridge_.Subscribe<furrow_lcm::estimator_state_t>(
+        "FURROW_ESTIMATE",
+        [this](const furrow_lcm::estimator_state_t& e) {
+          estimates.push_back(e);
+        });
     bridge_.Subscribe<furrow_lcm::event_t>(
         "FURROW_EVENT", [this](const furrow_lcm::event_t& e) {
           EventReport r;
@@ -227,17 +253,23 @@ class NodeHarness {
         });
   }
   // One control instant: the pose (if `with_input`) and the tick.
-  void Tick(TimeNs t, bool with_input) {
+  void Tick(TimeNs t, bool with_input, double x_m = -1.0) {
     if (with_input) {
       PoseMeasurement p;
       p.stamp_ns = t;
       p.valid = true;
-      p.x_m = 0.01 * ToSeconds(t);
+      p.x_m = x_m >= 0.0 ? x_m : 0.01 * ToSeconds(t);
       bridge_.Publish("FURROW_POSE", ToMessage(p, t));
     }
     bridge_.Publish("FURROW_TICK", MakeControlTick(tick_++, t));
     bridge_.HandlePending();
   }
+  void NewRun() {
+    bridge_.Publish("FURROW_TICK", MakeControlTick(kNewRunTick, 0));
+    bridge_.HandlePending();
+    tick_ = 0;
+  }
+  std::vector<furrow_lcm::estimator_state_t> estimates;
   LcmBridge& bridge() { return bridge_; }
   ControllerNode& node() { return *node_; }
   std::vector<furrow_lcm::command_t> commands;
@@ -280,6 +312,60 @@ TEST(ControllerNodeTest, WatchdogStopsWhenInputStopsAndResumesAfter) {
   EXPECT_EQ(h.node().stats().watchdog_stops, 1);
   EXPECT_EQ(h.node().stats().watchdog_resumes, 1);
   EXPECT_EQ(h.node().stats().mission_steps, 50);
+}
+
+// A stopped EKF controller still answers with its estimate, so a lockstep
+// simulator waiting for both is not left waiting.
+TEST(ControllerNodeTest, AStoppedEkfControllerStillSendsItsEstimate) {
+  NodeHarness h(0.5, "mink_feeding.yaml");
+  h.Tick(0, false);
+  h.Tick(FromSeconds(0.05), false);
+  ASSERT_EQ(h.commands.size(), 2u);
+  ASSERT_EQ(h.estimates.size(), 2u);
+  EXPECT_EQ(h.estimates[1].t_ns, FromSeconds(0.05));
+  EXPECT_EQ(h.commands[1].speed_cmd_mps, 0.0);
+  EXPECT_EQ(h.node().stats().mission_steps, 0);
+}
+
+// After a stop the route tracker's speed ramps up again from 0 (at most
+// max_accel x period per step), not straight back to the cruise speed.
+TEST(ControllerNodeTest, AfterAStopTheSpeedRampsUpAgain) {
+  NodeHarness h(0.3, "lego_coverage.yaml");
+  const Scenario sc = LoadShort("lego_coverage.yaml", 10.0);
+  const double step = sc.max_accel_mps2 * sc.control_period_s;
+  const TimeNs dt = FromSeconds(sc.control_period_s);
+  TimeNs t = 0;
+  const Vec2 start = sc.route_elements.front().start;
+  auto pose_tick = [&](bool input) { h.Tick(t, input, start.x()); t += dt; };
+  for (int k = 0; k < 60; ++k) pose_tick(true);  // 3 s: at cruise
+  const double cruise = h.commands.back().speed_cmd_mps;
+  ASSERT_NEAR(cruise, sc.tracker.cruise_speed_mps, 1e-12);
+  for (int k = 0; k < 20; ++k) pose_tick(false);  // 1 s gap: stopped
+  EXPECT_EQ(h.commands.back().speed_cmd_mps, 0.0);
+  pose_tick(true);
+  EXPECT_NEAR(h.commands.back().speed_cmd_mps, step, 1e-12);
+  pose_tick(true);
+  EXPECT_NEAR(h.commands.back().speed_cmd_mps, 2 * step, 1e-12);
+}
+
+// Tick -1 starts a new run: the next tick 0 is stepped on a fresh mission
+// instead of being ignored as old.
+TEST(ControllerNodeTest, ANewRunStartsAfreshOnTheSameNode) {
+  NodeHarness h(0.0);
+  const TimeNs dt = FromSeconds(0.05);
+  for (int k = 0; k < 10; ++k) h.Tick(k * dt, true);
+  const std::vector<furrow_lcm::command_t> first = h.commands;
+  h.commands.clear();
+  h.NewRun();
+  for (int k = 0; k < 10; ++k) h.Tick(k * dt, true);
+  ASSERT_EQ(h.commands.size(), 10u);
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(h.commands[k].tick, k);
+    EXPECT_EQ(h.commands[k].speed_cmd_mps, first[k].speed_cmd_mps);
+    EXPECT_EQ(h.commands[k].steer_cmd_rad, first[k].steer_cmd_rad);
+  }
+  EXPECT_EQ(h.node().stats().runs, 1);
+  EXPECT_EQ(h.node().stats().mission_steps, 20);
 }
 
 TEST(ControllerNodeTest, WithoutAnyInputItHoldsTheVehicleStopped) {

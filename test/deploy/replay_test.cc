@@ -134,7 +134,6 @@ TEST_F(ReplayTest, ALogWithoutTicksIsReplayedAtTheCommandInstants) {
 // Commands logged while the logged controller's watchdog held the vehicle
 // are not compared (nor is the mission stepped there).
 TEST_F(ReplayTest, CommandsUnderAWatchdogStopAreNotCompared) {
-  std::vector<std::string> kinds;
   long commands = 0;
   const std::string held = Path("held.lcmlog");
   {

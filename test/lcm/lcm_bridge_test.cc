@@ -463,8 +463,11 @@ TEST(LcmBridgeTest, CliPublishesStateToAnLcmLog) {
     ++n;
   }
   EXPECT_EQ(n, 101);                      // t = 0, 0.1, ..., 10 s
-  EXPECT_EQ(others["FURROW_TICK"], 201);  // control period 0.05 s
+  // The commands at the control period (0.05 s); the ticks go to
+  // --lcm-log only, never to the network, where a lockstep controller would
+  // step on them.
   EXPECT_EQ(others["FURROW_COMMAND"], 201);
+  EXPECT_EQ(others.count("FURROW_TICK"), 0u);
   EXPECT_EQ(others["FURROW_POSE"], 201);
   EXPECT_NEAR(last_x, 10.0 * 0.2, 0.05);  // 0.2 m/s for 10 s, less the lag
   fs::remove_all(dir);

@@ -56,6 +56,11 @@ class FeedingSequencer {
   void Step(TimeNs t_ns, const Pose2& estimate, const Controlled& tracked,
             Controlled* out);
 
+  /// The vehicle is held at t with the outlet closed (a watchdog's safe
+  /// stop, not this sequencer's command): the portion in flow counts what
+  /// flowed up to t, and nothing flows until the next Step().
+  void Hold(TimeNs t_ns);
+
   FeedingPhase phase() const { return phase_; }
   /// Index of the next cage to feed (== targets.size() when all are fed).
   std::size_t next_target() const { return next_; }

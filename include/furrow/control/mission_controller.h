@@ -87,8 +87,8 @@ struct MissionReport {
   std::size_t next_target = 0;        ///< Next cage to feed.
 };
 
-/// The scenario's controller (see the file comment). Not copyable or
-/// movable: its trackers refer to its own route.
+/// The scenario's controller (see the file comment). Not copyable: it
+/// owns its trackers, estimator and sequencer.
 class MissionController {
  public:
   /// Throws ArgumentError for kPlayback or an invalid configuration.
@@ -100,6 +100,11 @@ class MissionController {
   /// One control step at t with the monitored values; writes the commands
   /// into *c (fields it does not command keep their values).
   void Step(TimeNs t_ns, const Monitored& m, Controlled* c);
+  /// The vehicle is held at t by someone else (a watchdog's safe stop:
+  /// speed, drive and outflow 0) instead of this controller stepping:
+  /// the speed ramp restarts from 0 and the outflow bookkeeping counts
+  /// nothing after t, so that a later Step() resumes from the held state.
+  void Hold(TimeNs t_ns);
   /// True when the mission is over (route complete; with feeding, also the
   /// sequence done or not begun).
   bool done() const;

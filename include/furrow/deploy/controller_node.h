@@ -17,22 +17,32 @@
 /// - Lockstep (ControllerNodeOptions::lockstep): the node steps on each
 ///   control_tick_t at the tick's instant t_ns, after the monitored messages
 ///   sent before it. A tick it has stepped already (a resend) is answered
-///   again with the same command and not stepped; older ticks are ignored. Its decisions are then a function of the message
-///   stream only: the same stream gives the same commands, bit for bit.
+///   again with the same command and not stepped; older ticks are ignored.
+///   Tick number -1 (kNewRunTick, sent by a simulator before its first
+///   monitored messages) starts a new run: a fresh mission and monitored
+///   state, so one node serves run after run. Its decisions are then a
+///   function of the message stream only: the same stream gives the same
+///   commands, bit for bit (with the watchdog off, or its limit above every
+///   gap in the stream).
 /// - Free running: the node steps every control period of its own
 ///   (steady) clock. The instant handed to the controller is on the
 ///   sender's time base: the utime of the newest monitored message plus the
 ///   wall time elapsed since it arrived (the robot's sensors and controller
-///   share a clock; in simulation, the simulated clock).
+///   share a clock; in simulation, the simulated clock), never earlier than
+///   the previous step's. A utime more than 1 s older than the newest (a
+///   restarted sender) becomes the new time base.
 ///
 /// Watchdog (watchdog_max_age_s > 0): the input's age at a step is the
 /// step's instant less the newest monitored message's utime (lockstep), or
 /// the wall time since the newest monitored message arrived (free running).
 /// While the age exceeds the limit, or before any input, the node does not
 /// step the mission; it commands a safe stop (speed, wheel speeds, drive
-/// torque and outflow 0; the steer held) and sends an event_t
-/// "watchdog_stop" once. When input is fresh again it sends
-/// "watchdog_resume" and steps the mission again from where it was.
+/// torque and outflow 0; the steer held), tells the mission it is held
+/// (MissionController::Hold: its speed ramp restarts from 0, no outflow is
+/// counted), still sends the estimate, and sends an event_t "watchdog_stop"
+/// once. When input is fresh again it sends "watchdog_resume" and steps the
+/// mission again. With the watchdog off the node steps on whatever it has,
+/// like an in-process controller.
 
 #include <chrono>
 #include <cstdint>
@@ -94,6 +104,9 @@ void SendControllerOutputs(ContractOutlet* outlet,
                            std::size_t* warnings_sent, const Controlled& command,
                            bool done);
 
+/// The tick number that starts a new run (see the file comment).
+inline constexpr long kNewRunTick = -1;
+
 /// Options of a ControllerNode.
 struct ControllerNodeOptions {
   ContractChannels channels;  ///< Channel names (WithPrefix for a fleet).
@@ -103,6 +116,7 @@ struct ControllerNodeOptions {
   /// Free running: the control period, seconds, > 0.
   double control_period_s = 0.05;
   /// Input older than this stops the vehicle, seconds; 0 disables. >= 0.
+  /// (furrow-controller: 0.5 s free running, off in lockstep.)
   double watchdog_max_age_s = 0.5;
 
   /// False, with the field, its value and what was expected in `error`.
@@ -118,6 +132,8 @@ struct ControllerNodeStats {
   long repeated_ticks = 0;   ///< Ticks received again (answered again,
                              ///< not stepped).
   long watchdog_stops = 0, watchdog_resumes = 0;
+  long runs = 0;             ///< New runs started (kNewRunTick) after the
+                             ///< first.
   long decode_failures = 0;  ///< Undecodable messages on its channels.
 };
 
@@ -142,7 +158,8 @@ class ControllerNode {
 
   /// Handles messages and steps until `keep_going()` returns false (checked
   /// at least every 50 ms) or, when the mission is done and `exit_when_done`,
-  /// after the step that reported it. Lockstep steps on ticks; free running
+  /// 1 s after the step that reported it (answering a resent tick in that
+  /// time). Lockstep steps on ticks; free running
   /// on the own clock at absolute deadlines start + k * period.
   void Spin(const std::function<bool()>& keep_going, bool exit_when_done);
 
@@ -158,12 +175,15 @@ class ControllerNode {
  private:
   void OnMonitored(std::int64_t utime);
   void Resend(TimeNs t_ns);
+  void NewRun();
   double FreeRunningAge() const;
   TimeNs FreeRunningNow() const;
 
   LcmBridge* bridge_;
   ContractOutlet outlet_;
   ControllerNodeOptions options_;
+  MissionConfig config_;
+  std::vector<long> subscriptions_;
   std::unique_ptr<MissionController> mission_;
   MonitoredAssembler assembler_;
   ControllerNodeStats stats_;
@@ -176,6 +196,8 @@ class ControllerNode {
   std::size_t warnings_sent_ = 0;
   long tick_ = 0;            // free running: own step number
   std::int64_t last_tick_ = -1;  // lockstep: the last tick stepped
+  TimeNs last_t_ns_ = 0;     // free running: the last step's instant
+  bool stepped_ = false;
   bool done_sent_ = false;
 };
 

@@ -6,7 +6,8 @@
 /// - RemoteMission stands in for the scenario's controller (RunScenario's
 ///   `mission`): at each control instant t (tick k) it sends the monitored
 ///   parts that changed since tick k-1 (MonitoredPublisher) and then
-///   control_tick_t{k, t}. In lockstep it then waits for the command_t
+///   control_tick_t{k, t} (before tick 0, control_tick_t{kNewRunTick}: a
+///   lockstep node starts afresh). In lockstep it then waits for the command_t
 ///   answering tick k (and, for an EKF controller, the estimator_state_t at
 ///   t), so the controller steps on exactly the values an in-process
 ///   controller would see and the run's trace is bit-identical to the
@@ -15,13 +16,18 @@
 ///   tick without stepping twice); no answer within timeout_s ends the run
 ///   with timed_out() and a safe-stop command. In real-time mode it does
 ///   not wait: it applies the newest command received by then (typically
-///   the previous tick's: one control period of latency, as on the robot).
+///   the previous tick's: one control period of latency, as on the robot);
+///   when none has come for timeout_s of wall time it commands a safe stop
+///   (speed, drive and outflow 0) until commands come again.
 /// - ContractStreamObserver publishes and/or logs the same stream for an
 ///   in-process run (monitored parts, tick, the controller's events,
 ///   estimate and command, in the order a ControllerNode answers), so an
 ///   in-process run's log and a lockstep run's log are alike message for
-///   message and both replay (deploy/replay.h).
+///   message and both replay (deploy/replay.h). The ticks go to the log
+///   only, never to the bridge: a lockstep controller on the network must
+///   not step on an in-process run's instants.
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -59,8 +65,10 @@ struct RemoteMissionStats {
                              ///< lockstep).
   long estimates = 0, events = 0;
   long monitored_messages = 0;  ///< Monitored messages sent.
-  /// Real time: control instants at which no command had arrived yet.
+  /// Real time: control instants at which no command had arrived yet, and
+  /// at which the newest was older than timeout_s (safe stop).
   long instants_without_command = 0;
+  long instants_stale = 0;
   double max_wait_s = 0.0;   ///< Lockstep: longest wait for an answer.
 };
 
@@ -72,11 +80,18 @@ class RemoteMission final : public MissionTask {
   /// invalid options.
   RemoteMission(LcmBridge* bridge, LcmLogWriter* log,
                 const RemoteMissionOptions& options);
+  ~RemoteMission() override;
+  RemoteMission(const RemoteMission&) = delete;
+  RemoteMission& operator=(const RemoteMission&) = delete;
 
   void Step(TimeNs t_ns, const Monitored& m, Controlled* c) override;
   bool done() const override { return done_ || timed_out_; }
   const MissionReport& report() const override { return report_; }
-  std::vector<HealthWarning> warnings() const override { return warnings_; }
+  const std::vector<HealthWarning>& warnings() const override {
+    return warnings_;
+  }
+  bool failed() const override { return timed_out_; }
+  std::string failure_message() const override { return message_; }
 
   /// Lockstep: no answer came within the timeout; message() says which
   /// tick and how long.
@@ -93,9 +108,11 @@ class RemoteMission final : public MissionTask {
   LcmBridge* bridge_;
   ContractOutlet outlet_;
   RemoteMissionOptions options_;
+  std::vector<long> subscriptions_;
   MonitoredPublisher publisher_;
   long tick_ = 0;
   bool have_command_ = false;
+  std::chrono::steady_clock::time_point command_wall_{};
   furrow_lcm::command_t command_{};
   bool have_estimate_ = false;
   TimeNs estimate_t_ns_ = 0;
@@ -122,6 +139,7 @@ class ContractStreamObserver final : public ObserverTask {
 
  private:
   ContractOutlet outlet_;
+  ContractOutlet log_only_;
   const MissionTask* mission_;
   ContractChannels channels_;
   MonitoredPublisher publisher_;

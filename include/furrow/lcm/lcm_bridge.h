@@ -140,18 +140,25 @@ class LcmBridge {
   /// others are counted and dropped. `channel` is an LCM channel pattern
   /// (a regular expression matched against the whole name). Example:
   /// `bridge.Subscribe<furrow_lcm::gnss_t>("FURROW_GNSS", on_gnss);`
+  /// Returns the subscription's id, for Unsubscribe().
   template <class Msg>
-  void Subscribe(const std::string& channel,
+  long Subscribe(const std::string& channel,
                  std::function<void(const Msg&)> handler);
 
   /// The state subscription of earlier versions (type deduced from a
   /// lambda taking const vehicle_state_t&).
-  void Subscribe(
+  long Subscribe(
       const std::string& channel,
       std::function<void(const furrow_lcm::vehicle_state_t&)> handler);
 
-  /// Calls `handler` with the bytes of each message on `channel`.
-  void SubscribeRaw(const std::string& channel, RawHandler handler);
+  /// Calls `handler` with the bytes of each message on `channel`. Returns
+  /// the subscription's id.
+  long SubscribeRaw(const std::string& channel, RawHandler handler);
+
+  /// Removes a subscription (its handler is never called again; an owner
+  /// of handlers that capture it calls this before it goes). False if the
+  /// id is unknown. Not from within that subscription's own handler.
+  bool Unsubscribe(long id);
 
   /// Dispatches one waiting message, waiting at most timeout_ms (0: do not
   /// wait). Returns > 0 if a message was handled (decoded or not), 0 on
@@ -227,9 +234,9 @@ bool LcmBridge::Publish(const std::string& channel, const Msg& msg) {
 }
 
 template <class Msg>
-void LcmBridge::Subscribe(const std::string& channel,
+long LcmBridge::Subscribe(const std::string& channel,
                           std::function<void(const Msg&)> handler) {
-  SubscribeRaw(channel,
+  return SubscribeRaw(channel,
                [h = std::move(handler)](const std::uint8_t* data, int size) {
                  Msg msg{};
                  if (!lcm_detail::Decode(data, size, &msg)) return false;

@@ -176,7 +176,13 @@ class MissionTask : public ControllerTask {
   /// The report as of the last step.
   virtual const MissionReport& report() const = 0;
   /// Reader-health warnings raised so far, in time order.
-  virtual std::vector<HealthWarning> warnings() const = 0;
+  virtual const std::vector<HealthWarning>& warnings() const = 0;
+  /// True when the controller failed (e.g. a remote one stopped
+  /// answering). Such a task reports done() too, so the run ends at that
+  /// instant; RunScenario then reports it as failed (RunStatus::kFailed,
+  /// message failure_message(), route not complete).
+  virtual bool failed() const { return false; }
+  virtual std::string failure_message() const { return {}; }
 };
 
 /// The scenario's controller configuration (its kind, trackers, route,
