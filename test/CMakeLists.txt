@@ -136,3 +136,11 @@ set_tests_properties(scripts.plot_study PROPERTIES TIMEOUT 300)
 # furrow study: --jobs independence, kill and resume, recorded failures.
 furrow_add_test(apps_furrow_study_cli_test apps/furrow_study_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_study_cli_test furrow)
+
+# furrow-controller and furrow run --controller lcm, replay and spy as real
+# processes over udpm:// on the loopback (each test on its own port).
+furrow_add_test(apps_furrow_deploy_cli_test apps/furrow_deploy_cli_test.cc
+  LIBS furrow::lcm)
+add_dependencies(apps_furrow_deploy_cli_test furrow furrow-controller)
+target_compile_definitions(apps_furrow_deploy_cli_test PRIVATE
+  FURROW_CONTROLLER_CLI="$<TARGET_FILE:furrow-controller>")
