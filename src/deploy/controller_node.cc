@@ -37,6 +37,14 @@ EstimatorState ToEstimatorState(const MissionReport& r, TimeNs t_ns) {
   return s;
 }
 
+void ApplySafeStop(Controlled* c) {
+  c->speed_cmd_mps = 0.0;
+  c->left_speed_cmd_mps = 0.0;
+  c->right_speed_cmd_mps = 0.0;
+  c->drive_torque_cmd_nm = 0.0;
+  c->dispense_rate_kgps = 0.0;
+}
+
 EventReport ToEventReport(const HealthWarning& w) {
   EventReport e;
   e.t_ns = w.t_ns;
@@ -197,11 +205,7 @@ void ControllerNode::StepAt(long tick, TimeNs t_ns, double input_age_s) {
   last_t_ns_ = t_ns;
   stepped_ = true;
   if (stale) {
-    command_.speed_cmd_mps = 0.0;
-    command_.left_speed_cmd_mps = 0.0;
-    command_.right_speed_cmd_mps = 0.0;
-    command_.drive_torque_cmd_nm = 0.0;
-    command_.dispense_rate_kgps = 0.0;
+    ApplySafeStop(&command_);
     mission_->Hold(t_ns);
     if (!stop_announced_) {
       EventReport e;

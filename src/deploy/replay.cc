@@ -204,11 +204,7 @@ void ReplayFreeRunning(const std::string& path, const MissionConfig& mission,
         // As the logged node did: hold the mission, zero what a safe stop
         // zeroes (the steer is held).
         ++r->skipped_watchdog;
-        command.speed_cmd_mps = 0.0;
-        command.left_speed_cmd_mps = 0.0;
-        command.right_speed_cmd_mps = 0.0;
-        command.drive_torque_cmd_nm = 0.0;
-        command.dispense_rate_kgps = 0.0;
+        ApplySafeStop(&command);
         ctl.Hold(c.t_ns);
         continue;
       }

@@ -193,11 +193,7 @@ void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {
                                       "running on the same URL?)")))
                       .c_str());
         message_ = buf;
-        c->speed_cmd_mps = 0.0;
-        c->left_speed_cmd_mps = 0.0;
-        c->right_speed_cmd_mps = 0.0;
-        c->drive_torque_cmd_nm = 0.0;
-        c->dispense_rate_kgps = 0.0;
+        ApplySafeStop(c);
         return;
       }
       if (now >= next_resend) {
@@ -226,11 +222,7 @@ void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {
                            .count();
     if (age > options_.timeout_s) {
       ++stats_.instants_stale;
-      c->speed_cmd_mps = 0.0;
-      c->left_speed_cmd_mps = 0.0;
-      c->right_speed_cmd_mps = 0.0;
-      c->drive_torque_cmd_nm = 0.0;
-      c->dispense_rate_kgps = 0.0;
+      ApplySafeStop(c);
       return;
     }
   }
