@@ -121,6 +121,24 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/deploy/software_in_the_loop.cc
     PUBLIC_LINKS furrow::deploy furrow::sim)
 
+  # The deployable controller node for a robot's own build:
+  # find_package(furrow COMPONENTS deploy) -> furrow::deploy (control + lcm;
+  # needs LCM, not the simulator's dependencies).
+  install(TARGETS furrow_lcmtypes furrow_lcm furrow_deploy
+    EXPORT furrowDeployTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES include/furrow/deploy/controller_node.h
+                include/furrow/deploy/replay.h
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow/deploy)
+  install(DIRECTORY include/furrow/lcm
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
+  install(EXPORT furrowDeployTargets NAMESPACE furrow::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+  install(FILES cmake/FindLCM.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+
   install(TARGETS furrow_plant furrow_sim furrow_dse furrow_io
     EXPORT furrowSimTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

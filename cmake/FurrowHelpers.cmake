@@ -68,8 +68,11 @@ function(furrow_lcm_types target)
   # SYSTEM: the generated code does not pass our warning flags (-Wpedantic,
   # -Wconversion), and it is not ours to fix.
   target_include_directories(${target} SYSTEM INTERFACE
-    $<BUILD_INTERFACE:${out_dir}>)
+    $<BUILD_INTERFACE:${out_dir}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} INTERFACE LCM::lcm)
+  # The generated headers, installed next to Furrow's own (furrow_lcm/).
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow_lcm)
 
   # ---- optional Java jar (lcm-spy) ----
   find_package(Java QUIET COMPONENTS Development)

@@ -1,7 +1,9 @@
 # Installs Furrow from BINARY_DIR into a scratch prefix, then configures,
 # builds and runs test/cmake/consumer against it. Fails if the consumer's
 # link line pulls any simulator dependency into furrow::control (Eigen and
-# Ceres are the controller library's own).
+# Ceres are the controller library's own). Then the same for
+# test/cmake/consumer_deploy (furrow::deploy: the controller node, which may
+# add LCM and nothing else).
 set(work ${BINARY_DIR}/consumer_test)
 file(REMOVE_RECURSE ${work})
 set(prefix ${work}/prefix)
@@ -28,3 +30,21 @@ foreach(dep sundials yaml-cpp urdfdom nlopt liblcm)
 endforeach()
 run(${work}/build/consumer)
 message(STATUS "consumer: ${last_out}")
+
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/test/cmake/consumer_deploy
+    -B ${work}/build_deploy -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build ${work}/build_deploy --verbose)
+set(build_log "${last_out}")
+foreach(dep sundials yaml-cpp urdfdom nlopt)
+  string(FIND "${build_log}" "${dep}" pos)
+  if(NOT pos EQUAL -1)
+    message(FATAL_ERROR "furrow::deploy pulled in '${dep}':\n${build_log}")
+  endif()
+endforeach()
+string(FIND "${build_log}" "liblcm" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "furrow::deploy did not link LCM:\n${build_log}")
+endif()
+run(${work}/build_deploy/deploy_consumer)
+message(STATUS "deploy consumer: ${last_out}")
