@@ -1,7 +1,7 @@
 // furrow: the command-line simulator. A thin layer over the library:
 //   furrow run SCENARIO.yaml [--out DIR] [--duration S] [--seed N] [--lcm [URL]]
 //              [--realtime [FACTOR]] [--controller in-process|lcm]
-//              [--controller-timeout S] [--lcm-log FILE]
+//              [--controller-timeout S] [--controller-wait S] [--lcm-log FILE]
 //   furrow validate SCENARIO.yaml
 //   furrow study STUDY.yaml --out DIR [--jobs N] [--resume]
 //   furrow plot DIR [--out PLOTDIR] [--metric NAME]...
@@ -107,6 +107,7 @@ struct RunArgs {
   std::optional<std::string> realtime;
   std::string controller = "in-process";  ///< or "lcm"
   double controller_timeout_s = 5.0;
+  double controller_wait_s = 30.0;
   std::optional<std::string> lcm_log;
   bool quiet = false;
 };
@@ -195,6 +196,12 @@ int Run(const RunArgs& a) {
                  a.scenario.c_str());
     return kExitBadInput;
   }
+  if (!(a.controller_wait_s > 0.0 && a.controller_wait_s <= 1e6)) {
+    std::fprintf(stderr,
+                 "error: --controller-wait %g: expected seconds in (0, 1e6]\n",
+                 a.controller_wait_s);
+    return kExitBadInput;
+  }
   if (!(a.controller_timeout_s > 0.0 && a.controller_timeout_s <= 1e6)) {
     std::fprintf(stderr,
                  "error: --controller-timeout %g: expected seconds in (0, "
@@ -242,6 +249,7 @@ int Run(const RunArgs& a) {
       furrow::RemoteMissionOptions ro;
       ro.lockstep = !a.realtime.has_value();
       ro.timeout_s = a.controller_timeout_s;
+      ro.first_timeout_s = a.controller_wait_s;
       ro.expect_estimate = loaded.scenario.controller ==
                            furrow::ControllerKind::kEkfHeadingError;
       auto r = std::make_unique<furrow::RemoteMission>(bridge.get(), log.get(),
@@ -443,7 +451,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--controller-timeout", run_args.controller_timeout_s,
                   "Lockstep: seconds to wait for the controller's answer to "
-                  "a tick before the run fails (the first tick waits 30 s)")
+                  "a tick before the run fails (from the second tick on)")
+      ->capture_default_str();
+  run->add_option("--controller-wait", run_args.controller_wait_s,
+                  "Lockstep: seconds to wait for the controller's answer to "
+                  "the first tick (a controller still starting)")
       ->capture_default_str();
   std::string lcm_log_path;
   CLI::Option* lcm_log_opt = run->add_option(

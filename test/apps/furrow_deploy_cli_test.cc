@@ -634,20 +634,22 @@ TEST_F(DeployCliTest, LockstepRunFailsWhenTheControllerStopsAnswering) {
 }
 
 // Pins the first tick's wait: with no controller at all, a lockstep run
-// waits 30 s for the answer to tick 0 (a controller may still be starting;
-// --controller-timeout applies from tick 1 on), then fails with exit 1
-// naming tick 0, the 30 s and the command channel. This test takes ~30 s.
+// waits --controller-wait (default 30 s: a controller may still be
+// starting; --controller-timeout applies from tick 1 on) for the answer to
+// tick 0, then fails with exit 1 naming tick 0, the wait and the command
+// channel.
 TEST_F(DeployCliTest, LockstepRunWithoutAControllerFailsAfterTheFirstTickWait) {
   const CliResult r = Furrow(
       {"run", Scenario("lego_tractor.yaml"), "--controller", "lcm", "--lcm",
-       Url(5), "--controller-timeout", "0.5", "--out", Path("run"), "--quiet"},
-      90.0);
+       Url(5), "--controller-timeout", "0.5", "--controller-wait", "2",
+       "--out", Path("run"), "--quiet"},
+      60.0);
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_GE(r.wall_s, 29.0);
-  EXPECT_LT(r.wall_s, 60.0);
+  EXPECT_GE(r.wall_s, 1.9);
+  EXPECT_LT(r.wall_s, 30.0);
   EXPECT_THAT(r.err, HasSubstr("error: simulation failed: the controller did "
                                "not answer control tick 0 (t = 0.000 s) "
-                               "within 30.000 s"));
+                               "within 2.000 s"));
   EXPECT_THAT(r.err, HasSubstr("FURROW_COMMAND"));
 }
 
