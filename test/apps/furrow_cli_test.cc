@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "../file_text.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -88,20 +90,8 @@ std::string BaseWithLine(std::size_t line, const std::string& text) {
   return Join(lines);
 }
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
-}
-
+using furrow_test::Lines;
+using furrow_test::ReadFile;
 // The number after "key": in a JSON text (a crude reader: no JSON library
 // is available). Records a failure and returns NaN if the key is absent.
 double JsonNumber(const std::string& json, const std::string& key) {
@@ -288,7 +278,7 @@ TEST_F(FurrowCliTest, RunDefaultScenarioWritesTraceAndSummary) {
 
   ASSERT_TRUE(fs::exists(fs::path(out) / "trace.csv"));
   const std::vector<std::string> lines =
-      SplitLines(ReadFile(fs::path(out) / "trace.csv"));
+      Lines(ReadFile(fs::path(out) / "trace.csv"));
   ASSERT_FALSE(lines.empty());
   EXPECT_THAT(lines[0], StartsWith("t,x,y,yaw,speed,steer,xte"));
   const long rows = static_cast<long>(lines.size()) - 1;
@@ -316,7 +306,7 @@ TEST_F(FurrowCliTest, DurationOverrideSetsSimTime) {
   const std::string json = ReadFile(fs::path(out) / "summary.json");
   EXPECT_EQ(JsonNumber(json, "sim_time_s"), 5.0);
   EXPECT_THAT(json, ContainsRegex("\"route_complete\": *false"));
-  const auto lines = SplitLines(ReadFile(fs::path(out) / "trace.csv"));
+  const auto lines = Lines(ReadFile(fs::path(out) / "trace.csv"));
   EXPECT_EQ(lines.size(), 1u + 101u);  // header + rows at 0, 0.05, ..., 5 s
 }
 

@@ -39,6 +39,7 @@
 #include "furrow/lcm/contract_messages.h"
 #include "furrow/lcm/event_log.h"
 #include "furrow/lcm/lcm_bridge.h"
+#include "../file_text.h"
 
 extern char** environ;
 
@@ -58,20 +59,8 @@ std::string Scenario(const std::string& file) {
   return kSourceDir + "/config/scenarios/" + file;
 }
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream os;
-  os << f.rdbuf();
-  return os.str();
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream is(text);
-  for (std::string l; std::getline(is, l);) out.push_back(l);
-  return out;
-}
-
+using furrow_test::ReadFile;
+using furrow_test::Lines;
 // summary.json without the lines that measure the run rather than the
 // simulation: wall time, real-time factor and task firings (a software-in-
 // the-loop run fires its mission task differently).

@@ -23,6 +23,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/io/study_io.h"
+#include "../file_text.h"
 
 extern char** environ;
 
@@ -33,20 +34,8 @@ using ::testing::HasSubstr;
 
 const std::string kSourceDir = FURROW_SOURCE_DIR;
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream os;
-  os << f.rdbuf();
-  return os.str();
-}
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream is(text);
-  for (std::string l; std::getline(is, l);) out.push_back(l);
-  return out;
-}
-
+using furrow_test::ReadFile;
+using furrow_test::Lines;
 // runs.csv without its last column (wall_time_s, the one column that may
 // differ between runs of the same study).
 std::string WithoutWallTime(const std::string& csv) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "furrow/core/error.h"
+#include "../argument_error_message.h"
 
 namespace furrow {
 namespace {
@@ -21,19 +22,6 @@ using ::testing::ContainsRegex;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string ArgumentErrorMessage(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const ArgumentError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-ArgumentError exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
 
 // ---- constraints ------------------------------------------------------------
 

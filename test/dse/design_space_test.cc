@@ -16,26 +16,13 @@
 #include <vector>
 
 #include "furrow/core/error.h"
+#include "../argument_error_message.h"
 
 namespace furrow {
 namespace {
 
 using ::testing::ContainsRegex;
 using ::testing::ElementsAre;
-
-// The message of the ArgumentError thrown by fn, or "" with a failure.
-std::string ArgumentErrorMessage(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const ArgumentError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-ArgumentError exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
 
 std::vector<std::string> Labels(const std::vector<ParameterValue>& values) {
   std::vector<std::string> out;

@@ -14,26 +14,13 @@
 #include <vector>
 
 #include "furrow/core/error.h"
+#include "../argument_error_message.h"
 
 namespace furrow {
 namespace {
 
 using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
-
-// The message of the ArgumentError thrown by fn, or "" with a failure.
-std::string ArgumentErrorMessage(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const ArgumentError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-ArgumentError exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
 
 struct CostError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -26,6 +26,7 @@
 #include "furrow/core/error.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/plant/dynamic_bicycle.h"
+#include "../file_text.h"
 
 namespace furrow {
 namespace {
@@ -68,13 +69,7 @@ InputError LoadError(const std::string& path,
   return InputError({}, "", "");
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
+using furrow_test::ReadFile;
 // Static rear tyre load and effective radius of the four-wheel vehicle at a
 // payload, by hand: M = m0 + mp, x_cg = (m0 x0 + mp xp) / M ahead of the
 // rear axle, a = L - x_cg, rear axle M g a / L shared by two tyres.

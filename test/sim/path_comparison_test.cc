@@ -14,6 +14,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "../argument_error_message.h"
 
 namespace furrow {
 namespace {
@@ -269,20 +270,6 @@ TEST(ComparePathsTest, EmptyRecordingComparesNothing) {
 
 // ---------------------------------------------------------------------------
 // Argument checks.
-
-template <typename Fn>
-std::string ArgumentErrorMessage(Fn fn) {
-  try {
-    fn();
-  } catch (const ArgumentError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-ArgumentError exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
 
 TEST(ComparePathsTest, RejectsAnEmptyTrace) {
   RecordedPath rec;
