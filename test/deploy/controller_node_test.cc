@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../lcm/contract_test_values.h"
 #include "furrow/deploy/replay.h"
 #include "furrow/deploy/software_in_the_loop.h"
 #include "furrow/io/scenario_loader.h"
@@ -386,9 +387,8 @@ TEST(ControllerNodeTest, MalformedAndForeignMessagesAreCountedAndIgnored) {
   // Garbage bytes, a truncated pose and a GNSS fix on the pose channel.
   const std::uint8_t garbage[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
   h.bridge().PublishRaw("FURROW_POSE", garbage, sizeof garbage);
-  const furrow_lcm::pose_t pose = ToMessage(before.pose, 0);
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(pose.getEncodedSize()));
-  pose.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  const std::vector<std::uint8_t> bytes =
+      lcm_test::Encode(ToMessage(before.pose, 0));
   h.bridge().PublishRaw("FURROW_POSE", bytes.data(),
                         static_cast<int>(bytes.size()) - 3);
   h.bridge().Publish("FURROW_POSE", ToMessage(GnssMeasurement{}, 0));

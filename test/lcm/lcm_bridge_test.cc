@@ -406,10 +406,7 @@ TEST(LcmBridgeTest, AnEventWithAnImpossibleStringLengthIsRejected) {
   EventReport e;
   e.kind = "watchdog_stop";
   e.text = "x";
-  const furrow_lcm::event_t msg = ToMessage(e, 0);
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(msg.getEncodedSize()));
-  ASSERT_EQ(msg.encode(bytes.data(), 0, static_cast<int>(bytes.size())),
-            static_cast<int>(bytes.size()));
+  const std::vector<std::uint8_t> bytes = lcm_test::Encode(ToMessage(e, 0));
   ASSERT_TRUE(bridge.PublishRaw("FURROW_EVENT", bytes.data(),
                                 static_cast<int>(bytes.size())));
   std::vector<std::uint8_t> bad = bytes;

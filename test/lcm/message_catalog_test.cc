@@ -31,18 +31,13 @@
 #include <string>
 #include <vector>
 
+#include "contract_test_values.h"
 #include "furrow/lcm/lcm_bridge.h"
 
 namespace furrow {
 namespace {
 
-template <class Msg>
-std::vector<std::uint8_t> Encode(const Msg& m) {
-  std::vector<std::uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
-  EXPECT_EQ(m.encode(b.data(), 0, static_cast<int>(b.size())),
-            static_cast<int>(b.size()));
-  return b;
-}
+using lcm_test::Encode;
 
 DecodedMessage Describe(const std::vector<std::uint8_t>& b) {
   return DescribeMessage(b.data(), static_cast<int>(b.size()));
