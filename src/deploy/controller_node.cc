@@ -107,21 +107,14 @@ ControllerNode::ControllerNode(LcmBridge* bridge, LcmLogWriter* log,
   if (!options_.IsValid(&why)) throw ArgumentError("controller node: " + why);
   mission_ = std::make_unique<MissionController>(config_);
   const ContractChannels& ch = options_.channels;
-  auto part = [this](const std::string& channel, auto tag) {
+  ForEachMonitoredChannel(ch, [this](const std::string& channel, auto tag) {
     using Msg = decltype(tag);
     subscriptions_.push_back(
         bridge_->Subscribe<Msg>(channel, [this, channel](const Msg& m) {
           outlet_.Record(channel, m);
           if (assembler_.Apply(m)) OnMonitored(m.utime);
         }));
-  };
-  part(ch.pose, furrow_lcm::pose_t{});
-  part(ch.gnss, furrow_lcm::gnss_t{});
-  part(ch.imu, furrow_lcm::imu_t{});
-  part(ch.encoders, furrow_lcm::encoders_t{});
-  part(ch.tag_edge, furrow_lcm::tag_edge_t{});
-  part(ch.vision, furrow_lcm::vision_t{});
-  part(ch.radius, furrow_lcm::radius_t{});
+  });
   if (options_.lockstep) {
     subscriptions_.push_back(bridge_->Subscribe<furrow_lcm::control_tick_t>(
         ch.tick, [this, channel = ch.tick](const furrow_lcm::control_tick_t& t) {

@@ -54,26 +54,25 @@ bool Compare(const furrow_lcm::command_t& logged,
 }
 
 bool IsMonitoredChannel(const ContractChannels& ch, const std::string& c) {
-  return c == ch.pose || c == ch.gnss || c == ch.imu || c == ch.encoders ||
-         c == ch.tag_edge || c == ch.vision || c == ch.radius;
+  bool found = false;
+  ForEachMonitoredChannel(
+      ch, [&](const std::string& channel, auto) { found |= channel == c; });
+  return found;
 }
 
-// Applies a monitored record to the assembler; false if it did not decode.
+// Applies a monitored record to the assembler; false if it did not decode
+// as its channel's type (or is not on a monitored channel).
 bool ApplyRecord(const ContractChannels& ch, const LogRecord& rec,
                  MonitoredAssembler* a) {
-  auto apply = [&](auto msg) {
-    if (!Decode(rec, &msg)) return false;
-    a->Apply(msg);
-    return true;
-  };
-  if (rec.channel == ch.pose) return apply(furrow_lcm::pose_t{});
-  if (rec.channel == ch.gnss) return apply(furrow_lcm::gnss_t{});
-  if (rec.channel == ch.imu) return apply(furrow_lcm::imu_t{});
-  if (rec.channel == ch.encoders) return apply(furrow_lcm::encoders_t{});
-  if (rec.channel == ch.tag_edge) return apply(furrow_lcm::tag_edge_t{});
-  if (rec.channel == ch.vision) return apply(furrow_lcm::vision_t{});
-  if (rec.channel == ch.radius) return apply(furrow_lcm::radius_t{});
-  return false;
+  bool applied = false;
+  ForEachMonitoredChannel(ch, [&](const std::string& channel, auto msg) {
+    if (applied || channel != rec.channel) return;
+    if (Decode(rec, &msg)) {
+      a->Apply(msg);
+      applied = true;
+    }
+  });
+  return applied;
 }
 
 // Whether the log has control ticks (scans it once).

@@ -154,24 +154,13 @@ long LcmBridge::decode_failures(const std::string& channel) const {
 // ---- the contract over the bridge
 // ----------------------------------------------
 
-namespace {
-template <class Msg>
-void SubscribePart(LcmBridge* bridge, const std::string& channel,
-                   MonitoredAssembler* assembler) {
-  bridge->Subscribe<Msg>(channel,
-                         [assembler](const Msg& m) { assembler->Apply(m); });
-}
-}  // namespace
-
 void SubscribeMonitored(LcmBridge* bridge, MonitoredAssembler* assembler,
                         const ContractChannels& channels) {
-  SubscribePart<furrow_lcm::pose_t>(bridge, channels.pose, assembler);
-  SubscribePart<furrow_lcm::gnss_t>(bridge, channels.gnss, assembler);
-  SubscribePart<furrow_lcm::imu_t>(bridge, channels.imu, assembler);
-  SubscribePart<furrow_lcm::encoders_t>(bridge, channels.encoders, assembler);
-  SubscribePart<furrow_lcm::tag_edge_t>(bridge, channels.tag_edge, assembler);
-  SubscribePart<furrow_lcm::vision_t>(bridge, channels.vision, assembler);
-  SubscribePart<furrow_lcm::radius_t>(bridge, channels.radius, assembler);
+  ForEachMonitoredChannel(channels, [&](const std::string& channel, auto tag) {
+    using Msg = decltype(tag);
+    bridge->Subscribe<Msg>(channel,
+                           [assembler](const Msg& m) { assembler->Apply(m); });
+  });
 }
 
 int PublishMonitored(LcmBridge* bridge, MonitoredPublisher* publisher,

@@ -78,6 +78,22 @@ struct ContractChannels {
   static ContractChannels WithPrefix(const std::string& prefix);
 };
 
+/// Calls f(channel, Msg{}) for each monitored part: its channel in
+/// `channels` and a default message of its type (pose_t, gnss_t, imu_t,
+/// encoders_t, tag_edge_t, vision_t, radius_t, in publishing order). The one
+/// list of the monitored channels and their types, for subscribers and log
+/// readers.
+template <class F>
+void ForEachMonitoredChannel(const ContractChannels& channels, F&& f) {
+  f(channels.pose, furrow_lcm::pose_t{});
+  f(channels.gnss, furrow_lcm::gnss_t{});
+  f(channels.imu, furrow_lcm::imu_t{});
+  f(channels.encoders, furrow_lcm::encoders_t{});
+  f(channels.tag_edge, furrow_lcm::tag_edge_t{});
+  f(channels.vision, furrow_lcm::vision_t{});
+  f(channels.radius, furrow_lcm::radius_t{});
+}
+
 /// Microseconds for a message's utime: floor(t_ns / 1000).
 constexpr std::int64_t UtimeFromNs(TimeNs t_ns) {
   return t_ns >= 0 ? t_ns / 1000 : -((-(t_ns + 1)) / 1000) - 1;
