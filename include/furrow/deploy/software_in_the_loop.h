@@ -135,7 +135,6 @@ class ContractStreamObserver final : public ObserverTask {
                          const MissionTask* mission,
                          ContractChannels channels = {});
   void Observe(const Snapshot& s) override;
-  long ticks() const { return tick_; }
 
  private:
   ContractOutlet outlet_;
