@@ -28,7 +28,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Ceres: the estimators of the deployable controller library.
 find_package(Ceres REQUIRED QUIET)
 if(NOT FURROW_CONTROL_ONLY)
-  find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode)
+  find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode arkode)
   find_package(NLopt CONFIG REQUIRED
     PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
   find_package(urdfdom REQUIRED)
@@ -40,8 +40,9 @@ endif()
 
 # ---- layer: core (Eigen) ---------------------------------------------------
 furrow_add_library(core
-  SOURCES src/core/error.cc src/core/geometry.cc
-  PUBLIC_LINKS Eigen3::Eigen)
+  SOURCES src/core/error.cc src/core/geometry.cc src/core/blas_threads.cc
+  PUBLIC_LINKS Eigen3::Eigen
+  PRIVATE_LINKS ${CMAKE_DL_LIBS})
 
 # ---- layer: control + estimation (core) ------------------------------------
 furrow_add_library(control
@@ -76,11 +77,12 @@ if(NOT FURROW_CONTROL_ONLY)
 
   # ---- layer: sim (the above, SUNDIALS) ------------------------------------
   furrow_add_library(sim
-    SOURCES src/sim/scheduler.cc src/sim/cvode_integrator.cc
+    SOURCES src/sim/scheduler.cc src/sim/integrator.cc src/sim/one_step_solver.cc
             src/sim/cosimulator.cc src/sim/metrics.cc src/sim/scenario_runner.cc
             src/sim/path_comparison.cc src/sim/realtime_pacer.cc
     PUBLIC_LINKS furrow::control furrow::plant
-    PRIVATE_LINKS SUNDIALS::cvode SUNDIALS::nvecserial
+    PRIVATE_LINKS SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
+                  SUNDIALS::sunnonlinsolfixedpoint
                   SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 
   # ---- layer: dse (sim, NLopt) ---------------------------------------------

@@ -1,10 +1,12 @@
-// Benchmarks: the default scenario end to end (reported as a real-time
-// factor), the hot pieces of the step loop, and a small study's throughput.
-// Run with repetitions and read medians:
+// Benchmarks: every shipped scenario end to end with each integrator method
+// (reported as a real-time factor, with solver work per control tick), the
+// hot pieces of the step loop, and study throughput.
+// Run with repetitions and read medians (scripts/bench.sh does):
 //                build/bench/furrow_bench --benchmark_repetitions=5
 //                --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "furrow/core/angles.h"
+#include "furrow/core/blas_threads.h"
 #include "furrow/deploy/controller_node.h"
 #include "furrow/deploy/software_in_the_loop.h"
 #include "furrow/dse/study.h"
@@ -45,6 +48,111 @@ void BM_DefaultScenario(benchmark::State& state) {
       static_cast<double>(steps), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_DefaultScenario)->Unit(benchmark::kMillisecond);
+
+// ---- every shipped scenario, end to end ------------------------------------
+
+// How a scenario benchmark sets the integrator.
+enum class MethodChoice {
+  kScenario,   ///< As the scenario file says (the shipped defaults).
+  kReference,  ///< The reference: BDF stopped at every instant where a task
+               ///< runs, restarted with CVODE's own initial step.
+  kDopri5, kRos34pw2, kErk, kDirk, kAdams,
+  kBdf,  ///< That method, the scenario's tolerances.
+};
+
+const char* ChoiceName(MethodChoice c) {
+  switch (c) {
+    case MethodChoice::kScenario: return "default";
+    case MethodChoice::kReference: return "reference_bdf";
+    case MethodChoice::kDopri5: return "dopri5";
+    case MethodChoice::kRos34pw2: return "ros34pw2";
+    case MethodChoice::kErk: return "erk";
+    case MethodChoice::kDirk: return "dirk";
+    case MethodChoice::kAdams: return "adams";
+    case MethodChoice::kBdf: return "bdf";
+  }
+  return "?";
+}
+
+void ApplyChoice(MethodChoice c, Scenario* s) {
+  IntegratorOptions& o = s->sim.integrator;
+  switch (c) {
+    case MethodChoice::kScenario: return;
+    case MethodChoice::kReference:
+      o.method = IntegratorOptions::Method::kBdf;
+      o.warm_restart = false;
+      s->sim.interpolate_samples = false;
+      return;
+    case MethodChoice::kDopri5: o.method = IntegratorOptions::Method::kDopri5; return;
+    case MethodChoice::kRos34pw2: o.method = IntegratorOptions::Method::kRos34pw2; return;
+    case MethodChoice::kErk: o.method = IntegratorOptions::Method::kErk; return;
+    case MethodChoice::kDirk: o.method = IntegratorOptions::Method::kDirk; return;
+    case MethodChoice::kAdams: o.method = IntegratorOptions::Method::kAdams; return;
+    case MethodChoice::kBdf: o.method = IntegratorOptions::Method::kBdf; return;
+  }
+}
+
+// One whole run of a shipped scenario per iteration (RunScenario: the
+// co-simulation with its sensors, controller and metrics; loading is
+// outside the timing). realtime_factor = simulated s per wall s; per
+// control tick (controller and estimator firings): integrator steps,
+// right-hand-side evaluations, stops (returns at a stop time) and
+// re-initialisations.
+void BM_Scenario(benchmark::State& state, const std::string& name,
+                 MethodChoice choice) {
+  Scenario sc = LoadScenario(FURROW_SOURCE_DIR "/config/scenarios/" + name +
+                             ".yaml")
+                    .scenario;
+  ApplyChoice(choice, &sc);
+  double sim_s = 0.0;
+  RunSummary last;
+  for (auto _ : state) {
+    ScenarioResult r = RunScenario(sc);
+    if (!r.run.ok()) {
+      state.SkipWithError(r.run.message.c_str());
+      break;
+    }
+    sim_s += ToSeconds(r.run.end_time_ns);
+    last = r.run;
+    benchmark::DoNotOptimize(r.xte.max_abs_m);
+  }
+  const double ticks =
+      static_cast<double>(std::max<long>(last.control_firings, 1));
+  state.counters["realtime_factor"] =
+      benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  auto per_tick = [ticks](long n) { return static_cast<double>(n) / ticks; };
+  state.counters["steps_per_tick"] = per_tick(last.integrator.steps);
+  state.counters["rhs_per_tick"] = per_tick(last.integrator.rhs_evals);
+  state.counters["stops_per_tick"] = per_tick(last.integrator.stops);
+  state.counters["reinits_per_tick"] = per_tick(last.integrator.reinits);
+  state.counters["ticks"] = ticks;
+}
+
+const char* const kShippedScenarios[] = {
+    "lego_tractor",          "lego_coverage",      "lego_open_loop",
+    "asubot_route",          "asubot_open_loop",   "mink_feeding",
+    "mink_dual_tag",         "mink_feeder_open_loop",
+    "field_robot_dd_open_loop"};
+
+}  // namespace
+void RegisterScenarioBenchmarks();
+namespace {
+}  // namespace
+void RegisterScenarioBenchmarks() {
+  for (const char* name : kShippedScenarios) {
+    for (MethodChoice c :
+         {MethodChoice::kScenario, MethodChoice::kReference,
+          MethodChoice::kDopri5, MethodChoice::kRos34pw2, MethodChoice::kErk,
+          MethodChoice::kDirk, MethodChoice::kAdams, MethodChoice::kBdf}) {
+      benchmark::RegisterBenchmark(
+          (std::string("BM_Scenario/") + name + "/" + ChoiceName(c)).c_str(),
+          [name, c](benchmark::State& st) { BM_Scenario(st, name, c); })
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  }
+}
+namespace {
 
 // One right-hand-side evaluation of the kinematic bicycle.
 void BM_KinematicBicycleRhs(benchmark::State& state) {
@@ -356,4 +464,12 @@ BENCHMARK(BM_ControllerTransport)
 }  // namespace
 }  // namespace furrow
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  furrow::LimitBlasThreads();
+  furrow::RegisterScenarioBenchmarks();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -26,6 +26,12 @@ function(furrow_add_library layer)
     OUTPUT_NAME furrow_${layer}
     POSITION_INDEPENDENT_CODE ON)
   target_compile_features(${target} PUBLIC cxx_std_20)
+  # libm functions as pure functions (Furrow never reads errno): the
+  # compiler may reuse a tan() or inline a sqrt() in the right-hand sides;
+  # the values are the same.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -fno-math-errno)
+  endif()
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

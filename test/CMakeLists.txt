@@ -24,7 +24,7 @@ furrow_add_test(control_heading_error_tracker_test
 furrow_add_test(plant_kinematic_bicycle_test plant/kinematic_bicycle_test.cc
   LIBS furrow::sim)
 furrow_add_test(sim_scheduler_test sim/scheduler_test.cc LIBS furrow::sim)
-furrow_add_test(sim_cvode_integrator_test sim/cvode_integrator_test.cc
+furrow_add_test(sim_integrator_test sim/integrator_test.cc
   LIBS furrow::sim)
 furrow_add_test(sim_cosimulator_test sim/cosimulator_test.cc LIBS furrow::sim)
 furrow_add_test(sim_scenario_runner_test sim/scenario_runner_test.cc LIBS furrow::io)

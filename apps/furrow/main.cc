@@ -22,6 +22,7 @@
 #include <optional>
 #include <string>
 
+#include "furrow/core/blas_threads.h"
 #include "furrow/core/error.h"
 #include "furrow/deploy/replay.h"
 #include "furrow/deploy/software_in_the_loop.h"
@@ -414,6 +415,8 @@ int Replay(const ReplayArgs& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Simulations and study workers are single-threaded: no BLAS workers.
+  furrow::LimitBlasThreads();
   CLI::App app{"furrow: co-simulation of agricultural robot vehicles"};
   app.set_version_flag("--version", std::string("furrow ") + FURROW_VERSION);
   app.require_subcommand(1);

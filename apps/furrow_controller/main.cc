@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 
+#include "furrow/core/blas_threads.h"
 #include "furrow/core/error.h"
 #include "furrow/deploy/controller_node.h"
 #include "furrow/io/scenario_loader.h"
@@ -42,6 +43,8 @@ extern "C" void OnSignal(int) { g_stop.store(true); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Simulations and study workers are single-threaded: no BLAS workers.
+  furrow::LimitBlasThreads();
   CLI::App app{
       "furrow-controller: a scenario's controller as an LCM process (the "
       "same furrow::control code the simulator runs)"};

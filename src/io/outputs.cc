@@ -233,10 +233,14 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   }
   j << "  \"instants\": " << s.instants << ",\n";
   j << "  \"task_firings\": " << s.firings << ",\n";
+  j << "  \"control_firings\": " << s.control_firings << ",\n";
   j << "  \"input_changes\": " << s.input_changes << ",\n";
   j << "  \"state_events\": " << s.state_events << ",\n";
   const IntegratorStats& st = s.integrator;
   j << "  \"integrator\": {\n";
+  j << "    \"method\": "
+    << Quote(IntegratorMethodName(loaded.scenario.sim.integrator.method))
+    << ",\n";
   j << "    \"steps\": " << st.steps << ",\n";
   j << "    \"rhs_evals\": " << st.rhs_evals << ",\n";
   j << "    \"jac_evals\": " << st.jac_evals << ",\n";
@@ -245,7 +249,9 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
     << ",\n";
   j << "    \"root_evals\": " << st.root_evals << ",\n";
   j << "    \"roots_found\": " << st.roots_found << ",\n";
-  j << "    \"reinits\": " << st.reinits << "\n";
+  j << "    \"reinits\": " << st.reinits << ",\n";
+  j << "    \"stops\": " << st.stops << ",\n";
+  j << "    \"interpolations\": " << st.interpolations << "\n";
   j << "  },\n";
   j << "  \"design_parameters\": {";
   bool first = true;
@@ -279,8 +285,8 @@ std::string HumanSummary(const LoadedScenario& loaded,
       "vehicle       %s (%s, x/y at the %s)\n"
       "route         %s, %.3f m driven of %.3f m planned\n"
       "cross-track   %s\n"
-      "integrator    %ld steps, %ld rhs evals, %ld re-inits, %ld error-test "
-      "fails\n",
+      "integrator    %s: %ld steps, %ld rhs evals, %ld re-inits, %ld stops, "
+      "%ld error-test fails\n",
       loaded.scenario.name.c_str(),
       static_cast<unsigned long long>(loaded.scenario.seed),
       s.ok() ? "ok" : "FAILED", RunStatusName(s.status),
@@ -290,8 +296,10 @@ std::string HumanSummary(const LoadedScenario& loaded,
       VehicleModelName(loaded.scenario.vehicle.model),
       loaded.scenario.vehicle.reference_point(),
       !r.has_route ? "none (open loop)" : r.route_complete ? "complete" : "not complete", r.distance_m,
-      r.route_length_m, xte.c_str(), s.integrator.steps, s.integrator.rhs_evals,
-      s.integrator.reinits, s.integrator.error_test_failures);
+      r.route_length_m, xte.c_str(),
+      IntegratorMethodName(loaded.scenario.sim.integrator.method),
+      s.integrator.steps, s.integrator.rhs_evals, s.integrator.reinits,
+      s.integrator.stops, s.integrator.error_test_failures);
   std::string out = buf;
   if (s.pacing) {
     const PacingStats& p = *s.pacing;

@@ -462,19 +462,29 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
   if (!spec.IsValid(&why)) v.Fail("vehicle: " + why);
 }
 
-void ReadIntegrator(const Value& v, IntegratorOptions* o) {
+void ReadIntegrator(const Value& v, CoSimOptions* sim) {
+  IntegratorOptions* o = &sim->integrator;
   MapReader m(v, {"method", "rel_tol", "abs_tol", "max_step_s",
-                  "max_num_steps"});
+                  "max_num_steps", "warm_restart", "interpolate_samples"});
   if (auto meth = m.Optional("method")) {
-    o->method = meth->AsEnum({"bdf", "adams"}) == "bdf"
-                    ? IntegratorOptions::Method::kBdf
-                    : IntegratorOptions::Method::kAdams;
+    const std::string name = meth->AsEnum(
+        {"dopri5", "ros34pw2", "erk", "dirk", "adams", "bdf"});
+    o->method = name == "dopri5"     ? IntegratorOptions::Method::kDopri5
+                : name == "ros34pw2" ? IntegratorOptions::Method::kRos34pw2
+                : name == "erk"      ? IntegratorOptions::Method::kErk
+                : name == "dirk"     ? IntegratorOptions::Method::kDirk
+                : name == "adams"    ? IntegratorOptions::Method::kAdams
+                                     : IntegratorOptions::Method::kBdf;
   }
   o->rel_tol = m.Double("rel_tol", Range::Open(0.0, 1.0), o->rel_tol);
   o->abs_tol = m.Double("abs_tol", Range::Open(0.0, 1.0), o->abs_tol);
   o->max_step_s = m.Double("max_step_s", Range::NonNegative(), o->max_step_s);
   if (auto n = m.Optional("max_num_steps")) {
     o->max_num_steps = static_cast<long>(n->AsInt(1, 1000000000));
+  }
+  if (auto w = m.Optional("warm_restart")) o->warm_restart = w->AsBool();
+  if (auto d = m.Optional("interpolate_samples")) {
+    sim->interpolate_samples = d->AsBool();
   }
 }
 
@@ -1447,7 +1457,7 @@ LoadedScenario LoadScenarioTree(const std::string& path,
           .Fail("duration_s / log_period_s = " + Fmt(rows) +
                 " trace rows; expected at most 2e7 (log less often)");
     }
-    if (auto iv = sm.Optional("integrator")) ReadIntegrator(*iv, &sc.sim.integrator);
+    if (auto iv = sm.Optional("integrator")) ReadIntegrator(*iv, &sc.sim);
   }
 
   if (auto vv = m.Optional("validation")) {

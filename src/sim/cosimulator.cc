@@ -92,6 +92,9 @@ class CoSimulator::PlantOde final : public OdeSystem {
   void Rhs(double t, const double* x, double* xdot) override {
     p_.Derivatives(t, x, xdot);
   }
+  bool Jacobian(double t, const double* x, double* jac) override {
+    return p_.Jacobian(t, x, jac);
+  }
   int num_roots() const override { return n_; }
   void Roots(double t, const double* x, double* g) override {
     p_.Roots(t, x, g);
@@ -248,7 +251,7 @@ RunSummary CoSimulator::Run() {
   const auto wall_start = std::chrono::steady_clock::now();
 
   PlantOde ode(*plant_, root_sources_);
-  CvodeIntegrator integrator(ode, options_.integrator);
+  Integrator integrator(ode, options_.integrator);
   std::vector<double> x0(static_cast<std::size_t>(plant_->num_states()));
   plant_->InitialState(x0.data());
   plant_->UpdateModes(0.0, x0.data());
@@ -314,11 +317,23 @@ RunSummary CoSimulator::Run() {
   if (pacer) pacer->Start(0);
   while (true) {
     const TimeNs next_task = scheduler_.NextTime();
-    TimeNs next = std::min(next_task, t_end);
-    if (!pending_steer.empty()) next = std::min(next, pending_steer.front().time_ns);
-    if (!pending_drive.empty()) next = std::min(next, pending_drive.front().time_ns);
+    // The next instant where the plant may change: a controller or
+    // estimator firing (they write Controlled), a dead-time delivery, the
+    // end. Sensor and observer instants before it only read the state, from
+    // the integrator's dense output.
+    TimeNs barrier = t_end;
+    if (!pending_steer.empty()) barrier = std::min(barrier, pending_steer.front().time_ns);
+    if (!pending_drive.empty()) barrier = std::min(barrier, pending_drive.front().time_ns);
+    const TimeNs next = std::min(next_task, barrier);
+    if (options_.interpolate_samples) {
+      barrier = std::min(barrier, scheduler_.NextTimeOfStages(
+                                      Stage::kEstimator, Stage::kController));
+    } else {
+      barrier = next;
+    }
     if (ToSeconds(next) > integrator.time()) {
-      const AdvanceStatus st = integrator.AdvanceTo(ToSeconds(next));
+      const AdvanceStatus st =
+          integrator.AdvanceTo(ToSeconds(next), ToSeconds(barrier));
       if (st == AdvanceStatus::kFailure) {
         summary.status = RunStatus::kFailed;
         char buf[96];
@@ -401,6 +416,7 @@ RunSummary CoSimulator::Run() {
         case Stage::kEstimator:
         case Stage::kController:
           controllers_[ref.index]->Step(t_ns, monitored_, &controlled_);
+          ++summary.control_firings;
           break;
         case Stage::kPublisher:
           observers_[ref.index]->Observe(snap);

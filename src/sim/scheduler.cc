@@ -103,6 +103,16 @@ TimeNs Scheduler::NextTime() const {
   return t;
 }
 
+TimeNs Scheduler::NextTimeOfStages(Stage first, Stage last) const {
+  TimeNs t = kNever;
+  for (const Entry& e : entries_) {
+    if (!e.done && e.stage >= first && e.stage <= last && e.next_time_ns < t) {
+      t = e.next_time_ns;
+    }
+  }
+  return t;
+}
+
 TimeNs Scheduler::PopDue(std::vector<Firing>* out) {
   out->clear();
   const TimeNs t = NextTime();

@@ -22,7 +22,7 @@
 #include <cmath>
 #include <vector>
 
-#include "furrow/sim/cvode_integrator.h"
+#include "furrow/sim/integrator.h"
 #include "plant_test_util.h"
 
 namespace furrow {
@@ -49,7 +49,7 @@ std::vector<State> Simulate(const DifferentialDriveParams& p,
   DD plant(p);
   plant.SetInputs(c);
   PlantOde ode(plant);
-  CvodeIntegrator integ(ode, Tight());
+  Integrator integ(ode, Tight());
   State x(DD::kNumStates);
   plant.InitialState(x.data());
   integ.Initialize(0.0, x.data());

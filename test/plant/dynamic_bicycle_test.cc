@@ -113,7 +113,7 @@ TEST(DynamicBicycleTest, StartsFromStandstillWithoutJumps) {
   DynamicBicycle bike(p);
   bike.SetInputs(Controlled{3.0, 0.2});
   testing_util::PlantOde ode(bike);
-  CvodeIntegrator integ(ode, testing_util::Tight(1e-9));
+  Integrator integ(ode, testing_util::Tight(1e-9));
   std::vector<double> x(DynamicBicycle::kNumStates);
   bike.InitialState(x.data());
   integ.Initialize(0.0, x.data());

@@ -179,7 +179,7 @@ TEST(FourWheelVehicleTest, OpenDifferentialWheelSpeedsInATurn) {
   V car(p);
   car.SetInputs(Controlled{0.04, 0.25});
   testing_util::PlantOde ode(car);
-  CvodeIntegrator integ(ode, testing_util::Tight());
+  Integrator integ(ode, testing_util::Tight());
   std::vector<double> x(V::kNumStates);
   car.InitialState(x.data());
   integ.Initialize(0.0, x.data());

@@ -8,7 +8,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
-#include "furrow/sim/cvode_integrator.h"
+#include "furrow/sim/integrator.h"
 #include "plant_test_util.h"
 
 namespace furrow {
@@ -40,7 +40,7 @@ TEST(KinematicBicycleTest, ConstantSteerCircleAndFullLap) {
   const double T = 2 * kPi * R / u;
 
   PlantOde ode(bike);
-  CvodeIntegrator integ(ode, Tight());
+  Integrator integ(ode, Tight());
   double x0[KinematicBicycle::kNumStates];
   bike.InitialState(x0);
   integ.Initialize(0.0, x0);
@@ -66,7 +66,7 @@ TEST(KinematicBicycleTest, FirstOrderDriveLag) {
   const double U = 0.3;
   bike.SetInputs(Controlled{U, 0.0});
   PlantOde ode(bike);
-  CvodeIntegrator integ(ode, Tight());
+  Integrator integ(ode, Tight());
   double x0[KinematicBicycle::kNumStates];
   bike.InitialState(x0);
   integ.Initialize(0.0, x0);
@@ -92,7 +92,7 @@ TEST(KinematicBicycleTest, SteeringRateAndAngleLimits) {
   KinematicBicycle bike(p);
   bike.SetInputs(Controlled{0.0, 1.2});  // demand beyond the limit
   PlantOde ode(bike);
-  CvodeIntegrator integ(ode, Tight());
+  Integrator integ(ode, Tight());
   double x0[KinematicBicycle::kNumStates];
   bike.InitialState(x0);
   integ.Initialize(0.0, x0);
@@ -142,7 +142,7 @@ TEST(KinematicBicycleTest, RearAxleSteeringTurnsRight) {
   KinematicBicycle bike(p);
   bike.SetInputs(Controlled{u, delta});
   PlantOde ode(bike);
-  CvodeIntegrator integ(ode, Tight());
+  Integrator integ(ode, Tight());
   double x0[KinematicBicycle::kNumStates];
   bike.InitialState(x0);
   integ.Initialize(0.0, x0);
@@ -162,7 +162,7 @@ TEST(KinematicBicycleTest, MirrorSymmetry) {
     KinematicBicycle bike{KinematicBicycleParams{}};
     bike.SetInputs(Controlled{0.3, s == 0 ? 0.4 : -0.4});
     PlantOde ode(bike);
-    CvodeIntegrator integ(ode, Tight());
+    Integrator integ(ode, Tight());
     double x0[KinematicBicycle::kNumStates];
     bike.InitialState(x0);
     integ.Initialize(0.0, x0);

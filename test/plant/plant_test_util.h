@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "furrow/plant/plant.h"
-#include "furrow/sim/cvode_integrator.h"
+#include "furrow/sim/integrator.h"
 
 namespace furrow::testing_util {
 
@@ -32,7 +32,7 @@ inline IntegratorOptions Tight(double rtol = 1e-10) {
 inline std::vector<double> Simulate(Plant& plant, double t_end,
                                     double rtol = 1e-10) {
   PlantOde ode(plant);
-  CvodeIntegrator integ(ode, Tight(rtol));
+  Integrator integ(ode, Tight(rtol));
   std::vector<double> x(static_cast<std::size_t>(plant.num_states()));
   plant.InitialState(x.data());
   plant.UpdateModes(0.0, x.data());

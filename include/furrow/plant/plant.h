@@ -59,6 +59,13 @@ class Plant {
   virtual void SetInputs(const Controlled& u) = 0;
   /// Writes x' = f(t, x, u) for the held inputs.
   virtual void Derivatives(double t_s, const double* x, double* xdot) const = 0;
+  /// Writes the Jacobian df/dx of Derivatives at (t, x) for the held inputs
+  /// into jac, dense and column-major (jac[i + j n] = d xdot_i / d x_j,
+  /// n = num_states()), and returns true; false when the plant has none.
+  virtual bool Jacobian(double /*t_s*/, const double* /*x*/,
+                        double* /*jac*/) const {
+    return false;
+  }
   /// Writes the outputs for state x at time t.
   virtual void Outputs(double t_s, const double* x, PlantOutputs* y) const = 0;
   /// Number of state-event root functions (0 for none).

@@ -5,7 +5,15 @@
 /// contract (Controlled, Monitored).
 ///
 /// Step semantics at one instant t (pinned by test/sim/cosimulator_test.cc):
-///   1. The plant is integrated up to t with CVodeSetStopTime(t), never past.
+///   1. The plant is integrated up to t. The integrator never steps past
+///      the next instant where the plant may change: a firing of a
+///      controller or estimator (the tasks that write Controlled), a
+///      dead-time delivery, the end of the run (its stop time). At an
+///      instant where only sensors and observers run, the state at t comes
+///      from the integrator's dense output (within the integration
+///      tolerance of a stopped integrator) and the integrator is not
+///      stopped (CoSimOptions::interpolate_samples; false stops it at every
+///      instant).
 ///   2. Its outputs y(t) are sampled once.
 ///   3. The tasks due at t run in scheduler order: sensors (read y, write
 ///      Monitored), estimators and controllers (read Monitored, write
@@ -46,7 +54,7 @@
 #include "furrow/core/contract.h"
 #include "furrow/core/time.h"
 #include "furrow/plant/plant.h"
-#include "furrow/sim/cvode_integrator.h"
+#include "furrow/sim/integrator.h"
 #include "furrow/sim/realtime_pacer.h"
 #include "furrow/sim/scheduler.h"
 
@@ -110,7 +118,13 @@ class RootSource {
 /// Options of a co-simulation run.
 struct CoSimOptions {
   TimeNs duration_ns = 60 * kNsPerSec;  ///< Run length, > 0.
-  IntegratorOptions integrator;         ///< CVODE settings.
+  IntegratorOptions integrator;         ///< Method and tolerances.
+  /// Sample the state at sensor and observer instants from the
+  /// integrator's dense output, stopping it only at instants where the
+  /// plant may change (controller and estimator firings, dead-time
+  /// deliveries, state events, the end). False stops it at every instant
+  /// where a task runs (the reference behaviour, for comparisons).
+  bool interpolate_samples = true;
   /// Stop early, at the end of the instant, once every controller is done().
   bool stop_when_controllers_done = true;
   /// Dead time of the steering actuator, >= 0.
@@ -148,6 +162,7 @@ struct RunSummary {
   IntegratorStats integrator;    ///< CVODE counters.
   long instants = 0;             ///< Instants at which tasks ran.
   long firings = 0;              ///< Task firings.
+  long control_firings = 0;      ///< Firings of controllers and estimators.
   long input_changes = 0;        ///< Instants where Controlled changed.
   long state_events = 0;         ///< State events handled.
   /// Real-time pacing measures; present only when the run was paced

@@ -61,6 +61,9 @@ class Scheduler {
 
   /// Time of the next firing, or kNever if none remains.
   TimeNs NextTime() const;
+  /// Time of the next firing of a task or event whose stage is in
+  /// [first, last], or kNever if none remains.
+  TimeNs NextTimeOfStages(Stage first, Stage last) const;
 
   /// Removes all firings at NextTime() and appends them to *out in execution
   /// order (out is cleared first). Returns their time, or kNever if none.

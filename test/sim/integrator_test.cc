@@ -1,6 +1,6 @@
 // The CVODE wrapper against exact solutions, its stop-time, root-finding and
 // failure contracts.
-#include "furrow/sim/cvode_integrator.h"
+#include "furrow/sim/integrator.h"
 
 #include <gtest/gtest.h>
 
@@ -52,7 +52,7 @@ TEST_P(MethodTest, DecayMatchesExactSolution) {
   double prev_err = 1.0;
   for (double rtol : {1e-4, 1e-6, 1e-8}) {
     Decay sys;
-    CvodeIntegrator integ(sys, Opts(GetParam(), rtol));
+    Integrator integ(sys, Opts(GetParam(), rtol));
     const double x0 = 1.0;
     integ.Initialize(0.0, &x0);
     double err = 0.0;
@@ -72,7 +72,7 @@ TEST_P(MethodTest, DecayMatchesExactSolution) {
 TEST_P(MethodTest, HarmonicOscillatorMatchesExactSolution) {
   const double w = 2.0, rtol = 1e-8;
   Oscillator sys(w);
-  CvodeIntegrator integ(sys, Opts(GetParam(), rtol));
+  Integrator integ(sys, Opts(GetParam(), rtol));
   const double x0[2] = {1.0, 0.0};
   integ.Initialize(0.0, x0);
   for (int i = 1; i <= 100; ++i) {
@@ -91,10 +91,10 @@ INSTANTIATE_TEST_SUITE_P(BdfAndAdams, MethodTest,
                                          IntegratorOptions::Method::kAdams));
 
 // With a stop time the right-hand side is never evaluated past it.
-TEST(CvodeIntegratorTest, NeverStepsPastTheStopTime) {
+TEST(IntegratorTest, NeverStepsPastTheStopTime) {
   Decay sys;
   IntegratorOptions o;
-  CvodeIntegrator integ(sys, o);
+  Integrator integ(sys, o);
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
   for (double t : {0.013, 0.5, 0.5000001, 3.0}) {
@@ -106,9 +106,9 @@ TEST(CvodeIntegratorTest, NeverStepsPastTheStopTime) {
 }
 
 // Re-initialisation restarts from a new state, counters carry over.
-TEST(CvodeIntegratorTest, ReinitializeRestarts) {
+TEST(IntegratorTest, ReinitializeRestarts) {
   Decay sys;
-  CvodeIntegrator integ(sys, Opts(IntegratorOptions::Method::kBdf, 1e-9));
+  Integrator integ(sys, Opts(IntegratorOptions::Method::kBdf, 1e-9));
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
   ASSERT_EQ(integ.AdvanceTo(1.0), AdvanceStatus::kReachedStop);
@@ -134,9 +134,9 @@ class Ramp final : public OdeSystem {
   }
 };
 
-TEST(CvodeIntegratorTest, LocatesRoots) {
+TEST(IntegratorTest, LocatesRoots) {
   Ramp sys;
-  CvodeIntegrator integ(sys, Opts(IntegratorOptions::Method::kBdf, 1e-10));
+  Integrator integ(sys, Opts(IntegratorOptions::Method::kBdf, 1e-10));
   const double x0 = 0.0;
   integ.Initialize(0.0, &x0);
   ASSERT_EQ(integ.AdvanceTo(1.0), AdvanceStatus::kRoot);
@@ -158,11 +158,11 @@ class BlowUp final : public OdeSystem {
   void Rhs(double, const double* x, double* xd) override { xd[0] = x[0] * x[0]; }
 };
 
-TEST(CvodeIntegratorTest, FailureIsAStatus) {
+TEST(IntegratorTest, FailureIsAStatus) {
   BlowUp sys;
   IntegratorOptions o;
   o.max_num_steps = 5000;
-  CvodeIntegrator integ(sys, o);
+  Integrator integ(sys, o);
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
   EXPECT_EQ(integ.AdvanceTo(2.0), AdvanceStatus::kFailure);
@@ -182,9 +182,9 @@ class Throws final : public OdeSystem {
   }
 };
 
-TEST(CvodeIntegratorTest, ThrowingRightHandSideIsAFailure) {
+TEST(IntegratorTest, ThrowingRightHandSideIsAFailure) {
   Throws sys;
-  CvodeIntegrator integ(sys, IntegratorOptions{});
+  Integrator integ(sys, IntegratorOptions{});
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
   EXPECT_EQ(integ.AdvanceTo(1.0), AdvanceStatus::kFailure);
@@ -192,14 +192,14 @@ TEST(CvodeIntegratorTest, ThrowingRightHandSideIsAFailure) {
       << integ.error_message();
 }
 
-TEST(CvodeIntegratorTest, OptionsAreChecked) {
+TEST(IntegratorTest, OptionsAreChecked) {
   IntegratorOptions o;
   o.rel_tol = -1;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("rel_tol"), std::string::npos);
   Decay sys;
-  EXPECT_THROW(CvodeIntegrator(sys, o), ArgumentError);
+  EXPECT_THROW(Integrator(sys, o), ArgumentError);
 }
 
 }  // namespace
