@@ -99,6 +99,14 @@ furrow_add_test(plant_tyre_test plant/tyre_test.cc LIBS furrow::sim)
 furrow_add_test(plant_terrain_test plant/terrain_test.cc LIBS furrow::sim)
 furrow_add_test(plant_differential_drive_test plant/differential_drive_test.cc
   LIBS furrow::sim)
+# Every model's double right-hand side, bit for bit, against a table
+# recorded before the right-hand sides became templates; the program that
+# printed the table is kept (and built) alongside.
+furrow_add_test(plant_rhs_golden_test plant/plant_rhs_golden_test.cc
+  LIBS furrow::plant)
+add_executable(plant_golden_record plant/plant_golden_record.cc)
+target_link_libraries(plant_golden_record PRIVATE furrow::plant)
+furrow_set_warnings(plant_golden_record)
 furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
 furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)
