@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <type_traits>
+
+#include "furrow/core/scalar.h"
 
 namespace furrow {
 
@@ -24,6 +27,15 @@ inline double WrapToPi(double a) {
 
 /// Clamps v to [lo, hi].
 constexpr double Clamp(double v, double lo, double hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/// Clamps v to [lo, hi] for a non-arithmetic scalar type (scalar.h; the
+/// bounds may be doubles), with the derivative of the branch taken: 0
+/// beyond a bound, v's inside and at a bound.
+template <typename T, EnableIfNonArithmetic<T> = 0>
+T Clamp(const T& v, const std::type_identity_t<T>& lo,
+        const std::type_identity_t<T>& hi) {
   return v < lo ? lo : (v > hi ? hi : v);
 }
 
