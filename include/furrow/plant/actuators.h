@@ -17,11 +17,15 @@
 /// first-order lag towards the commanded wheel torque over the driven
 /// wheels' unloaded radius, F' = (T_c / R_0 - F) / tau_d, limited to
 /// |T_c / R_0| <= m a_max.
+/// The laws are templates over the scalar type T of their state arguments
+/// (double, or an automatic-differentiation type; see core/scalar.h); the
+/// commands are held inputs, always double.
 
 #include <cmath>
 #include <string>
 
 #include "furrow/core/angles.h"
+#include "furrow/core/scalar.h"
 
 namespace furrow {
 
@@ -50,37 +54,42 @@ struct DriveParams {
   bool IsValid(std::string* error) const;
 };
 
-/// Steering servo rate delta'.
-inline double SteerRate(const SteeringParams& p, double command_rad,
-                        double angle_rad) {
+/// Steering servo rate delta' (the file comment's law) at angle delta, for
+/// the command held as a double.
+template <typename T>
+T SteerRate(const SteeringParams& p, double command_rad, const T& angle_rad) {
   const double target = Clamp(command_rad, -p.max_angle_rad, p.max_angle_rad);
-  return Clamp((target - angle_rad) / p.time_constant_s, -p.max_rate_radps,
-               p.max_rate_radps);
+  const T rate = (target - angle_rad) / p.time_constant_s;
+  return Clamp(rate, -p.max_rate_radps, p.max_rate_radps);
 }
 
-/// Drive servo acceleration F_d / m (m/s^2).
-inline double DriveAccel(const DriveParams& p, double command_mps,
-                         double speed_mps) {
+/// Drive servo acceleration F_d / m (m/s^2) at speed u:
+/// clamp((clamp(u_c, -u_max, u_max) - u) / tau_d, -a_max, a_max).
+template <typename T>
+T DriveAccel(const DriveParams& p, double command_mps, const T& speed_mps) {
   const double target = Clamp(command_mps, -p.max_speed_mps, p.max_speed_mps);
-  return Clamp((target - speed_mps) / p.time_constant_s, -p.max_accel_mps2,
-               p.max_accel_mps2);
+  const T accel = (target - speed_mps) / p.time_constant_s;
+  return Clamp(accel, -p.max_accel_mps2, p.max_accel_mps2);
 }
 
 /// Torque-mode drive force rate F' for wheel torque command t_c on wheels
-/// of radius r_0, vehicle mass m.
-inline double DriveForceRate(const DriveParams& p, double torque_cmd_nm,
-                             double radius_m, double mass_kg, double force_n) {
-  const double limit = mass_kg * p.max_accel_mps2;
-  const double target = Clamp(torque_cmd_nm / radius_m, -limit, limit);
+/// of radius r_0, vehicle mass m (a state of some models, hence T):
+/// F' = (clamp(t_c / r_0, -m a_max, m a_max) - F) / tau_d.
+template <typename T>
+T DriveForceRate(const DriveParams& p, double torque_cmd_nm, double radius_m,
+                 const T& mass_kg, const T& force_n) {
+  const T limit = mass_kg * p.max_accel_mps2;
+  const T target = Clamp(T(torque_cmd_nm / radius_m), -limit, limit);
   return (target - force_n) / p.time_constant_s;
 }
 
 /// Smooth blend weight in [0, 1]: 0 at or below lo, 1 at or above hi,
 /// C1-continuous between (3 s^2 - 2 s^3). With hi <= lo it is a step at lo
 /// (1 for |speed| > lo, used to switch blending off with lo = hi = 0).
-inline double BlendWeight(double speed_abs, double lo, double hi) {
-  if (hi <= lo) return speed_abs > lo ? 1.0 : (lo <= 0.0 ? 1.0 : 0.0);
-  const double s = Clamp((speed_abs - lo) / (hi - lo), 0.0, 1.0);
+template <typename T>
+T BlendWeight(const T& speed_abs, double lo, double hi) {
+  if (hi <= lo) return T(speed_abs > lo ? 1.0 : (lo <= 0.0 ? 1.0 : 0.0));
+  const T s = Clamp(T((speed_abs - lo) / (hi - lo)), 0.0, 1.0);
   return s * s * (3.0 - 2.0 * s);
 }
 

@@ -12,45 +12,64 @@
 /// with |u_w| keeps it right when reversing). A force (F_xw, F_yw) in the
 /// wheel frame acts on the body as F_x = cos(d) F_xw - sin(d) F_yw,
 /// F_y = sin(d) F_xw + cos(d) F_yw, with yaw moment x_i F_y - y_i F_x.
+/// Both are templates over the scalar type (core/scalar.h), so that the
+/// models can be differentiated; at u_w = v_w = 0 (a wheel at rest) the
+/// slip angle is 0 with a zero derivative.
 
 #include <cmath>
 #include <vector>
 
 #include "furrow/core/geometry.h"
+#include "furrow/core/scalar.h"
 #include "furrow/plant/terrain.h"
 
 namespace furrow {
 
-/// Wheel-frame contact velocity and slip angle.
-struct WheelSlip {
-  double u_w = 0.0;    ///< Along the wheel plane, m/s.
-  double v_w = 0.0;    ///< Across the wheel plane, m/s.
-  double alpha = 0.0;  ///< Slip angle, rad.
+/// Wheel-frame contact velocity and slip angle, in scalar type T.
+template <typename T>
+struct WheelSlipT {
+  T u_w = T(0.0);    ///< Along the wheel plane, m/s.
+  T v_w = T(0.0);    ///< Across the wheel plane, m/s.
+  T alpha = T(0.0);  ///< Slip angle, rad.
 };
+/// Wheel-frame contact velocity and slip angle.
+using WheelSlip = WheelSlipT<double>;
 
-/// Contact kinematics of one wheel; see the file comment.
-inline WheelSlip ComputeWheelSlip(double u, double v, double r, double x_i,
-                                  double y_i, double delta) {
-  const double cx = u - y_i * r;
-  const double cy = v + x_i * r;
-  const double c = std::cos(delta), s = std::sin(delta);
-  WheelSlip w;
+/// Contact kinematics of one wheel; see the file comment. T is the scalar
+/// of the motion (u, v, r) and steer, G that of the wheel position (double
+/// for a fixed position, or T where it moves with a state).
+template <typename T, typename G>
+WheelSlipT<T> ComputeWheelSlip(const T& u, const T& v, const T& r,
+                               const G& x_i, const G& y_i, const T& delta) {
+  using std::cos;
+  using std::sin;
+  const T cx = u - y_i * r;
+  const T cy = v + x_i * r;
+  const T c = cos(delta), s = sin(delta);
+  WheelSlipT<T> w;
   w.u_w = c * cx + s * cy;
   w.v_w = -s * cx + c * cy;
-  w.alpha = -std::atan2(w.v_w, std::fabs(w.u_w));
+  w.alpha = -Atan2(w.v_w, Abs(w.u_w));
   return w;
 }
 
-/// A body-frame force and its yaw moment.
-struct BodyForce {
-  double fx = 0.0, fy = 0.0, mz = 0.0;
+/// A body-frame force and its yaw moment, in scalar type T.
+template <typename T>
+struct BodyForceT {
+  T fx = T(0.0), fy = T(0.0), mz = T(0.0);
 };
+/// A body-frame force and its yaw moment.
+using BodyForce = BodyForceT<double>;
 
-/// Rotates a wheel-frame force into the body frame and adds its moment.
-inline BodyForce WheelForceOnBody(double f_xw, double f_yw, double delta,
-                                  double x_i, double y_i) {
-  const double c = std::cos(delta), s = std::sin(delta);
-  BodyForce f;
+/// Rotates a wheel-frame force into the body frame and adds its moment
+/// (file comment); T and G as for ComputeWheelSlip.
+template <typename T, typename G>
+BodyForceT<T> WheelForceOnBody(const T& f_xw, const T& f_yw, const T& delta,
+                               const G& x_i, const G& y_i) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(delta), s = sin(delta);
+  BodyForceT<T> f;
   f.fx = c * f_xw - s * f_yw;
   f.fy = s * f_xw + c * f_yw;
   f.mz = x_i * f.fy - y_i * f.fx;
