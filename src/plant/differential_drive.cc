@@ -67,43 +67,6 @@ void DifferentialDrive::SideCommands(double* left, double* right) const {
   }
 }
 
-void DifferentialDrive::Derivatives(double, const double* x, double* xd) const {
-  const double u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
-  const std::size_t n_axle = p_.wheel_x_m.size();
-  const double n_each =
-      p_.mass_kg * kGravity / static_cast<double>(2 * n_axle);
-  double fx = 0.0, fy = 0.0, mz = 0.0;
-  for (std::size_t side = 0; side < 2; ++side) {
-    const double s = x[side == 0 ? kSpeedL : kSpeedR];
-    const double yi = side == 0 ? p_.track_m / 2 : -p_.track_m / 2;
-    for (std::size_t k = 0; k < n_axle; ++k) {
-      const double xi = p_.wheel_x_m[k];
-      const WheelSlip c = ComputeWheelSlip(u, v, r, xi, yi, 0.0);
-      const double mu = contacts_.Mu(side * n_axle + k);
-      const double f_long =
-          mu * n_each * Clamp((s - c.u_w) / p_.slip_speed_mps, -1.0, 1.0);
-      const double f_lat = -p_.lateral_friction * n_each *
-                           Clamp(c.v_w / p_.slip_speed_mps, -1.0, 1.0);
-      fx += f_long;
-      fy += f_lat;
-      mz += xi * f_lat - yi * f_long;
-    }
-  }
-  double cl = 0.0, cr = 0.0;
-  SideCommands(&cl, &cr);
-  xd[kX] = u * std::cos(yaw) - v * std::sin(yaw);
-  xd[kY] = u * std::sin(yaw) + v * std::cos(yaw);
-  xd[kYaw] = r;
-  xd[kU] = v * r + fx / p_.mass_kg;
-  xd[kV] = -u * r + fy / p_.mass_kg;
-  xd[kR] = mz / p_.yaw_inertia_kg_m2;
-  xd[kSpeedL] = DriveAccel(p_.drive, cl, x[kSpeedL]);
-  xd[kSpeedR] = DriveAccel(p_.drive, cr, x[kSpeedR]);
-  xd[kWheelL] = x[kSpeedL] / p_.wheel_radius_m;
-  xd[kWheelR] = x[kSpeedR] / p_.wheel_radius_m;
-  xd[kDistance] = std::hypot(u, v);
-}
-
 void DifferentialDrive::Outputs(double t_s, const double* x,
                                 PlantOutputs* y) const {
   y->t_s = t_s;

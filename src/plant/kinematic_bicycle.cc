@@ -55,26 +55,6 @@ void KinematicBicycle::InitialState(double* x) const {
   x[kDistance] = 0.0;
 }
 
-void KinematicBicycle::Derivatives(double /*t_s*/, const double* x,
-                                   double* xdot) const {
-  const double u = x[kSpeed];
-  const double yaw = x[kYaw];
-  const double steer = x[kSteer];
-  xdot[kX] = u * std::cos(yaw);
-  xdot[kY] = u * std::sin(yaw);
-  const double sign = p_.steer_axle == SteerAxle::kFront ? 1.0 : -1.0;
-  xdot[kYaw] = sign * u * std::tan(steer) / p_.wheelbase_m;
-  const double steer_target =
-      Clamp(u_.steer_cmd_rad, -p_.steer_max_rad, p_.steer_max_rad);
-  xdot[kSteer] = Clamp((steer_target - steer) / p_.steer_time_constant_s,
-                       -p_.steer_rate_max_radps, p_.steer_rate_max_radps);
-  const double speed_target =
-      Clamp(u_.speed_cmd_mps, -p_.speed_max_mps, p_.speed_max_mps);
-  xdot[kSpeed] = Clamp((speed_target - u) / p_.drive_time_constant_s,
-                       -p_.accel_max_mps2, p_.accel_max_mps2);
-  xdot[kDistance] = std::fabs(u);
-}
-
 void KinematicBicycle::Outputs(double t_s, const double* x,
                                PlantOutputs* y) const {
   y->t_s = t_s;

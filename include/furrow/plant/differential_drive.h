@@ -24,10 +24,13 @@
 /// differential drive: u = (s_L + s_R) / 2, r = (s_R - s_L) / T.
 /// Wheel angles: theta' = s / R for each side.
 
+#include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "furrow/core/geometry.h"
+#include "furrow/core/scalar.h"
 #include "furrow/plant/actuators.h"
 #include "furrow/plant/dynamic_bicycle.h"
 #include "furrow/plant/plant.h"
@@ -71,7 +74,17 @@ class DifferentialDrive final : public Plant {
   int num_states() const override { return kNumStates; }
   void InitialState(double* x) const override;
   void SetInputs(const Controlled& u) override { u_ = u; }
-  void Derivatives(double t_s, const double* x, double* xdot) const override;
+  /// Writes x' = f(x, u) (the file comment's equations) for the held inputs
+  /// and the current friction modes.
+  void Derivatives(double /*t_s*/, const double* x,
+                   double* xdot) const override {
+    DerivativesT(x, xdot);
+  }
+  /// The right-hand side f(x, u) in scalar type T (double, or an
+  /// automatic-differentiation type; core/scalar.h), for the
+  /// held inputs and the current friction modes.
+  template <typename T>
+  void DerivativesT(const T* x, T* xdot) const;
   void Outputs(double t_s, const double* x, PlantOutputs* y) const override;
   int num_roots() const override { return contacts_.num_roots(); }
   void Roots(double t_s, const double* x, double* g) const override;
@@ -86,5 +99,45 @@ class DifferentialDrive final : public Plant {
   ContactFriction contacts_;  // per wheel: left wheels then right wheels
   Controlled u_;
 };
+
+template <typename T>
+void DifferentialDrive::DerivativesT(const T* x, T* xd) const {
+  using std::cos;
+  using std::sin;
+  const T u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
+  const std::size_t n_axle = p_.wheel_x_m.size();
+  const double n_each =
+      p_.mass_kg * kGravity / static_cast<double>(2 * n_axle);
+  T fx(0.0), fy(0.0), mz(0.0);
+  for (std::size_t side = 0; side < 2; ++side) {
+    const T s = x[side == 0 ? kSpeedL : kSpeedR];
+    const double yi = side == 0 ? p_.track_m / 2 : -p_.track_m / 2;
+    for (std::size_t k = 0; k < n_axle; ++k) {
+      const double xi = p_.wheel_x_m[k];
+      const WheelSlipT<T> c = ComputeWheelSlip(u, v, r, xi, yi, T(0.0));
+      const double mu = contacts_.Mu(side * n_axle + k);
+      const T f_long = mu * n_each *
+                       Clamp(T((s - c.u_w) / p_.slip_speed_mps), -1.0, 1.0);
+      const T f_lat = -p_.lateral_friction * n_each *
+                      Clamp(T(c.v_w / p_.slip_speed_mps), -1.0, 1.0);
+      fx += f_long;
+      fy += f_lat;
+      mz += xi * f_lat - yi * f_long;
+    }
+  }
+  double cl = 0.0, cr = 0.0;
+  SideCommands(&cl, &cr);
+  xd[kX] = u * cos(yaw) - v * sin(yaw);
+  xd[kY] = u * sin(yaw) + v * cos(yaw);
+  xd[kYaw] = r;
+  xd[kU] = v * r + fx / p_.mass_kg;
+  xd[kV] = -u * r + fy / p_.mass_kg;
+  xd[kR] = mz / p_.yaw_inertia_kg_m2;
+  xd[kSpeedL] = DriveAccel(p_.drive, cl, x[kSpeedL]);
+  xd[kSpeedR] = DriveAccel(p_.drive, cr, x[kSpeedR]);
+  xd[kWheelL] = x[kSpeedL] / p_.wheel_radius_m;
+  xd[kWheelR] = x[kSpeedR] / p_.wheel_radius_m;
+  xd[kDistance] = Hypot(u, v);
+}
 
 }  // namespace furrow

@@ -33,9 +33,11 @@
 /// switch the blending off.
 /// Wheels: each axle's wheel turns at u_w / R_e(N_axle / tyres per axle).
 
+#include <cmath>
 #include <string>
 
 #include "furrow/core/geometry.h"
+#include "furrow/core/scalar.h"
 #include "furrow/plant/actuators.h"
 #include "furrow/plant/kinematic_bicycle.h"
 #include "furrow/plant/plant.h"
@@ -91,7 +93,17 @@ class DynamicBicycle final : public Plant {
   int num_states() const override { return kNumStates; }
   void InitialState(double* x) const override;
   void SetInputs(const Controlled& u) override { u_ = u; }
-  void Derivatives(double t_s, const double* x, double* xdot) const override;
+  /// Writes x' = f(x, u) (the file comment's equations) for the held inputs
+  /// and the current friction modes.
+  void Derivatives(double /*t_s*/, const double* x,
+                   double* xdot) const override {
+    DerivativesT(x, xdot);
+  }
+  /// The right-hand side f(x, u) in scalar type T (double, or an
+  /// automatic-differentiation type; core/scalar.h), for the
+  /// held inputs and the current friction modes.
+  template <typename T>
+  void DerivativesT(const T* x, T* xdot) const;
   void Outputs(double t_s, const double* x, PlantOutputs* y) const override;
   int num_roots() const override { return contacts_.num_roots(); }
   void Roots(double t_s, const double* x, double* g) const override;
@@ -99,22 +111,120 @@ class DynamicBicycle final : public Plant {
 
   const DynamicBicycleParams& params() const { return p_; }
 
-  /// Internal quantities at a state, for outputs and tests.
-  struct Forces {
-    double n_front = 0, n_rear = 0;      // axle loads, N
-    double fx_front = 0, fx_rear = 0;    // wheel-frame longitudinal, N
-    double fy_front = 0, fy_rear = 0;    // wheel-frame lateral, N
-    double alpha_front = 0, alpha_rear = 0;
-    double u_w_front = 0, u_w_rear = 0;
-    double drive_accel = 0;              // servo demand, m/s^2
-    double weight = 0;                   // blend weight w
+  /// Internal quantities at a state, for outputs and tests, in scalar T.
+  template <typename T>
+  struct ForcesT {
+    T n_front = T(0.0), n_rear = T(0.0);    // axle loads, N
+    T fx_front = T(0.0), fx_rear = T(0.0);  // wheel-frame longitudinal, N
+    T fy_front = T(0.0), fy_rear = T(0.0);  // wheel-frame lateral, N
+    T alpha_front = T(0.0), alpha_rear = T(0.0);
+    T u_w_front = T(0.0), u_w_rear = T(0.0);
+    T drive_accel = T(0.0);                 // servo demand, m/s^2
+    T weight = T(0.0);                      // blend weight w
   };
-  Forces ComputeForces(const double* x) const;
+  /// Internal quantities at a state, for outputs and tests.
+  using Forces = ForcesT<double>;
+  /// Axle loads, tyre forces, slip angles, drive demand and blend weight at
+  /// state x (the file comment's equations).
+  Forces ComputeForces(const double* x) const { return ComputeForcesT(x); }
+  /// ComputeForces in scalar type T.
+  template <typename T>
+  ForcesT<T> ComputeForcesT(const T* x) const;
 
  private:
   DynamicBicycleParams p_;
   ContactFriction contacts_;  // 0: front axle centre, 1: rear axle centre
   Controlled u_;
 };
+
+template <typename T>
+DynamicBicycle::ForcesT<T> DynamicBicycle::ComputeForcesT(const T* x) const {
+  ForcesT<T> f;
+  const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
+  const double m = p_.mass_kg;
+  const bool front_steer = p_.steer_axle == SteerAxle::kFront;
+  const T d = x[kSteer];
+  const T df = front_steer ? d : T(0.0), dr = front_steer ? T(0.0) : d;
+  const T u = x[kU], v = x[kV], r = x[kR];
+
+  if (p_.drive.mode == DriveMode::kTorque) {
+    f.drive_accel = x[kDriveForce] / m;
+  } else {
+    f.drive_accel = DriveAccel(p_.drive, u_.speed_cmd_mps, u);
+  }
+  const T fd = m * f.drive_accel;
+  const double n = m * kGravity;
+  const T dn = p_.cg_height_m * fd / L;
+  f.n_front = Max(T(n * b / L - dn), T(0.0));
+  f.n_rear = Max(T(n * a / L + dn), T(0.0));
+  const double mu_f = contacts_.Mu(0), mu_r = contacts_.Mu(1);
+  // The driven axle is the one not steered.
+  if (front_steer) {
+    f.fx_rear = Clamp(fd, -mu_r * f.n_rear, mu_r * f.n_rear);
+  } else {
+    f.fx_front = Clamp(fd, -mu_f * f.n_front, mu_f * f.n_front);
+  }
+  const WheelSlipT<T> sf = ComputeWheelSlip(u, v, r, a, 0.0, df);
+  const WheelSlipT<T> sr = ComputeWheelSlip(u, v, r, -b, 0.0, dr);
+  f.alpha_front = sf.alpha;
+  f.alpha_rear = sr.alpha;
+  f.u_w_front = sf.u_w;
+  f.u_w_rear = sr.u_w;
+  const double k = static_cast<double>(p_.tyres_per_axle);
+  f.fy_front = LateralTyreForce(p_.tyre_model, sf.alpha,
+                                k * p_.front_tyre.cornering_stiffness_n_per_rad,
+                                LateralCapacity(mu_f, f.n_front, f.fx_front));
+  f.fy_rear = LateralTyreForce(p_.tyre_model, sr.alpha,
+                               k * p_.rear_tyre.cornering_stiffness_n_per_rad,
+                               LateralCapacity(mu_r, f.n_rear, f.fx_rear));
+  f.weight = BlendWeight(Abs(u), p_.blend_low_mps, p_.blend_high_mps);
+  return f;
+}
+
+template <typename T>
+void DynamicBicycle::DerivativesT(const T* x, T* xd) const {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const ForcesT<T> f = ComputeForcesT(x);
+  const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
+  const double m = p_.mass_kg;
+  const bool front_steer = p_.steer_axle == SteerAxle::kFront;
+  const T d = x[kSteer];
+  const T df = front_steer ? d : T(0.0), dr = front_steer ? T(0.0) : d;
+  const T u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
+
+  const BodyForceT<T> bf = WheelForceOnBody(f.fx_front, f.fy_front, df, a, 0.0);
+  const BodyForceT<T> br = WheelForceOnBody(f.fx_rear, f.fy_rear, dr, -b, 0.0);
+  const T u_dyn = v * r + (bf.fx + br.fx) / m;
+  const T v_dyn = -u * r + (bf.fy + br.fy) / m;
+  const T r_dyn = (bf.mz + br.mz) / p_.yaw_inertia_kg_m2;
+
+  const T r_kin = u * (tan(df) - tan(dr)) / L;
+  const T v_kin = b * r_kin + u * tan(dr);
+  const T u_kin = (f.fx_front + f.fx_rear) / m;
+  const T w = f.weight;
+  const double tk = p_.kinematic_relaxation_s;
+
+  xd[kX] = u * cos(yaw) - v * sin(yaw);
+  xd[kY] = u * sin(yaw) + v * cos(yaw);
+  xd[kYaw] = r;
+  xd[kU] = w * u_dyn + (1.0 - w) * u_kin;
+  xd[kV] = w * v_dyn + (1.0 - w) * (v_kin - v) / tk;
+  xd[kR] = w * r_dyn + (1.0 - w) * (r_kin - r) / tk;
+  xd[kSteer] = SteerRate(p_.steering, u_.steer_cmd_rad, d);
+  xd[kDistance] = Hypot(u, v);
+  const double k = static_cast<double>(p_.tyres_per_axle);
+  xd[kFrontWheel] =
+      f.u_w_front / EffectiveRollingRadius(p_.front_tyre, T(f.n_front / k));
+  xd[kRearWheel] =
+      f.u_w_rear / EffectiveRollingRadius(p_.rear_tyre, T(f.n_rear / k));
+  const double r_drive = front_steer ? p_.rear_tyre.unloaded_radius_m
+                                     : p_.front_tyre.unloaded_radius_m;
+  xd[kDriveForce] = p_.drive.mode == DriveMode::kTorque
+                        ? DriveForceRate(p_.drive, u_.drive_torque_cmd_nm,
+                                         r_drive, T(m), x[kDriveForce])
+                        : T(0.0);
+}
 
 }  // namespace furrow

@@ -26,6 +26,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/geometry.h"
+#include "furrow/core/scalar.h"
 #include "furrow/plant/plant.h"
 
 namespace furrow {
@@ -62,7 +63,16 @@ class KinematicBicycle final : public Plant {
   int num_states() const override { return kNumStates; }
   void InitialState(double* x) const override;
   void SetInputs(const Controlled& u) override { u_ = u; }
-  void Derivatives(double t_s, const double* x, double* xdot) const override;
+  /// Writes x' = f(x, u) (the file comment's equations) for the held inputs.
+  void Derivatives(double /*t_s*/, const double* x,
+                   double* xdot) const override {
+    DerivativesT(x, xdot);
+  }
+  /// The right-hand side f(x, u) in scalar type T (double, or an
+  /// automatic-differentiation type; core/scalar.h), for the
+  /// held inputs. |u| contributes sign(u), +1 at u = 0, to the Jacobian.
+  template <typename T>
+  void DerivativesT(const T* x, T* xdot) const;
   void Outputs(double t_s, const double* x, PlantOutputs* y) const override;
 
   const KinematicBicycleParams& params() const { return p_; }
@@ -71,5 +81,29 @@ class KinematicBicycle final : public Plant {
   KinematicBicycleParams p_;
   Controlled u_;
 };
+
+template <typename T>
+void KinematicBicycle::DerivativesT(const T* x, T* xdot) const {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const T u = x[kSpeed];
+  const T yaw = x[kYaw];
+  const T steer = x[kSteer];
+  xdot[kX] = u * cos(yaw);
+  xdot[kY] = u * sin(yaw);
+  const double sign = p_.steer_axle == SteerAxle::kFront ? 1.0 : -1.0;
+  xdot[kYaw] = sign * u * tan(steer) / p_.wheelbase_m;
+  const double steer_target =
+      Clamp(u_.steer_cmd_rad, -p_.steer_max_rad, p_.steer_max_rad);
+  const T steer_rate = (steer_target - steer) / p_.steer_time_constant_s;
+  xdot[kSteer] =
+      Clamp(steer_rate, -p_.steer_rate_max_radps, p_.steer_rate_max_radps);
+  const double speed_target =
+      Clamp(u_.speed_cmd_mps, -p_.speed_max_mps, p_.speed_max_mps);
+  const T accel = (speed_target - u) / p_.drive_time_constant_s;
+  xdot[kSpeed] = Clamp(accel, -p_.accel_max_mps2, p_.accel_max_mps2);
+  xdot[kDistance] = Abs(u);
+}
 
 }  // namespace furrow
