@@ -59,6 +59,18 @@ class Plant {
   virtual void SetInputs(const Controlled& u) = 0;
   /// Writes x' = f(t, x, u) for the held inputs.
   virtual void Derivatives(double t_s, const double* x, double* xdot) const = 0;
+  /// Writes the Jacobian df/dx of Derivatives() at (t, x) for the held
+  /// inputs and the current discrete modes, as a dense column-major
+  /// num_states() x num_states() matrix: jac[i + j * n] = d xdot_i / d x_j.
+  /// Returns true if the plant provides it; false (the default, jac
+  /// untouched) means the caller must approximate it, e.g. by differences.
+  /// Where f is not differentiable (|x| at 0, a clamp at its bound, a
+  /// vehicle at rest) a plant writes the derivative of one adjacent branch;
+  /// for finite x the matrix is finite. Must not allocate.
+  virtual bool Jacobian(double /*t_s*/, const double* /*x*/,
+                        double* /*jac*/) const {
+    return false;
+  }
   /// Writes the outputs for state x at time t.
   virtual void Outputs(double t_s, const double* x, PlantOutputs* y) const = 0;
   /// Number of state-event root functions (0 for none).
