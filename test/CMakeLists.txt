@@ -107,6 +107,9 @@ furrow_add_test(plant_rhs_golden_test plant/plant_rhs_golden_test.cc
 add_executable(plant_golden_record plant/plant_golden_record.cc)
 target_link_libraries(plant_golden_record PRIVATE furrow::plant)
 furrow_set_warnings(plant_golden_record)
+# Plant::Jacobian (automatic differentiation) against central differences.
+furrow_add_test(plant_jacobian_test plant/plant_jacobian_test.cc
+  LIBS furrow::plant)
 furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
 furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)

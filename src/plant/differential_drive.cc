@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -65,6 +66,13 @@ void DifferentialDrive::SideCommands(double* left, double* right) const {
     *left = u_.left_speed_cmd_mps;
     *right = u_.right_speed_cmd_mps;
   }
+}
+
+bool DifferentialDrive::Jacobian(double /*t_s*/, const double* x,
+                                 double* jac) const {
+  ForwardJacobian<kNumStates>(
+      x, jac, [this](const auto* xa, auto* fa) { DerivativesT(xa, fa); });
+  return true;
 }
 
 void DifferentialDrive::Outputs(double t_s, const double* x,

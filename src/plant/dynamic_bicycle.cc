@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -70,6 +71,13 @@ void DynamicBicycle::InitialState(double* x) const {
   const double df = front ? x[kSteer] : 0.0, dr = front ? 0.0 : x[kSteer];
   x[kR] = x[kU] * (std::tan(df) - std::tan(dr)) / p_.wheelbase_m;
   x[kV] = p_.b_m() * x[kR] + x[kU] * std::tan(dr);
+}
+
+bool DynamicBicycle::Jacobian(double /*t_s*/, const double* x,
+                              double* jac) const {
+  ForwardJacobian<kNumStates>(
+      x, jac, [this](const auto* xa, auto* fa) { DerivativesT(xa, fa); });
+  return true;
 }
 
 void DynamicBicycle::Outputs(double t_s, const double* x,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -88,6 +89,13 @@ void FourWheelVehicle::InitialState(double* x) const {
   const MassProperties mp = Mass(x[kPayload]);
   x[kR] = x[kU] * std::tan(x[kSteer]) / p_.wheelbase_m;
   x[kV] = mp.b_m * x[kR];
+}
+
+bool FourWheelVehicle::Jacobian(double /*t_s*/, const double* x,
+                                double* jac) const {
+  ForwardJacobian<kNumStates>(
+      x, jac, [this](const auto* xa, auto* fa) { DerivativesT(xa, fa); });
+  return true;
 }
 
 void FourWheelVehicle::Outputs(double t_s, const double* x,

@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -53,6 +54,13 @@ void KinematicBicycle::InitialState(double* x) const {
   x[kSteer] = p_.initial_steer_rad;
   x[kSpeed] = p_.initial_speed_mps;
   x[kDistance] = 0.0;
+}
+
+bool KinematicBicycle::Jacobian(double /*t_s*/, const double* x,
+                                double* jac) const {
+  ForwardJacobian<kNumStates>(
+      x, jac, [this](const auto* xa, auto* fa) { DerivativesT(xa, fa); });
+  return true;
 }
 
 void KinematicBicycle::Outputs(double t_s, const double* x,

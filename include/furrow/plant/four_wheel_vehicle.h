@@ -126,10 +126,15 @@ class FourWheelVehicle final : public Plant {
     DerivativesT(x, xdot);
   }
   /// The right-hand side f(x, u) in scalar type T (double, or an
-  /// automatic-differentiation type; core/scalar.h), for the
+  /// automatic-differentiation type for Jacobian(); core/scalar.h), for the
   /// held inputs and the current friction modes.
   template <typename T>
   void DerivativesT(const T* x, T* xdot) const;
+  /// Writes df/dx at x (column-major, jac[i + j * kNumStates]) by
+  /// forward-mode automatic differentiation of DerivativesT; returns true.
+  /// At rest the distance rate hypot(u, v) and the slip angles contribute 0;
+  /// clamps, min() and max() contribute their active branch.
+  bool Jacobian(double t_s, const double* x, double* jac) const override;
   void Outputs(double t_s, const double* x, PlantOutputs* y) const override;
   int num_roots() const override { return contacts_.num_roots(); }
   void Roots(double t_s, const double* x, double* g) const override;

@@ -69,10 +69,13 @@ class KinematicBicycle final : public Plant {
     DerivativesT(x, xdot);
   }
   /// The right-hand side f(x, u) in scalar type T (double, or an
-  /// automatic-differentiation type; core/scalar.h), for the
+  /// automatic-differentiation type for Jacobian(); core/scalar.h), for the
   /// held inputs. |u| contributes sign(u), +1 at u = 0, to the Jacobian.
   template <typename T>
   void DerivativesT(const T* x, T* xdot) const;
+  /// Writes df/dx at x (column-major, jac[i + j * kNumStates]) by
+  /// forward-mode automatic differentiation of DerivativesT; returns true.
+  bool Jacobian(double t_s, const double* x, double* jac) const override;
   void Outputs(double t_s, const double* x, PlantOutputs* y) const override;
 
   const KinematicBicycleParams& params() const { return p_; }
