@@ -168,6 +168,27 @@ BENCHMARK_CAPTURE(BM_Rhs, four_wheel, VehicleModel::kFourWheel);
 BENCHMARK_CAPTURE(BM_Rhs, differential_drive,
                   VehicleModel::kDifferentialDrive);
 
+// One Jacobian() call (df/dx by forward-mode automatic differentiation,
+// n x n) of the model at the same moving state: what an exact Jacobian
+// costs the integrator, against n + 1 right-hand sides for differences.
+void BM_Jacobian(benchmark::State& state, VehicleModel m) {
+  const std::unique_ptr<Plant> plant = MakePlant(SpecFor(m));
+  plant->SetInputs(CommandFor(m, 0.5 * DriveFor(m).steer_amplitude));
+  const std::vector<double> x = MovingState(m, *plant);
+  std::vector<double> jac(x.size() * x.size());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(plant->Jacobian(0.0, x.data(), jac.data()));
+    benchmark::ClobberMemory();
+  }
+  state.counters["states"] = static_cast<double>(x.size());
+}
+BENCHMARK_CAPTURE(BM_Jacobian, kinematic_bicycle,
+                  VehicleModel::kKinematicBicycle);
+BENCHMARK_CAPTURE(BM_Jacobian, dynamic_bicycle, VehicleModel::kDynamicBicycle);
+BENCHMARK_CAPTURE(BM_Jacobian, four_wheel, VehicleModel::kFourWheel);
+BENCHMARK_CAPTURE(BM_Jacobian, differential_drive,
+                  VehicleModel::kDifferentialDrive);
+
 // Open loop: the model's speed and a slow sinusoidal steer (side-speed
 // difference for the differential drive), period 60 s, from a 50 ms task.
 class SinusoidSteer final : public ControllerTask {
