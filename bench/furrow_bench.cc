@@ -53,6 +53,7 @@ void BM_KinematicBicycleRhs(benchmark::State& state) {
   double x[KinematicBicycle::kNumStates] = {1.0, 2.0, 0.3, 0.05, 0.19, 4.0};
   double xd[KinematicBicycle::kNumStates];
   for (auto _ : state) {
+    benchmark::DoNotOptimize(x);
     bike.Derivatives(0.0, x, xd);
     benchmark::DoNotOptimize(xd);
     benchmark::ClobberMemory();
