@@ -195,7 +195,8 @@ inline std::vector<Case> SpecialCases(VehicleModel m) {
           {3, 3, 2, -1.0, 0.05, -0.1, -0.2, 5, -3, -3, -200});
       add("front axle unloaded", Inputs(2.0, 0.1, 0, 0, 0, 3000.0),
           {0, 0, 0, 1.0, 0.02, 0.05, 0.1, 0, 0, 0, 5000});
-      add("sideways at u = 0", Inputs(0, 0), {0, 0, 0, 0, 0.3, 0, 0, 0, 0, 0, 0});
+      add("sideways at u = 0", Inputs(0, 0),
+          {0, 0, 0, 0, 0.3, 0, 0, 0, 0, 0, 0});
       add("on the patch", Inputs(1.0, 0.1, 0, 0, 0, 100.0),
           {0, 0.6, 0.2, 1.0, 0.02, 0.1, 0.1, 0, 0, 0, 100});
       break;

@@ -181,7 +181,8 @@ TEST(PlantJacobianTest, AtRestTheDistanceRateTakesADefinedBranch) {
             ? std::size_t{FourWheelVehicle::kDistance}
             : std::size_t{DifferentialDrive::kDistance};
     for (std::size_t j = 0; j < n; ++j) {
-      EXPECT_EQ(jac[i + j * n], 0.0) << VehicleModelName(m) << " x[" << j << "]";
+      EXPECT_EQ(jac[i + j * n], 0.0)
+          << VehicleModelName(m) << " x[" << j << "]";
     }
   }
 }
@@ -203,8 +204,10 @@ TEST(PlantJacobianTest, SaturatedServosHaveZeroGradient) {
   const auto p0 = plant_cases::PlantFor(free);
   const std::vector<double> j0 = AdJacobian(*p0, free.x);
   const KinematicBicycleParams kp;
-  EXPECT_DOUBLE_EQ(j0[K::kSteer + K::kSteer * n], -1.0 / kp.steer_time_constant_s);
-  EXPECT_DOUBLE_EQ(j0[K::kSpeed + K::kSpeed * n], -1.0 / kp.drive_time_constant_s);
+  EXPECT_DOUBLE_EQ(j0[K::kSteer + K::kSteer * n],
+                   -1.0 / kp.steer_time_constant_s);
+  EXPECT_DOUBLE_EQ(j0[K::kSpeed + K::kSpeed * n],
+                   -1.0 / kp.drive_time_constant_s);
 }
 
 // The default Plant::Jacobian says it provides none and leaves jac alone.

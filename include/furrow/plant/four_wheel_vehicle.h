@@ -185,7 +185,8 @@ MassPropertiesT<T> FourWheelVehicle::MassT(const T& payload_kg) const {
   m.yaw_inertia_kg_m2 = p_.yaw_inertia_kg_m2 + m0 * dx0 * dx0 + mp * dxp * dxp;
   const T dz0 = p_.cg_height_m - m.height_m;
   const T dzp = p_.payload_cg_z_m - m.height_m;
-  m.roll_inertia_kg_m2 = p_.roll_inertia_kg_m2 + m0 * dz0 * dz0 + mp * dzp * dzp;
+  m.roll_inertia_kg_m2 =
+      p_.roll_inertia_kg_m2 + m0 * dz0 * dz0 + mp * dzp * dzp;
   return m;
 }
 
