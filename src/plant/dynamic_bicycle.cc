@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -72,89 +73,11 @@ void DynamicBicycle::InitialState(double* x) const {
   x[kV] = p_.b_m() * x[kR] + x[kU] * std::tan(dr);
 }
 
-DynamicBicycle::Forces DynamicBicycle::ComputeForces(const double* x) const {
-  Forces f;
-  const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
-  const double m = p_.mass_kg;
-  const bool front_steer = p_.steer_axle == SteerAxle::kFront;
-  const double d = x[kSteer];
-  const double df = front_steer ? d : 0.0, dr = front_steer ? 0.0 : d;
-  const double u = x[kU], v = x[kV], r = x[kR];
-
-  if (p_.drive.mode == DriveMode::kTorque) {
-    f.drive_accel = x[kDriveForce] / m;
-  } else {
-    f.drive_accel = DriveAccel(p_.drive, u_.speed_cmd_mps, u);
-  }
-  const double fd = m * f.drive_accel;
-  const double n = m * kGravity;
-  const double dn = p_.cg_height_m * fd / L;
-  f.n_front = std::max(n * b / L - dn, 0.0);
-  f.n_rear = std::max(n * a / L + dn, 0.0);
-  const double mu_f = contacts_.Mu(0), mu_r = contacts_.Mu(1);
-  // The driven axle is the one not steered.
-  if (front_steer) {
-    f.fx_rear = Clamp(fd, -mu_r * f.n_rear, mu_r * f.n_rear);
-  } else {
-    f.fx_front = Clamp(fd, -mu_f * f.n_front, mu_f * f.n_front);
-  }
-  const WheelSlip sf = ComputeWheelSlip(u, v, r, a, 0.0, df);
-  const WheelSlip sr = ComputeWheelSlip(u, v, r, -b, 0.0, dr);
-  f.alpha_front = sf.alpha;
-  f.alpha_rear = sr.alpha;
-  f.u_w_front = sf.u_w;
-  f.u_w_rear = sr.u_w;
-  const double k = static_cast<double>(p_.tyres_per_axle);
-  f.fy_front = LateralTyreForce(p_.tyre_model, sf.alpha,
-                                k * p_.front_tyre.cornering_stiffness_n_per_rad,
-                                LateralCapacity(mu_f, f.n_front, f.fx_front));
-  f.fy_rear = LateralTyreForce(p_.tyre_model, sr.alpha,
-                               k * p_.rear_tyre.cornering_stiffness_n_per_rad,
-                               LateralCapacity(mu_r, f.n_rear, f.fx_rear));
-  f.weight = BlendWeight(std::fabs(u), p_.blend_low_mps, p_.blend_high_mps);
-  return f;
-}
-
-void DynamicBicycle::Derivatives(double /*t_s*/, const double* x,
-                                 double* xd) const {
-  const Forces f = ComputeForces(x);
-  const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
-  const double m = p_.mass_kg;
-  const bool front_steer = p_.steer_axle == SteerAxle::kFront;
-  const double d = x[kSteer];
-  const double df = front_steer ? d : 0.0, dr = front_steer ? 0.0 : d;
-  const double u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
-
-  const BodyForce bf = WheelForceOnBody(f.fx_front, f.fy_front, df, a, 0.0);
-  const BodyForce br = WheelForceOnBody(f.fx_rear, f.fy_rear, dr, -b, 0.0);
-  const double u_dyn = v * r + (bf.fx + br.fx) / m;
-  const double v_dyn = -u * r + (bf.fy + br.fy) / m;
-  const double r_dyn = (bf.mz + br.mz) / p_.yaw_inertia_kg_m2;
-
-  const double r_kin = u * (std::tan(df) - std::tan(dr)) / L;
-  const double v_kin = b * r_kin + u * std::tan(dr);
-  const double u_kin = (f.fx_front + f.fx_rear) / m;
-  const double w = f.weight, tk = p_.kinematic_relaxation_s;
-
-  xd[kX] = u * std::cos(yaw) - v * std::sin(yaw);
-  xd[kY] = u * std::sin(yaw) + v * std::cos(yaw);
-  xd[kYaw] = r;
-  xd[kU] = w * u_dyn + (1.0 - w) * u_kin;
-  xd[kV] = w * v_dyn + (1.0 - w) * (v_kin - v) / tk;
-  xd[kR] = w * r_dyn + (1.0 - w) * (r_kin - r) / tk;
-  xd[kSteer] = SteerRate(p_.steering, u_.steer_cmd_rad, d);
-  xd[kDistance] = std::hypot(u, v);
-  const double k = static_cast<double>(p_.tyres_per_axle);
-  xd[kFrontWheel] =
-      f.u_w_front / EffectiveRollingRadius(p_.front_tyre, f.n_front / k);
-  xd[kRearWheel] =
-      f.u_w_rear / EffectiveRollingRadius(p_.rear_tyre, f.n_rear / k);
-  const double r_drive = front_steer ? p_.rear_tyre.unloaded_radius_m
-                                     : p_.front_tyre.unloaded_radius_m;
-  xd[kDriveForce] = p_.drive.mode == DriveMode::kTorque
-                        ? DriveForceRate(p_.drive, u_.drive_torque_cmd_nm,
-                                         r_drive, m, x[kDriveForce])
-                        : 0.0;
+bool DynamicBicycle::Jacobian(double /*t_s*/, const double* x,
+                              double* jac) const {
+  ForwardJacobian<kNumStates>(
+      x, jac, [this](const auto* xa, auto* fa) { DerivativesT(xa, fa); });
+  return true;
 }
 
 void DynamicBicycle::Outputs(double t_s, const double* x,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -77,23 +78,6 @@ FourWheelVehicle::FourWheelVehicle(const FourWheelParams& params)
                    q.y_m - mp.b_m * std::sin(q.yaw_rad), q.yaw_rad);
 }
 
-MassProperties FourWheelVehicle::Mass(double mp) const {
-  mp = std::max(mp, 0.0);
-  MassProperties m;
-  const double m0 = p_.mass_kg;
-  m.mass_kg = m0 + mp;
-  const double xcg = (m0 * p_.cg_x_m + mp * p_.payload_cg_x_m) / m.mass_kg;
-  m.b_m = xcg;
-  m.a_m = p_.wheelbase_m - xcg;
-  m.height_m = (m0 * p_.cg_height_m + mp * p_.payload_cg_z_m) / m.mass_kg;
-  const double dx0 = p_.cg_x_m - xcg, dxp = p_.payload_cg_x_m - xcg;
-  m.yaw_inertia_kg_m2 = p_.yaw_inertia_kg_m2 + m0 * dx0 * dx0 + mp * dxp * dxp;
-  const double dz0 = p_.cg_height_m - m.height_m;
-  const double dzp = p_.payload_cg_z_m - m.height_m;
-  m.roll_inertia_kg_m2 = p_.roll_inertia_kg_m2 + m0 * dz0 * dz0 + mp * dzp * dzp;
-  return m;
-}
-
 void FourWheelVehicle::InitialState(double* x) const {
   for (int i = 0; i < kNumStates; ++i) x[i] = 0.0;
   x[kX] = p_.initial_pose.x_m;
@@ -107,122 +91,11 @@ void FourWheelVehicle::InitialState(double* x) const {
   x[kV] = mp.b_m * x[kR];
 }
 
-FourWheelVehicle::Wheels FourWheelVehicle::ComputeWheels(const double* x) const {
-  Wheels w;
-  const MassProperties mp = Mass(x[kPayload]);
-  w.mass = mp;
-  const double M = mp.mass_kg, a = mp.a_m, b = mp.b_m, H = mp.height_m;
-  const double L = p_.wheelbase_m, tf = p_.front_track_m, tr = p_.rear_track_m;
-  const double u = x[kU], v = x[kV], r = x[kR];
-  const double phi = x[kRoll], phid = x[kRollRate];
-
-  // Steer angles.
-  const double d = x[kSteer];
-  double dl = d, dr = d;
-  if (p_.ackermann && std::fabs(d) > 1e-12) {
-    const double t = std::tan(d);
-    // atan2 keeps the inner wheel's angle right beyond 90 degrees.
-    dl = std::atan2(L * t, L - 0.5 * tf * t);
-    dr = std::atan2(L * t, L + 0.5 * tf * t);
-    if (t < 0.0) {
-      dl = -std::atan2(-L * t, L - 0.5 * tf * t);
-      dr = -std::atan2(-L * t, L + 0.5 * tf * t);
-    }
-  }
-  w.delta = {dl, dr, 0.0, 0.0};
-  w.x = {a, a, -b, -b};
-  w.y = {tf / 2, -tf / 2, tr / 2, -tr / 2};
-
-  // Loads.
-  const double fd = p_.drive.mode == DriveMode::kTorque
-                        ? x[kDriveForce]
-                        : M * DriveAccel(p_.drive, u_.speed_cmd_mps, u);
-  w.drive_force = fd;
-  const double n = M * kGravity;
-  const double nf = n * b / L, nr = n * a / L;
-  const double dlong = H * fd / L;
-  // The roll moment the suspension reacts, shared between the axles in
-  // proportion to their static loads; each axle's share is balanced by a
-  // load difference across its own track: dF_axle = share M_roll / T_axle
-  // (more load on the right when the body rolls right).
-  const double m_roll = p_.roll_stiffness_nm_per_rad * phi +
-                        p_.roll_damping_nms_per_rad * phid;
-  const double share_f = b / L, share_r = a / L;
-  const double df_f = share_f * m_roll / tf, df_r = share_r * m_roll / tr;
-  w.fz = {0.5 * nf - 0.5 * dlong - df_f, 0.5 * nf - 0.5 * dlong + df_f,
-          0.5 * nr + 0.5 * dlong - df_r, 0.5 * nr + 0.5 * dlong + df_r};
-  for (double& f : w.fz) f = std::max(f, 0.0);
-
-  // Open differential: equal force, limited by the wheel with less grip.
-  const double grip = std::min(contacts_.Mu(kRearLeft) * w.fz[kRearLeft],
-                               contacts_.Mu(kRearRight) * w.fz[kRearRight]);
-  const double each = Clamp(0.5 * fd, -grip, grip);
-  w.fx_w = {0.0, 0.0, each, each};
-
-  for (int i = 0; i < 4; ++i) {
-    const WheelSlip s = ComputeWheelSlip(u, v, r, w.x[i], w.y[i], w.delta[i]);
-    w.u_w[i] = s.u_w;
-    const TyreParams& tp = i < 2 ? p_.front_tyre : p_.rear_tyre;
-    const double cap = LateralCapacity(contacts_.Mu(i), w.fz[i], w.fx_w[i]);
-    w.fy_w[i] = LateralTyreForce(p_.tyre_model, s.alpha,
-                                 tp.cornering_stiffness_n_per_rad, cap);
-    const BodyForce bf =
-        WheelForceOnBody(w.fx_w[i], w.fy_w[i], w.delta[i], w.x[i], w.y[i]);
-    w.sum_fx += bf.fx;
-    w.sum_fy += bf.fy;
-    w.sum_mz += bf.mz;
-  }
-  return w;
-}
-
-void FourWheelVehicle::Derivatives(double /*t_s*/, const double* x,
-                                   double* xd) const {
-  const Wheels w = ComputeWheels(x);
-  const MassProperties& mp = w.mass;
-  const double M = mp.mass_kg, H = mp.height_m, L = p_.wheelbase_m;
-  const double u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
-  const double phi = x[kRoll], phid = x[kRollRate];
-
-  const double phidd =
-      (H * w.sum_fy -
-       (p_.roll_stiffness_nm_per_rad - M * kGravity * H) * phi -
-       p_.roll_damping_nms_per_rad * phid) /
-      mp.roll_inertia_kg_m2;
-  const double u_dyn = v * r + w.sum_fx / M;
-  const double v_dyn = -u * r + w.sum_fy / M + H * phidd;
-  const double r_dyn = w.sum_mz / mp.yaw_inertia_kg_m2;
-
-  const double r_kin = u * std::tan(x[kSteer]) / L;
-  const double v_kin = mp.b_m * r_kin;
-  const double u_kin = (w.fx_w[kRearLeft] + w.fx_w[kRearRight]) / M;
-  const double bw = BlendWeight(std::fabs(u), p_.blend_low_mps, p_.blend_high_mps);
-  const double tk = p_.kinematic_relaxation_s;
-
-  // The CG moves in the body as fodder leaves: b' = m_p' (x_p - x_cg) / M
-  // along the heading, so that the body (its axles) stays where it is.
-  const double q = std::max(u_.dispense_rate_kgps, 0.0);
-  const double mp_rate = -q * std::min(1.0, std::max(x[kPayload], 0.0) / 0.01);
-  const double b_rate = mp_rate * (p_.payload_cg_x_m - mp.b_m) / M;
-  xd[kX] = u * std::cos(yaw) - v * std::sin(yaw) + b_rate * std::cos(yaw);
-  xd[kY] = u * std::sin(yaw) + v * std::cos(yaw) + b_rate * std::sin(yaw);
-  xd[kYaw] = r;
-  xd[kU] = bw * u_dyn + (1.0 - bw) * u_kin;
-  xd[kV] = bw * v_dyn + (1.0 - bw) * (v_kin - v) / tk;
-  xd[kR] = bw * r_dyn + (1.0 - bw) * (r_kin - r) / tk;
-  xd[kRoll] = phid;
-  xd[kRollRate] = phidd;
-  xd[kSteer] = SteerRate(p_.steering, u_.steer_cmd_rad, x[kSteer]);
-  xd[kPayload] = mp_rate;
-  for (int i = 0; i < 4; ++i) {
-    const TyreParams& tp = i < 2 ? p_.front_tyre : p_.rear_tyre;
-    xd[kWheelFL + i] = w.u_w[i] / EffectiveRollingRadius(tp, w.fz[i]);
-  }
-  xd[kDistance] = std::hypot(u, v);
-  xd[kDriveForce] = p_.drive.mode == DriveMode::kTorque
-                        ? DriveForceRate(p_.drive, u_.drive_torque_cmd_nm,
-                                         p_.rear_tyre.unloaded_radius_m, M,
-                                         x[kDriveForce])
-                        : 0.0;
+bool FourWheelVehicle::Jacobian(double /*t_s*/, const double* x,
+                                double* jac) const {
+  ForwardJacobian<kNumStates>(
+      x, jac, [this](const auto* xa, auto* fa) { DerivativesT(xa, fa); });
+  return true;
 }
 
 void FourWheelVehicle::Outputs(double t_s, const double* x,
