@@ -56,7 +56,7 @@ enum class MethodChoice {
   kScenario,   ///< As the scenario file says (the shipped defaults).
   kReference,  ///< The reference: BDF stopped at every instant where a task
                ///< runs, restarted with CVODE's own initial step.
-  kDopri5, kRos34pw2, kErk, kDirk, kAdams,
+  kDopri5, kRos34pw2, kErk, kAdams,
   kBdf,  ///< That method, the scenario's tolerances.
 };
 
@@ -67,7 +67,6 @@ const char* ChoiceName(MethodChoice c) {
     case MethodChoice::kDopri5: return "dopri5";
     case MethodChoice::kRos34pw2: return "ros34pw2";
     case MethodChoice::kErk: return "erk";
-    case MethodChoice::kDirk: return "dirk";
     case MethodChoice::kAdams: return "adams";
     case MethodChoice::kBdf: return "bdf";
   }
@@ -86,7 +85,6 @@ void ApplyChoice(MethodChoice c, Scenario* s) {
     case MethodChoice::kDopri5: o.method = IntegratorOptions::Method::kDopri5; return;
     case MethodChoice::kRos34pw2: o.method = IntegratorOptions::Method::kRos34pw2; return;
     case MethodChoice::kErk: o.method = IntegratorOptions::Method::kErk; return;
-    case MethodChoice::kDirk: o.method = IntegratorOptions::Method::kDirk; return;
     case MethodChoice::kAdams: o.method = IntegratorOptions::Method::kAdams; return;
     case MethodChoice::kBdf: o.method = IntegratorOptions::Method::kBdf; return;
   }
@@ -143,7 +141,7 @@ void RegisterScenarioBenchmarks() {
     for (MethodChoice c :
          {MethodChoice::kScenario, MethodChoice::kReference,
           MethodChoice::kDopri5, MethodChoice::kRos34pw2, MethodChoice::kErk,
-          MethodChoice::kDirk, MethodChoice::kAdams, MethodChoice::kBdf}) {
+          MethodChoice::kAdams, MethodChoice::kBdf}) {
       benchmark::RegisterBenchmark(
           (std::string("BM_Scenario/") + name + "/" + ChoiceName(c)).c_str(),
           [name, c](benchmark::State& st) { BM_Scenario(st, name, c); })

@@ -28,7 +28,6 @@ simulation:
   stop_at_route_end: true
   log_period_s: 0.05
   integrator:
-    method: bdf
     rel_tol: 1.0e-6
     abs_tol: 1.0e-9
     max_step_s: 0.05

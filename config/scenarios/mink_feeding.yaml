@@ -86,6 +86,11 @@ simulation:
   seed: 1
   log_period_s: 0.1
   integrator:
+    # The four-wheel model is stiff at feeding speed: its lateral tyre
+    # dynamics have eigenvalues near -1300 and -570 1/s at 0.25 m/s, which
+    # would hold an explicit method to 2.5 ms steps. ROS34PW2 (L-stable,
+    # exact Jacobian) takes about one step per 50 ms control tick.
+    method: ros34pw2
     rel_tol: 1.0e-6
-    abs_tol: 1.0e-9
+    abs_tol: 1.0e-6   # m, rad, m/s, kg: far below what any metric resolves
     max_step_s: 0.05

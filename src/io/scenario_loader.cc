@@ -468,11 +468,10 @@ void ReadIntegrator(const Value& v, CoSimOptions* sim) {
                   "max_num_steps", "warm_restart", "interpolate_samples"});
   if (auto meth = m.Optional("method")) {
     const std::string name = meth->AsEnum(
-        {"dopri5", "ros34pw2", "erk", "dirk", "adams", "bdf"});
+        {"dopri5", "ros34pw2", "erk", "adams", "bdf"});
     o->method = name == "dopri5"     ? IntegratorOptions::Method::kDopri5
                 : name == "ros34pw2" ? IntegratorOptions::Method::kRos34pw2
                 : name == "erk"      ? IntegratorOptions::Method::kErk
-                : name == "dirk"     ? IntegratorOptions::Method::kDirk
                 : name == "adams"    ? IntegratorOptions::Method::kAdams
                                      : IntegratorOptions::Method::kBdf;
   }

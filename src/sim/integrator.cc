@@ -1,6 +1,5 @@
 #include "furrow/sim/integrator.h"
 
-#include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -28,7 +27,6 @@ const char* IntegratorMethodName(IntegratorOptions::Method m) {
     case IntegratorOptions::Method::kErk: return "erk";
     case IntegratorOptions::Method::kAdams: return "adams";
     case IntegratorOptions::Method::kBdf: return "bdf";
-    case IntegratorOptions::Method::kDirk: return "dirk";
     case IntegratorOptions::Method::kDopri5: return "dopri5";
     case IntegratorOptions::Method::kRos34pw2: return "ros34pw2";
   }
@@ -55,10 +53,10 @@ bool IntegratorOptions::IsValid(std::string* error) const {
                 ", expected > 0");
   }
   if (method != Method::kErk && method != Method::kAdams &&
-      method != Method::kBdf && method != Method::kDirk &&
-      method != Method::kDopri5 && method != Method::kRos34pw2) {
+      method != Method::kBdf && method != Method::kDopri5 &&
+      method != Method::kRos34pw2) {
     return fail("method = " + std::to_string(static_cast<int>(method)) +
-                ", expected dopri5, ros34pw2, erk, dirk, adams or bdf");
+                ", expected dopri5, ros34pw2, erk, adams or bdf");
   }
   return true;
 }
@@ -66,12 +64,9 @@ bool IntegratorOptions::IsValid(std::string* error) const {
 struct Integrator::Impl {
   OdeSystem* system = nullptr;
   IntegratorOptions options;
-  // Which SUNDIALS package steps: CVODE (Adams, BDF), ARKODE's ERKStep or
-  // ARKODE's ARKStep (implicit only: DIRK).
-  enum class Kind { kCvode, kErk, kArk };
-  Kind kind = Kind::kCvode;
-  bool erk = false;  // kind == kErk
-  bool ark = false;  // kind == kArk
+  // Which package steps: CVODE (Adams, BDF), ARKODE's ERKStep, or one of
+  // Furrow's one-step methods (own).
+  bool erk = false;
   // Furrow's own one-step methods (Dormand-Prince, ROS34PW2).
   std::unique_ptr<internal::OneStepSolver> own;
   int n = 0;
@@ -95,8 +90,6 @@ struct Integrator::Impl {
     if (mem != nullptr) {
       if (erk) {
         ERKStepFree(&mem);
-      } else if (ark) {
-        ARKStepFree(&mem);
       } else {
         CVodeFree(&mem);
       }
@@ -196,8 +189,11 @@ struct Integrator::Impl {
     }
   }
 
-  static void ErrHandler(int /*code*/, const char* module,
+  static void ErrHandler(int code, const char* module,
                          const char* function, char* msg, void* ud) {
+    // Warnings (code > 0) are not failures; skipping them keeps the step
+    // loop free of allocations.
+    if (code > 0) return;
     auto* self = static_cast<Impl*>(ud);
     self->error = std::string(module) + "::" + function + ": " + msg;
   }
@@ -232,20 +228,11 @@ struct Integrator::Impl {
       if (nroots > 0) ERKStepGetNumGEvals(mem, &s.root_evals);
       return s;
     }
-    if (ark) {
-      long nfe = 0, nfi = 0;
-      ARKStepGetNumSteps(mem, &s.steps);
-      ARKStepGetNumRhsEvals(mem, &nfe, &nfi);
-      s.rhs_evals = nfe + nfi;
-      ARKStepGetNumJacEvals(mem, &s.jac_evals);
-      ARKStepGetNumErrTestFails(mem, &s.error_test_failures);
-      ARKStepGetNumNonlinSolvConvFails(mem, &s.nonlinear_conv_failures);
-      if (nroots > 0) ARKStepGetNumGEvals(mem, &s.root_evals);
-      return s;
-    }
     CVodeGetNumSteps(mem, &s.steps);
     CVodeGetNumRhsEvals(mem, &s.rhs_evals);
-    CVodeGetNumJacEvals(mem, &s.jac_evals);
+    if (options.method == IntegratorOptions::Method::kBdf) {
+      CVodeGetNumJacEvals(mem, &s.jac_evals);  // Adams has no linear solver
+    }
     CVodeGetNumErrTestFails(mem, &s.error_test_failures);
     CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_conv_failures);
     if (nroots > 0) CVodeGetNumGEvals(mem, &s.root_evals);
@@ -267,8 +254,6 @@ struct Integrator::Impl {
     double h = 0.0;
     if (erk) {
       ERKStepGetLastStep(mem, &h);
-    } else if (ark) {
-      ARKStepGetLastStep(mem, &h);
     } else {
       CVodeGetLastStep(mem, &h);
     }
@@ -334,36 +319,6 @@ struct Integrator::Impl {
       Check(ERKStepSetNoInactiveRootWarn(mem), "ERKStepSetNoInactiveRootWarn");
     }
   }
-
-  void InitArk(double t0) {
-    mem = ARKStepCreate(nullptr, &Impl::RhsTrampoline, t0, y, ctx);
-    if (mem == nullptr) throw std::runtime_error("ARKODE allocation failed");
-    Check(ARKStepSetErrHandlerFn(mem, &Impl::ErrHandler, this),
-          "ARKStepSetErrHandlerFn");
-    Check(ARKStepSetUserData(mem, this), "ARKStepSetUserData");
-    Check(ARKStepSStolerances(mem, options.rel_tol, options.abs_tol),
-          "ARKStepSStolerances");
-    A = SUNDenseMatrix(n, n, ctx);
-    LS = SUNLinSol_Dense(y, A, ctx);
-    if (A == nullptr || LS == nullptr) {
-      throw std::runtime_error("ARKODE dense linear solver allocation failed");
-    }
-    Check(ARKStepSetLinearSolver(mem, LS, A), "ARKStepSetLinearSolver");
-    Check(ARKStepSetJacFn(mem, &Impl::JacTrampoline), "ARKStepSetJacFn");
-    Check(ARKStepSetTableNum(mem, ARKODE_ESDIRK436L2SA_6_3_4,
-                             ARKODE_ERK_NONE),
-          "ARKStepSetTableNum");
-    Check(ARKStepSetMaxNumSteps(mem, options.max_num_steps),
-          "ARKStepSetMaxNumSteps");
-    if (options.max_step_s > 0.0) {
-      Check(ARKStepSetMaxStep(mem, options.max_step_s), "ARKStepSetMaxStep");
-    }
-    if (nroots > 0) {
-      Check(ARKStepRootInit(mem, nroots, &Impl::RootTrampoline),
-            "ARKStepRootInit");
-      Check(ARKStepSetNoInactiveRootWarn(mem), "ARKStepSetNoInactiveRootWarn");
-    }
-  }
 };
 
 Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options)
@@ -378,8 +333,6 @@ Integrator::Integrator(OdeSystem& system, const IntegratorOptions& options)
   m.system = &system;
   m.options = options;
   m.erk = options.method == IntegratorOptions::Method::kErk;
-  m.ark = options.method == IntegratorOptions::Method::kDirk;
-  m.kind = m.erk ? Impl::Kind::kErk : m.ark ? Impl::Kind::kArk : Impl::Kind::kCvode;
   if (options.method == IntegratorOptions::Method::kDopri5 ||
       options.method == IntegratorOptions::Method::kRos34pw2) {
     m.own = std::make_unique<internal::OneStepSolver>(
@@ -421,8 +374,6 @@ void Integrator::Initialize(double t0_sec, const double* x0) {
     m.own->Start(t0_sec, x0);
   } else if (m.erk) {
     m.InitErk(t0_sec);
-  } else if (m.ark) {
-    m.InitArk(t0_sec);
   } else {
     m.InitCvode(t0_sec);
   }
@@ -448,17 +399,13 @@ void Integrator::Reinitialize(double t_sec, const double* x) {
   if (m.options.max_step_s > 0.0) h0 = std::min(h0, m.options.max_step_s);
   double* y = N_VGetArrayPointer(m.y);
   for (int i = 0; i < m.n; ++i) y[i] = x[i];
-  if (m.erk || m.ark) {
+  if (m.erk) {
     // ARKODE's reset keeps the step counters and continues from the step
     // size it would have taken next (the warm restart is its own; h0 only
     // matters before the first step), but restarts the root function
     // counter.
     m.base.root_evals += m.Current().root_evals;
-    if (m.erk) {
-      m.Check(ERKStepReset(m.mem, t_sec, m.y), "ERKStepReset");
-    } else {
-      m.Check(ARKStepReset(m.mem, t_sec, m.y), "ARKStepReset");
-    }
+    m.Check(ERKStepReset(m.mem, t_sec, m.y), "ERKStepReset");
   } else {
     m.Accumulate();
     m.Check(CVodeSetInitStep(m.mem, h0), "CVodeSetInitStep");  // 0: estimate
@@ -506,9 +453,8 @@ AdvanceStatus Integrator::AdvanceTo(double t_out_sec, double t_stop_sec) {
               m.own->error();
     return AdvanceStatus::kFailure;
   }
-  int flag = m.erk   ? ERKStepSetStopTime(m.mem, t_stop_sec)
-             : m.ark ? ARKStepSetStopTime(m.mem, t_stop_sec)
-                     : CVodeSetStopTime(m.mem, t_stop_sec);
+  int flag = m.erk ? ERKStepSetStopTime(m.mem, t_stop_sec)
+                   : CVodeSetStopTime(m.mem, t_stop_sec);
   if (flag < 0) {
     m.error = "SetStopTime: " + m.error;
     return AdvanceStatus::kFailure;
@@ -517,10 +463,6 @@ AdvanceStatus Integrator::AdvanceTo(double t_out_sec, double t_stop_sec) {
   bool root = false, ok = false;
   if (m.erk) {
     flag = ERKStepEvolve(m.mem, t_out_sec, m.y, &t_reached, ARK_NORMAL);
-    root = flag == ARK_ROOT_RETURN;
-    ok = flag >= 0;
-  } else if (m.ark) {
-    flag = ARKStepEvolve(m.mem, t_out_sec, m.y, &t_reached, ARK_NORMAL);
     root = flag == ARK_ROOT_RETURN;
     ok = flag >= 0;
   } else {
@@ -532,8 +474,6 @@ AdvanceStatus Integrator::AdvanceTo(double t_out_sec, double t_stop_sec) {
   if (root) {
     if (m.erk) {
       ERKStepGetRootInfo(m.mem, m.root_info.data());
-    } else if (m.ark) {
-      ARKStepGetRootInfo(m.mem, m.root_info.data());
     } else {
       CVodeGetRootInfo(m.mem, m.root_info.data());
     }
@@ -552,9 +492,8 @@ AdvanceStatus Integrator::AdvanceTo(double t_out_sec, double t_stop_sec) {
     return AdvanceStatus::kReachedStop;
   }
   std::string msg;
-  if (m.erk || m.ark) {
-    char* name = m.erk ? ERKStepGetReturnFlagName(flag)
-                       : ARKStepGetReturnFlagName(flag);
+  if (m.erk) {
+    char* name = ERKStepGetReturnFlagName(flag);
     msg = name != nullptr ? name : "ARK_UNKNOWN";
     std::free(name);
   } else {

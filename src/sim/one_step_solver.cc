@@ -441,6 +441,14 @@ OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
     const bool dp = kind_ == Kind::kDormandPrince;
     if (!(err <= 1.0)) {
       ++error_test_failures;
+      if (++rejections_in_a_row_ >= 10) {
+        Fail("the error test failed 10 times in a row at t = " +
+             std::to_string(tn_) + " s with step " + std::to_string(h) +
+             " s");
+        t_ret_ = tn_;
+        y_ret_ = yn_;
+        return OneStepResult::kFailure;
+      }
       const double fac = std::isfinite(err)
                              ? std::max(0.2, 0.9 * std::pow(err, dp ? -0.2 : -1.0 / 3.0))
                              : 0.25;
@@ -450,6 +458,7 @@ OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
     }
     // Accepted.
     ++steps;
+    rejections_in_a_row_ = 0;
 
     double fac;
     if (dp) {

@@ -99,6 +99,7 @@ class OneStepSolver {
   double h_restart_ = 0.0;  // first step accepted after the last restart
   bool first_after_start_ = true;
   bool last_rejected_ = false;
+  int rejections_in_a_row_ = 0;
   // Stages and work vectors.
   Vec k_[7];
   Vec y1_, f1_, tmp_, err_, dense_[5];

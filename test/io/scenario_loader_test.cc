@@ -306,7 +306,7 @@ TEST_F(ScenarioLoaderTest, DefaultScenarioLoadsWithValuesFromTheFiles) {
   EXPECT_EQ(sc.sim.duration_ns, 600 * kNsPerSec);
   EXPECT_EQ(sc.seed, 1u);
   EXPECT_TRUE(sc.sim.stop_when_controllers_done);
-  EXPECT_EQ(sc.sim.integrator.method, IntegratorOptions::Method::kBdf);
+  EXPECT_EQ(sc.sim.integrator.method, IntegratorOptions::Method::kDopri5);
   EXPECT_DOUBLE_EQ(sc.sim.integrator.rel_tol, 1.0e-6);
   EXPECT_DOUBLE_EQ(sc.sim.integrator.abs_tol, 1.0e-9);
   EXPECT_DOUBLE_EQ(sc.sim.integrator.max_step_s, 0.05);

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -208,7 +210,7 @@ TEST(CoSimulatorTest, SolverFailureIsARunStatus) {
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message.find("integrator failed at t = "), std::string::npos)
       << s.message;
-  EXPECT_LT(s.end_time_ns, kNsPerSec);
+  EXPECT_LE(s.end_time_ns, kNsPerSec);  // the blow-up is at t = 1 s
   EXPECT_EQ(obs->xs.size(), 10u);  // samples at 0 .. 0.9 s are kept
 }
 
@@ -350,13 +352,17 @@ Scenario SmallScenario(double duration_s) {
 
 // After initialisation the step loop allocates nothing: a 30 s run makes
 // exactly as many allocations as a 10 s run (set-up only), for every vehicle
-// model, with friction regions (state events) and actuator dead times.
-class StepLoopAllocationTest : public testing::TestWithParam<VehicleModel> {};
+// model and every integration method, with friction regions (state events)
+// and actuator dead times.
+class StepLoopAllocationTest
+    : public testing::TestWithParam<
+          std::tuple<VehicleModel, IntegratorOptions::Method>> {};
 
 TEST_P(StepLoopAllocationTest, StepLoopDoesNotAllocate) {
   auto count = [](double duration) {
     Scenario sc = SmallScenario(duration);
-    sc.vehicle.model = GetParam();
+    sc.vehicle.model = std::get<0>(GetParam());
+    sc.sim.integrator.method = std::get<1>(GetParam());
     FrictionMap map(0.8);
     map.AddRegion({"wet", {Vec2(1, -5), Vec2(2, -5), Vec2(2, 5), Vec2(1, 5)}, 0.3});
     sc.vehicle.dynamic.terrain = map;
@@ -379,12 +385,20 @@ TEST_P(StepLoopAllocationTest, StepLoopDoesNotAllocate) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    AllModels, StepLoopAllocationTest,
-    testing::Values(VehicleModel::kKinematicBicycle,
-                    VehicleModel::kDynamicBicycle, VehicleModel::kFourWheel,
-                    VehicleModel::kDifferentialDrive),
-    [](const testing::TestParamInfo<VehicleModel>& param) {
-      return std::string(VehicleModelName(param.param));
+    AllModelsAndMethods, StepLoopAllocationTest,
+    testing::Combine(
+        testing::Values(VehicleModel::kKinematicBicycle,
+                        VehicleModel::kDynamicBicycle, VehicleModel::kFourWheel,
+                        VehicleModel::kDifferentialDrive),
+        testing::Values(IntegratorOptions::Method::kDopri5,
+                        IntegratorOptions::Method::kRos34pw2,
+                        IntegratorOptions::Method::kErk,
+                            IntegratorOptions::Method::kAdams,
+                        IntegratorOptions::Method::kBdf)),
+    [](const testing::TestParamInfo<
+        std::tuple<VehicleModel, IntegratorOptions::Method>>& param) {
+      return std::string(VehicleModelName(std::get<0>(param.param))) + "_" +
+             IntegratorMethodName(std::get<1>(param.param));
     });
 
 // Same scenario and seed: bit-identical traces; another seed differs.

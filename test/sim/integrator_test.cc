@@ -63,7 +63,9 @@ TEST_P(MethodTest, DecayMatchesExactSolution) {
       err = std::max(err, std::fabs(integ.state()[0] - std::exp(-t)));
     }
     EXPECT_LT(err, 50 * rtol) << "rtol " << rtol;
-    EXPECT_LT(err, prev_err) << "rtol " << rtol;
+    // It does not grow as the tolerance tightens (a method with local
+    // extrapolation may already be far below the looser tolerance).
+    EXPECT_LE(err, 1.1 * prev_err) << "rtol " << rtol;
     prev_err = err;
   }
 }
@@ -86,14 +88,22 @@ TEST_P(MethodTest, HarmonicOscillatorMatchesExactSolution) {
   EXPECT_GE(s.rhs_evals, s.steps);
 }
 
-INSTANTIATE_TEST_SUITE_P(BdfAndAdams, MethodTest,
-                         testing::Values(IntegratorOptions::Method::kBdf,
-                                         IntegratorOptions::Method::kAdams));
+INSTANTIATE_TEST_SUITE_P(
+    AllMethods, MethodTest,
+    testing::Values(IntegratorOptions::Method::kDopri5,
+                    IntegratorOptions::Method::kRos34pw2,
+                    IntegratorOptions::Method::kErk,
+                    IntegratorOptions::Method::kAdams,
+                    IntegratorOptions::Method::kBdf),
+    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
+      return std::string(IntegratorMethodName(i.param));
+    });
 
 // With a stop time the right-hand side is never evaluated past it.
-TEST(IntegratorTest, NeverStepsPastTheStopTime) {
+TEST_P(MethodTest, NeverStepsPastTheStopTime) {
   Decay sys;
   IntegratorOptions o;
+  o.method = GetParam();
   Integrator integ(sys, o);
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
@@ -106,9 +116,9 @@ TEST(IntegratorTest, NeverStepsPastTheStopTime) {
 }
 
 // Re-initialisation restarts from a new state, counters carry over.
-TEST(IntegratorTest, ReinitializeRestarts) {
+TEST_P(MethodTest, ReinitializeRestarts) {
   Decay sys;
-  Integrator integ(sys, Opts(IntegratorOptions::Method::kBdf, 1e-9));
+  Integrator integ(sys, Opts(GetParam(), 1e-9));
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
   ASSERT_EQ(integ.AdvanceTo(1.0), AdvanceStatus::kReachedStop);
@@ -134,9 +144,9 @@ class Ramp final : public OdeSystem {
   }
 };
 
-TEST(IntegratorTest, LocatesRoots) {
+TEST_P(MethodTest, LocatesRoots) {
   Ramp sys;
-  Integrator integ(sys, Opts(IntegratorOptions::Method::kBdf, 1e-10));
+  Integrator integ(sys, Opts(GetParam(), 1e-10));
   const double x0 = 0.0;
   integ.Initialize(0.0, &x0);
   ASSERT_EQ(integ.AdvanceTo(1.0), AdvanceStatus::kRoot);
@@ -158,19 +168,26 @@ class BlowUp final : public OdeSystem {
   void Rhs(double, const double* x, double* xd) override { xd[0] = x[0] * x[0]; }
 };
 
-TEST(IntegratorTest, FailureIsAStatus) {
+// Every method reports the blow-up as a failure near t = 1 (a one-step
+// method with relative error control may get to within roundoff of it).
+TEST_P(MethodTest, FailureIsAStatus) {
   BlowUp sys;
   IntegratorOptions o;
+  o.method = GetParam();
   o.max_num_steps = 5000;
   Integrator integ(sys, o);
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
   EXPECT_EQ(integ.AdvanceTo(2.0), AdvanceStatus::kFailure);
-  EXPECT_LT(integ.time(), 1.0);
+  EXPECT_LT(integ.time(), 1.001);
   EXPECT_GT(integ.time(), 0.9);
   EXPECT_FALSE(integ.error_message().empty());
-  EXPECT_NE(integ.error_message().find("CV_"), std::string::npos)
-      << integ.error_message();
+  const bool cvode = GetParam() == IntegratorOptions::Method::kBdf ||
+                     GetParam() == IntegratorOptions::Method::kAdams;
+  if (cvode) {
+    EXPECT_NE(integ.error_message().find("CV_"), std::string::npos)
+        << integ.error_message();
+  }
 }
 
 class Throws final : public OdeSystem {
@@ -182,14 +199,112 @@ class Throws final : public OdeSystem {
   }
 };
 
-TEST(IntegratorTest, ThrowingRightHandSideIsAFailure) {
+TEST_P(MethodTest, ThrowingRightHandSideIsAFailure) {
   Throws sys;
-  Integrator integ(sys, IntegratorOptions{});
+  IntegratorOptions o;
+  o.method = GetParam();
+  Integrator integ(sys, o);
   const double x0 = 1.0;
   integ.Initialize(0.0, &x0);
   EXPECT_EQ(integ.AdvanceTo(1.0), AdvanceStatus::kFailure);
   EXPECT_NE(integ.error_message().find("model broke"), std::string::npos)
       << integ.error_message();
+}
+
+
+// Output times before the stop time come from the dense output: within the
+// tolerance of the exact solution and of an integrator stopped at each of
+// them, at exactly the asked times, and the solver is stopped only at the
+// stop times.
+TEST_P(MethodTest, DenseOutputAgreesWithStoppedIntegration) {
+  const double w = 2.0, rtol = 1e-8;
+  Oscillator a(w), b(w);
+  Integrator dense(a, Opts(GetParam(), rtol));
+  Integrator stopped(b, Opts(GetParam(), rtol));
+  const double x0[2] = {1.0, 0.0};
+  dense.Initialize(0.0, x0);
+  stopped.Initialize(0.0, x0);
+  double worst = 0.0;
+  for (int k = 1; k <= 500; ++k) {
+    const double t = k / 100.0;                 // a sample every 10 ms
+    const double t_stop = ((k + 4) / 5) / 20.0;  // a stop every 50 ms
+    ASSERT_EQ(dense.AdvanceTo(t, t_stop), AdvanceStatus::kReachedStop);
+    ASSERT_EQ(stopped.AdvanceTo(t), AdvanceStatus::kReachedStop);
+    EXPECT_EQ(dense.time(), t);
+    for (int i = 0; i < 2; ++i) {
+      worst = std::max(worst, std::fabs(dense.state()[i] - stopped.state()[i]));
+    }
+    EXPECT_NEAR(dense.state()[0], std::cos(w * t), 2000 * rtol);
+    EXPECT_NEAR(dense.state()[1], -w * std::sin(w * t), 4000 * rtol);
+  }
+  EXPECT_LT(worst, 2000 * rtol);
+  EXPECT_EQ(dense.stats().stops, 100);
+  EXPECT_EQ(dense.stats().interpolations, 400);
+  EXPECT_EQ(stopped.stats().stops, 500);
+}
+
+// A root between two output times before the stop time is located, and
+// the output time after it is still reached exactly.
+TEST_P(MethodTest, LocatesRootsBetweenDenseOutputs) {
+  Ramp sys;
+  Integrator integ(sys, Opts(GetParam(), 1e-10));
+  const double x0 = 0.0;
+  integ.Initialize(0.0, &x0);
+  ASSERT_EQ(integ.AdvanceTo(0.3, 1.0), AdvanceStatus::kReachedStop);
+  EXPECT_NEAR(integ.state()[0], 0.3, 1e-9);
+  ASSERT_EQ(integ.AdvanceTo(0.6, 1.0), AdvanceStatus::kRoot);
+  EXPECT_NEAR(integ.time(), 0.5, 1e-9);
+  EXPECT_EQ(integ.roots()[0], 1);
+  ASSERT_EQ(integ.AdvanceTo(0.6, 1.0), AdvanceStatus::kReachedStop);
+  EXPECT_EQ(integ.time(), 0.6);
+  ASSERT_EQ(integ.AdvanceTo(0.9, 1.0), AdvanceStatus::kRoot);
+  EXPECT_NEAR(integ.time(), 0.8, 1e-9);
+  EXPECT_EQ(integ.roots()[1], -1);
+  ASSERT_EQ(integ.AdvanceTo(1.0, 1.0), AdvanceStatus::kReachedStop);
+  EXPECT_NEAR(integ.state()[0], 1.0, 1e-9);
+  EXPECT_EQ(integ.stats().roots_found, 2);
+}
+
+// A stiff linear system x' = A x with eigenvalues -1 and -1000: the
+// Jacobian methods use the system's own Jacobian, and every method stays
+// within tolerance of the exact solution.
+class StiffLinear final : public OdeSystem {
+ public:
+  int num_states() const override { return 2; }
+  void Rhs(double, const double* x, double* xd) override {
+    xd[0] = -x[0];
+    xd[1] = 999.0 * x[0] - 1000.0 * x[1];
+  }
+  bool Jacobian(double, const double*, double* jac) override {
+    ++jacobians;
+    jac[0] = -1.0;    // d f0 / d x0
+    jac[1] = 999.0;   // d f1 / d x0
+    jac[2] = 0.0;     // d f0 / d x1
+    jac[3] = -1000.0; // d f1 / d x1
+    return true;
+  }
+  long jacobians = 0;
+};
+
+TEST_P(MethodTest, StiffSystemWithItsOwnJacobian) {
+  StiffLinear sys;
+  IntegratorOptions o = Opts(GetParam(), 1e-7);
+  Integrator integ(sys, o);
+  const double x0[2] = {1.0, 2.0};
+  integ.Initialize(0.0, x0);
+  for (int k = 1; k <= 20; ++k) {
+    const double t = 0.25 * k;
+    ASSERT_EQ(integ.AdvanceTo(t), AdvanceStatus::kReachedStop)
+        << integ.error_message();
+    // x0 = e^-t, x1 = e^-t + e^-1000t.
+    EXPECT_NEAR(integ.state()[0], std::exp(-t), 1e-5);
+    EXPECT_NEAR(integ.state()[1], std::exp(-t) + std::exp(-1000 * t), 1e-5);
+  }
+  const auto m = GetParam();
+  const bool uses_jacobian = m == IntegratorOptions::Method::kBdf ||
+                             m == IntegratorOptions::Method::kRos34pw2;
+  EXPECT_EQ(sys.jacobians > 0, uses_jacobian);
+  EXPECT_EQ(integ.stats().jac_evals > 0, uses_jacobian);
 }
 
 TEST(IntegratorTest, OptionsAreChecked) {

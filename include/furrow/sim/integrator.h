@@ -77,14 +77,13 @@ struct IntegratorOptions {
     kErk,    ///< ARKODE ERKStep, Dormand-Prince 5(4) (explicit, one-step).
     kAdams,  ///< CVODE Adams-Moulton with fixed-point iteration.
     kBdf,    ///< CVODE BDF with Newton and a dense Jacobian (stiff).
-    kDirk,   ///< ARKODE ARKStep, ESDIRK 4(3) with Newton (stiff, one-step).
     kDopri5,   ///< Furrow's Dormand-Prince 5(4) (explicit, one-step).
     kRos34pw2, ///< Furrow's Rosenbrock-W ROS34PW2 (linearly implicit,
                ///< one-step, L-stable: stiff).
   };
-  /// The method; ERK by default (chosen by measurement: README,
-  /// "Performance").
-  Method method = Method::kErk;
+  /// The method; Furrow's Dormand-Prince by default (chosen by
+  /// measurement: README, "Performance"). Stiff models: kRos34pw2.
+  Method method = Method::kDopri5;
   /// Relative tolerance, > 0.
   double rel_tol = 1e-6;
   /// Absolute tolerance (scalar, every state), > 0.
@@ -102,7 +101,7 @@ struct IntegratorOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// "dopri5", "ros34pw2", "erk", "dirk", "adams" or "bdf".
+/// "dopri5", "ros34pw2", "erk", "adams" or "bdf".
 const char* IntegratorMethodName(IntegratorOptions::Method m);
 
 /// Counters accumulated over the integrator's life (across re-inits).
