@@ -28,6 +28,8 @@ furrow_add_test(sim_integrator_test sim/integrator_test.cc
   LIBS furrow::sim)
 furrow_add_test(sim_cosimulator_test sim/cosimulator_test.cc LIBS furrow::sim)
 furrow_add_test(sim_scenario_runner_test sim/scenario_runner_test.cc LIBS furrow::io)
+furrow_add_test(sim_shipped_scenarios_methods_test
+  sim/shipped_scenarios_methods_test.cc LIBS furrow::io)
 furrow_add_test(sim_realtime_pacer_test sim/realtime_pacer_test.cc
   LIBS furrow::sim)
 furrow_add_test(dse_parameter_range_test dse/parameter_range_test.cc

@@ -189,20 +189,24 @@ TEST(DynamicBicycleTest, RearAxleSteeringTurnsTheWayGeometryPredicts) {
   EXPECT_NEAR(std::hypot(fx - a, fy + R), R, 1e-3 * R);
 }
 
-// Self-convergence: tightening the tolerance converges the final state; the
-// error against the tightest run falls as the tolerance does.
-TEST(DynamicBicycleTest, TighterToleranceConverges) {
-  auto run = [](double rtol) {
+// Self-convergence, for every integration method: tightening the
+// tolerance converges the final state onto a reference run (DOPRI5 at
+// rtol 1e-12); the error falls as the tolerance does.
+class DynamicBicycleMethodTest
+    : public testing::TestWithParam<IntegratorOptions::Method> {};
+
+TEST_P(DynamicBicycleMethodTest, TighterToleranceConverges) {
+  auto run = [](double rtol, IntegratorOptions::Method m) {
     DynamicBicycleParams p = CarLike();
     p.tyre_model = TyreModel::kFiala;
     DynamicBicycle bike(p);
     bike.SetInputs(Controlled{8.0, 0.12});
-    return Simulate(bike, 10.0, rtol);
+    return Simulate(bike, 10.0, rtol, m);
   };
-  const auto ref = run(1e-12);
+  const auto ref = run(1e-12, IntegratorOptions::Method::kDopri5);
   double prev = 1e9;
   for (double rtol : {1e-4, 1e-6, 1e-8}) {
-    const auto x = run(rtol);
+    const auto x = run(rtol, GetParam());
     ASSERT_FALSE(x.empty());
     const double e = std::hypot(x[0] - ref[0], x[1] - ref[1]);
     EXPECT_LT(e, prev) << "rtol " << rtol;
@@ -210,6 +214,17 @@ TEST(DynamicBicycleTest, TighterToleranceConverges) {
   }
   EXPECT_LT(prev, 1e-5);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    AllMethods, DynamicBicycleMethodTest,
+    testing::Values(IntegratorOptions::Method::kDopri5,
+                    IntegratorOptions::Method::kRos34pw2,
+                    IntegratorOptions::Method::kErk,
+                    IntegratorOptions::Method::kAdams,
+                    IntegratorOptions::Method::kBdf),
+    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
+      return std::string(IntegratorMethodName(i.param));
+    });
 
 TEST(DynamicBicycleTest, RejectsInvalidParameters) {
   DynamicBicycleParams p = CarLike();

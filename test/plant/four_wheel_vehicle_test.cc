@@ -271,3 +271,64 @@ TEST(FourWheelVehicleTest, RejectsARollSpringWeakerThanGravity) {
 
 }  // namespace
 }  // namespace furrow
+
+namespace furrow {
+namespace {
+
+// The roll equation's steady state in a turn, and self-convergence onto a
+// tight reference, for every integration method (the four-wheel model is
+// stiff at low speed, where the explicit methods take small steps).
+class FourWheelMethodTest
+    : public testing::TestWithParam<IntegratorOptions::Method> {};
+
+TEST_P(FourWheelMethodTest, SteadyRollAndConvergenceForEveryMethod) {
+  auto run = [](double rtol, IntegratorOptions::Method m, double speed) {
+    FourWheelParams p = Feeder();
+    p.payload_initial_kg = 600.0;
+    p.initial_speed_mps = speed;
+    p.initial_steer_rad = 0.2;
+    FourWheelVehicle car(p);
+    car.SetInputs(Controlled{speed, 0.2});
+    auto x = testing_util::Simulate(car, 20.0, rtol, m);
+    return std::make_pair(x, car.Mass(x.empty() ? 0.0 : x[V::kPayload]));
+  };
+  // Steady roll at 2 m/s: phi = H sum(F_y) / (K_r - M g H).
+  {
+    const auto [x, m] = run(1e-8, GetParam(), 2.0);
+    ASSERT_FALSE(x.empty());
+    FourWheelParams p = Feeder();
+    p.payload_initial_kg = 600.0;
+    FourWheelVehicle car(p);
+    car.SetInputs(Controlled{2.0, 0.2});
+    const V::Wheels w = car.ComputeWheels(x.data());
+    const double denom =
+        p.roll_stiffness_nm_per_rad - m.mass_kg * kGravity * m.height_m;
+    EXPECT_NEAR(x[V::kRoll], m.height_m * w.sum_fy / denom,
+                1e-5 * std::fabs(x[V::kRoll]));
+  }
+  // Convergence at 0.25 m/s (the stiff feeding speed).
+  const auto ref = run(1e-11, IntegratorOptions::Method::kDopri5, 0.25).first;
+  double prev = 1e9;
+  for (double rtol : {1e-4, 1e-6, 1e-8}) {
+    const auto x = run(rtol, GetParam(), 0.25).first;
+    ASSERT_FALSE(x.empty());
+    const double e = std::hypot(x[0] - ref[0], x[1] - ref[1]);
+    EXPECT_LT(e, std::max(prev, 1e-9)) << "rtol " << rtol;
+    prev = e;
+  }
+  EXPECT_LT(prev, 5e-5);  // on 5 m driven: 1e-5 relative
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllMethods, FourWheelMethodTest,
+    testing::Values(IntegratorOptions::Method::kDopri5,
+                    IntegratorOptions::Method::kRos34pw2,
+                    IntegratorOptions::Method::kErk,
+                    IntegratorOptions::Method::kAdams,
+                    IntegratorOptions::Method::kBdf),
+    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
+      return std::string(IntegratorMethodName(i.param));
+    });
+
+}  // namespace
+}  // namespace furrow

@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/plant/dynamic_bicycle.h"
 #include "furrow/sim/scenario_runner.h"
 
 #include "counting_allocator.h"  // counts every allocation in g_allocs
@@ -419,6 +421,110 @@ TEST(CoSimulatorTest, SameSeedSameTrace) {
   EXPECT_TRUE(same);
   EXPECT_TRUE(differs);
 }
+
+}  // namespace
+}  // namespace furrow
+
+namespace furrow {
+namespace {
+
+// Records every sample a sensor takes: its instant and the true state.
+class TruthSensor final : public SensorTask {
+ public:
+  void Sample(TimeNs t, const PlantOutputs& y, Monitored*) override {
+    t_ns.push_back(t);
+    x.push_back(y.x_m);
+    yaw.push_back(y.yaw_rad);
+    v.push_back(y.lateral_speed_mps);
+  }
+  std::vector<TimeNs> t_ns;
+  std::vector<double> x, yaw, v;
+};
+
+// A steer that changes every control tick (a new command at every 50 ms).
+class WeaveController final : public ControllerTask {
+ public:
+  void Step(TimeNs t, const Monitored&, Controlled* c) override {
+    c->speed_cmd_mps = 1.5;
+    c->steer_cmd_rad = 0.15 * std::sin(2.0 * kPi * ToSeconds(t) / 7.0);
+  }
+};
+
+struct SampledRun {
+  RunSummary summary;
+  TruthSensor* sensor = nullptr;
+  std::unique_ptr<CoSimulator> sim;
+};
+
+SampledRun RunSampled(IntegratorOptions::Method m, bool interpolate) {
+  DynamicBicycleParams p;
+  p.initial_speed_mps = 1.5;
+  CoSimOptions o;
+  o.duration_ns = 30 * kNsPerSec;
+  o.stop_when_controllers_done = false;
+  o.integrator.method = m;
+  o.integrator.rel_tol = 1e-8;
+  o.integrator.abs_tol = 1e-10;
+  o.interpolate_samples = interpolate;
+  SampledRun r;
+  r.sim = std::make_unique<CoSimulator>(std::make_unique<DynamicBicycle>(p), o);
+  // A 100 Hz sensor offset by 3 ms from the 20 Hz controller: most of its
+  // instants fall between two controller instants.
+  r.sensor = static_cast<TruthSensor*>(r.sim->AddSensor(
+      "truth", std::make_unique<TruthSensor>(), 10 * kMs, 3 * kMs));
+  r.sim->AddController("weave", std::make_unique<WeaveController>(),
+                       50 * kMs);
+  r.summary = r.sim->Run();
+  return r;
+}
+
+class DenseSamplingTest
+    : public testing::TestWithParam<IntegratorOptions::Method> {};
+
+// Sensor instants between controller instants read the integrator's dense
+// output: taken at exactly offset + k * period, within the integration
+// tolerance of the values of an integrator stopped at each of them, and the
+// integrator is stopped only at the controller instants.
+TEST_P(DenseSamplingTest, SamplesMatchAStoppedIntegrator) {
+  const SampledRun dense = RunSampled(GetParam(), true);
+  const SampledRun stopped = RunSampled(GetParam(), false);
+  ASSERT_TRUE(dense.summary.ok()) << dense.summary.message;
+  ASSERT_TRUE(stopped.summary.ok()) << stopped.summary.message;
+  const TruthSensor& a = *dense.sensor;
+  const TruthSensor& b = *stopped.sensor;
+  ASSERT_EQ(a.t_ns.size(), 3000u);
+  ASSERT_EQ(a.t_ns.size(), b.t_ns.size());
+  double worst_x = 0.0, worst_yaw = 0.0, worst_v = 0.0;
+  for (std::size_t k = 0; k < a.t_ns.size(); ++k) {
+    EXPECT_EQ(a.t_ns[k], 3 * kMs + static_cast<TimeNs>(k) * 10 * kMs);
+    EXPECT_EQ(a.t_ns[k], b.t_ns[k]);
+    worst_x = std::max(worst_x, std::fabs(a.x[k] - b.x[k]));
+    worst_yaw = std::max(worst_yaw, std::fabs(a.yaw[k] - b.yaw[k]));
+    worst_v = std::max(worst_v, std::fabs(a.v[k] - b.v[k]));
+  }
+  // 45 m driven at rel_tol 1e-8: both runs are within a few 1e-7 m of the
+  // exact path, so of each other.
+  EXPECT_LT(worst_x, 1e-6);
+  EXPECT_LT(worst_yaw, 1e-7);
+  EXPECT_LT(worst_v, 1e-7);
+  // Stops: one per controller instant (600) with interpolation; one per
+  // instant where any task runs (600 + 3000) without.
+  EXPECT_EQ(dense.summary.integrator.stops, 600);
+  EXPECT_EQ(dense.summary.integrator.interpolations, 3000);
+  EXPECT_EQ(stopped.summary.integrator.stops, 3600);
+  EXPECT_EQ(stopped.summary.integrator.interpolations, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllMethods, DenseSamplingTest,
+    testing::Values(IntegratorOptions::Method::kDopri5,
+                    IntegratorOptions::Method::kRos34pw2,
+                    IntegratorOptions::Method::kErk,
+                    IntegratorOptions::Method::kAdams,
+                    IntegratorOptions::Method::kBdf),
+    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
+      return std::string(IntegratorMethodName(i.param));
+    });
 
 }  // namespace
 }  // namespace furrow
