@@ -95,6 +95,9 @@ class CoSimulator::PlantOde final : public OdeSystem {
   bool Jacobian(double t, const double* x, double* jac) override {
     return p_.Jacobian(t, x, jac);
   }
+  // A plant's f(x, u) has no time of its own (Plant's contract): its inputs
+  // are held between the instants where the integrator is restarted.
+  bool autonomous() const override { return true; }
   int num_roots() const override { return n_; }
   void Roots(double t, const double* x, double* g) override {
     p_.Roots(t, x, g);

@@ -11,6 +11,8 @@ namespace furrow::internal {
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+// Steps of ROS34PW2 with one Jacobian.
+constexpr int kJacobianReuse = 4;
 
 // Dormand-Prince 5(4): nodes, coefficients, 5th-order weights (= row 7),
 // error weights (5th minus 4th order), and the dense-output coefficients of
@@ -209,37 +211,46 @@ double OneStepSolver::TryDormandPrince(double h) {
 double OneStepSolver::TryRosenbrock(double h) {
   const double t = tn_;
   const Vec& y = yn_;
-  // Jacobian (the system's own, else forward differences) and df/dt, at
-  // the start of every attempted step; then W = I - h gamma J.
-  bool own = false;
-  try {
-    own = sys_.Jacobian(t, y.data(), jac_.data());
-  } catch (const std::exception& e) {
-    Fail(std::string("Jacobian threw: ") + e.what());
-    return -1.0;
-  }
-  if (!own) {
-    const double srur = std::sqrt(kEps);
-    const double scale = opt_.abs_tol / opt_.rel_tol;
-    tmp_ = y;
-    for (int j = 0; j < n_; ++j) {
-      const double inc = srur * std::max(std::fabs(y[j]), scale);
-      tmp_[j] = y[j] + inc;
-      if (!Rhs(t, tmp_, &f1_)) return -1.0;
-      tmp_[j] = y[j];
-      jac_.col(j) = (f1_ - fn_) / inc;
+  // Jacobian (the system's own, else forward differences) and df/dt. As a
+  // W-method ROS34PW2 keeps its order with any matrix in place of J, so J is
+  // reused for a few steps (and across restarts, where the inputs changed
+  // by one control tick's command) and formed again after a rejected step.
+  if (!jac_valid_ || last_rejected_ || steps_with_jac_ >= kJacobianReuse) {
+    bool own = false;
+    try {
+      own = sys_.Jacobian(t, y.data(), jac_.data());
+    } catch (const std::exception& e) {
+      Fail(std::string("Jacobian threw: ") + e.what());
+      return -1.0;
     }
+    if (!own) {
+      const double srur = std::sqrt(kEps);
+      const double scale = opt_.abs_tol / opt_.rel_tol;
+      tmp_ = y;
+      for (int j = 0; j < n_; ++j) {
+        const double inc = srur * std::max(std::fabs(y[j]), scale);
+        tmp_[j] = y[j] + inc;
+        if (!Rhs(t, tmp_, &f1_)) return -1.0;
+        tmp_[j] = y[j];
+        jac_.col(j) = (f1_ - fn_) / inc;
+      }
+    }
+    ++jac_evals;
+    if (sys_.autonomous()) {
+      fdt_.setZero();
+    } else {
+      const double dt = std::sqrt(kEps) * std::max(std::fabs(t), 1.0);
+      if (!Rhs(t + dt, y, &f1_)) return -1.0;
+      fdt_ = (f1_ - fn_) / dt;
+    }
+    if (!jac_.allFinite() || !fdt_.allFinite()) {
+      error_ = "non-finite Jacobian at t = " + std::to_string(t) + " s";
+      return std::numeric_limits<double>::infinity();
+    }
+    jac_valid_ = true;
+    steps_with_jac_ = 0;
   }
-  ++jac_evals;
-  {
-    const double dt = std::sqrt(kEps) * std::max(std::fabs(t), 1.0);
-    if (!Rhs(t + dt, y, &f1_)) return -1.0;
-    fdt_ = (f1_ - fn_) / dt;
-  }
-  if (!jac_.allFinite() || !fdt_.allFinite()) {
-    error_ = "non-finite Jacobian at t = " + std::to_string(t) + " s";
-    return std::numeric_limits<double>::infinity();
-  }
+  ++steps_with_jac_;
   w_ = -(h * rg) * jac_;
   w_.diagonal().array() += 1.0;
   lu_.compute(w_);

@@ -107,6 +107,8 @@ class OneStepSolver {
   Eigen::MatrixXd jac_, w_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Vec fdt_;
+  bool jac_valid_ = false;
+  int steps_with_jac_ = 0;
   // Roots: values at tp_ (start of the searched interval) and tn_.
   Vec g_lo_, g_hi_, g_mid_, y_mid_, g_save_, g_work_;
   double search_from_ = 0.0;  // roots are searched after this time

@@ -64,6 +64,9 @@ class OdeSystem {
                         double* /*jac*/) {
     return false;
   }
+  /// True when f does not depend on t (the linearly implicit method then
+  /// skips its df/dt term). False, the safe default, for any system.
+  virtual bool autonomous() const { return false; }
   /// Number of root functions (0 for none).
   virtual int num_roots() const { return 0; }
   /// Writes g(t, x) into g (length num_roots()).
