@@ -6,10 +6,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "furrow/core/error.h"
@@ -59,7 +62,9 @@ double GeometryRadius(const urdf::GeometrySharedPtr& g) {
 
 }  // namespace
 
-UrdfVehicle LoadUrdfVehicle(const std::string& path) {
+namespace {
+
+UrdfVehicle ParseUrdfVehicle(const std::string& path) {
   std::ifstream in(path);
   if (!in) Fail(path, "cannot open the URDF file for reading");
   std::stringstream buf;
@@ -247,6 +252,40 @@ UrdfVehicle LoadUrdfVehicle(const std::string& path) {
   v.cg_z_m = c.z();
   v.yaw_inertia_kg_m2 = I(2, 2);
   v.roll_inertia_kg_m2 = I(0, 0);
+  return v;
+}
+
+}  // namespace
+
+// Parsed vehicles by file, for a study's thousands of runs of one vehicle:
+// keyed by the path and the file's size and modification time, so an
+// edited file is parsed again. The value is plain data, copied out.
+UrdfVehicle LoadUrdfVehicle(const std::string& path) {
+  struct Key {
+    std::string path;
+    std::uintmax_t size;
+    std::filesystem::file_time_type mtime;
+    bool operator==(const Key& o) const {
+      return path == o.path && size == o.size && mtime == o.mtime;
+    }
+  };
+  static std::mutex mutex;
+  static std::vector<std::pair<Key, UrdfVehicle>> cache;
+  std::error_code ec1, ec2;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec1);
+  const auto mtime = std::filesystem::last_write_time(path, ec2);
+  if (ec1 || ec2) return ParseUrdfVehicle(path);  // its errors name the file
+  const Key key{path, size, mtime};
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [k, v] : cache) {
+      if (k == key) return v;
+    }
+  }
+  UrdfVehicle v = ParseUrdfVehicle(path);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() >= 32) cache.clear();
+  cache.emplace_back(key, v);
   return v;
 }
 

@@ -57,6 +57,9 @@ struct UrdfVehicle {
 
 /// Loads a URDF file. Throws InputError naming the file (and the joint or
 /// link at fault) if it cannot be read or parsed or lacks what is needed.
+/// A file parsed before is not parsed again while its size and
+/// modification time are unchanged (a study runs one vehicle thousands of
+/// times); thread-safe.
 UrdfVehicle LoadUrdfVehicle(const std::string& path);
 
 }  // namespace furrow
