@@ -66,7 +66,7 @@ std::string RunSummary::BriefReport() const {
   std::snprintf(buf, sizeof(buf),
                 "status %s, sim %.3f s, wall %.3f s (x%.1f real time), "
                 "%ld instants, %ld firings, %ld input changes, %ld state "
-                "events; CVODE %ld steps, %ld rhs evals, %ld error-test "
+                "events; integrator %ld steps, %ld rhs evals, %ld error-test "
                 "fails, %ld convergence fails",
                 RunStatusName(status), ToSeconds(end_time_ns), wall_time_s,
                 realtime_factor(), instants, firings, input_changes,
@@ -80,7 +80,7 @@ std::string RunSummary::BriefReport() const {
 }
 
 /// Adapts a Plant (with its held inputs) and the sensor root sources to
-/// CVODE's OdeSystem: the plant's roots first, then each source's.
+/// the integrator's OdeSystem: the plant's roots first, then each source's.
 class CoSimulator::PlantOde final : public OdeSystem {
  public:
   PlantOde(Plant& p, const std::vector<RootSource*>& sources)

@@ -7,7 +7,7 @@
 ///   ellipse:    g = sqrt((dx / a)^2 + (dy / b)^2) - 1
 ///   rectangle:  g = max(|dx| / a, |dy| / b) - 1,
 /// is negative inside the zone, continuous, and zero on its edge: it is a
-/// root function, so CVODE locates the instants a zone edge crosses a tag
+/// root function, so the integrator locates the instants a zone edge crosses a tag
 /// (falling: the tag enters; rising: it leaves). Edges are held and
 /// reported with their located times at the reader's next poll, as a real
 /// reader reports them. A pass is missed (both its edges) with the miss

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The co-simulator: a continuous-time plant integrated by CVODE, and
+/// The co-simulator: a continuous-time plant integrated by an Integrator
+/// (furrow/sim/integrator.h: DOPRI5, ROS34PW2, or SUNDIALS methods), and
 /// discrete-event tasks scheduled at fixed periods, sharing only the
 /// contract (Controlled, Monitored).
 ///
@@ -21,12 +22,12 @@
 ///      Ties break by priority (higher first), then declaration order. A task
 ///      sees what earlier tasks wrote at the same instant.
 ///   4. If Controlled changed, the plant takes the new values (held until
-///      written again) and CVODE is re-initialised at t.
-/// State events: when a plant root function changes sign, CVODE locates the
-/// crossing; the state-event handlers run at that instant (time rounded to
-/// the nanosecond) with the outputs there, the plant updates its discrete
-/// modes (Plant::UpdateModes, e.g. the friction under a wheel), CVODE is
-/// re-initialised if anything changed, and integration resumes.
+///      written again) and the integrator is restarted at t.
+/// State events: when a plant root function changes sign, the integrator
+/// locates the crossing; the state-event handlers run at that instant (time
+/// rounded to the nanosecond) with the outputs there, the plant updates its
+/// discrete modes (Plant::UpdateModes, e.g. the friction under a wheel), the
+/// integrator is restarted if anything changed, and integration resumes.
 /// Actuator dead time: a steer command written at t reaches the plant at
 /// t + steer_dead_time, a drive command (speed and wheel speeds) at
 /// t + drive_dead_time; each delivery is an instant of its own (with a
@@ -101,7 +102,7 @@ class StateEventHandler {
 };
 
 /// State events that belong to a sensor (a tag reader's zone edge crossing a
-/// tag): root functions of the plant's reference pose, located by CVODE like
+/// tag): root functions of the plant's reference pose, located by the integrator like
 /// the plant's own, and handed back to the source at the located instant.
 class RootSource {
  public:
@@ -156,10 +157,10 @@ const char* RunStatusName(RunStatus s);
 /// Counters and outcome of a run.
 struct RunSummary {
   RunStatus status = RunStatus::kCompleted;
-  std::string message;           ///< Failure message (time and CVODE's text).
+  std::string message;           ///< Failure message (time and the integrator's text).
   TimeNs end_time_ns = 0;        ///< Simulated time reached.
   double wall_time_s = 0.0;      ///< Wall-clock time of Run().
-  IntegratorStats integrator;    ///< CVODE counters.
+  IntegratorStats integrator;    ///< Integrator counters.
   long instants = 0;             ///< Instants at which tasks ran.
   long firings = 0;              ///< Task firings.
   long control_firings = 0;      ///< Firings of controllers and estimators.
