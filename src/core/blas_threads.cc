@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
+
 namespace furrow {
 
 std::string BlasThreadReport::Brief() const {
@@ -14,6 +16,12 @@ std::string BlasThreadReport::Brief() const {
 
 BlasThreadReport LimitBlasThreads() {
   BlasThreadReport r;
+  // For measuring what the limit saves: FURROW_KEEP_BLAS_THREADS=1 leaves
+  // the BLAS as it loaded.
+  if (const char* keep = std::getenv("FURROW_KEEP_BLAS_THREADS");
+      keep != nullptr && std::string(keep) == "1") {
+    return r;
+  }
   using SetThreads = void (*)(int);
   using GetThreads = int (*)();
   using Shutdown = int (*)();

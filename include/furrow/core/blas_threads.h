@@ -28,6 +28,8 @@ struct BlasThreadReport {
 /// fork), looked up at run time, so it is a no-op for a BLAS without them.
 /// Call it once at the start of a program, before any other threads start.
 /// Later BLAS calls still work, single-threaded in the calling thread.
+/// With the environment variable FURROW_KEEP_BLAS_THREADS=1 it does nothing
+/// (to measure what it saves).
 BlasThreadReport LimitBlasThreads();
 
 }  // namespace furrow
