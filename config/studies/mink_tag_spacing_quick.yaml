@@ -1,8 +1,8 @@
 # mink_tag_spacing.yaml over a subset of its test set: load {6, 300, 600} kg
 # x friction {0.3, 0.5, 0.7} x three initial poses (both extreme corners of
 # the placement error and the nominal start): 27 instances x 12
-# configurations x 10 golden-section evaluations, about 3 200 runs (half an
-# hour on two cores).
+# configurations x 10 golden-section evaluations, 3240 runs (about a minute
+# and a half on two cores).
 name: mink_tag_spacing_quick
 scenario: ../scenarios/mink_feeding.yaml
 seed: 1
