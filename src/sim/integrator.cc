@@ -83,6 +83,12 @@ struct Integrator::Impl {
   std::string error;           // message of the last failure
   std::string callback_error;  // exception text from Rhs/Roots
   IntegratorStats base;        // counters from before the last re-init
+  // The solver stepped since the last (re-)initialisation: only then are
+  // its counters its own (CVODE resets its Jacobian count, and ARKODE its
+  // root-function count, at the first step after a restart, not at the
+  // restart itself).
+  bool advanced = false;
+  double last_h = 0.0;         // last accepted step (for warm restarts)
   long dq_rhs_evals = 0;       // evaluations for the Jacobian (all time)
   long own_jac_evals = 0;      // Jacobians from the system (all time)
 
@@ -174,6 +180,9 @@ struct Integrator::Impl {
     } catch (const std::exception& e) {
       self->callback_error = std::string("right-hand side threw: ") + e.what();
       return -1;
+    } catch (...) {
+      self->callback_error = "the Jacobian threw an unknown exception";
+      return -1;
     }
     return 0;
   }
@@ -185,6 +194,9 @@ struct Integrator::Impl {
       return 0;
     } catch (const std::exception& e) {
       self->callback_error = std::string("root function threw: ") + e.what();
+      return -1;
+    } catch (...) {
+      self->callback_error = "root function threw an unknown exception";
       return -1;
     }
   }
@@ -395,7 +407,7 @@ void Integrator::Reinitialize(double t_sec, const double* x) {
   }
   // Warm restart: the first step tried is the last one accepted (0 lets the
   // solver estimate it, as before the first step).
-  double h0 = m.options.warm_restart ? m.LastStep() : 0.0;
+  double h0 = m.options.warm_restart ? m.last_h : 0.0;
   if (m.options.max_step_s > 0.0) h0 = std::min(h0, m.options.max_step_s);
   double* y = N_VGetArrayPointer(m.y);
   for (int i = 0; i < m.n; ++i) y[i] = x[i];
@@ -404,14 +416,15 @@ void Integrator::Reinitialize(double t_sec, const double* x) {
     // size it would have taken next (the warm restart is its own; h0 only
     // matters before the first step), but restarts the root function
     // counter.
-    m.base.root_evals += m.Current().root_evals;
+    if (m.advanced) m.base.root_evals += m.Current().root_evals;
     m.Check(ERKStepReset(m.mem, t_sec, m.y), "ERKStepReset");
   } else {
-    m.Accumulate();
+    if (m.advanced) m.Accumulate();
     m.Check(CVodeSetInitStep(m.mem, h0), "CVodeSetInitStep");  // 0: estimate
     m.Check(CVodeReInit(m.mem, t_sec, m.y), "CVodeReInit");
   }
   m.t = t_sec;
+  m.advanced = false;
   ++m.base.reinits;
 }
 
@@ -471,6 +484,8 @@ AdvanceStatus Integrator::AdvanceTo(double t_out_sec, double t_stop_sec) {
     ok = flag >= 0;
   }
   m.t = t_reached;
+  m.advanced = true;
+  if (const double h = m.LastStep(); h > 0.0) m.last_h = h;
   if (root) {
     if (m.erk) {
       ERKStepGetRootInfo(m.mem, m.root_info.data());
@@ -519,7 +534,16 @@ IntegratorOptions::Method Integrator::method() const {
 }
 IntegratorStats Integrator::stats() const {
   IntegratorStats s = impl_->base;
-  IntegratorStats c = impl_->Current();
+  // After a restart and before the next step, CVODE's and ARKODE's
+  // counters still hold what was accumulated already.
+  const bool fresh_restart = impl_->own == nullptr && !impl_->advanced &&
+                             s.reinits > 0;
+  IntegratorStats c = fresh_restart ? IntegratorStats{} : impl_->Current();
+  if (fresh_restart && impl_->erk) {
+    // ERKStep's counters other than root evaluations run over its life.
+    c = impl_->Current();
+    c.root_evals = 0;
+  }
   s.steps += c.steps;
   s.rhs_evals += c.rhs_evals + impl_->dq_rhs_evals;
   s.jac_evals += c.jac_evals;

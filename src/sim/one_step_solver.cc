@@ -105,6 +105,8 @@ bool OneStepSolver::Roots(double t, const Vec& y, Vec* g) {
     sys_.Roots(t, y.data(), g->data());
   } catch (const std::exception& e) {
     return Fail(std::string("root function threw: ") + e.what());
+  } catch (...) {
+    return Fail("root function threw an unknown exception");
   }
   return true;
 }
@@ -172,8 +174,14 @@ void OneStepSolver::Start(double t, const double* x) {
   error_.clear();
   // f at the start (the first stage, or Hermite's left slope); a failure
   // here surfaces at the next Advance.
-  if (!Rhs(tn_, yn_, &fn_)) fn_.setConstant(std::numeric_limits<double>::quiet_NaN());
-  Roots(tn_, yn_, &g_lo_);
+  start_error_.clear();
+  if (!Rhs(tn_, yn_, &fn_)) {
+    start_error_ = error_;
+    fn_.setConstant(std::numeric_limits<double>::quiet_NaN());
+  } else if (!Roots(tn_, yn_, &g_lo_)) {
+    start_error_ = error_;
+  }
+  jac_fresh_ = false;
   std::fill(root_dir_.begin(), root_dir_.end(), 0);
 }
 
@@ -200,8 +208,7 @@ double OneStepSolver::TryDormandPrince(double h) {
               e7 * k_[6]);
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(y1_[i]) || !std::isfinite(k_[6][i])) {
-      error_ = "non-finite state or right-hand side in a step at t = " +
-               std::to_string(t) + " s";
+      reject_reason_ = "a non-finite state or right-hand side in the step";
       return std::numeric_limits<double>::infinity();
     }
   }
@@ -215,12 +222,16 @@ double OneStepSolver::TryRosenbrock(double h) {
   // W-method ROS34PW2 keeps its order with any matrix in place of J, so J is
   // reused for a few steps (and across restarts, where the inputs changed
   // by one control tick's command) and formed again after a rejected step.
-  if (!jac_valid_ || last_rejected_ || steps_with_jac_ >= kJacobianReuse) {
+  if (!jac_valid_ || (last_rejected_ && !jac_fresh_) ||
+      steps_with_jac_ >= kJacobianReuse) {
     bool own = false;
     try {
       own = sys_.Jacobian(t, y.data(), jac_.data());
     } catch (const std::exception& e) {
       Fail(std::string("Jacobian threw: ") + e.what());
+      return -1.0;
+    } catch (...) {
+      Fail("Jacobian threw an unknown exception");
       return -1.0;
     }
     if (!own) {
@@ -244,10 +255,12 @@ double OneStepSolver::TryRosenbrock(double h) {
       fdt_ = (f1_ - fn_) / dt;
     }
     if (!jac_.allFinite() || !fdt_.allFinite()) {
-      error_ = "non-finite Jacobian at t = " + std::to_string(t) + " s";
+      reject_reason_ = "a non-finite Jacobian";
+      jac_valid_ = false;
       return std::numeric_limits<double>::infinity();
     }
     jac_valid_ = true;
+    jac_fresh_ = true;  // formed at (tn_, yn_): no use forming it again here
     steps_with_jac_ = 0;
   }
   ++steps_with_jac_;
@@ -262,33 +275,36 @@ double OneStepSolver::TryRosenbrock(double h) {
   y1_ = y + ra21 * k_[0];
   if (!Rhs(t + ra21 * h, y1_, &f1_)) return -1.0;
   err_ = rc21 * k_[0];  // sum gamma_ij k_j
-  tmp_.noalias() = h * f1_ + h * (jac_ * err_);
-  tmp_ += (h2 * (rc21 + rg)) * fdt_;
+  tmp_ = h * f1_ + (h2 * (rc21 + rg)) * fdt_;
+  tmp_.noalias() += h * (jac_ * err_);
   k_[1].noalias() = lu_.solve(tmp_);
   // Stage 3.
   y1_ = y + ra31 * k_[0] + ra32 * k_[1];
   if (!Rhs(t + (ra31 + ra32) * h, y1_, &f1_)) return -1.0;
   err_ = rc31 * k_[0] + rc32 * k_[1];
-  tmp_.noalias() = h * f1_ + h * (jac_ * err_);
-  tmp_ += (h2 * (rc31 + rc32 + rg)) * fdt_;
+  tmp_ = h * f1_ + (h2 * (rc31 + rc32 + rg)) * fdt_;
+  tmp_.noalias() += h * (jac_ * err_);
   k_[2].noalias() = lu_.solve(tmp_);
   // Stage 4.
   y1_ = y + ra41 * k_[0] + ra42 * k_[1] + ra43 * k_[2];
   if (!Rhs(t + (ra41 + ra42 + ra43) * h, y1_, &f1_)) return -1.0;
   err_ = rc41 * k_[0] + rc42 * k_[1] + rc43 * k_[2];
-  tmp_.noalias() = h * f1_ + h * (jac_ * err_);
-  tmp_ += (h2 * (rc41 + rc42 + rc43 + rg)) * fdt_;
+  tmp_ = h * f1_ + (h2 * (rc41 + rc42 + rc43 + rg)) * fdt_;
+  tmp_.noalias() += h * (jac_ * err_);
   k_[3].noalias() = lu_.solve(tmp_);
   y1_ = y + rb1 * k_[0] + rb2 * k_[1] + rb3 * k_[2] + rb4 * k_[3];
   err_ = (rb1 - rbh1) * k_[0] + (rb2 - rbh2) * k_[1] + (rb3 - rbh3) * k_[2] +
          (rb4 - rbh4) * k_[3];
   if (!y1_.allFinite()) {
-    error_ = "non-finite state in a step at t = " + std::to_string(t) + " s";
+    reject_reason_ = "a non-finite state in the step";
     return std::numeric_limits<double>::infinity();
   }
   // f at the new point: Hermite's right slope and the next step's start.
   if (!Rhs(t + h, y1_, &k_[6])) return -1.0;
-  if (!k_[6].allFinite()) return std::numeric_limits<double>::infinity();
+  if (!k_[6].allFinite()) {
+    reject_reason_ = "a non-finite right-hand side at the end of the step";
+    return std::numeric_limits<double>::infinity();
+  }
   return ErrorNorm(err_, y, y1_);
 }
 
@@ -382,6 +398,12 @@ bool OneStepSolver::LocateRoot() {
   return true;
 }
 
+OneStepResult OneStepSolver::FailHere() {
+  t_ret_ = tn_;
+  y_ret_ = yn_;
+  return OneStepResult::kFailure;
+}
+
 OneStepResult OneStepSolver::ReturnRoot() {
   t_ret_ = t_root_;
   Interpolate(t_root_, &y_ret_);
@@ -391,10 +413,14 @@ OneStepResult OneStepSolver::ReturnRoot() {
 OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
   error_.clear();
   std::fill(root_dir_.begin(), root_dir_.end(), 0);
+  if (!start_error_.empty()) {
+    Fail(start_error_ + " (at the start, t = " + std::to_string(tn_) + " s)");
+    return FailHere();
+  }
   if (!fn_.allFinite()) {
     Fail("right-hand side not finite at the start, t = " +
          std::to_string(tn_) + " s");
-    return OneStepResult::kFailure;
+    return FailHere();
   }
   // A root still inside the last step, after the one returned before.
   if (have_step_ && search_from_ < tn_) {
@@ -405,7 +431,7 @@ OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
       search_from_ = from;  // after t_out: found again by a later call
       g_lo_ = g_save_;
     }
-    if (!error_.empty()) return OneStepResult::kFailure;
+    if (!error_.empty()) return FailHere();
   }
   long nsteps = 0;
   while (tn_ < t_out) {
@@ -435,7 +461,7 @@ OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
       h = 0.5 * (t_stop - tn_);  // two equal steps rather than a sliver
     }
     const double hmin = 16.0 * kEps * std::max(std::fabs(tn_), 1.0);
-    if (h < hmin) {
+    if (h < hmin && !to_stop) {  // a sliver up to the stop time is taken
       Fail("step size " + std::to_string(h) + " s below the minimum at t = " +
            std::to_string(tn_) + " s");
       t_ret_ = tn_;
@@ -452,10 +478,14 @@ OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
     const bool dp = kind_ == Kind::kDormandPrince;
     if (!(err <= 1.0)) {
       ++error_test_failures;
+      if (std::isfinite(err)) reject_reason_ = nullptr;
       if (++rejections_in_a_row_ >= 10) {
         Fail("the error test failed 10 times in a row at t = " +
              std::to_string(tn_) + " s with step " + std::to_string(h) +
-             " s");
+             " s" +
+             (reject_reason_ != nullptr
+                  ? std::string(" (last: ") + reject_reason_ + ")"
+                  : std::string()));
         t_ret_ = tn_;
         y_ret_ = yn_;
         return OneStepResult::kFailure;
@@ -469,6 +499,7 @@ OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
     }
     // Accepted.
     ++steps;
+    jac_fresh_ = false;
     rejections_in_a_row_ = 0;
 
     double fac;
@@ -521,7 +552,7 @@ OneStepResult OneStepSolver::Advance(double t_out, double t_stop) {
         search_from_ = from;
         g_lo_ = g_save_;
       }
-      if (!error_.empty()) return OneStepResult::kFailure;
+      if (!error_.empty()) return FailHere();
     }
   }
   if (tn_ == t_out) {

@@ -82,6 +82,8 @@ class OneStepSolver {
   // from t_root_).
   bool LocateRoot();
   OneStepResult ReturnRoot();
+  // Returns kFailure with time()/state() where the solver stands.
+  OneStepResult FailHere();
   bool Fail(const std::string& why);
 
   OdeSystem& sys_;
@@ -108,13 +110,17 @@ class OneStepSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Vec fdt_;
   bool jac_valid_ = false;
+  bool jac_fresh_ = false;  // formed at the current point (tn_, yn_)
   int steps_with_jac_ = 0;
   // Roots: values at tp_ (start of the searched interval) and tn_.
   Vec g_lo_, g_hi_, g_mid_, y_mid_, g_save_, g_work_;
   double search_from_ = 0.0;  // roots are searched after this time
   double t_root_ = 0.0;       // the last root located
   std::vector<int> root_dir_;
-  std::string error_;
+  std::string error_;        // a failure's message (empty: none)
+  std::string start_error_;  // a failure in Start, reported by Advance
+  const char* reject_reason_ = nullptr;  // why the last trial step was
+                                         // rejected, if not the error test
 };
 
 }  // namespace furrow::internal

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "furrow/core/error.h"
@@ -305,6 +306,88 @@ TEST_P(MethodTest, StiffSystemWithItsOwnJacobian) {
                              m == IntegratorOptions::Method::kRos34pw2;
   EXPECT_EQ(sys.jacobians > 0, uses_jacobian);
   EXPECT_EQ(integ.stats().jac_evals > 0, uses_jacobian);
+}
+
+
+// x' = 1 - x from 0, with a right-hand side that is NaN beyond x = 1.001
+// (a trial stage of a long step overshoots there, is rejected and retried
+// with a smaller step) and a root at x = 0.5 (t = ln 2): the rejection is
+// not a failure.
+class GuardedApproach final : public OdeSystem {
+ public:
+  int num_states() const override { return 1; }
+  void Rhs(double, const double* x, double* xd) override {
+    if (x[0] > 1.001) {
+      ++nan_trials;
+      xd[0] = std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
+    xd[0] = 1.0 - x[0];
+  }
+  long nan_trials = 0;
+  int num_roots() const override { return 1; }
+  void Roots(double, const double* x, double* g) override { g[0] = x[0] - 0.5; }
+};
+
+TEST_P(MethodTest, RejectedNonFiniteTrialStepIsNotAFailure) {
+  if (GetParam() == IntegratorOptions::Method::kErk) {
+    // ARKODE 6.4's ERKStep cannot recover from a failing right-hand side at
+    // the end of a step (its first-same-as-last evaluation):
+    // ARK_UNREC_RHSFUNC_ERR.
+    GTEST_SKIP() << "ERKStep does not recover from a failed FSAL evaluation";
+  }
+  GuardedApproach sys;
+  IntegratorOptions o = Opts(GetParam(), 1e-4);
+  Integrator integ(sys, o);
+  const double x0 = 0.0;
+  integ.Initialize(0.0, &x0);
+  ASSERT_EQ(integ.AdvanceTo(40.0), AdvanceStatus::kRoot)
+      << integ.error_message() << " at t = " << integ.time();
+  EXPECT_NEAR(integ.time(), std::log(2.0), 1e-3);  // rel_tol 1e-4
+  ASSERT_EQ(integ.AdvanceTo(40.0), AdvanceStatus::kReachedStop)
+      << integ.error_message() << " at t = " << integ.time();
+  EXPECT_NEAR(integ.state()[0], 1.0, 1e-3);
+  RecordProperty("nan_trials", static_cast<int>(sys.nan_trials));
+}
+
+// A stop time one rounding step after the current time (a restart at a
+// root located just before an instant) is reached, not a failure.
+TEST_P(MethodTest, ReachesAStopTimeOneUlpAway) {
+  Decay sys;
+  Integrator integ(sys, Opts(GetParam(), 1e-8));
+  const double x0 = 1.0;
+  integ.Initialize(0.0, &x0);
+  ASSERT_EQ(integ.AdvanceTo(1.0), AdvanceStatus::kReachedStop);
+  const double x1 = integ.state()[0];
+  integ.Reinitialize(1.0, &x1);
+  const double t1 = std::nextafter(1.0, 2.0);
+  ASSERT_EQ(integ.AdvanceTo(t1), AdvanceStatus::kReachedStop)
+      << integ.error_message();
+  EXPECT_EQ(integ.time(), t1);
+  EXPECT_NEAR(integ.state()[0], std::exp(-1.0), 1e-7);
+}
+
+// Counters are not counted twice by two restarts without a step between.
+TEST_P(MethodTest, BackToBackRestartsCountOnce) {
+  Ramp sys;
+  Integrator integ(sys, Opts(GetParam(), 1e-8));
+  const double x0 = 0.0;
+  integ.Initialize(0.0, &x0);
+  ASSERT_EQ(integ.AdvanceTo(0.3), AdvanceStatus::kReachedStop);
+  const IntegratorStats before = integ.stats();
+  const double x1 = integ.state()[0];
+  integ.Reinitialize(0.3, &x1);
+  integ.Reinitialize(0.3, &x1);
+  const IntegratorStats after = integ.stats();
+  EXPECT_EQ(after.steps, before.steps);
+  EXPECT_EQ(after.jac_evals, before.jac_evals);
+  // A restart may evaluate f and g once at its point (the one-step methods
+  // do), never more.
+  EXPECT_LE(after.rhs_evals, before.rhs_evals + 2);
+  EXPECT_GE(after.rhs_evals, before.rhs_evals);
+  EXPECT_LE(after.root_evals, before.root_evals + 2);
+  EXPECT_GE(after.root_evals, before.root_evals);
+  EXPECT_EQ(after.reinits, before.reinits + 2);
 }
 
 TEST(IntegratorTest, OptionsAreChecked) {
