@@ -38,6 +38,6 @@ simulation:
   seed: 1
   log_period_s: 0.05
   integrator:
-    rel_tol: 1.0e-6
-    abs_tol: 1.0e-9
+    rel_tol: 1.0e-5
+    abs_tol: 1.0e-6   # m, rad, m/s: far below what any metric resolves
     max_step_s: 0.05

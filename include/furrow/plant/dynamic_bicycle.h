@@ -136,6 +136,20 @@ class DynamicBicycle final : public Plant {
   template <typename T>
   ForcesT<T> ComputeForcesT(const T* x) const;
 
+  /// Cosine, sine and tangent of the front and rear road-wheel angles (the
+  /// axle not steered has exactly 1, 0, 0: the values cos, sin and tan
+  /// return at 0). The right-hand side needs them twice; computed once.
+  template <typename T>
+  struct SteerTrigT {
+    T cf = T(1.0), sf = T(0.0), tf = T(0.0);
+    T cr = T(1.0), sr = T(0.0), tr = T(0.0);
+  };
+  template <typename T>
+  SteerTrigT<T> SteerTrig(const T* x) const;
+  /// ComputeForcesT with the steer trigonometry given.
+  template <typename T>
+  ForcesT<T> ComputeForcesT(const T* x, const SteerTrigT<T>& trig) const;
+
  private:
   DynamicBicycleParams p_;
   ContactFriction contacts_;  // 0: front axle centre, 1: rear axle centre
@@ -143,13 +157,36 @@ class DynamicBicycle final : public Plant {
 };
 
 template <typename T>
+DynamicBicycle::SteerTrigT<T> DynamicBicycle::SteerTrig(const T* x) const {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  SteerTrigT<T> t;
+  const T& d = x[kSteer];
+  if (p_.steer_axle == SteerAxle::kFront) {
+    t.cf = cos(d);
+    t.sf = sin(d);
+    t.tf = tan(d);
+  } else {
+    t.cr = cos(d);
+    t.sr = sin(d);
+    t.tr = tan(d);
+  }
+  return t;
+}
+
+template <typename T>
 DynamicBicycle::ForcesT<T> DynamicBicycle::ComputeForcesT(const T* x) const {
+  return ComputeForcesT(x, SteerTrig(x));
+}
+
+template <typename T>
+DynamicBicycle::ForcesT<T> DynamicBicycle::ComputeForcesT(
+    const T* x, const SteerTrigT<T>& trig) const {
   ForcesT<T> f;
   const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
   const double m = p_.mass_kg;
   const bool front_steer = p_.steer_axle == SteerAxle::kFront;
-  const T d = x[kSteer];
-  const T df = front_steer ? d : T(0.0), dr = front_steer ? T(0.0) : d;
   const T u = x[kU], v = x[kV], r = x[kR];
 
   if (p_.drive.mode == DriveMode::kTorque) {
@@ -169,8 +206,10 @@ DynamicBicycle::ForcesT<T> DynamicBicycle::ComputeForcesT(const T* x) const {
   } else {
     f.fx_front = Clamp(fd, -mu_f * f.n_front, mu_f * f.n_front);
   }
-  const WheelSlipT<T> sf = ComputeWheelSlip(u, v, r, a, 0.0, df);
-  const WheelSlipT<T> sr = ComputeWheelSlip(u, v, r, -b, 0.0, dr);
+  const WheelSlipT<T> sf =
+      ComputeWheelSlipCS(u, v, r, a, 0.0, trig.cf, trig.sf);
+  const WheelSlipT<T> sr =
+      ComputeWheelSlipCS(u, v, r, -b, 0.0, trig.cr, trig.sr);
   f.alpha_front = sf.alpha;
   f.alpha_rear = sr.alpha;
   f.u_w_front = sf.u_w;
@@ -190,29 +229,31 @@ template <typename T>
 void DynamicBicycle::DerivativesT(const T* x, T* xd) const {
   using std::cos;
   using std::sin;
-  using std::tan;
-  const ForcesT<T> f = ComputeForcesT(x);
+  const SteerTrigT<T> trig = SteerTrig(x);
+  const ForcesT<T> f = ComputeForcesT(x, trig);
   const double a = p_.a_m(), b = p_.b_m(), L = p_.wheelbase_m;
   const double m = p_.mass_kg;
   const bool front_steer = p_.steer_axle == SteerAxle::kFront;
   const T d = x[kSteer];
-  const T df = front_steer ? d : T(0.0), dr = front_steer ? T(0.0) : d;
   const T u = x[kU], v = x[kV], r = x[kR], yaw = x[kYaw];
 
-  const BodyForceT<T> bf = WheelForceOnBody(f.fx_front, f.fy_front, df, a, 0.0);
-  const BodyForceT<T> br = WheelForceOnBody(f.fx_rear, f.fy_rear, dr, -b, 0.0);
+  const BodyForceT<T> bf =
+      WheelForceOnBodyCS(f.fx_front, f.fy_front, trig.cf, trig.sf, a, 0.0);
+  const BodyForceT<T> br =
+      WheelForceOnBodyCS(f.fx_rear, f.fy_rear, trig.cr, trig.sr, -b, 0.0);
   const T u_dyn = v * r + (bf.fx + br.fx) / m;
   const T v_dyn = -u * r + (bf.fy + br.fy) / m;
   const T r_dyn = (bf.mz + br.mz) / p_.yaw_inertia_kg_m2;
 
-  const T r_kin = u * (tan(df) - tan(dr)) / L;
-  const T v_kin = b * r_kin + u * tan(dr);
+  const T r_kin = u * (trig.tf - trig.tr) / L;
+  const T v_kin = b * r_kin + u * trig.tr;
   const T u_kin = (f.fx_front + f.fx_rear) / m;
   const T w = f.weight;
   const double tk = p_.kinematic_relaxation_s;
 
-  xd[kX] = u * cos(yaw) - v * sin(yaw);
-  xd[kY] = u * sin(yaw) + v * cos(yaw);
+  const T cy = cos(yaw), sy = sin(yaw);
+  xd[kX] = u * cy - v * sy;
+  xd[kY] = u * sy + v * cy;
   xd[kYaw] = r;
   xd[kU] = w * u_dyn + (1.0 - w) * u_kin;
   xd[kV] = w * v_dyn + (1.0 - w) * (v_kin - v) / tk;

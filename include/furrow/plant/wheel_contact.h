@@ -35,6 +35,22 @@ struct WheelSlipT {
 /// Wheel-frame contact velocity and slip angle.
 using WheelSlip = WheelSlipT<double>;
 
+/// ComputeWheelSlip with the steer angle's cosine c and sine s given (a
+/// model that needs them twice computes them once; the same values give
+/// the same result).
+template <typename T, typename G>
+WheelSlipT<T> ComputeWheelSlipCS(const T& u, const T& v, const T& r,
+                                 const G& x_i, const G& y_i, const T& c,
+                                 const T& s) {
+  const T cx = u - y_i * r;
+  const T cy = v + x_i * r;
+  WheelSlipT<T> w;
+  w.u_w = c * cx + s * cy;
+  w.v_w = -s * cx + c * cy;
+  w.alpha = -Atan2(w.v_w, Abs(w.u_w));
+  return w;
+}
+
 /// Contact kinematics of one wheel; see the file comment. T is the scalar
 /// of the motion (u, v, r) and steer, G that of the wheel position (double
 /// for a fixed position, or T where it moves with a state).
@@ -43,14 +59,7 @@ WheelSlipT<T> ComputeWheelSlip(const T& u, const T& v, const T& r,
                                const G& x_i, const G& y_i, const T& delta) {
   using std::cos;
   using std::sin;
-  const T cx = u - y_i * r;
-  const T cy = v + x_i * r;
-  const T c = cos(delta), s = sin(delta);
-  WheelSlipT<T> w;
-  w.u_w = c * cx + s * cy;
-  w.v_w = -s * cx + c * cy;
-  w.alpha = -Atan2(w.v_w, Abs(w.u_w));
-  return w;
+  return ComputeWheelSlipCS(u, v, r, x_i, y_i, T(cos(delta)), T(sin(delta)));
 }
 
 /// A body-frame force and its yaw moment, in scalar type T.
@@ -61,6 +70,17 @@ struct BodyForceT {
 /// A body-frame force and its yaw moment.
 using BodyForce = BodyForceT<double>;
 
+/// WheelForceOnBody with the steer angle's cosine c and sine s given.
+template <typename T, typename G>
+BodyForceT<T> WheelForceOnBodyCS(const T& f_xw, const T& f_yw, const T& c,
+                                 const T& s, const G& x_i, const G& y_i) {
+  BodyForceT<T> f;
+  f.fx = c * f_xw - s * f_yw;
+  f.fy = s * f_xw + c * f_yw;
+  f.mz = x_i * f.fy - y_i * f.fx;
+  return f;
+}
+
 /// Rotates a wheel-frame force into the body frame and adds its moment
 /// (file comment); T and G as for ComputeWheelSlip.
 template <typename T, typename G>
@@ -68,12 +88,8 @@ BodyForceT<T> WheelForceOnBody(const T& f_xw, const T& f_yw, const T& delta,
                                const G& x_i, const G& y_i) {
   using std::cos;
   using std::sin;
-  const T c = cos(delta), s = sin(delta);
-  BodyForceT<T> f;
-  f.fx = c * f_xw - s * f_yw;
-  f.fy = s * f_xw + c * f_yw;
-  f.mz = x_i * f.fy - y_i * f.fx;
-  return f;
+  return WheelForceOnBodyCS(f_xw, f_yw, T(cos(delta)), T(sin(delta)), x_i,
+                            y_i);
 }
 
 /// The friction region under each of a set of body-fixed contact points,
