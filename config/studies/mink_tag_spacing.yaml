@@ -6,9 +6,10 @@
 # f = -b_suc^2 / b_tot per tag interval, separately in every instance of
 # the full min-mean-max test set: load {6, 300, 600} kg x friction
 # {0.3, 0.5, 0.7} x initial pose x {-0.5, 0, 0.5} m, y {-0.1, 0, 0.1} m,
-# yaw {-15, 0, 15} deg about the nominal start (729 instances). The box
+# yaw {-15, 0, 15} deg about the nominal start (3^5 = 243 instances). The box
 # plots of the best d_t per configuration are the thesis' result figure.
-# This is about 96 000 runs (some 13 hours on two cores);
+# This is 32 076 runs (about 16 minutes on two cores: README, "The thesis'
+# mink-feeding tag-spacing study");
 # mink_tag_spacing_quick.yaml runs a 27-instance subset.
 name: mink_tag_spacing
 scenario: ../scenarios/mink_feeding.yaml
