@@ -10,6 +10,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "../integrator_methods.h"
 #include "plant_test_util.h"
 
 namespace furrow {
@@ -217,14 +218,7 @@ TEST_P(DynamicBicycleMethodTest, TighterToleranceConverges) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllMethods, DynamicBicycleMethodTest,
-    testing::Values(IntegratorOptions::Method::kDopri5,
-                    IntegratorOptions::Method::kRos34pw2,
-                    IntegratorOptions::Method::kErk,
-                    IntegratorOptions::Method::kAdams,
-                    IntegratorOptions::Method::kBdf),
-    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
-      return std::string(IntegratorMethodName(i.param));
-    });
+    testing::ValuesIn(kAllIntegratorMethods), MethodTestName);
 
 TEST(DynamicBicycleTest, RejectsInvalidParameters) {
   DynamicBicycleParams p = CarLike();

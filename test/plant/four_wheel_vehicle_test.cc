@@ -11,6 +11,7 @@
 #include <numeric>
 
 #include "furrow/core/angles.h"
+#include "../integrator_methods.h"
 #include "plant_test_util.h"
 
 namespace furrow {
@@ -321,14 +322,7 @@ TEST_P(FourWheelMethodTest, SteadyRollAndConvergenceForEveryMethod) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllMethods, FourWheelMethodTest,
-    testing::Values(IntegratorOptions::Method::kDopri5,
-                    IntegratorOptions::Method::kRos34pw2,
-                    IntegratorOptions::Method::kErk,
-                    IntegratorOptions::Method::kAdams,
-                    IntegratorOptions::Method::kBdf),
-    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
-      return std::string(IntegratorMethodName(i.param));
-    });
+    testing::ValuesIn(kAllIntegratorMethods), MethodTestName);
 
 }  // namespace
 }  // namespace furrow

@@ -19,6 +19,7 @@
 #include "furrow/core/error.h"
 #include "furrow/plant/dynamic_bicycle.h"
 #include "furrow/sim/scenario_runner.h"
+#include "../integrator_methods.h"
 
 #include "counting_allocator.h"  // counts every allocation in g_allocs
 
@@ -392,11 +393,7 @@ INSTANTIATE_TEST_SUITE_P(
         testing::Values(VehicleModel::kKinematicBicycle,
                         VehicleModel::kDynamicBicycle, VehicleModel::kFourWheel,
                         VehicleModel::kDifferentialDrive),
-        testing::Values(IntegratorOptions::Method::kDopri5,
-                        IntegratorOptions::Method::kRos34pw2,
-                        IntegratorOptions::Method::kErk,
-                            IntegratorOptions::Method::kAdams,
-                        IntegratorOptions::Method::kBdf)),
+        testing::ValuesIn(kAllIntegratorMethods)),
     [](const testing::TestParamInfo<
         std::tuple<VehicleModel, IntegratorOptions::Method>>& param) {
       return std::string(VehicleModelName(std::get<0>(param.param))) + "_" +
@@ -517,14 +514,7 @@ TEST_P(DenseSamplingTest, SamplesMatchAStoppedIntegrator) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllMethods, DenseSamplingTest,
-    testing::Values(IntegratorOptions::Method::kDopri5,
-                    IntegratorOptions::Method::kRos34pw2,
-                    IntegratorOptions::Method::kErk,
-                    IntegratorOptions::Method::kAdams,
-                    IntegratorOptions::Method::kBdf),
-    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
-      return std::string(IntegratorMethodName(i.param));
-    });
+    testing::ValuesIn(kAllIntegratorMethods), MethodTestName);
 
 }  // namespace
 }  // namespace furrow

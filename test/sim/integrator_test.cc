@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "furrow/core/error.h"
+#include "../integrator_methods.h"
 
 namespace furrow {
 namespace {
@@ -91,14 +92,7 @@ TEST_P(MethodTest, HarmonicOscillatorMatchesExactSolution) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllMethods, MethodTest,
-    testing::Values(IntegratorOptions::Method::kDopri5,
-                    IntegratorOptions::Method::kRos34pw2,
-                    IntegratorOptions::Method::kErk,
-                    IntegratorOptions::Method::kAdams,
-                    IntegratorOptions::Method::kBdf),
-    [](const testing::TestParamInfo<IntegratorOptions::Method>& i) {
-      return std::string(IntegratorMethodName(i.param));
-    });
+    testing::ValuesIn(kAllIntegratorMethods), MethodTestName);
 
 // With a stop time the right-hand side is never evaluated past it.
 TEST_P(MethodTest, NeverStepsPastTheStopTime) {
