@@ -381,8 +381,8 @@ void BM_StudyThroughput(benchmark::State& state) {
 
   const RunFunction run = [&loaded](const RunRequest& r) {
     Scenario s = loaded.scenario;
-    s.tracker.heading_gain = r.design.at(0).number;
-    s.tracker.cruise_speed_mps = r.design.at(1).number;
+    s.mission.tracker.heading_gain = r.design.at(0).number;
+    s.mission.tracker.cruise_speed_mps = r.design.at(1).number;
     double y0_m = 0.0;
     for (const auto& setting : r.settings) {
       if (setting.path == "initial_pose.y_m") y0_m = std::stod(setting.yaml);
@@ -448,7 +448,7 @@ void BM_ControllerTransport(benchmark::State& state) {
       LcmBridge bridge("memq://");
       ControllerNodeOptions no;
       no.lockstep = true;
-      ControllerNode node(&bridge, nullptr, ScenarioMission(sc), no);
+      ControllerNode node(&bridge, nullptr, sc.mission, no);
       RemoteMissionOptions ro;
       ro.expect_estimate = true;
       RemoteMission remote(&bridge, nullptr, ro);
@@ -458,7 +458,7 @@ void BM_ControllerTransport(benchmark::State& state) {
       LcmLogWriter log(log_path);
       std::unique_ptr<MissionTask> m = MakeInProcessMission(sc);
       std::vector<ExtraObserver> extra;
-      extra.push_back({"contract_stream", FromSeconds(sc.control_period_s),
+      extra.push_back({"contract_stream", sc.mission.control_period_ns,
                        std::make_unique<ContractStreamObserver>(
                            nullptr, &log, m.get())});
       r = RunScenario(sc, std::move(extra), m.get());

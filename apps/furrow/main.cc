@@ -78,15 +78,15 @@ int Validate(const std::string& path) {
     // Build the route and every model once so that their checks run too.
     furrow::CheckScenario(s.scenario);
     const double length =
-        s.scenario.waypoints.size() >= 2
-            ? furrow::Polyline(s.scenario.waypoints).length_m()
+        s.scenario.mission.waypoints.size() >= 2
+            ? furrow::Polyline(s.scenario.mission.waypoints).length_m()
             : 0.0;
     std::printf("%s: ok (scenario '%s', vehicle '%s' [%s], %zu waypoints, "
                 "%.3f m)\n",
                 path.c_str(), s.scenario.name.c_str(),
                 s.scenario.vehicle.name.c_str(),
                 furrow::VehicleModelName(s.scenario.vehicle.model),
-                s.scenario.waypoints.size(), length);
+                s.scenario.mission.waypoints.size(), length);
     return kExitOk;
   } catch (const furrow::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -188,7 +188,7 @@ int Run(const RunArgs& a) {
     return kExitBadInput;
   }
   const bool playback =
-      loaded.scenario.controller == furrow::ControllerKind::kPlayback;
+      loaded.scenario.mission.kind == furrow::ControllerKind::kPlayback;
   if (sil && playback) {
     std::fprintf(stderr,
                  "error: --controller lcm: %s replays recorded commands "
@@ -235,8 +235,8 @@ int Run(const RunArgs& a) {
   }
   const furrow::ContractOutlet outlet(bridge.get(), log.get());
   if (bridge || log) {
-    if (loaded.scenario.waypoints.size() >= 2) {
-      route = std::make_unique<furrow::Polyline>(loaded.scenario.waypoints);
+    if (loaded.scenario.mission.waypoints.size() >= 2) {
+      route = std::make_unique<furrow::Polyline>(loaded.scenario.mission.waypoints);
     }
     const double rate = a.lcm_rate_hz.value_or(loaded.lcm.rate_hz);
     extra.push_back({"lcm_state_publisher", furrow::FromSeconds(1.0 / rate),
@@ -251,7 +251,7 @@ int Run(const RunArgs& a) {
       ro.lockstep = !a.realtime.has_value();
       ro.timeout_s = a.controller_timeout_s;
       ro.first_timeout_s = a.controller_wait_s;
-      ro.expect_estimate = loaded.scenario.controller ==
+      ro.expect_estimate = loaded.scenario.mission.kind ==
                            furrow::ControllerKind::kEkfHeadingError;
       auto r = std::make_unique<furrow::RemoteMission>(bridge.get(), log.get(),
                                                        ro);
@@ -268,7 +268,7 @@ int Run(const RunArgs& a) {
       // answer, then the vehicle state).
       extra.insert(extra.begin(),
                    {"contract_stream",
-                    furrow::FromSeconds(loaded.scenario.control_period_s),
+                    loaded.scenario.mission.control_period_ns,
                     std::move(obs)});
     }
   } catch (const furrow::ArgumentError& e) {
@@ -386,7 +386,7 @@ int Replay(const ReplayArgs& a) {
   o.watchdog_max_age_s = a.watchdog_s;
   furrow::ReplayReport r;
   try {
-    r = furrow::ReplayLog(a.log, furrow::ScenarioMission(loaded.scenario), o);
+    r = furrow::ReplayLog(a.log, loaded.scenario.mission, o);
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", a.scenario.c_str(), e.what());
     return kExitBadInput;

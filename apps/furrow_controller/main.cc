@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
   options.channels = furrow::ContractChannels::WithPrefix(prefix);
   options.lockstep = lockstep;
   options.control_period_s =
-      period_s.value_or(loaded.scenario.control_period_s);
+      period_s.value_or(
+          furrow::DurationSeconds(loaded.scenario.mission.control_period_ns));
   options.watchdog_max_age_s = watchdog_s;
   std::string why;
   if (!options.IsValid(&why)) {
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
   }
   try {
     node = std::make_unique<furrow::ControllerNode>(
-        bridge.get(), log.get(), furrow::ScenarioMission(loaded.scenario),
+        bridge.get(), log.get(), loaded.scenario.mission,
         options);
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", config.c_str(), e.what());
@@ -149,7 +150,7 @@ int main(int argc, char** argv) {
   if (!quiet) {
     std::printf("furrow-controller: %s controller of '%s' on %s, %s, "
                 "watchdog %s\n",
-                furrow::ControllerKindName(loaded.scenario.controller),
+                furrow::ControllerKindName(loaded.scenario.mission.kind),
                 loaded.scenario.name.c_str(), url.c_str(),
                 lockstep ? "lockstep (steps on FURROW_TICK)"
                          : ("free running at " +

@@ -135,7 +135,7 @@ class PathTrackerMission final : public MissionController::Impl {
   explicit PathTrackerMission(const MissionConfig& c)
       : route_(MissionRoute(c)), methods_(c.element_methods),
         default_(c.tracker_method), cruise_(c.tracker.cruise_speed_mps),
-        tol_(c.tracker.goal_tolerance_m), period_(c.control_period_s),
+        tol_(c.tracker.goal_tolerance_m), period_(DurationSeconds(c.control_period_ns)),
         follower_(route_), ramp_(c.max_accel_mps2, c.max_accel_mps2) {
     std::string why;
     if (!c.tracker_params.IsValid(&why)) throw ArgumentError("tracker: " + why);
@@ -198,9 +198,9 @@ class PathTrackerMission final : public MissionController::Impl {
 }  // namespace
 
 MissionController::MissionController(const MissionConfig& c) : kind_(c.kind) {
-  if (!(c.control_period_s > 0.0) || !std::isfinite(c.control_period_s)) {
+  if (!(c.control_period_ns > 0)) {
     throw ArgumentError("control_period_s = " +
-                        std::to_string(c.control_period_s) +
+                        std::to_string(DurationSeconds(c.control_period_ns)) +
                         " s, expected > 0");
   }
   switch (c.kind) {
@@ -248,6 +248,20 @@ const EkfTrackerController* MissionController::ekf() const {
 
 const FeedingSequencer* MissionController::sequencer() const {
   return impl_->sequencer();
+}
+
+void AddDesignParameters(const MissionConfig& c, DesignParameters* d) {
+  if (c.kind == ControllerKind::kPathTracker) {
+    d->Set("lookahead_m", c.tracker_params.lookahead_m);
+    d->Set("lookahead_time_s", c.tracker_params.lookahead_time_s);
+    d->Set("cruise_speed_mps", c.tracker.cruise_speed_mps);
+    d->Set("control_period_s", DurationSeconds(c.control_period_ns));
+  } else if (c.kind != ControllerKind::kPlayback) {
+    d->Set("lookahead_m", c.tracker.lookahead_m);
+    d->Set("heading_gain", c.tracker.heading_gain);
+    d->Set("cruise_speed_mps", c.tracker.cruise_speed_mps);
+    d->Set("control_period_s", DurationSeconds(c.control_period_ns));
+  }
 }
 
 }  // namespace furrow

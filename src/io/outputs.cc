@@ -88,11 +88,11 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   j << "  \"reference_point\": "
     << Quote(loaded.scenario.vehicle.reference_point()) << ",\n";
   j << "  \"controller\": "
-    << Quote(loaded.scenario.controller == ControllerKind::kHeadingError
+    << Quote(loaded.scenario.mission.kind == ControllerKind::kHeadingError
                  ? "heading_error"
-                 : loaded.scenario.controller == ControllerKind::kPlayback
+                 : loaded.scenario.mission.kind == ControllerKind::kPlayback
                        ? "playback"
-                       : loaded.scenario.controller == ControllerKind::kPathTracker
+                       : loaded.scenario.mission.kind == ControllerKind::kPathTracker
                              ? "path_tracker"
                              : "ekf_heading_error")
     << ",\n";
@@ -140,7 +140,7 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   j << (r.warnings.empty() ? "],\n" : "\n  ],\n");
   if (r.has_wheel_radius) {
     const WheelRadiusStats& w = r.wheel_radius;
-    const RadiusMode mode = loaded.scenario.localization.radius_mode;
+    const RadiusMode mode = loaded.scenario.mission.localization.radius_mode;
     j << "  \"wheel_radius\": {\n";
     j << "    \"mode\": "
       << Quote(mode == RadiusMode::kStatic ? "static"

@@ -591,13 +591,17 @@ Vec2 ReadVec2(const Value& v) {
 }
 
 SensorTiming ReadTiming(MapReader& m, SensorTiming t) {
-  t.period_s = m.Double("period_s", kPeriodRange, t.period_s);
-  t.latency_s = m.Double("latency_s", Range::Closed(0.0, 10.0), t.latency_s);
+  const double period_s =
+      m.Double("period_s", kPeriodRange, DurationSeconds(t.period_ns));
+  const double latency_s =
+      m.Double("latency_s", Range::Closed(0.0, 10.0), DurationSeconds(t.latency_ns));
+  t.period_ns = FromSeconds(period_s);
+  t.latency_ns = FromSeconds(latency_s);
   t.dropout_probability = m.Double("dropout_probability",
                                    Range{0.0, 1.0, false, true},
                                    t.dropout_probability);
-  if (t.latency_s / t.period_s > 1e5) {
-    m.value().Fail("latency_s / period_s = " + Fmt(t.latency_s / t.period_s) +
+  if (latency_s / period_s > 1e5) {
+    m.value().Fail("latency_s / period_s = " + Fmt(latency_s / period_s) +
                    "; expected at most 1e5 samples in flight");
   }
   return t;
@@ -729,7 +733,8 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
       }
       p.half_length_m = rm.Double("half_length_m", Range::Positive(), p.half_length_m);
       p.half_width_m = rm.Double("half_width_m", Range::Positive(), p.half_width_m);
-      p.poll_period_s = rm.Double("poll_period_s", kPeriodRange, p.poll_period_s);
+      p.poll_period_ns = FromSeconds(
+          rm.Double("poll_period_s", kPeriodRange, DurationSeconds(p.poll_period_ns)));
       p.miss_probability = rm.Double("miss_probability", Range{0.0, 1.0, false, true},
                                      p.miss_probability);
       ss->tag_readers.push_back(p);
@@ -792,8 +797,8 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
                        Scenario* sc, bool* any_method) {
   Vec2 p = ReadVec2(start_v);
   double h = heading;
-  sc->route_elements.clear();
-  sc->element_methods.clear();
+  sc->mission.route_elements.clear();
+  sc->mission.element_methods.clear();
   std::vector<std::optional<TrackerMethod>> methods;
   for (const Value& ev : list.AsSequence(1)) {
     MapReader em(ev, {"line_m", "arc", "tracker"});
@@ -805,7 +810,7 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
     if (line) {
       const double len = line->AsDouble(Range::Positive());
       const Vec2 q = p + len * Vec2(std::cos(h), std::sin(h));
-      sc->route_elements.push_back(RouteElement::Line(p, q));
+      sc->mission.route_elements.push_back(RouteElement::Line(p, q));
       p = q;
     } else {
       MapReader am(*arc, {"radius_m", "sweep_deg", "turn"});
@@ -814,7 +819,7 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
       const bool left = am.Required("turn").AsEnum({"left", "right"}) == "left";
       const Vec2 n = left ? Vec2(-std::sin(h), std::cos(h)) : Vec2(std::sin(h), -std::cos(h));
       const RouteElement e = RouteElement::Arc(p, p + r * n, sweep, left);
-      sc->route_elements.push_back(e);
+      sc->mission.route_elements.push_back(e);
       p = e.stop;
       h = WrapToPi(h + (left ? sweep : -sweep));
     }
@@ -826,9 +831,9 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
     }
   }
   for (const auto& m : methods) {
-    sc->element_methods.push_back(m.value_or(sc->tracker_method));
+    sc->mission.element_methods.push_back(m.value_or(sc->mission.tracker_method));
   }
-  sc->waypoints = SampleWaypoints(sc->route_elements);
+  sc->mission.waypoints = SampleWaypoints(sc->mission.route_elements);
 }
 
 // The EKF controller's configuration: its map is the world, its sensor
@@ -1143,10 +1148,10 @@ LoadedScenario LoadScenarioTree(const std::string& path,
   {
     MapReader sm(m.Required("pose_sensor"),
                  {"period_s", "position_noise_m", "yaw_noise_deg"});
-    sc.pose_sensor.period_s = sm.Double("period_s", kPeriodRange);
-    sc.pose_sensor.position_noise_m =
+    sc.sensors.pose.period_ns = FromSeconds(sm.Double("period_s", kPeriodRange));
+    sc.sensors.pose.position_noise_m =
         sm.Double("position_noise_m", Range::NonNegative(), 0.0);
-    sc.pose_sensor.yaw_noise_rad =
+    sc.sensors.pose.yaw_noise_rad =
         DegToRad(sm.Double("yaw_noise_deg", Range::NonNegative(), 0.0));
   }
 
@@ -1200,10 +1205,10 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     }
     cv_speed_schedule = cm.Optional("speed_schedule");
     if (type == "path_tracker") {
-      sc.controller = ControllerKind::kPathTracker;
-      sc.control_period_s = cm.Double("period_s", kPeriodRange);
-      TrackerParams& tp = sc.tracker_params;
-      if (auto mv = cm.Optional("method")) sc.tracker_method = *ParseMethod(*mv);
+      sc.mission.kind = ControllerKind::kPathTracker;
+      sc.mission.control_period_ns = FromSeconds(cm.Double("period_s", kPeriodRange));
+      TrackerParams& tp = sc.mission.tracker_params;
+      if (auto mv = cm.Optional("method")) sc.mission.tracker_method = *ParseMethod(*mv);
       tp.lookahead_m = cm.Double("lookahead_m", Range::Positive(), tp.lookahead_m);
       tp.lookahead_time_s =
           cm.Double("lookahead_time_s", Range::NonNegative(), tp.lookahead_time_s);
@@ -1213,13 +1218,13 @@ LoadedScenario LoadScenarioTree(const std::string& path,
       tp.stanley_gain = cm.Double("stanley_gain", Range::Positive(), tp.stanley_gain);
       tp.stanley_softening_mps = cm.Double("stanley_softening_mps", Range::Positive(),
                                            tp.stanley_softening_mps);
-      sc.tracker.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
-      sc.tracker.goal_tolerance_m =
-          cm.Double("goal_tolerance_m", Range::Positive(), sc.tracker.goal_tolerance_m);
-      sc.max_accel_mps2 = cm.Double("max_accel_mps2", Range::Positive(), sc.max_accel_mps2);
-      if (sc.tracker.cruise_speed_mps > vs.max_speed_mps()) {
+      sc.mission.tracker.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
+      sc.mission.tracker.goal_tolerance_m =
+          cm.Double("goal_tolerance_m", Range::Positive(), sc.mission.tracker.goal_tolerance_m);
+      sc.mission.max_accel_mps2 = cm.Double("max_accel_mps2", Range::Positive(), sc.mission.max_accel_mps2);
+      if (sc.mission.tracker.cruise_speed_mps > vs.max_speed_mps()) {
         cm.Required("cruise_speed_mps")
-            .Fail("value " + Fmt(sc.tracker.cruise_speed_mps) +
+            .Fail("value " + Fmt(sc.mission.tracker.cruise_speed_mps) +
                   " exceeds the vehicle's drive.max_speed_mps " +
                   Fmt(vs.max_speed_mps()));
       }
@@ -1235,9 +1240,9 @@ LoadedScenario LoadScenarioTree(const std::string& path,
                              ? DegToRad(60.0)
                              : vs.max_steer_rad();
     } else if (type == "heading_error" || type == "ekf_heading_error") {
-      sc.controller = type == "heading_error" ? ControllerKind::kHeadingError
+      sc.mission.kind = type == "heading_error" ? ControllerKind::kHeadingError
                                               : ControllerKind::kEkfHeadingError;
-      if (sc.controller == ControllerKind::kEkfHeadingError) {
+      if (sc.mission.kind == ControllerKind::kEkfHeadingError) {
         if (!sc.sensors.has_encoders || !sc.sensors.has_imu) {
           cv.Fail("controller type ekf_heading_error needs sensors.encoders "
                   "and sensors.imu (its odometry)");
@@ -1249,7 +1254,7 @@ LoadedScenario LoadScenarioTree(const std::string& path,
         }
         std::optional<Value> lv = cm.Optional("localization");
         ReadLocalization(lv ? &*lv : nullptr, sc, out.wheel_radius_m, pose,
-                         &sc.localization);
+                         &sc.mission.localization);
         if (auto fv = cm.Optional("feeding")) {
           if (sc.world.cages.empty()) {
             fv->Fail("feeding needs cages: give world.cage_row");
@@ -1258,7 +1263,7 @@ LoadedScenario LoadScenarioTree(const std::string& path,
                              "arm_deploy_time_s", "arm_retract_time_s",
                              "feeding_speed_mps", "entry_margin_m",
                              "exit_margin_m", "tolerance_m", "bulk_rate_kgps"});
-          FeedingParams& f = sc.feeding;
+          FeedingParams& f = sc.mission.feeding;
           f.row_origin = sc.world.row_origin;
           f.row_angle_rad = sc.world.row_angle_rad;
           f.targets.clear();
@@ -1279,25 +1284,25 @@ LoadedScenario LoadScenarioTree(const std::string& path,
                         fm.Double("entry_margin_m", Range::NonNegative(), 0.5);
           f.exit_s_m = sc.world.cages.back().end_m +
                        fm.Double("exit_margin_m", Range::NonNegative(), 0.5);
-          sc.feeding_tolerance_m =
-              fm.Double("tolerance_m", Range::Positive(), sc.feeding_tolerance_m);
+          sc.feeding_check.tolerance_m =
+              fm.Double("tolerance_m", Range::Positive(), sc.feeding_check.tolerance_m);
           f.bulk_rate_kgps = fm.Double("bulk_rate_kgps", Range::NonNegative(), 0.0);
-          sc.has_feeding = true;
+          sc.mission.has_feeding = true;
           // Footprint about the reference point (the CG for the four-wheel
           // model): the wheels' extent plus the tyre radius, the track plus
           // 0.1 m.
           if (vs.model == VehicleModel::kFourWheel) {
             const auto& fw = vs.four_wheel;
             const double b = FourWheelVehicle(fw).Mass(fw.payload_initial_kg).b_m;
-            sc.footprint_rear_m = -b - fw.rear_tyre.unloaded_radius_m;
-            sc.footprint_front_m = fw.wheelbase_m - b + fw.front_tyre.unloaded_radius_m;
-            sc.footprint_half_width_m =
+            sc.feeding_check.footprint.rear_m = -b - fw.rear_tyre.unloaded_radius_m;
+            sc.feeding_check.footprint.front_m = fw.wheelbase_m - b + fw.front_tyre.unloaded_radius_m;
+            sc.feeding_check.footprint.half_width_m =
                 0.5 * std::max(fw.front_track_m, fw.rear_track_m) + 0.1;
           }
         }
       }
-      sc.control_period_s = cm.Double("period_s", kPeriodRange);
-      HeadingErrorTrackerParams& t = sc.tracker;
+      sc.mission.control_period_ns = FromSeconds(cm.Double("period_s", kPeriodRange));
+      HeadingErrorTrackerParams& t = sc.mission.tracker;
       t.lookahead_m = cm.Double("lookahead_m", Range::Positive());
       t.heading_gain = cm.Double("heading_gain", Range::Positive());
       t.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
@@ -1318,8 +1323,8 @@ LoadedScenario LoadScenarioTree(const std::string& path,
                   Fmt(vs.max_speed_mps()));
       }
     } else {
-      sc.controller = ControllerKind::kPlayback;
-      sc.control_period_s = cm.Double("period_s", kPeriodRange, 0.05);
+      sc.mission.kind = ControllerKind::kPlayback;
+      sc.mission.control_period_ns = FromSeconds(cm.Double("period_s", kPeriodRange, 0.05));
       const Value f = cm.Required("commands");
       const std::string cmd_path = Resolve(path, f.AsString());
       bool sides = false;
@@ -1369,7 +1374,7 @@ LoadedScenario LoadScenarioTree(const std::string& path,
         tv.Fail("scheduled speed " + Fmt(v) + " m/s exceeds the vehicle's "
                 "drive.max_speed_mps " + Fmt(vs.max_speed_mps()));
       }
-      sc.tracker.cruise_speed_mps = v;
+      sc.mission.tracker.cruise_speed_mps = v;
     } catch (const ArgumentError& e) {
       tv.Fail(e.what());
     }
@@ -1402,12 +1407,12 @@ LoadedScenario LoadScenarioTree(const std::string& path,
       } catch (const ArgumentError& e) {
         fv.Fail(e.what());
       }
-      sc.route_elements = plan.route.elements();
-      sc.element_working = plan.working;
-      sc.coverage_field = cp.field;
-      sc.working_width_m = cp.working_width_m;
-      sc.element_methods.assign(sc.route_elements.size(), sc.tracker_method);
-      sc.waypoints = SampleWaypoints(sc.route_elements);
+      sc.mission.route_elements = plan.route.elements();
+      sc.coverage.element_working = plan.working;
+      sc.coverage.field = cp.field;
+      sc.coverage.working_width_m = cp.working_width_m;
+      sc.mission.element_methods.assign(sc.mission.route_elements.size(), sc.mission.tracker_method);
+      sc.mission.waypoints = SampleWaypoints(sc.mission.route_elements);
     }
     if (wv || cov) {
       for (const char* k : {"start", "heading_deg"}) {
@@ -1420,18 +1425,18 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     if (cov) {
       // planned above
     } else if (wv) {
-      sc.waypoints = ReadPoints(*wv, 2, true);
+      sc.mission.waypoints = ReadPoints(*wv, 2, true);
     } else {
       bool any_method = false;
       const Value start = rm.Required("start");
       ReadRouteElements(start,
                         DegToRad(rm.Double("heading_deg", Range::Closed(-360, 360), 0.0)),
                         *ev, &sc, &any_method);
-      if (any_method && sc.controller != ControllerKind::kPathTracker) {
+      if (any_method && sc.mission.kind != ControllerKind::kPathTracker) {
         ev->Fail("per-element trackers apply to controller type path_tracker");
       }
     }
-  } else if (sc.controller != ControllerKind::kPlayback) {
+  } else if (sc.mission.kind != ControllerKind::kPlayback) {
     root.Fail("missing required key 'route' (the heading_error controllers "
               "follow a route)");
   }
@@ -1449,8 +1454,9 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     sc.sim.stop_when_controllers_done =
         sm.Bool("stop_at_route_end", sc.sim.stop_when_controllers_done);
     const std::optional<Value> lp = sm.Optional("log_period_s");
-    sc.log_period_s = lp ? lp->AsDouble(kPeriodRange) : sc.control_period_s;
-    const double rows = ToSeconds(sc.sim.duration_ns) / sc.log_period_s;
+    sc.log_period_ns =
+        lp ? FromSeconds(lp->AsDouble(kPeriodRange)) : sc.mission.control_period_ns;
+    const double rows = ToSeconds(sc.sim.duration_ns) / DurationSeconds(sc.log_period_ns);
     if (rows > 2e7) {
       (lp ? *lp : sm.value())
           .Fail("duration_s / log_period_s = " + Fmt(rows) +

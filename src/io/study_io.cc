@@ -655,9 +655,9 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
   // route.csv
   try {
     const LoadedScenario base = LoadScenario(st.scenario_path);
-    if (base.scenario.waypoints.size() >= 2) {
+    if (base.scenario.mission.waypoints.size() >= 2) {
       std::string text = "x_m,y_m\n";
-      for (const auto& p : base.scenario.waypoints) {
+      for (const auto& p : base.scenario.mission.waypoints) {
         text += FormatExact(p.x()) + ',' + FormatExact(p.y()) + '\n';
       }
       WriteText(path_of("route.csv"), text);

@@ -14,8 +14,7 @@ bool PoseSensorParams::IsValid(std::string* error) const {
     }
     return false;
   };
-  if (!(period_s > 0.0) || !std::isfinite(period_s))
-    return fail("period_s", period_s, "> 0");
+  if (!(period_ns > 0)) return fail("period_s", DurationSeconds(period_ns), "> 0");
   if (!(position_noise_m >= 0.0) || !std::isfinite(position_noise_m))
     return fail("position_noise_m", position_noise_m, ">= 0");
   if (!(yaw_noise_rad >= 0.0) || !std::isfinite(yaw_noise_rad))

@@ -22,7 +22,7 @@ Vec2 MountPoint(const PlantOutputs& y, const Vec2& c) {
 
 // ---- GNSS ------------------------------------------------------------------
 GnssSensor::GnssSensor(const GnssParams& p, std::uint64_t seed)
-    : p_(p), rng_(seed), delay_(p.timing.latency_s, p.timing.period_s) {
+    : p_(p), rng_(seed), delay_(p.timing.latency_ns, p.timing.period_ns) {
   CheckTiming(p.timing, "gnss");
   if (!(p.noise_m >= 0.0)) throw ArgumentError("gnss: noise_m must be >= 0");
 }
@@ -40,7 +40,7 @@ void GnssSensor::Poll(TimeNs t, const PlantOutputs& y, GnssMeasurement* out) {
   }
   TimeNs stamp = 0;
   Vec2 fix;
-  if (delay_.PopDue(t - FromSeconds(p_.timing.latency_s), &stamp, &fix)) {
+  if (delay_.PopDue(t - p_.timing.latency_ns, &stamp, &fix)) {
     out->stamp_ns = stamp;
     out->valid = true;
     out->x_m = fix.x();
@@ -53,13 +53,13 @@ void GnssSensor::Poll(TimeNs t, const PlantOutputs& y, GnssMeasurement* out) {
 ImuSensor::ImuSensor(const ImuParams& p, std::uint64_t seed)
     : p_(p), rng_(seed), bias_yaw_(p.initial_bias_radps),
       bias_roll_(p.initial_bias_radps),
-      delay_(p.timing.latency_s, p.timing.period_s) {
+      delay_(p.timing.latency_ns, p.timing.period_ns) {
   CheckTiming(p.timing, "imu");
 }
 
 void ImuSensor::Poll(TimeNs t, const PlantOutputs& y, ImuMeasurement* out) {
   const double sb = p_.bias_random_walk_radps_per_sqrt_s *
-                    std::sqrt(p_.timing.period_s);
+                    std::sqrt(DurationSeconds(p_.timing.period_ns));
   bias_yaw_ += rng_.Normal(0.0, sb);
   bias_roll_ += rng_.Normal(0.0, sb);
   const double wy = y.yaw_rate_radps + bias_yaw_ + rng_.Normal(0.0, p_.rate_noise_radps);
@@ -67,7 +67,7 @@ void ImuSensor::Poll(TimeNs t, const PlantOutputs& y, ImuMeasurement* out) {
   if (!(rng_.Uniform() < p_.timing.dropout_probability)) delay_.Push(t, {wy, wr});
   TimeNs stamp = 0;
   Sample s{};
-  if (delay_.PopDue(t - FromSeconds(p_.timing.latency_s), &stamp, &s)) {
+  if (delay_.PopDue(t - p_.timing.latency_ns, &stamp, &s)) {
     out->stamp_ns = stamp;
     out->valid = true;
     out->yaw_rate_radps = s.yaw;
@@ -78,7 +78,7 @@ void ImuSensor::Poll(TimeNs t, const PlantOutputs& y, ImuMeasurement* out) {
 
 // ---- wheel encoders --------------------------------------------------------
 WheelEncoders::WheelEncoders(const WheelEncoderParams& p, std::uint64_t seed)
-    : p_(p), dropout_rng_(seed), delay_(p.timing.latency_s, p.timing.period_s) {
+    : p_(p), dropout_rng_(seed), delay_(p.timing.latency_ns, p.timing.period_ns) {
   CheckTiming(p.timing, "encoders");
   if (p.counts_per_revolution < 1)
     throw ArgumentError("encoders: counts_per_revolution must be >= 1");
@@ -104,7 +104,7 @@ void WheelEncoders::Poll(TimeNs t, const PlantOutputs& y, EncoderMeasurement* ou
   if (!(dropout_rng_.Uniform() < p_.timing.dropout_probability)) delay_.Push(t, m);
   TimeNs stamp = 0;
   EncoderMeasurement due;
-  if (delay_.PopDue(t - FromSeconds(p_.timing.latency_s), &stamp, &due)) {
+  if (delay_.PopDue(t - p_.timing.latency_ns, &stamp, &due)) {
     const long seq = out->seq;
     *out = due;
     out->stamp_ns = stamp;
@@ -124,7 +124,7 @@ TagReaders::TagReaders(std::vector<TagReaderParams> readers,
     if (!(p.half_length_m > 0.0 && p.half_width_m > 0.0))
       throw ArgumentError("tag reader " + std::to_string(r) +
                           ": zone half length and width must be > 0");
-    if (!(p.poll_period_s > 0.0))
+    if (!(p.poll_period_ns > 0))
       throw ArgumentError("tag reader " + std::to_string(r) + ": poll_period_s must be > 0");
     if (!(p.miss_probability >= 0.0 && p.miss_probability < 1.0))
       throw ArgumentError("tag reader " + std::to_string(r) +
@@ -194,7 +194,7 @@ VisionRadiusEstimator::VisionRadiusEstimator(const RadiusEstimatorParams& p,
                                              const World& world,
                                              const Vec2& camera, std::uint64_t seed)
     : p_(p), world_(world), camera_(camera), rng_(seed),
-      delay_(p.timing.latency_s, p.timing.period_s) {
+      delay_(p.timing.latency_ns, p.timing.period_ns) {
   CheckTiming(p.timing, "radius estimator");
 }
 
@@ -208,7 +208,7 @@ void VisionRadiusEstimator::Poll(TimeNs t, const PlantOutputs& y, RadiusMeasurem
   if (outside && !dropped && std::isfinite(r)) delay_.Push(t, r + p_.bias_m + noise);
   TimeNs stamp = 0;
   double value = 0.0;
-  if (delay_.PopDue(t - FromSeconds(p_.timing.latency_s), &stamp, &value)) {
+  if (delay_.PopDue(t - p_.timing.latency_ns, &stamp, &value)) {
     out->stamp_ns = stamp;
     out->valid = true;
     out->radius_m = value;
@@ -220,7 +220,7 @@ void VisionRadiusEstimator::Poll(TimeNs t, const PlantOutputs& y, RadiusMeasurem
 VisionSensor::VisionSensor(const VisionParams& p, const World& world,
                            std::uint64_t seed)
     : p_(p), world_(world), rng_(seed),
-      delay_(p.timing.latency_s, p.timing.period_s) {
+      delay_(p.timing.latency_ns, p.timing.period_ns) {
   CheckTiming(p.timing, "vision");
 }
 
@@ -255,7 +255,7 @@ void VisionSensor::Poll(TimeNs t, const PlantOutputs& y, VisionMeasurement* out)
   if (!(rng_.Uniform() < p_.timing.dropout_probability)) delay_.Push(t, m);
   TimeNs stamp = 0;
   VisionMeasurement due;
-  if (delay_.PopDue(t - FromSeconds(p_.timing.latency_s), &stamp, &due)) {
+  if (delay_.PopDue(t - p_.timing.latency_ns, &stamp, &due)) {
     const long seq = out->seq;
     *out = due;
     out->stamp_ns = stamp;

@@ -115,9 +115,10 @@ class RadiusRecorder final : public ObserverTask {
 // collisions of the footprint.
 class FeedingRecorder final : public ObserverTask {
  public:
-  FeedingRecorder(const Scenario& sc, const MissionTask* task, double period_s)
-      : sc_(sc), task_(task), geometry_(sc.feeding), period_(period_s),
-        mass_(sc.feeding.targets.size(), 0.0), moment_(sc.feeding.targets.size(), 0.0) {}
+  FeedingRecorder(const Scenario& sc, const MissionTask* task, TimeNs period_ns)
+      : sc_(sc), task_(task), geometry_(sc.mission.feeding),
+        period_(DurationSeconds(period_ns)),
+        mass_(sc.mission.feeding.targets.size(), 0.0), moment_(sc.mission.feeding.targets.size(), 0.0) {}
   void Observe(const Snapshot& s) override {
     const PlantOutputs& y = *s.truth;
     const Pose2 truth{y.x_m, y.y_m, y.yaw_rad};
@@ -125,7 +126,7 @@ class FeedingRecorder final : public ObserverTask {
     // The portions' flow: the command less any bulk discharge.
     double q = s.controlled->dispense_rate_kgps;
     if (rep.has_feeding && rep.feeding_phase == FeedingPhase::kFeeding) {
-      q -= sc_.feeding.bulk_rate_kgps;
+      q -= sc_.mission.feeding.bulk_rate_kgps;
     }
     if (q > 1e-12 && rep.has_feeding) {
       std::size_t k = rep.next_target;
@@ -141,8 +142,8 @@ class FeedingRecorder final : public ObserverTask {
     const double c = std::cos(y.yaw_rad), sn = std::sin(y.yaw_rad);
     for (const Wall& w : sc_.world.walls) {
       const Vec2 e = (w.b - w.a).normalized();
-      for (double bx : {sc_.footprint_rear_m, sc_.footprint_front_m}) {
-        for (double by : {-sc_.footprint_half_width_m, sc_.footprint_half_width_m}) {
+      for (double bx : {sc_.feeding_check.footprint.rear_m, sc_.feeding_check.footprint.front_m}) {
+        for (double by : {-sc_.feeding_check.footprint.half_width_m, sc_.feeding_check.footprint.half_width_m}) {
           const Vec2 p(y.x_m + c * bx - sn * by, y.y_m + sn * bx + c * by);
           const double along = (p - w.a).dot(e);
           const double side = e.x() * (p - w.a).y() - e.y() * (p - w.a).x();
@@ -158,7 +159,7 @@ class FeedingRecorder final : public ObserverTask {
     f.b_tot = static_cast<int>(mass_.size());
     for (std::size_t i = 0; i < mass_.size(); ++i) {
       f.landed_kg += mass_[i];
-      const FeedingTarget& tg = sc_.feeding.targets[i];
+      const FeedingTarget& tg = sc_.mission.feeding.targets[i];
       if (mass_[i] <= 0.0) {
         f.landing_error_m.push_back(std::numeric_limits<double>::quiet_NaN());
         continue;
@@ -166,7 +167,7 @@ class FeedingRecorder final : public ObserverTask {
       const double err = moment_[i] / mass_[i] - tg.centre_s_m;
       f.landing_error_m.push_back(err);
       f.max_placement_error_m = std::max(f.max_placement_error_m, std::fabs(err));
-      if (std::fabs(err) <= sc_.feeding_tolerance_m &&
+      if (std::fabs(err) <= sc_.feeding_check.tolerance_m &&
           mass_[i] >= 0.99 * tg.portion_kg) {
         ++f.b_suc;
       }
@@ -258,9 +259,9 @@ class LocalizationRecorder final : public ObserverTask {
 class CoverageRecorder final : public ObserverTask {
  public:
   CoverageRecorder(const Scenario& sc, const Route& route)
-      : meter_(sc.coverage_field, sc.working_width_m,
-               std::max(sc.working_width_m / 10.0, 0.005)),
-        follower_(route), working_(sc.element_working) {}
+      : meter_(sc.coverage.field, sc.coverage.working_width_m,
+               std::max(sc.coverage.working_width_m / 10.0, 0.005)),
+        follower_(route), working_(sc.coverage.element_working) {}
   void Observe(const Snapshot& s) override {
     const Vec2 p(s.truth->x_m, s.truth->y_m);
     const RouteProjection pr = follower_.Update(p);
@@ -275,15 +276,12 @@ class CoverageRecorder final : public ObserverTask {
   std::vector<bool> working_;
 };
 
-TimeNs PeriodNs(double s, const char* what) {
-  if (!(s > 0.0) || !std::isfinite(s)) {
-    throw ArgumentError(std::string(what) + " = " + std::to_string(s) +
+// A period of the scenario: > 0 ns.
+TimeNs CheckedPeriod(TimeNs ns, const char* what) {
+  if (!(ns > 0)) {
+    throw ArgumentError(std::string(what) + " = " +
+                        std::to_string(DurationSeconds(ns)) +
                         " s, expected > 0");
-  }
-  const TimeNs ns = FromSeconds(s);
-  if (ns <= 0) {
-    throw ArgumentError(std::string(what) + " = " + std::to_string(s) +
-                        " s is shorter than 1 ns");
   }
   return ns;
 }
@@ -335,50 +333,40 @@ DesignParameters Scenario::design_parameters() const {
     d.Set("track_m", vehicle.differential.track_m);
     d.Set("mass_kg", vehicle.differential.mass_kg);
   }
-  if (controller == ControllerKind::kPathTracker) {
-    d.Set("lookahead_m", tracker_params.lookahead_m);
-    d.Set("lookahead_time_s", tracker_params.lookahead_time_s);
-    d.Set("cruise_speed_mps", tracker.cruise_speed_mps);
-    d.Set("control_period_s", control_period_s);
-  } else if (controller != ControllerKind::kPlayback) {
-    d.Set("lookahead_m", tracker.lookahead_m);
-    d.Set("heading_gain", tracker.heading_gain);
-    d.Set("cruise_speed_mps", tracker.cruise_speed_mps);
-    d.Set("control_period_s", control_period_s);
-  }
-  d.Set("pose_period_s", pose_sensor.period_s);
+  AddDesignParameters(mission, &d);
+  d.Set("pose_period_s", DurationSeconds(sensors.pose.period_ns));
   return d;
 }
 
 Route ScenarioRoute(const Scenario& sc) {
-  if (!sc.route_elements.empty()) return Route(sc.route_elements);
-  return Route::FromWaypoints(sc.waypoints);
+  if (!sc.mission.route_elements.empty()) return Route(sc.mission.route_elements);
+  return Route::FromWaypoints(sc.mission.waypoints);
 }
 
 void CheckScenario(const Scenario& sc) {
-  PeriodNs(sc.control_period_s, "control_period_s");
-  PeriodNs(sc.log_period_s, "log_period_s");
-  PeriodNs(sc.pose_sensor.period_s, "pose period_s");
+  CheckedPeriod(sc.mission.control_period_ns, "control_period_s");
+  CheckedPeriod(sc.log_period_ns, "log_period_s");
+  CheckedPeriod(sc.sensors.pose.period_ns, "pose period_s");
   std::string why;
   if (!sc.vehicle.IsValid(&why)) throw ArgumentError("vehicle: " + why);
   MakePlant(sc.vehicle);
-  const PoseSensor sensor(sc.pose_sensor, 0);
-  if (sc.controller == ControllerKind::kPathTracker) {
+  const PoseSensor sensor(sc.sensors.pose, 0);
+  if (sc.mission.kind == ControllerKind::kPathTracker) {
     const Route route = ScenarioRoute(sc);
     std::string tw;
-    if (!sc.tracker_params.IsValid(&tw)) throw ArgumentError("tracker: " + tw);
-    if (!sc.element_methods.empty() &&
-        sc.element_methods.size() != route.elements().size()) {
+    if (!sc.mission.tracker_params.IsValid(&tw)) throw ArgumentError("tracker: " + tw);
+    if (!sc.mission.element_methods.empty() &&
+        sc.mission.element_methods.size() != route.elements().size()) {
       throw ArgumentError("tracker methods given for " +
-                          std::to_string(sc.element_methods.size()) + " of " +
+                          std::to_string(sc.mission.element_methods.size()) + " of " +
                           std::to_string(route.elements().size()) + " elements");
     }
-  } else if (sc.controller != ControllerKind::kPlayback) {
+  } else if (sc.mission.kind != ControllerKind::kPlayback) {
     const Route route = ScenarioRoute(sc);
-    const HeadingErrorTracker tracker(sc.tracker, sc.waypoints);
+    const HeadingErrorTracker tracker(sc.mission.tracker, sc.mission.waypoints);
   } else {
     CheckPlayback(sc.playback);
-    if (!sc.waypoints.empty() || !sc.route_elements.empty()) ScenarioRoute(sc);
+    if (!sc.mission.waypoints.empty() || !sc.mission.route_elements.empty()) ScenarioRoute(sc);
   }
   if (!SimOptions(sc).IsValid(&why)) throw ArgumentError("simulation: " + why);
   const SensorSuite& ss = sc.sensors;
@@ -387,33 +375,16 @@ void CheckScenario(const Scenario& sc) {
   if (ss.has_encoders) WheelEncoders{ss.encoders};
   if (!ss.tag_readers.empty()) TagReaders(ss.tag_readers, sc.world.tags, 0);
   if (ss.has_vision) VisionSensor(ss.vision, sc.world, 0);
-  if (sc.controller == ControllerKind::kEkfHeadingError) {
+  if (sc.mission.kind == ControllerKind::kEkfHeadingError) {
     if (!ss.has_encoders || !ss.has_imu) {
       throw ArgumentError("the EKF controller needs wheel encoders and an IMU");
     }
-    EkfLocalizer check(sc.localization.ekf);
+    EkfLocalizer check(sc.mission.localization.ekf);
   }
 }
 
 std::unique_ptr<MissionTask> MakeInProcessMission(const Scenario& sc) {
-  return std::make_unique<InProcessMission>(ScenarioMission(sc));
-}
-
-MissionConfig ScenarioMission(const Scenario& sc) {
-  MissionConfig c;
-  c.kind = sc.controller;
-  c.tracker = sc.tracker;
-  c.waypoints = sc.waypoints;
-  c.route_elements = sc.route_elements;
-  c.element_methods = sc.element_methods;
-  c.tracker_method = sc.tracker_method;
-  c.tracker_params = sc.tracker_params;
-  c.control_period_s = sc.control_period_s;
-  c.max_accel_mps2 = sc.max_accel_mps2;
-  c.localization = sc.localization;
-  c.has_feeding = sc.has_feeding;
-  c.feeding = sc.feeding;
-  return c;
+  return std::make_unique<InProcessMission>(sc.mission);
 }
 
 ScenarioResult RunScenario(const Scenario& sc,
@@ -421,16 +392,16 @@ ScenarioResult RunScenario(const Scenario& sc,
                            MissionTask* mission) {
   CheckScenario(sc);
   std::optional<Route> route;
-  if (!sc.waypoints.empty() || !sc.route_elements.empty()) {
+  if (!sc.mission.waypoints.empty() || !sc.mission.route_elements.empty()) {
     route.emplace(ScenarioRoute(sc));
   }
-  const TimeNs control_ns = PeriodNs(sc.control_period_s, "control_period_s");
-  const TimeNs log_ns = PeriodNs(sc.log_period_s, "log_period_s");
-  const TimeNs pose_ns = PeriodNs(sc.pose_sensor.period_s, "pose period_s");
+  const TimeNs control_ns = sc.mission.control_period_ns;
+  const TimeNs log_ns = sc.log_period_ns;
+  const TimeNs pose_ns = sc.sensors.pose.period_ns;
 
   CoSimulator sim(MakePlant(sc.vehicle), SimOptions(sc));
   sim.AddSensor("pose_sensor",
-                std::make_unique<PoseSensorTask>(sc.pose_sensor,
+                std::make_unique<PoseSensorTask>(sc.sensors.pose,
                                                  DeriveSeed(sc.seed, 1)),
                 pose_ns);
   // Further sensors: models owned here, polled by adapter tasks.
@@ -446,21 +417,21 @@ ScenarioResult RunScenario(const Scenario& sc,
     sim.AddSensor("gnss",
                   std::make_unique<PollTask<GnssSensor, GnssMeasurement>>(
                       gnss.get(), &Monitored::gnss),
-                  PeriodNs(ss.gnss.timing.period_s, "gnss period_s"));
+                  ss.gnss.timing.period_ns);
   }
   if (ss.has_imu) {
     imu = std::make_unique<ImuSensor>(ss.imu, DeriveSeed(sc.seed, 3));
     sim.AddSensor("imu",
                   std::make_unique<PollTask<ImuSensor, ImuMeasurement>>(
                       imu.get(), &Monitored::imu),
-                  PeriodNs(ss.imu.timing.period_s, "imu period_s"));
+                  ss.imu.timing.period_ns);
   }
   if (ss.has_encoders) {
     enc = std::make_unique<WheelEncoders>(ss.encoders, DeriveSeed(sc.seed, 6));
     sim.AddSensor("encoders",
                   std::make_unique<PollTask<WheelEncoders, EncoderMeasurement>>(
                       enc.get(), &Monitored::encoders),
-                  PeriodNs(ss.encoders.timing.period_s, "encoders period_s"));
+                  ss.encoders.timing.period_ns);
   }
   if (!ss.tag_readers.empty()) {
     readers = std::make_unique<TagReaders>(ss.tag_readers, sc.world.tags,
@@ -471,8 +442,7 @@ ScenarioResult RunScenario(const Scenario& sc,
     for (int r = 0; r < readers->num_readers(); ++r) {
       sim.AddSensor("tag_reader_" + std::to_string(r),
                     std::make_unique<TagReaderPoll>(readers.get(), r),
-                    PeriodNs(ss.tag_readers[static_cast<std::size_t>(r)].poll_period_s,
-                             "tag reader poll_period_s"));
+                    ss.tag_readers[static_cast<std::size_t>(r)].poll_period_ns);
     }
   }
   if (ss.has_vision) {
@@ -481,7 +451,7 @@ ScenarioResult RunScenario(const Scenario& sc,
     sim.AddSensor("vision",
                   std::make_unique<PollTask<VisionSensor, VisionMeasurement>>(
                       vision.get(), &Monitored::vision),
-                  PeriodNs(ss.vision.timing.period_s, "vision period_s"));
+                  ss.vision.timing.period_ns);
   }
 
   std::unique_ptr<VisionRadiusEstimator> radius_est;
@@ -491,11 +461,11 @@ ScenarioResult RunScenario(const Scenario& sc,
     sim.AddSensor("radius_estimator",
                   std::make_unique<PollTask<VisionRadiusEstimator, RadiusMeasurement>>(
                       radius_est.get(), &Monitored::radius),
-                  PeriodNs(ss.radius_estimator.timing.period_s, "radius estimator period_s"));
+                  ss.radius_estimator.timing.period_ns);
   }
 
   const MissionTask* mission_task = nullptr;
-  if (sc.controller == ControllerKind::kPlayback) {
+  if (sc.mission.kind == ControllerKind::kPlayback) {
     if (mission != nullptr) {
       throw ArgumentError(
           "a playback scenario has no mission controller to stand in for");
@@ -515,7 +485,7 @@ ScenarioResult RunScenario(const Scenario& sc,
     }
     sim.AddController("mission_controller", std::move(task), control_ns);
   }
-  const bool ekf = sc.controller == ControllerKind::kEkfHeadingError &&
+  const bool ekf = sc.mission.kind == ControllerKind::kEkfHeadingError &&
                    mission_task != nullptr;
   const auto rows = static_cast<std::size_t>(sc.sim.duration_ns / log_ns + 2);
   auto* rec = static_cast<TrackingRecorder*>(sim.AddObserver(
@@ -523,7 +493,7 @@ ScenarioResult RunScenario(const Scenario& sc,
       std::make_unique<TrackingRecorder>(route ? &*route : nullptr, rows),
       log_ns));
   CoverageRecorder* cov = nullptr;
-  if (route && !sc.coverage_field.empty()) {
+  if (route && !sc.coverage.field.empty()) {
     cov = static_cast<CoverageRecorder*>(sim.AddObserver(
         "coverage_recorder", std::make_unique<CoverageRecorder>(sc, *route),
         log_ns));
@@ -534,10 +504,10 @@ ScenarioResult RunScenario(const Scenario& sc,
         "radius_recorder", std::make_unique<RadiusRecorder>(mission_task), log_ns));
   }
   FeedingRecorder* feed = nullptr;
-  if (ekf && sc.has_feeding) {
+  if (ekf && sc.mission.has_feeding) {
     feed = static_cast<FeedingRecorder*>(sim.AddObserver(
         "feeding_recorder",
-        std::make_unique<FeedingRecorder>(sc, mission_task, sc.control_period_s),
+        std::make_unique<FeedingRecorder>(sc, mission_task, control_ns),
         control_ns));
   }
   LocalizationRecorder* loc = nullptr;
@@ -560,7 +530,7 @@ ScenarioResult RunScenario(const Scenario& sc,
     r.run.status = RunStatus::kFailed;
     r.run.message = mission_task->failure_message();
   }
-  r.route_complete = sc.controller != ControllerKind::kPlayback &&
+  r.route_complete = sc.mission.kind != ControllerKind::kPlayback &&
                      r.run.status == RunStatus::kControllersDone;
   if (mission_task != nullptr) r.warnings = mission_task->warnings();
   if (rad != nullptr) {

@@ -152,7 +152,7 @@ TEST_F(FurrowStudyTest, TheSpeedTableIsAScheduleTheScenarioReads) {
           "  cruise_speed_mps: 1.5\n  speed_schedule: out/speed_schedule.yaml");
   std::ofstream(dir_ / "scheduled.yaml") << scen;
   const furrow::LoadedScenario ls = furrow::LoadScenario((dir_ / "scheduled.yaml").string());
-  EXPECT_DOUBLE_EQ(ls.scenario.tracker.cruise_speed_mps, v);
+  EXPECT_DOUBLE_EQ(ls.scenario.mission.tracker.cruise_speed_mps, v);
 }
 
 TEST_F(FurrowStudyTest, PlotRendersTheFigures) {

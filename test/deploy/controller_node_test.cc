@@ -61,10 +61,10 @@ SilRun RunLockstep(const Scenario& sc, LcmLogWriter* log = nullptr) {
   ControllerNodeOptions no;
   no.lockstep = true;
   no.watchdog_max_age_s = 0.0;  // furrow-controller --lockstep's default
-  ControllerNode node(&bridge, nullptr, ScenarioMission(sc), no);
+  ControllerNode node(&bridge, nullptr, sc.mission, no);
   RemoteMissionOptions ro;
   ro.lockstep = true;
-  ro.expect_estimate = sc.controller == ControllerKind::kEkfHeadingError;
+  ro.expect_estimate = sc.mission.kind == ControllerKind::kEkfHeadingError;
   ro.timeout_s = 5.0;
   auto remote = std::make_unique<RemoteMission>(&bridge, log, ro);
   const RemoteMission* r = remote.get();
@@ -93,7 +93,7 @@ TEST(SoftwareInTheLoopTest, LockstepTraceEqualsInProcessForMethodOne) {
 // the controller still steps as the in-process one does.
 TEST(SoftwareInTheLoopTest, LockstepTraceEqualsInProcessWithASlowSensor) {
   Scenario sc = LoadShort("lego_tractor.yaml", 20.0);
-  sc.pose_sensor.period_s = 1.0;
+  sc.sensors.pose.period_ns = kNsPerSec;
   const ScenarioResult in_process = RunScenario(sc);
   const SilRun sil = RunLockstep(sc);
   ExpectSameTrace(sil.result.trace, in_process.trace);
@@ -152,7 +152,7 @@ TEST(SoftwareInTheLoopTest, InProcessAndLockstepLogsAreIdentical) {
     LcmLogWriter log(a);
     std::unique_ptr<MissionTask> m = MakeInProcessMission(sc);
     std::vector<ExtraObserver> extra;
-    extra.push_back({"contract_stream", FromSeconds(sc.control_period_s),
+    extra.push_back({"contract_stream", sc.mission.control_period_ns,
                      std::make_unique<ContractStreamObserver>(nullptr, &log,
                                                               m.get())});
     RunScenario(sc, std::move(extra), m.get());
@@ -180,7 +180,7 @@ TEST(SoftwareInTheLoopTest, InProcessAndLockstepLogsAreIdentical) {
   EXPECT_GT(n, 1000);
 
   // And it replays to the same decisions.
-  const ReplayReport rep = ReplayLog(a, ScenarioMission(sc));
+  const ReplayReport rep = ReplayLog(a, sc.mission);
   EXPECT_TRUE(rep.same()) << rep.BriefReport();
   EXPECT_EQ(rep.compared, rep.ticks);
   EXPECT_GT(rep.ticks, 300);
@@ -237,7 +237,7 @@ class NodeHarness {
     o.lockstep = true;
     o.watchdog_max_age_s = watchdog_s;
     node_ = std::make_unique<ControllerNode>(&bridge_, nullptr,
-                                             ScenarioMission(sc), o);
+                                             sc.mission, o);
     bridge_.Subscribe<furrow_lcm::command_t>(
         "FURROW_COMMAND",
         [this](const furrow_lcm::command_t& c) { commands.push_back(c); });
@@ -333,14 +333,14 @@ TEST(ControllerNodeTest, AStoppedEkfControllerStillSendsItsEstimate) {
 TEST(ControllerNodeTest, AfterAStopTheSpeedRampsUpAgain) {
   NodeHarness h(0.3, "lego_coverage.yaml");
   const Scenario sc = LoadShort("lego_coverage.yaml", 10.0);
-  const double step = sc.max_accel_mps2 * sc.control_period_s;
-  const TimeNs dt = FromSeconds(sc.control_period_s);
+  const double step = sc.mission.max_accel_mps2 * DurationSeconds(sc.mission.control_period_ns);
+  const TimeNs dt = sc.mission.control_period_ns;
   TimeNs t = 0;
-  const Vec2 start = sc.route_elements.front().start;
+  const Vec2 start = sc.mission.route_elements.front().start;
   auto pose_tick = [&](bool input) { h.Tick(t, input, start.x()); t += dt; };
   for (int k = 0; k < 60; ++k) pose_tick(true);  // 3 s: at cruise
   const double cruise = h.commands.back().speed_cmd_mps;
-  ASSERT_NEAR(cruise, sc.tracker.cruise_speed_mps, 1e-12);
+  ASSERT_NEAR(cruise, sc.mission.tracker.cruise_speed_mps, 1e-12);
   for (int k = 0; k < 20; ++k) pose_tick(false);  // 1 s gap: stopped
   EXPECT_EQ(h.commands.back().speed_cmd_mps, 0.0);
   pose_tick(true);

@@ -35,7 +35,7 @@ class ReplayTest : public ::testing::Test {
     LcmLogWriter log(log_);
     std::unique_ptr<MissionTask> m = MakeInProcessMission(sc_);
     std::vector<ExtraObserver> extra;
-    extra.push_back({"contract_stream", FromSeconds(sc_.control_period_s),
+    extra.push_back({"contract_stream", sc_.mission.control_period_ns,
                      std::make_unique<ContractStreamObserver>(nullptr, &log,
                                                               m.get())});
     RunScenario(sc_, std::move(extra), m.get());
@@ -69,7 +69,7 @@ class ReplayTest : public ::testing::Test {
 };
 
 TEST_F(ReplayTest, TheSameControllerMakesTheSameDecisions) {
-  const ReplayReport r = ReplayLog(log_, ScenarioMission(sc_));
+  const ReplayReport r = ReplayLog(log_, sc_.mission);
   EXPECT_TRUE(r.ticks_mode);
   EXPECT_TRUE(r.same()) << r.BriefReport();
   EXPECT_EQ(r.ticks, 501);  // t = 0, 0.05, ..., 25 s
@@ -80,7 +80,7 @@ TEST_F(ReplayTest, TheSameControllerMakesTheSameDecisions) {
 }
 
 TEST_F(ReplayTest, AChangedControllerIsCaughtAtItsFirstDifferentCommand) {
-  MissionConfig changed = ScenarioMission(sc_);
+  MissionConfig changed = sc_.mission;
   changed.tracker.heading_gain *= 1.01;
   ReplayOptions o;
   o.max_differences = 3;
@@ -101,7 +101,7 @@ TEST_F(ReplayTest, ADamagedLogIsUsedUpToTheDamageAndReported) {
   const std::string cut = Path("cut.lcmlog");
   std::filesystem::copy_file(log_, cut);
   std::filesystem::resize_file(cut, std::filesystem::file_size(log_) / 2 + 7);
-  const ReplayReport r = ReplayLog(cut, ScenarioMission(sc_));
+  const ReplayReport r = ReplayLog(cut, sc_.mission);
   EXPECT_FALSE(r.log_complete);
   EXPECT_NE(r.log_error.find("cut.lcmlog"), std::string::npos) << r.log_error;
   EXPECT_FALSE(r.same());
@@ -111,7 +111,7 @@ TEST_F(ReplayTest, ADamagedLogIsUsedUpToTheDamageAndReported) {
 
 TEST_F(ReplayTest, AMissingLogThrowsNamingIt) {
   try {
-    ReplayLog(Path("nope.lcmlog"), ScenarioMission(sc_));
+    ReplayLog(Path("nope.lcmlog"), sc_.mission);
     FAIL() << "expected an exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("nope.lcmlog"), std::string::npos);
@@ -125,7 +125,7 @@ TEST_F(ReplayTest, ALogWithoutTicksIsReplayedAtTheCommandInstants) {
       Filter("no_ticks.lcmlog", [](long, LogRecord* r) {
         return r->channel != "FURROW_TICK";
       });
-  const ReplayReport r = ReplayLog(no_ticks, ScenarioMission(sc_));
+  const ReplayReport r = ReplayLog(no_ticks, sc_.mission);
   EXPECT_FALSE(r.ticks_mode);
   EXPECT_TRUE(r.same()) << r.BriefReport();
   EXPECT_EQ(r.compared, 501);
@@ -159,7 +159,7 @@ TEST_F(ReplayTest, CommandsUnderAWatchdogStopAreNotCompared) {
     }
     w.Close();
   }
-  const ReplayReport r = ReplayLog(held, ScenarioMission(sc_));
+  const ReplayReport r = ReplayLog(held, sc_.mission);
   EXPECT_EQ(r.skipped_watchdog, 11);  // commands 491 to 501
   EXPECT_EQ(r.compared, 490);
   EXPECT_TRUE(r.same()) << r.BriefReport();

@@ -156,13 +156,13 @@ TEST(ConfigScenarioCaseTest, MinkFeedingSequence) {
   EXPECT_NEAR(r.trace.front().payload_kg - r.trace.back().payload_kg, portions, 1e-6);
 
   Scenario dr = loaded.scenario;
-  dr.localization.use_tags = dr.localization.use_vision = false;
+  dr.mission.localization.use_tags = dr.mission.localization.use_vision = false;
   const ScenarioResult d = RunScenario(dr);
   ASSERT_TRUE(d.has_feeding);
   EXPECT_LT(d.feeding.b_suc, r.feeding.b_suc);
 
   Scenario tight = loaded.scenario;
-  tight.footprint_half_width_m = 0.9;  // wider than the lane's offset
+  tight.feeding_check.footprint.half_width_m = 0.9;  // wider than the lane's offset
   const ScenarioResult t = RunScenario(tight);
   EXPECT_GT(t.feeding.collisions, 0);
 }
@@ -176,9 +176,9 @@ TEST(ConfigScenarioCaseTest, DualTagRadiusTracksTheLoadedRadius) {
   for (double payload : {600.0, 100.0}) {
     Scenario st = loaded.scenario;
     st.vehicle.four_wheel.payload_initial_kg = payload;
-    st.localization.initial_payload_kg = payload;
+    st.mission.localization.initial_payload_kg = payload;
     Scenario dt = st;
-    dt.localization.radius_mode = RadiusMode::kDualTag;
+    dt.mission.localization.radius_mode = RadiusMode::kDualTag;
     const ScenarioResult rs = RunScenario(st);
     const ScenarioResult rd = RunScenario(dt);
     ASSERT_TRUE(rs.run.ok() && rd.run.ok());
@@ -203,7 +203,7 @@ TEST(ConfigScenarioCaseTest, DualTagTracksTheGrowingRadius) {
   EXPECT_LT(d.trace.back().payload_kg, 100.0);
   EXPECT_LT(d.wheel_radius.rms_error_after_3_tags_m, 1e-3);
   Scenario st = loaded.scenario;
-  st.localization.radius_mode = RadiusMode::kStatic;
+  st.mission.localization.radius_mode = RadiusMode::kStatic;
   const ScenarioResult s = RunScenario(st);
   EXPECT_GE(d.feeding.b_suc, s.feeding.b_suc);
   EXPECT_TRUE(d.warnings.empty());
@@ -232,9 +232,9 @@ TEST(ConfigScenarioCaseTest, RadiusModes) {
   }
   auto run = [&](RadiusMode mode) {
     Scenario sc = base;
-    sc.localization.radius_mode = mode;
-    sc.localization.precalibration = table;
-    sc.localization.precalibration_error_m = 0.001;
+    sc.mission.localization.radius_mode = mode;
+    sc.mission.localization.precalibration = table;
+    sc.mission.localization.precalibration_error_m = 0.001;
     sc.sensors.has_radius_estimator = true;
     sc.sensors.radius_estimator.bias_m = -0.005;
     const ScenarioResult r = RunScenario(sc);
@@ -312,7 +312,7 @@ TEST(ConfigScenarioCaseTest, MinkFeedingLocalisation) {
   EXPECT_LT(r.localization.mean_m, 0.05);
   EXPECT_LT(r.localization.max_m, 0.25);
   Scenario dr = loaded.scenario;
-  dr.localization.use_tags = dr.localization.use_vision = false;
+  dr.mission.localization.use_tags = dr.mission.localization.use_vision = false;
   const ScenarioResult d = RunScenario(dr);
   ASSERT_TRUE(d.run.ok());
   EXPECT_GT(d.localization.mean_m, 2.0 * r.localization.mean_m);

@@ -274,7 +274,7 @@ TEST_F(ScenarioLoaderTest, DefaultScenarioLoadsWithValuesFromTheFiles) {
   // Steering joints: <limit lower="-0.5236" upper="0.5236" velocity="2.0"/>.
   EXPECT_NEAR(sc.vehicle.kinematic.steer_max_rad, 0.5236, 1e-12);
   EXPECT_NEAR(sc.vehicle.kinematic.steer_rate_max_radps, 2.0, 1e-12);
-  EXPECT_NEAR(sc.tracker.steer_max_rad, 0.5236, 1e-12);
+  EXPECT_NEAR(sc.mission.tracker.steer_max_rad, 0.5236, 1e-12);
   EXPECT_EQ(s.urdf.num_steer_joints, 2);
   EXPECT_EQ(s.urdf.num_front_wheels, 2);
   EXPECT_EQ(s.urdf.num_rear_wheels, 2);
@@ -285,21 +285,21 @@ TEST_F(ScenarioLoaderTest, DefaultScenarioLoadsWithValuesFromTheFiles) {
   EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.speed_max_mps, 0.40);
 
   // lego_tractor.yaml itself.
-  EXPECT_EQ(sc.waypoints.size(), 110u);
-  EXPECT_DOUBLE_EQ(sc.waypoints.front().x(), 0.0);
-  EXPECT_DOUBLE_EQ(sc.waypoints.front().y(), 0.0);
-  EXPECT_DOUBLE_EQ(sc.waypoints[1].x(), 1.925);
-  EXPECT_DOUBLE_EQ(sc.waypoints.back().x(), 0.0);
-  EXPECT_DOUBLE_EQ(sc.waypoints.back().y(), 1.75);
-  EXPECT_DOUBLE_EQ(sc.control_period_s, 0.05);
-  EXPECT_DOUBLE_EQ(sc.log_period_s, 0.05);
-  EXPECT_DOUBLE_EQ(sc.pose_sensor.period_s, 0.05);
-  EXPECT_DOUBLE_EQ(sc.pose_sensor.position_noise_m, 0.0);
-  EXPECT_DOUBLE_EQ(sc.pose_sensor.yaw_noise_rad, 0.0);
-  EXPECT_DOUBLE_EQ(sc.tracker.lookahead_m, 0.20);
-  EXPECT_DOUBLE_EQ(sc.tracker.heading_gain, 1.5);
-  EXPECT_DOUBLE_EQ(sc.tracker.cruise_speed_mps, 0.20);
-  EXPECT_DOUBLE_EQ(sc.tracker.goal_tolerance_m, 0.05);
+  EXPECT_EQ(sc.mission.waypoints.size(), 110u);
+  EXPECT_DOUBLE_EQ(sc.mission.waypoints.front().x(), 0.0);
+  EXPECT_DOUBLE_EQ(sc.mission.waypoints.front().y(), 0.0);
+  EXPECT_DOUBLE_EQ(sc.mission.waypoints[1].x(), 1.925);
+  EXPECT_DOUBLE_EQ(sc.mission.waypoints.back().x(), 0.0);
+  EXPECT_DOUBLE_EQ(sc.mission.waypoints.back().y(), 1.75);
+  EXPECT_EQ(sc.mission.control_period_ns, 50 * kNsPerMs);
+  EXPECT_EQ(sc.log_period_ns, 50 * kNsPerMs);
+  EXPECT_EQ(sc.sensors.pose.period_ns, 50 * kNsPerMs);
+  EXPECT_DOUBLE_EQ(sc.sensors.pose.position_noise_m, 0.0);
+  EXPECT_DOUBLE_EQ(sc.sensors.pose.yaw_noise_rad, 0.0);
+  EXPECT_DOUBLE_EQ(sc.mission.tracker.lookahead_m, 0.20);
+  EXPECT_DOUBLE_EQ(sc.mission.tracker.heading_gain, 1.5);
+  EXPECT_DOUBLE_EQ(sc.mission.tracker.cruise_speed_mps, 0.20);
+  EXPECT_DOUBLE_EQ(sc.mission.tracker.goal_tolerance_m, 0.05);
   EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.x_m, 0.0);
   EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.y_m, 0.0);
   EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.yaw_rad, 0.0);
@@ -320,17 +320,17 @@ TEST_F(ScenarioLoaderTest, MinimalScenarioTakesDefaults) {
   const LoadedScenario s = LoadScenario(path);
   const Scenario& sc = s.scenario;
   EXPECT_EQ(sc.name, "probe");
-  EXPECT_EQ(sc.waypoints.size(), 3u);
-  EXPECT_DOUBLE_EQ(sc.waypoints[2].x(), 2.0);
-  EXPECT_DOUBLE_EQ(sc.waypoints[2].y(), 0.5);
+  EXPECT_EQ(sc.mission.waypoints.size(), 3u);
+  EXPECT_DOUBLE_EQ(sc.mission.waypoints[2].x(), 2.0);
+  EXPECT_DOUBLE_EQ(sc.mission.waypoints[2].y(), 0.5);
   EXPECT_EQ(sc.sim.duration_ns, 30 * kNsPerSec);
   EXPECT_EQ(sc.seed, 7u);
   // log_period_s defaults to the control period.
-  EXPECT_DOUBLE_EQ(sc.log_period_s, sc.control_period_s);
-  EXPECT_DOUBLE_EQ(sc.tracker.goal_tolerance_m,
+  EXPECT_EQ(sc.log_period_ns, sc.mission.control_period_ns);
+  EXPECT_DOUBLE_EQ(sc.mission.tracker.goal_tolerance_m,
                    HeadingErrorTrackerParams{}.goal_tolerance_m);
   EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_speed_mps, 0.0);
-  EXPECT_DOUBLE_EQ(sc.pose_sensor.position_noise_m, 0.0);
+  EXPECT_DOUBLE_EQ(sc.sensors.pose.position_noise_m, 0.0);
   EXPECT_TRUE(sc.sim.stop_when_controllers_done);
   EXPECT_EQ(s.lcm.channel, LcmSettings{}.channel);
   EXPECT_DOUBLE_EQ(s.lcm.rate_hz, LcmSettings{}.rate_hz);
@@ -348,7 +348,7 @@ TEST_F(ScenarioLoaderTest, DegreesAreConvertedToRadians) {
   EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.x_m, 1.5);
   EXPECT_DOUBLE_EQ(sc.vehicle.kinematic.initial_pose.y_m, -0.5);
   EXPECT_NEAR(sc.vehicle.kinematic.initial_pose.yaw_rad, kPi / 2, 1e-12);
-  EXPECT_NEAR(sc.pose_sensor.yaw_noise_rad, 2.0 * kPi / 180.0, 1e-12);
+  EXPECT_NEAR(sc.sensors.pose.yaw_noise_rad, 2.0 * kPi / 180.0, 1e-12);
 }
 
 // Pins that relative paths are resolved against the directory of the file
@@ -836,7 +836,7 @@ TEST_F(ScenarioLoaderTest, RepeatedConsecutiveWaypointIsRejected) {
 TEST_F(ScenarioLoaderTest, NonConsecutiveRepeatIsAllowed) {
   const std::string path =
       WriteScenario(Lines().Replace(15, "    - [0.0, 0.0]"));
-  EXPECT_EQ(LoadScenario(path).scenario.waypoints.size(), 3u);
+  EXPECT_EQ(LoadScenario(path).scenario.mission.waypoints.size(), 3u);
 }
 
 // Pins that a waypoint must have exactly two coordinates.

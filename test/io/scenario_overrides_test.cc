@@ -113,10 +113,10 @@ class ScenarioOverridesTest : public ::testing::Test {
 
 TEST_F(ScenarioOverridesTest, NumericOverrideChangesTheLoadedValue) {
   const LoadedScenario base = LoadScenario(kAsubotRoute);
-  EXPECT_DOUBLE_EQ(base.scenario.tracker.cruise_speed_mps, 1.5);
+  EXPECT_DOUBLE_EQ(base.scenario.mission.tracker.cruise_speed_mps, 1.5);
   const LoadedScenario l =
       LoadScenario(kAsubotRoute, {Ov("controller.cruise_speed_mps", "1.8")});
-  EXPECT_DOUBLE_EQ(l.scenario.tracker.cruise_speed_mps, 1.8);
+  EXPECT_DOUBLE_EQ(l.scenario.mission.tracker.cruise_speed_mps, 1.8);
   // A top-level design parameter of the thesis' ASuBot study, too.
   const LoadedScenario cg =
       LoadScenario(kAsubotRoute, {Ov("cg_shift_back_m", "0.2")});
@@ -127,17 +127,17 @@ TEST_F(ScenarioOverridesTest, NumericOverrideChangesTheLoadedValue) {
 TEST_F(ScenarioOverridesTest, EmptyOverrideListLoadsAsTheOneArgumentForm) {
   const LoadedScenario a = LoadScenario(kMinkFeeding);
   const LoadedScenario b = LoadScenario(kMinkFeeding, {});
-  EXPECT_EQ(a.scenario.tracker.cruise_speed_mps,
-            b.scenario.tracker.cruise_speed_mps);
-  EXPECT_EQ(a.scenario.localization.wheel_radius_m,
-            b.scenario.localization.wheel_radius_m);
+  EXPECT_EQ(a.scenario.mission.tracker.cruise_speed_mps,
+            b.scenario.mission.tracker.cruise_speed_mps);
+  EXPECT_EQ(a.scenario.mission.localization.wheel_radius_m,
+            b.scenario.mission.localization.wheel_radius_m);
 }
 
 TEST_F(ScenarioOverridesTest, LaterOverrideOfTheSamePathWins) {
   const LoadedScenario l =
       LoadScenario(kAsubotRoute, {Ov("controller.cruise_speed_mps", "1.8"),
                                   Ov("controller.cruise_speed_mps", "1.2")});
-  EXPECT_DOUBLE_EQ(l.scenario.tracker.cruise_speed_mps, 1.2);
+  EXPECT_DOUBLE_EQ(l.scenario.mission.tracker.cruise_speed_mps, 1.2);
 }
 
 TEST_F(ScenarioOverridesTest, VehiclePathReachesIntoTheVehicleFile) {
@@ -212,12 +212,12 @@ TEST_F(ScenarioOverridesTest, IntegerSegmentIndexesASequence) {
   EXPECT_DOUBLE_EQ(l.scenario.sensors.tag_readers[1].half_length_m, 0.07);
   const LoadedScenario r =
       LoadScenario(kAsubotRoute, {Ov("route.elements.0.line_m", "25.0")});
-  EXPECT_DOUBLE_EQ(r.scenario.route_elements.at(0).length_m(), 25.0);
+  EXPECT_DOUBLE_EQ(r.scenario.mission.route_elements.at(0).length_m(), 25.0);
   // A whole entry, given as a flow mapping.
   const LoadedScenario w = LoadScenario(
       kAsubotRoute, {Ov("route.elements.1",
                         "{arc: {radius_m: 9.0, sweep_deg: 180, turn: left}}")});
-  EXPECT_NEAR(w.scenario.route_elements.at(1).length_m(), 9.0 * kPi, 1e-12);
+  EXPECT_NEAR(w.scenario.mission.route_elements.at(1).length_m(), 9.0 * kPi, 1e-12);
 }
 
 TEST_F(ScenarioOverridesTest, MappingAndSequenceValuesReplaceWholeNodes) {
@@ -228,8 +228,8 @@ TEST_F(ScenarioOverridesTest, MappingAndSequenceValuesReplaceWholeNodes) {
   EXPECT_DOUBLE_EQ(p.x_m, -7.5);
   EXPECT_DOUBLE_EQ(p.y_m, 0.0);  // the replaced mapping has no y_m
   EXPECT_NEAR(p.yaw_rad, DegToRad(15.0), 1e-15);
-  ASSERT_EQ(l.scenario.waypoints.size(), 2u);
-  EXPECT_DOUBLE_EQ(l.scenario.waypoints[1].x(), 23.0);
+  ASSERT_EQ(l.scenario.mission.waypoints.size(), 2u);
+  EXPECT_DOUBLE_EQ(l.scenario.mission.waypoints[1].x(), 23.0);
 }
 
 TEST_F(ScenarioOverridesTest, NullRemovesAKey) {
@@ -238,7 +238,7 @@ TEST_F(ScenarioOverridesTest, NullRemovesAKey) {
   const LoadedScenario l = LoadScenario(
       kMinkFeeding, {Ov("controller.localization.wheel_radius_m", "null"),
                      Ov("controller.localization.no_such_key", "~")});
-  EXPECT_DOUBLE_EQ(l.scenario.localization.wheel_radius_m,
+  EXPECT_DOUBLE_EQ(l.scenario.mission.localization.wheel_radius_m,
                    l.urdf.rear_wheel_radius_m);
 }
 
@@ -406,8 +406,8 @@ TEST_F(ScenarioOverridesTest, BaseFileIsUnchangedAfterLoadingWithOverrides) {
                               Ov("route.elements.0.line_m", "20")});
   EXPECT_EQ(ReadFile(kAsubotRoute), before);
   const LoadedScenario again = LoadScenario(kAsubotRoute);
-  EXPECT_DOUBLE_EQ(again.scenario.tracker.cruise_speed_mps, 1.5);
-  EXPECT_DOUBLE_EQ(again.scenario.route_elements.at(0).length_m(), 30.0);
+  EXPECT_DOUBLE_EQ(again.scenario.mission.tracker.cruise_speed_mps, 1.5);
+  EXPECT_DOUBLE_EQ(again.scenario.mission.route_elements.at(0).length_m(), 30.0);
   EXPECT_DOUBLE_EQ(
       again.scenario.vehicle.dynamic.terrain.default_mu(),
       LoadScenario(kAsubotRoute).scenario.vehicle.dynamic.terrain.default_mu());
@@ -417,15 +417,15 @@ TEST_F(ScenarioOverridesTest, BaseFileIsUnchangedAfterLoadingWithOverrides) {
 std::vector<double> Fingerprint(const LoadedScenario& l) {
   const Scenario& s = l.scenario;
   std::vector<double> f = {
-      s.tracker.cruise_speed_mps,
+      s.mission.tracker.cruise_speed_mps,
       s.vehicle.four_wheel.rear_tyre.vertical_stiffness_n_per_m,
       s.vehicle.four_wheel.payload_initial_kg,
-      s.localization.wheel_radius_m,
-      s.localization.initial_pose.x_m,
+      s.mission.localization.wheel_radius_m,
+      s.mission.localization.initial_pose.x_m,
       s.vehicle.four_wheel.initial_pose.x_m,
       s.sensors.tag_readers.at(1).half_length_m,
       static_cast<double>(s.world.tags.size())};
-  for (const auto& [kg, r] : s.localization.precalibration) {
+  for (const auto& [kg, r] : s.mission.localization.precalibration) {
     f.push_back(kg);
     f.push_back(r);
   }
@@ -585,12 +585,12 @@ TEST_F(ScenarioOverridesTest, AutoStaticRadiusIsTheMeanOfEmptyAndFull) {
   const FourWheelParams& p = l.scenario.vehicle.four_wheel;
   const double r0 = RearRadiusByHand(p, 0.0),
                r1 = RearRadiusByHand(p, p.payload_max_kg);
-  EXPECT_NEAR(l.scenario.localization.wheel_radius_m, 0.5 * (r0 + r1), 1e-12);
+  EXPECT_NEAR(l.scenario.mission.localization.wheel_radius_m, 0.5 * (r0 + r1), 1e-12);
   // The vehicle file's comment: 0.20076 m empty, 0.19599 m full; the
   // scenario's hand-set Static value is 0.1984 m.
   EXPECT_NEAR(r0, 0.20076, 1e-5);
   EXPECT_NEAR(r1, 0.19599, 1e-5);
-  EXPECT_NEAR(l.scenario.localization.wheel_radius_m, 0.1984, 1e-4);
+  EXPECT_NEAR(l.scenario.mission.localization.wheel_radius_m, 0.1984, 1e-4);
   // With a radius change the auto value follows the tyre.
   const LoadedScenario c = LoadScenario(
       kMinkFeeding,
@@ -598,7 +598,7 @@ TEST_F(ScenarioOverridesTest, AutoStaticRadiusIsTheMeanOfEmptyAndFull) {
        Ov("vehicle.tyres.rear.vertical_stiffness_n_per_m", "null"),
        Ov("vehicle.tyres.rear.radius_change_full_load_m", "0.04")});
   const FourWheelParams& q = c.scenario.vehicle.four_wheel;
-  EXPECT_NEAR(c.scenario.localization.wheel_radius_m,
+  EXPECT_NEAR(c.scenario.mission.localization.wheel_radius_m,
               RearRadiusByHand(q, 0.0) - 0.02, 1e-12);
 }
 
@@ -609,9 +609,9 @@ TEST_F(ScenarioOverridesTest, AutoPrecalibrationTableHoldsTheTrueRadiusByLoad) {
        Ov("controller.localization.precalibration", "auto"),
        Ov("controller.localization.precalibration_error_m", "0.001")});
   const FourWheelParams& p = l.scenario.vehicle.four_wheel;
-  const auto& table = l.scenario.localization.precalibration;
-  EXPECT_EQ(l.scenario.localization.radius_mode, RadiusMode::kPreCalibration);
-  EXPECT_DOUBLE_EQ(l.scenario.localization.precalibration_error_m, 0.001);
+  const auto& table = l.scenario.mission.localization.precalibration;
+  EXPECT_EQ(l.scenario.mission.localization.radius_mode, RadiusMode::kPreCalibration);
+  EXPECT_DOUBLE_EQ(l.scenario.mission.localization.precalibration_error_m, 0.001);
   ASSERT_EQ(table.size(), 11u);
   for (int k = 0; k <= 10; ++k) {
     const double kg = 60.0 * k;
@@ -661,7 +661,7 @@ TEST_F(ScenarioOverridesTest, AutoRadiiNeedAFourWheelVehicleWithAPayload) {
 
 TEST_F(ScenarioOverridesTest, BelievedInitialPoseDefaultsToTheScenarios) {
   const LoadedScenario l = LoadScenario(kMinkFeeding);
-  const Pose2& b = l.scenario.localization.initial_pose;
+  const Pose2& b = l.scenario.mission.localization.initial_pose;
   EXPECT_DOUBLE_EQ(b.x_m, -8.0);
   EXPECT_DOUBLE_EQ(b.y_m, 0.8);
   EXPECT_DOUBLE_EQ(b.yaw_rad, 0.0);
@@ -678,12 +678,12 @@ TEST_F(ScenarioOverridesTest, BelievedInitialPoseIsTheNominalPlacement) {
   EXPECT_DOUBLE_EQ(truth.x_m, -7.5);
   EXPECT_DOUBLE_EQ(truth.y_m, 0.9);
   EXPECT_NEAR(truth.yaw_rad, DegToRad(15.0), 1e-15);
-  const EkfTrackerConfig& c = l.scenario.localization;
+  const EkfTrackerConfig& c = l.scenario.mission.localization;
   EXPECT_DOUBLE_EQ(c.initial_pose.x_m, -8.0);
   EXPECT_DOUBLE_EQ(c.initial_pose.y_m, 0.8);
   EXPECT_DOUBLE_EQ(c.initial_pose.yaw_rad, 0.0);
   // The controller starts its estimate there.
-  EkfTrackerController ctl(c, l.scenario.tracker, l.scenario.waypoints);
+  EkfTrackerController ctl(c, l.scenario.mission.tracker, l.scenario.mission.waypoints);
   Controlled out;
   ctl.Step(0, Monitored{}, &out);
   EXPECT_NEAR(ctl.estimate().x_m, -8.0, 1e-12);
@@ -693,9 +693,9 @@ TEST_F(ScenarioOverridesTest, BelievedInitialPoseIsTheNominalPlacement) {
   const LoadedScenario part = LoadScenario(
       kMinkFeeding, {Ov("controller.localization.initial_pose.yaw_deg", "-15"),
                      Ov("initial_pose.y_m", "0.7")});
-  EXPECT_DOUBLE_EQ(part.scenario.localization.initial_pose.x_m, -8.0);
-  EXPECT_DOUBLE_EQ(part.scenario.localization.initial_pose.y_m, 0.7);
-  EXPECT_NEAR(part.scenario.localization.initial_pose.yaw_rad, DegToRad(-15.0),
+  EXPECT_DOUBLE_EQ(part.scenario.mission.localization.initial_pose.x_m, -8.0);
+  EXPECT_DOUBLE_EQ(part.scenario.mission.localization.initial_pose.y_m, 0.7);
+  EXPECT_NEAR(part.scenario.mission.localization.initial_pose.yaw_rad, DegToRad(-15.0),
               1e-15);
   const InputError e = LoadError(
       kMinkFeeding,

@@ -68,17 +68,17 @@ TEST_F(SectionsTest, WorldSensorsAndEkfLoad) {
       "  tag_readers:\n"
       "    - {mount_offset: [0.5, 0.0], zone: rectangle, half_length_m: 0.04}\n")));
   const Scenario& sc = s.scenario;
-  EXPECT_EQ(sc.controller, ControllerKind::kEkfHeadingError);
+  EXPECT_EQ(sc.mission.kind, ControllerKind::kEkfHeadingError);
   EXPECT_EQ(sc.world.cages.size(), 4u);
   EXPECT_EQ(sc.world.tags.size(), 5u);  // 0, 1, 2, 3, 4 m
   ASSERT_EQ(sc.sensors.tag_readers.size(), 1u);
   EXPECT_EQ(sc.sensors.tag_readers[0].shape, ZoneShape::kRectangle);
   EXPECT_DOUBLE_EQ(sc.sensors.tag_readers[0].half_length_m, 0.04);
   // The EKF's map is the world; its odometry the URDF's rear radius.
-  EXPECT_EQ(sc.localization.tags.size(), 5u);
-  EXPECT_EQ(sc.localization.readers.size(), 1u);
-  EXPECT_DOUBLE_EQ(sc.localization.wheel_radius_m, s.wheel_radius_m);
-  EXPECT_EQ(sc.localization.counts_per_revolution, 1024);
+  EXPECT_EQ(sc.mission.localization.tags.size(), 5u);
+  EXPECT_EQ(sc.mission.localization.readers.size(), 1u);
+  EXPECT_DOUBLE_EQ(sc.mission.localization.wheel_radius_m, s.wheel_radius_m);
+  EXPECT_EQ(sc.mission.localization.counts_per_revolution, 1024);
 }
 
 TEST_F(SectionsTest, EkfControllerWithoutOdometryIsRejected) {
@@ -199,7 +199,7 @@ TEST_F(SectionsTest, SpeedScheduleSetsTheCruiseSpeed) {
       " speed_schedule: {parameter: cg_shift_back_m, table: [[0.0, 2.0], [0.4, 1.2]]}}\n"
       "route: {waypoints: [[0, 0], [40, 0]]}\nsimulation: {duration_s: 5}\n";
   const LoadedScenario s = LoadScenario(Write("sched.yaml", text));
-  EXPECT_NEAR(s.scenario.tracker.cruise_speed_mps, 1.6, 1e-12);
+  EXPECT_NEAR(s.scenario.mission.tracker.cruise_speed_mps, 1.6, 1e-12);
   const std::string bad = text;
   const std::string p = Write("sched_bad.yaml",
       std::string(bad).replace(bad.find("parameter: cg_shift_back_m"),

@@ -132,7 +132,7 @@ TEST(TagReadersTest, EdgesAtTheAnalyticInstantsReportedAtTheNextPoll) {
   rp.mount_offset_m = Vec2(0.6, 0.0);
   rp.half_length_m = 0.05;
   rp.half_width_m = 0.15;
-  rp.poll_period_s = 0.02;
+  rp.poll_period_ns = 20 * kNsPerMs;
   const std::vector<Tag> tags{{7, Vec2(2.0, 0.0)}, {8, Vec2(3.333, 0.05)}};
   TagReaders readers({rp}, tags, 1);
   TagProbe roots(&readers);
@@ -186,7 +186,7 @@ TEST(SensorStreamsTest, SameSeedSameStream) {
 // during an outage.
 TEST(GnssTest, LatencyAndOutages) {
   GnssParams p;
-  p.timing = {0.1, 0.3, 0.0};
+  p.timing = {100 * kNsPerMs, 300 * kNsPerMs, 0.0};
   p.noise_m = 0.0;
   p.outages_s = {{1.0, 2.0}};
   GnssSensor g(p, 1);

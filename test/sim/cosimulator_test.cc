@@ -343,10 +343,10 @@ TEST(CoSimulatorTest, RejectsBadOptions) {
 
 Scenario SmallScenario(double duration_s) {
   Scenario sc;
-  sc.waypoints = {Vec2(0, 0), Vec2(3, 0), Vec2(3.5, 0.5), Vec2(3, 1),
+  sc.mission.waypoints = {Vec2(0, 0), Vec2(3, 0), Vec2(3.5, 0.5), Vec2(3, 1),
                   Vec2(0, 1)};
-  sc.pose_sensor.position_noise_m = 0.005;  // exercise the random stream
-  sc.pose_sensor.yaw_noise_rad = 0.01;
+  sc.sensors.pose.position_noise_m = 0.005;  // exercise the random stream
+  sc.sensors.pose.yaw_noise_rad = 0.01;
   sc.sim.duration_ns = FromSeconds(duration_s);
   sc.sim.stop_when_controllers_done = false;
   sc.sim.integrator.max_step_s = 0.05;

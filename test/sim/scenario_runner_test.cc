@@ -42,12 +42,12 @@ TEST(LegoTractorTest, DefaultScenarioCompletesWithBoundedCrossTrackError) {
   // Time: distance over the cruise speed plus the drive lag's start-up,
   // within 2 %.
   const double expected_t =
-      r.distance_m / loaded.scenario.tracker.cruise_speed_mps +
+      r.distance_m / loaded.scenario.mission.tracker.cruise_speed_mps +
       loaded.scenario.vehicle.kinematic.drive_time_constant_s;
   EXPECT_NEAR(ToSeconds(r.run.end_time_ns), expected_t, 0.02 * expected_t);
   // One trace row per logging period, from t = 0 to the end.
   const double rows =
-      ToSeconds(r.run.end_time_ns) / loaded.scenario.log_period_s + 1;
+      ToSeconds(r.run.end_time_ns) / DurationSeconds(loaded.scenario.log_period_ns) + 1;
   EXPECT_EQ(static_cast<double>(r.trace.size()), std::round(rows));
 }
 

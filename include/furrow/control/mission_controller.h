@@ -64,12 +64,18 @@ struct MissionConfig {
   std::vector<TrackerMethod> element_methods;
   TrackerMethod tracker_method = TrackerMethod::kPurePursuit;
   TrackerParams tracker_params;
-  double control_period_s = 0.05;  ///< The period it is stepped at, > 0.
+  TimeNs control_period_ns = 50 * kNsPerMs;  ///< The period it is stepped at, > 0.
   double max_accel_mps2 = 0.5;     ///< kPathTracker's speed ramp, > 0.
   EkfTrackerConfig localization;   ///< kEkfHeadingError.
   bool has_feeding = false;        ///< kEkfHeadingError with the feeding
   FeedingParams feeding;           ///< sequence on its estimate.
 };
+
+/// Adds the controller's design parameters (the knobs a study may vary) to
+/// *d: for a path tracker lookahead_m, lookahead_time_s, cruise_speed_mps
+/// and control_period_s; for the heading-error controllers lookahead_m,
+/// heading_gain, cruise_speed_mps and control_period_s; none for playback.
+void AddDesignParameters(const MissionConfig& config, DesignParameters* d);
 
 /// What a mission controller reports of itself after a step, for metrics
 /// and monitoring (plain data, no allocation to copy).

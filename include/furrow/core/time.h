@@ -26,6 +26,18 @@ constexpr double ToSeconds(TimeNs t_ns) {
   return static_cast<double>(t_ns) * 1e-9;
 }
 
+/// Converts a duration or period in nanoseconds to seconds, correctly
+/// rounded (t_ns / 1e9): for any x with at most nine decimals,
+/// DurationSeconds(FromSeconds(x)) == x, so a period read as "0.15" gives
+/// back 0.15 exactly wherever a model needs it in seconds. (ToSeconds, for
+/// instants, multiplies by 1e-9 and may differ from it in the last bit.)
+constexpr double DurationSeconds(TimeNs t_ns) {
+  return static_cast<double>(t_ns) / 1e9;
+}
+
+/// One millisecond in nanoseconds.
+inline constexpr TimeNs kNsPerMs = 1'000'000;
+
 /// Converts seconds to the nearest nanosecond. Throws std::invalid_argument
 /// for a non-finite value or one outside +/- 9.2e9 s.
 inline TimeNs FromSeconds(double t_sec) {

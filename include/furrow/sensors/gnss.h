@@ -18,7 +18,7 @@
 namespace furrow {
 
 struct GnssParams {
-  SensorTiming timing{0.1, 0.0, 0.0};
+  SensorTiming timing{100 * kNsPerMs, 0, 0.0};
   Vec2 antenna_offset_m{0.0, 0.0};
   double noise_m = 0.02;  ///< Std. dev. per axis.
   Vec2 bias_m{0.0, 0.0};  ///< Constant world-frame offset.

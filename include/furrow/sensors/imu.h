@@ -14,7 +14,7 @@
 namespace furrow {
 
 struct ImuParams {
-  SensorTiming timing{0.01, 0.0, 0.0};
+  SensorTiming timing{10 * kNsPerMs, 0, 0.0};
   double rate_noise_radps = 0.002;            ///< sigma_w.
   double bias_random_walk_radps_per_sqrt_s = 1e-4;  ///< sigma_b.
   double initial_bias_radps = 0.0;

@@ -16,7 +16,7 @@ namespace furrow {
 
 /// Parameters of PoseSensor.
 struct PoseSensorParams {
-  double period_s = 0.05;           ///< Sampling period, > 0.
+  TimeNs period_ns = 50 * kNsPerMs; ///< Sampling period, > 0.
   double position_noise_m = 0.0;    ///< Std. dev. of x and y noise, >= 0.
   double yaw_noise_rad = 0.0;       ///< Std. dev. of heading noise, >= 0.
 

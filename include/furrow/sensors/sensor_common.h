@@ -17,17 +17,17 @@ namespace furrow {
 
 /// Timing of a periodic sensor.
 struct SensorTiming {
-  double period_s = 0.05;           ///< > 0.
-  double latency_s = 0.0;           ///< >= 0.
-  double dropout_probability = 0.0; ///< In [0, 1).
+  TimeNs period_ns = 50 * kNsPerMs;  ///< > 0.
+  TimeNs latency_ns = 0;             ///< >= 0.
+  double dropout_probability = 0.0;  ///< In [0, 1).
 
   bool IsValid(std::string* error) const {
     auto fail = [error](const char* f, double v, const char* e) {
       if (error != nullptr) *error = std::string(f) + " = " + std::to_string(v) + ", expected " + e;
       return false;
     };
-    if (!(period_s > 0.0) || !std::isfinite(period_s)) return fail("period_s", period_s, "> 0");
-    if (!(latency_s >= 0.0) || !std::isfinite(latency_s)) return fail("latency_s", latency_s, ">= 0");
+    if (!(period_ns > 0)) return fail("period_s", DurationSeconds(period_ns), "> 0");
+    if (!(latency_ns >= 0)) return fail("latency_s", DurationSeconds(latency_ns), ">= 0");
     if (!(dropout_probability >= 0.0 && dropout_probability < 1.0))
       return fail("dropout_probability", dropout_probability, "in [0, 1)");
     return true;
@@ -39,8 +39,9 @@ template <typename Sample>
 class DelayLine {
  public:
   /// Room for the samples taken within one latency, plus slack.
-  DelayLine(double latency_s, double period_s)
-      : buf_(static_cast<std::size_t>(std::ceil(latency_s / period_s)) + 4) {}
+  DelayLine(TimeNs latency_ns, TimeNs period_ns)
+      : buf_(static_cast<std::size_t>(
+                 std::ceil(DurationSeconds(latency_ns) / DurationSeconds(period_ns))) + 4) {}
 
   void Push(TimeNs stamp, const Sample& s) {
     if (size_ == buf_.size()) Pop();  // cannot happen with the sizing above

@@ -32,7 +32,7 @@ struct TagReaderParams {
   ZoneShape shape = ZoneShape::kEllipse;
   double half_length_m = 0.05;    ///< a, along the body x axis, > 0.
   double half_width_m = 0.10;     ///< b, along the body y axis, > 0.
-  double poll_period_s = 0.02;    ///< > 0.
+  TimeNs poll_period_ns = 20 * kNsPerMs;  ///< > 0.
   double miss_probability = 0.0;  ///< Per pass, in [0, 1).
 };
 

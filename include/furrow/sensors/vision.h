@@ -20,7 +20,7 @@
 namespace furrow {
 
 struct VisionParams {
-  SensorTiming timing{0.1, 0.0, 0.0};
+  SensorTiming timing{100 * kNsPerMs, 0, 0.0};
   Vec2 mount_offset_m{0.3, 0.0};
   double max_range_m = 8.0;
   double half_fov_rad = 0.6;
@@ -37,7 +37,7 @@ struct VisionParams {
 /// plus a constant bias (the thesis: -0.005 m) and Gaussian noise; inside it
 /// reports nothing, so the controller keeps the last value.
 struct RadiusEstimatorParams {
-  SensorTiming timing{1.0, 0.0, 0.0};
+  SensorTiming timing{kNsPerSec, 0, 0.0};
   double bias_m = -0.005;
   double noise_m = 0.0;
 };

@@ -16,7 +16,7 @@
 namespace furrow {
 
 struct WheelEncoderParams {
-  SensorTiming timing{0.02, 0.0, 0.0};
+  SensorTiming timing{20 * kNsPerMs, 0, 0.0};
   int counts_per_revolution = 1024;      ///< G_o, >= 1.
   double steer_resolution_rad = 0.001;   ///< Kingpin encoder step, > 0.
 };

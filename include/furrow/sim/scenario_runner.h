@@ -41,9 +41,11 @@ struct CommandPlayback {
   std::vector<Controlled> commands;  ///< Same length as times_ns.
 };
 
-/// The sensors fitted, beyond the pose sensor. Each has its own period and
-/// seeded random stream (derived from the run seed and the sensor).
+/// The sensors fitted: the pose sensor, and any of the others. Each has its
+/// own period and seeded random stream (derived from the run seed and the
+/// sensor).
 struct SensorSuite {
+  PoseSensorParams pose;
   bool has_gnss = false;
   GnssParams gnss;
   bool has_imu = false;
@@ -66,49 +68,47 @@ struct LocalizationStats {
   EkfTrackerStats ekf;
 };
 
-/// Everything one run needs (plain data).
+/// A coverage task: the field and the working width the coverage metrics
+/// are taken over, and per route element whether it is a working pass.
+/// Empty field: no coverage metrics.
+struct CoverageTask {
+  std::vector<Vec2> field;
+  double working_width_m = 0.0;
+  std::vector<bool> element_working;
+};
+
+/// The vehicle's footprint for wall collisions, body frame about the
+/// reference point: x in [rear_m, front_m], |y| <= half_width_m.
+struct Footprint {
+  double rear_m = -0.9, front_m = 0.9, half_width_m = 0.5;
+};
+
+/// How the feeding is judged: a portion succeeds when its landing centre
+/// is within tolerance_m of its placement centre; the footprint must not
+/// cross a wall.
+struct FeedingCheck {
+  double tolerance_m = 0.08;
+  Footprint footprint;
+};
+
+/// Everything one run needs (plain data): the configs of its parts. Every
+/// period and duration is in integer nanoseconds.
 struct Scenario {
   std::string name = "scenario";
+  /// The controller: its kind, trackers, route, control period,
+  /// localisation and feeding (what furrow-controller runs too).
+  MissionConfig mission;
+  CommandPlayback playback;        ///< mission.kind == kPlayback.
   VehicleSpec vehicle;
-  PoseSensorParams pose_sensor;
-  ControllerKind controller = ControllerKind::kHeadingError;
-  HeadingErrorTrackerParams tracker;
-  CommandPlayback playback;        ///< For kPlayback.
-  double control_period_s = 0.05;  ///< Tracker period, > 0.
-  double log_period_s = 0.05;      ///< Trace/metrics period, > 0.
-  std::vector<Vec2> waypoints;     ///< The route: >= 2 points for the
-                                   ///< tracker; optional for playback.
-  /// The route as lines and arcs; when empty, lines through the waypoints.
-  /// (With elements, `waypoints` holds their points sampled every 10
-  /// degrees of arc, for method 1.)
-  std::vector<RouteElement> route_elements;
-  /// For kPathTracker: the method of each element (same length as the
-  /// route's elements, or empty for `tracker_method` throughout).
-  std::vector<TrackerMethod> element_methods;
-  TrackerMethod tracker_method = TrackerMethod::kPurePursuit;
-  TrackerParams tracker_params;     ///< For kPathTracker.
-  /// Coverage: per route element, whether it is a working pass; and the
-  /// field and working width for the coverage metrics (empty: none).
-  std::vector<bool> element_working;
-  std::vector<Vec2> coverage_field;
-  double working_width_m = 0.0;
-  double max_accel_mps2 = 0.5;      ///< Speed ramp of kPathTracker.
+  SensorSuite sensors;
+  World world;                     ///< Tags, landmarks, walls, cages.
+  CoverageTask coverage;
+  FeedingCheck feeding_check;      ///< With mission.has_feeding.
   /// Duration, integrator, stop rule, real-time pacing (realtime_factor,
   /// deadline_tolerance_s; the actuator dead times come from the vehicle).
   CoSimOptions sim;
+  TimeNs log_period_ns = 50 * kNsPerMs;  ///< Trace/metrics period, > 0.
   std::uint64_t seed = 1;          ///< Seed of every random stream.
-  World world;                     ///< Tags, landmarks, walls, cages.
-  SensorSuite sensors;
-  EkfTrackerConfig localization;   ///< For kEkfHeadingError.
-  bool has_feeding = false;        ///< kEkfHeadingError with the feeding
-  FeedingParams feeding;           ///< sequence on its estimate.
-  double feeding_tolerance_m = 0.08;  ///< A portion succeeds when its
-                                      ///< landing centre is this close to
-                                      ///< its placement centre.
-  /// Vehicle footprint for wall collisions, body frame about the reference
-  /// point: x in [rear, front], |y| <= half width.
-  double footprint_rear_m = -0.9, footprint_front_m = 0.9,
-         footprint_half_width_m = 0.5;
 
   /// The scenario's design parameters, by name with units.
   DesignParameters design_parameters() const;
@@ -184,10 +184,6 @@ class MissionTask : public ControllerTask {
   virtual bool failed() const { return false; }
   virtual std::string failure_message() const { return {}; }
 };
-
-/// The scenario's controller configuration (its kind, trackers, route,
-/// localisation and feeding), as MissionController takes it.
-MissionConfig ScenarioMission(const Scenario& scenario);
 
 /// The scenario's own MissionController as a task (what RunScenario uses
 /// when given no `mission`); throws ArgumentError for a playback scenario.
