@@ -66,14 +66,29 @@ install(EXPORT furrowControlTargets NAMESPACE furrow::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
 
 if(NOT FURROW_CONTROL_ONLY)
-  # ---- layer: plant, world, sensors (core) ---------------------------------
+  # ---- the map: tags, landmarks, walls, cages (core) ------------------------
+  # What the plant's sensors sense and the controller's estimator maps: both
+  # sides link it.
+  furrow_add_library(world
+    SOURCES src/world/world.cc
+    PUBLIC_LINKS furrow::core)
+
+  # ---- control-side configuration (control, world, yaml-cpp) ---------------
+  # The scenario's controller, route and map sections read into a
+  # MissionConfig: what furrow-controller loads, without the simulator.
+  furrow_add_library(config
+    SOURCES src/config/yaml_reader.cc
+    PUBLIC_LINKS furrow::control furrow::world
+    PRIVATE_LINKS yaml-cpp)
+  target_include_directories(furrow_config PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+  # ---- layer: plant, sensors (core, world) ---------------------------------
   furrow_add_library(plant
     SOURCES src/plant/kinematic_bicycle.cc src/plant/dynamic_bicycle.cc
             src/plant/four_wheel_vehicle.cc src/plant/differential_drive.cc
             src/plant/actuators.cc src/plant/terrain.cc src/plant/vehicle.cc
             src/sensors/pose_sensor.cc src/sensors/sensors.cc
-            src/world/world.cc
-    PUBLIC_LINKS furrow::core)
+    PUBLIC_LINKS furrow::core furrow::world)
 
   # ---- layer: sim (the above, SUNDIALS) ------------------------------------
   furrow_add_library(sim
@@ -95,11 +110,12 @@ if(NOT FURROW_CONTROL_ONLY)
 
   # ---- layer: io (sim, dse, yaml-cpp, urdfdom) -----------------------------
   furrow_add_library(io
-    SOURCES src/io/yaml_reader.cc src/io/scenario_loader.cc
+    SOURCES src/io/scenario_loader.cc
             src/io/urdf_vehicle.cc src/io/outputs.cc
             src/io/csv_table.cc src/io/study_loader.cc src/io/study_io.cc
-    PUBLIC_LINKS furrow::sim furrow::dse
+    PUBLIC_LINKS furrow::sim furrow::dse furrow::config
     PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
+  target_include_directories(furrow_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
   # ---- LCM message types and layer: lcm (core, LCM) ------------------------
   furrow_lcm_types(furrow_lcmtypes
@@ -126,7 +142,8 @@ if(NOT FURROW_CONTROL_ONLY)
   # The deployable controller node for a robot's own build:
   # find_package(furrow COMPONENTS deploy) -> furrow::deploy (control + lcm;
   # needs LCM, not the simulator's dependencies).
-  install(TARGETS furrow_lcmtypes furrow_lcm furrow_deploy
+  install(TARGETS furrow_lcmtypes furrow_lcm furrow_deploy furrow_world
+                  furrow_config
     EXPORT furrowDeployTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -134,7 +151,8 @@ if(NOT FURROW_CONTROL_ONLY)
   install(FILES include/furrow/deploy/controller_node.h
                 include/furrow/deploy/replay.h
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow/deploy)
-  install(DIRECTORY include/furrow/lcm
+  install(DIRECTORY include/furrow/lcm include/furrow/world
+                    include/furrow/config
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
   install(EXPORT furrowDeployTargets NAMESPACE furrow::
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
@@ -147,7 +165,6 @@ if(NOT FURROW_CONTROL_ONLY)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY include/furrow/plant include/furrow/sensors
-                    include/furrow/world
                     include/furrow/sim include/furrow/dse include/furrow/io
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
   install(EXPORT furrowSimTargets NAMESPACE furrow::

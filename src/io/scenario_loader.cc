@@ -17,7 +17,7 @@
 #include "furrow/plant/four_wheel_vehicle.h"
 #include "furrow/plant/plant.h"
 #include "furrow/world/world.h"
-#include "yaml_reader.h"
+#include "config/yaml_reader.h"
 
 namespace furrow {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/io/study_io.h"
-#include "yaml_reader.h"
+#include "config/yaml_reader.h"
 
 namespace furrow {
 namespace {

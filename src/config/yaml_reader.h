@@ -1,6 +1,6 @@
 #pragma once
-// Strict YAML reading with located errors (private to furrow_io: yaml-cpp
-// stays out of the public headers).
+// Strict YAML reading with located errors (private to furrow_config and the
+// libraries above it, furrow_io: yaml-cpp stays out of the public headers).
 //
 // Every mapping is read through a MapReader constructed with the keys it
 // allows; any other key is rejected at once (with the nearest allowed key
