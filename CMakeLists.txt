@@ -55,12 +55,19 @@ furrow_add_library(control
   PUBLIC_LINKS furrow::core
   PRIVATE_LINKS Ceres::ceres)
 
-install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets
+# ---- control-side config (core): the vehicle facts from a URDF without
+# urdfdom, for the deployed controller; the simulator's io shares its math.
+furrow_add_library(config
+  SOURCES src/config/urdf_description.cc
+  PUBLIC_LINKS furrow::core)
+
+install(TARGETS furrow_core furrow_control furrow_config
+  EXPORT furrowControlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/furrow/core include/furrow/control
-                  include/furrow/estimation
+                  include/furrow/estimation include/furrow/config
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
 install(EXPORT furrowControlTargets NAMESPACE furrow::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
@@ -98,7 +105,7 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/io/yaml_reader.cc src/io/scenario_loader.cc
             src/io/urdf_vehicle.cc src/io/outputs.cc
             src/io/csv_table.cc src/io/study_loader.cc src/io/study_io.cc
-    PUBLIC_LINKS furrow::sim furrow::dse
+    PUBLIC_LINKS furrow::sim furrow::dse furrow::config
     PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
 
   # ---- LCM message types and layer: lcm (core, LCM) ------------------------

@@ -3,13 +3,9 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <Eigen/Geometry>
-#include <algorithm>
-#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <cstdint>
-#include <map>
 #include <mutex>
 #include <sstream>
 #include <utility>
@@ -37,33 +33,122 @@ class CaptureHandler final : public console_bridge::OutputHandler {
   std::string text_;
 };
 
-Eigen::Isometry3d ToIso(const urdf::Pose& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translate(Eigen::Vector3d(p.position.x, p.position.y, p.position.z));
-  t.rotate(Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y,
-                              p.rotation.z));
-  return t;
-}
-
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
   throw InputError(SourceLocation{path, 0, 0}, "", what);
 }
 
-double GeometryRadius(const urdf::GeometrySharedPtr& g) {
-  if (!g) return 0.0;
-  if (g->type == urdf::Geometry::CYLINDER) {
-    return static_cast<const urdf::Cylinder&>(*g).radius;
-  }
-  if (g->type == urdf::Geometry::SPHERE) {
-    return static_cast<const urdf::Sphere&>(*g).radius;
-  }
-  return 0.0;
+// urdfdom keeps an origin's rotation as a quaternion only: that quaternion
+// is copied as is (it is what the math uses); rpy is recovered from it.
+UrdfPose ToPose(const urdf::Pose& p) {
+  UrdfPose q;
+  q.xyz_m = {p.position.x, p.position.y, p.position.z};
+  q.quaternion_xyzw = {p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w};
+  p.rotation.getRPY(q.rpy_rad[0], q.rpy_rad[1], q.rpy_rad[2]);
+  return q;
 }
 
-}  // namespace
+UrdfGeometry ToGeometry(const urdf::GeometrySharedPtr& g) {
+  UrdfGeometry out;
+  if (!g) return out;
+  switch (g->type) {
+    case urdf::Geometry::SPHERE:
+      out.type = UrdfGeometryType::kSphere;
+      out.radius_m = static_cast<const urdf::Sphere&>(*g).radius;
+      break;
+    case urdf::Geometry::BOX: {
+      const urdf::Vector3& d = static_cast<const urdf::Box&>(*g).dim;
+      out.type = UrdfGeometryType::kBox;
+      out.size_m = {d.x, d.y, d.z};
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(*g);
+      out.type = UrdfGeometryType::kCylinder;
+      out.radius_m = c.radius;
+      out.length_m = c.length;
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(*g);
+      out.type = UrdfGeometryType::kMesh;
+      out.mesh_filename = m.filename;
+      out.mesh_scale = {m.scale.x, m.scale.y, m.scale.z};
+      break;
+    }
+  }
+  return out;
+}
 
-namespace {
+template <typename Shape>
+UrdfShape ToShape(const Shape& s) {
+  UrdfShape out;
+  out.name = s.name;
+  out.origin = ToPose(s.origin);
+  out.geometry = ToGeometry(s.geometry);
+  return out;
+}
 
+UrdfJointType ToJointType(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE: return UrdfJointType::kRevolute;
+    case urdf::Joint::CONTINUOUS: return UrdfJointType::kContinuous;
+    case urdf::Joint::PRISMATIC: return UrdfJointType::kPrismatic;
+    case urdf::Joint::FLOATING: return UrdfJointType::kFloating;
+    case urdf::Joint::PLANAR: return UrdfJointType::kPlanar;
+    case urdf::Joint::FIXED: return UrdfJointType::kFixed;
+    default: return UrdfJointType::kUnknown;
+  }
+}
+
+// urdfdom's model as plain data, for DescribeUrdfVehicle.
+UrdfTree ToTree(const urdf::ModelInterface& model) {
+  UrdfTree tree;
+  tree.name = model.getName();
+  for (const auto& [name, link] : model.links_) {
+    UrdfLink l;
+    l.name = link->name;
+    if (link->inertial) {
+      const urdf::Inertial& i = *link->inertial;
+      l.has_inertial = true;
+      l.inertial.origin = ToPose(i.origin);
+      l.inertial.mass_kg = i.mass;
+      l.inertial.ixx_kg_m2 = i.ixx;
+      l.inertial.ixy_kg_m2 = i.ixy;
+      l.inertial.ixz_kg_m2 = i.ixz;
+      l.inertial.iyy_kg_m2 = i.iyy;
+      l.inertial.iyz_kg_m2 = i.iyz;
+      l.inertial.izz_kg_m2 = i.izz;
+    }
+    for (const auto& c : link->collision_array) {
+      if (c) l.collisions.push_back(ToShape(*c));
+    }
+    for (const auto& vis : link->visual_array) {
+      if (vis) l.visuals.push_back(ToShape(*vis));
+    }
+    tree.links.push_back(std::move(l));
+  }
+  for (const auto& [name, joint] : model.joints_) {
+    UrdfJoint j;
+    j.name = joint->name;
+    j.type = ToJointType(joint->type);
+    j.parent = joint->parent_link_name;
+    j.child = joint->child_link_name;
+    j.origin = ToPose(joint->parent_to_joint_origin_transform);
+    j.axis = {joint->axis.x, joint->axis.y, joint->axis.z};
+    if (joint->limits) {
+      j.has_limit = true;
+      j.limit.lower = joint->limits->lower;
+      j.limit.upper = joint->limits->upper;
+      j.limit.velocity = joint->limits->velocity;
+      j.limit.effort = joint->limits->effort;
+    }
+    tree.joints.push_back(std::move(j));
+  }
+  return tree;
+}
+
+// Parses with urdfdom (its messages go into the error) and describes the
+// model.
 UrdfVehicle ParseUrdfVehicle(const std::string& path) {
   std::ifstream in(path);
   if (!in) Fail(path, "cannot open the URDF file for reading");
@@ -86,173 +171,7 @@ UrdfVehicle ParseUrdfVehicle(const std::string& path) {
                                            : ": " + capture.text()));
   }
 
-  UrdfVehicle v;
-  v.name = model->getName();
-  // Root-frame transform of every link, at zero joint positions.
-  std::map<std::string, Eigen::Isometry3d> link_tf;
-  std::map<std::string, bool> below_steer;  // link is downstream of a steer joint
-  const urdf::LinkConstSharedPtr root = model->getRoot();
-  if (!root) Fail(path, "the URDF has no root link");
-  std::vector<urdf::LinkConstSharedPtr> stack{root};
-  link_tf[root->name] = Eigen::Isometry3d::Identity();
-  below_steer[root->name] = false;
-
-  std::vector<double> front_x, front_y, rear_x, rear_y;
-  std::vector<std::string> rear_links, front_links;
-  // Mass properties: per link mass, CG (root frame) and inertia (root axes).
-  struct LinkMass {
-    double m;
-    Eigen::Vector3d c;
-    Eigen::Matrix3d I;
-  };
-  std::vector<LinkMass> masses;
-  double steer_max = -1.0, steer_rate = -1.0;
-
-  while (!stack.empty()) {
-    urdf::LinkConstSharedPtr link = stack.back();
-    stack.pop_back();
-    if (link->inertial) {
-      if (!(link->inertial->mass >= 0.0) || !std::isfinite(link->inertial->mass))
-        Fail(path, "link '" + link->name + "': mass " +
-                       std::to_string(link->inertial->mass) +
-                       " is invalid; expected >= 0");
-      v.mass_kg += link->inertial->mass;
-      const Eigen::Isometry3d it = link_tf[link->name] * ToIso(link->inertial->origin);
-      const auto& inertial = *link->inertial;
-      Eigen::Matrix3d I;
-      I << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy,
-          inertial.iyz, inertial.ixz, inertial.iyz, inertial.izz;
-      masses.push_back(
-          {inertial.mass, it.translation(),
-           it.linear() * I * it.linear().transpose()});
-    }
-    const Eigen::Isometry3d parent_tf = link_tf[link->name];
-    for (const urdf::JointSharedPtr& j : link->child_joints) {
-      const Eigen::Isometry3d jt =
-          parent_tf * ToIso(j->parent_to_joint_origin_transform);
-      const Eigen::Vector3d axis =
-          jt.linear() * Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
-      bool steer = false;
-      if (j->type == urdf::Joint::REVOLUTE && std::fabs(axis.z()) > 0.9) {
-        steer = true;
-        ++v.num_steer_joints;
-        if (!j->limits) {
-          Fail(path, "steering joint '" + j->name + "' has no <limit>");
-        }
-        const double lim =
-            std::min(std::fabs(j->limits->lower), std::fabs(j->limits->upper));
-        steer_max = steer_max < 0 ? lim : std::min(steer_max, lim);
-        if (j->limits->velocity > 0.0) {
-          steer_rate = steer_rate < 0 ? j->limits->velocity
-                                      : std::min(steer_rate, j->limits->velocity);
-        }
-      }
-      const bool wheel = (j->type == urdf::Joint::CONTINUOUS ||
-                          j->type == urdf::Joint::REVOLUTE) &&
-                         std::fabs(axis.y()) > 0.9;
-      const bool downstream = below_steer[link->name] || steer;
-      if (wheel) {
-        UrdfWheel w;
-        w.joint = j->name;
-        w.x_m = jt.translation().x();
-        w.y_m = jt.translation().y();
-        w.z_m = jt.translation().z();
-        w.steered = downstream;
-        urdf::LinkConstSharedPtr wl = model->getLink(j->child_link_name);
-        if (wl && wl->collision) w.radius_m = GeometryRadius(wl->collision->geometry);
-        if (w.radius_m <= 0.0 && wl && wl->visual) {
-          w.radius_m = GeometryRadius(wl->visual->geometry);
-        }
-        v.wheels.push_back(w);
-        if (downstream) {
-          front_x.push_back(jt.translation().x());
-          front_y.push_back(jt.translation().y());
-          front_links.push_back(j->child_link_name);
-          ++v.num_front_wheels;
-        } else {
-          rear_x.push_back(jt.translation().x());
-          rear_y.push_back(jt.translation().y());
-          rear_links.push_back(j->child_link_name);
-          ++v.num_rear_wheels;
-        }
-      }
-      link_tf[j->child_link_name] = jt;
-      below_steer[j->child_link_name] = downstream;
-      urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
-      if (child) stack.push_back(child);
-    }
-  }
-
-  if (rear_x.empty()) {
-    Fail(path, "found no unsteered wheel joint: expected continuous joints "
-               "with a lateral axis (y) that are not below a steering joint");
-  }
-  auto mean = [](const std::vector<double>& a) {
-    double s = 0.0;
-    for (double x : a) s += x;
-    return s / static_cast<double>(a.size());
-  };
-  v.rear_axle_x_m = mean(rear_x);
-  if (v.num_steer_joints > 0) {
-    if (front_x.empty()) {
-      Fail(path, "found " + std::to_string(v.num_steer_joints) +
-                     " steering joints but no wheel joint below them");
-    }
-    v.wheelbase_m = mean(front_x) - mean(rear_x);
-    if (!(v.wheelbase_m > 0.0)) {
-      Fail(path, "wheelbase from the wheel joints is " +
-                     std::to_string(v.wheelbase_m) +
-                     " m; expected > 0 (front wheels ahead of the rear ones)");
-    }
-    v.front_track_m = *std::max_element(front_y.begin(), front_y.end()) -
-                      *std::min_element(front_y.begin(), front_y.end());
-    for (const auto& w : v.wheels) {
-      if (w.steered && w.radius_m > 0.0) {
-        v.front_wheel_radius_m = w.radius_m;
-        break;
-      }
-    }
-  }
-  v.track_m = *std::max_element(rear_y.begin(), rear_y.end()) -
-              *std::min_element(rear_y.begin(), rear_y.end());
-  urdf::LinkConstSharedPtr wheel = model->getLink(rear_links.front());
-  double r = 0.0;
-  if (wheel && wheel->collision) r = GeometryRadius(wheel->collision->geometry);
-  if (r <= 0.0 && wheel && wheel->visual) {
-    r = GeometryRadius(wheel->visual->geometry);
-  }
-  if (!(r > 0.0)) {
-    Fail(path, "rear wheel link '" + rear_links.front() +
-                   "' has no cylinder or sphere geometry with radius > 0");
-  }
-  v.rear_wheel_radius_m = r;
-  if (!(v.mass_kg > 0.0)) {
-    Fail(path, "total link mass is " + std::to_string(v.mass_kg) +
-                   " kg; expected > 0 (give links <inertial><mass>)");
-  }
-  v.steer_max_rad = v.num_steer_joints > 0 ? steer_max : 0.0;
-  if (v.num_steer_joints > 0 && !(v.steer_max_rad > 0.0)) {
-    Fail(path, "steering joint limits give a steer limit of " +
-                   std::to_string(steer_max) + " rad; expected > 0");
-  }
-  v.steer_rate_max_radps = steer_rate > 0.0 ? steer_rate : 0.0;
-
-  // Combined CG and inertia about it.
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& lm : masses) c += lm.m * lm.c;
-  c /= v.mass_kg;
-  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
-  for (const auto& lm : masses) {
-    const Eigen::Vector3d d = lm.c - c;
-    I += lm.I + lm.m * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
-                        d * d.transpose());
-  }
-  v.cg_x_m = c.x();
-  v.cg_y_m = c.y();
-  v.cg_z_m = c.z();
-  v.yaw_inertia_kg_m2 = I(2, 2);
-  v.roll_inertia_kg_m2 = I(0, 0);
-  return v;
+  return DescribeUrdfVehicle(ToTree(*model), path);
 }
 
 }  // namespace
