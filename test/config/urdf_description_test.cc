@@ -343,7 +343,9 @@ TEST(UrdfDescriptionTest, RandomRotationsGiveTheSameResultFromBothReaders) {
     std::string s = "<robot name='r'>\n<link name='base_link'/>\n";
     std::string parent = "base_link";
     for (int k = 0; k < 6; ++k) {
-      const std::string name = "l" + std::to_string(k);
+      // (appended, not "l" + to_string: GCC 12 warns falsely, -Wrestrict)
+      std::string name = "l";
+      name += std::to_string(k);
       s += "<link name='" + name + "'><inertial><origin xyz='" + num(pos(rng)) +
            " " + num(pos(rng)) + " " + num(pos(rng)) + "' rpy='" +
            num(angle(rng)) + " " + num(angle(rng)) + " " + num(angle(rng)) +
