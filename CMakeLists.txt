@@ -55,19 +55,12 @@ furrow_add_library(control
   PUBLIC_LINKS furrow::core
   PRIVATE_LINKS Ceres::ceres)
 
-# ---- control-side config (core): the vehicle facts from a URDF without
-# urdfdom, for the deployed controller; the simulator's io shares its math.
-furrow_add_library(config
-  SOURCES src/config/urdf_description.cc
-  PUBLIC_LINKS furrow::core)
-
-install(TARGETS furrow_core furrow_control furrow_config
-  EXPORT furrowControlTargets
+install(TARGETS furrow_core furrow_control EXPORT furrowControlTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/furrow/core include/furrow/control
-                  include/furrow/estimation include/furrow/config
+                  include/furrow/estimation
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
 install(EXPORT furrowControlTargets NAMESPACE furrow::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
@@ -82,9 +75,11 @@ if(NOT FURROW_CONTROL_ONLY)
 
   # ---- control-side configuration (control, world, yaml-cpp) ---------------
   # The scenario's controller, route and map sections read into a
-  # MissionConfig: what furrow-controller loads, without the simulator.
+  # MissionConfig, with the vehicle facts a controller knows (the URDF read
+  # without urdfdom; the simulator's io shares that math): what
+  # furrow-controller loads, without the simulator.
   furrow_add_library(config
-    SOURCES src/config/yaml_reader.cc
+    SOURCES src/config/yaml_reader.cc src/config/urdf_description.cc
     PUBLIC_LINKS furrow::control furrow::world
     PRIVATE_LINKS yaml-cpp)
   target_include_directories(furrow_config PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -22,7 +22,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${work}
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "control-only build failed:\n${out}\n${err}")
 endif()
-foreach(lib libfurrow_core.a libfurrow_control.a libfurrow_config.a)
+foreach(lib libfurrow_core.a libfurrow_control.a)
   if(NOT EXISTS ${work}/${lib})
     message(FATAL_ERROR "control-only build did not produce ${lib}")
   endif()
