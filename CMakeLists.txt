@@ -80,6 +80,7 @@ if(NOT FURROW_CONTROL_ONLY)
   # furrow-controller loads, without the simulator.
   furrow_add_library(config
     SOURCES src/config/yaml_reader.cc src/config/urdf_description.cc
+            src/config/controller_reader.cc
     PUBLIC_LINKS furrow::control furrow::world
     PRIVATE_LINKS yaml-cpp)
   target_include_directories(furrow_config PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -112,7 +113,8 @@ if(NOT FURROW_CONTROL_ONLY)
 
   # ---- layer: io (sim, dse, yaml-cpp, urdfdom) -----------------------------
   furrow_add_library(io
-    SOURCES src/io/scenario_loader.cc
+    SOURCES src/io/scenario_loader.cc src/io/vehicle_reader.cc
+            src/io/sensors_reader.cc
             src/io/urdf_vehicle.cc src/io/outputs.cc
             src/io/csv_table.cc src/io/study_loader.cc src/io/study_io.cc
     PUBLIC_LINKS furrow::sim furrow::dse furrow::config

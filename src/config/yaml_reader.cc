@@ -242,6 +242,15 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
 
 MapReader::MapReader(const Value& v, std::vector<std::string> allowed)
     : v_(v), allowed_(std::move(allowed)) {
+  CheckKeys();
+}
+
+MapReader::MapReader(const Value& v, AnyKeys) : v_(v), any_keys_(true) {
+  CheckKeys();
+}
+
+void MapReader::CheckKeys() {
+  const Value& v = v_;
   if (!v.node().IsMap()) {
     v.Fail("value " + v.Render() + " is not a mapping of keys to values");
   }
@@ -254,7 +263,8 @@ MapReader::MapReader(const Value& v, std::vector<std::string> allowed)
     if (!seen.insert(k).second) {
       v.Child(kv.first, path).Fail("duplicate key '" + k + "'");
     }
-    if (std::find(allowed_.begin(), allowed_.end(), k) == allowed_.end()) {
+    if (!any_keys_ &&
+        std::find(allowed_.begin(), allowed_.end(), k) == allowed_.end()) {
       std::string best;
       std::size_t best_d = SIZE_MAX;
       for (const auto& a : allowed_) {
@@ -276,7 +286,7 @@ MapReader::MapReader(const Value& v, std::vector<std::string> allowed)
 }
 
 void MapReader::CheckAllowed(const std::string& key) const {
-  if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
+  if (!any_keys_ && std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
     throw std::logic_error("MapReader: key '" + key +
                            "' read but not declared as allowed");
   }

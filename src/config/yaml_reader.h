@@ -135,6 +135,12 @@ class MapReader {
   /// Throws InputError if v is not a mapping, has a duplicate key or a key
   /// not in `allowed`.
   MapReader(const Value& v, std::vector<std::string> allowed);
+  /// Tag for a reader that accepts any key (still no duplicates): for a
+  /// section another reader owns and checks, read here only for the few
+  /// values this reader needs.
+  struct AnyKeys {};
+  /// Throws InputError if v is not a mapping or has a duplicate key.
+  MapReader(const Value& v, AnyKeys);
 
   /// The value of a required key.
   Value Required(const std::string& key);
@@ -152,8 +158,10 @@ class MapReader {
  private:
   Value Child(const std::string& key, const YAML::Node& n) const;
   void CheckAllowed(const std::string& key) const;
+  void CheckKeys();
   Value v_;
   std::vector<std::string> allowed_;
+  bool any_keys_ = false;
 };
 
 /// Parses a YAML file; throws InputError naming the file (and the line and

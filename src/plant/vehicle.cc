@@ -100,4 +100,69 @@ std::unique_ptr<Plant> MakePlant(const VehicleSpec& spec) {
   throw ArgumentError("unknown vehicle model");
 }
 
+void AddVehicleDesignParameters(const VehicleSpec& spec, DesignParameters* d) {
+  d->Set("max_speed_mps", spec.max_speed_mps());
+  d->Set("steer_max_rad", spec.max_steer_rad());
+  if (spec.model == VehicleModel::kKinematicBicycle) {
+    d->Set("wheelbase_m", spec.kinematic.wheelbase_m);
+    d->Set("steer_rate_max_radps", spec.kinematic.steer_rate_max_radps);
+  }
+  if (spec.model == VehicleModel::kDynamicBicycle) {
+    const auto& p = spec.dynamic;
+    d->Set("wheelbase_m", p.wheelbase_m);
+    d->Set("mass_kg", p.mass_kg);
+    d->Set("cg_to_front_m", p.cg_to_front_m);
+    d->Set("cg_shift_back_m", p.cg_shift_back_m);
+    d->Set("friction", p.terrain.default_mu());
+  }
+  if (spec.model == VehicleModel::kFourWheel) {
+    const auto& p = spec.four_wheel;
+    d->Set("wheelbase_m", p.wheelbase_m);
+    d->Set("mass_kg", p.mass_kg);
+    d->Set("payload_initial_kg", p.payload_initial_kg);
+    d->Set("friction", p.terrain.default_mu());
+    d->Set("rear_wheel_radius_m", p.rear_tyre.unloaded_radius_m);
+  }
+  if (spec.model == VehicleModel::kDifferentialDrive) {
+    d->Set("track_m", spec.differential.track_m);
+    d->Set("mass_kg", spec.differential.mass_kg);
+  }
+}
+
+double ReferenceAheadOfRearAxle(const VehicleSpec& spec) {
+  switch (spec.model) {
+    case VehicleModel::kDynamicBicycle:
+      return spec.dynamic.b_m();
+    case VehicleModel::kFourWheel:
+      return FourWheelVehicle(spec.four_wheel)
+          .Mass(spec.four_wheel.payload_initial_kg)
+          .b_m;
+    default:
+      return 0.0;
+  }
+}
+
+StaticWheels FourWheelStaticWheels(const FourWheelParams& params,
+                                   double payload_kg) {
+  FourWheelParams p = params;
+  p.payload_initial_kg = payload_kg;
+  p.initial_speed_mps = 0.0;
+  p.initial_steer_rad = 0.0;
+  const FourWheelVehicle v(p);
+  std::array<double, FourWheelVehicle::kNumStates> x{};
+  v.InitialState(x.data());
+  StaticWheels s;
+  s.fz_n = v.ComputeWheels(x.data()).fz;
+  PlantOutputs y;
+  v.Outputs(0.0, x.data(), &y);
+  s.radius_m = y.wheel_radius_m;
+  return s;
+}
+
+double FourWheelStaticRearRadius(const FourWheelParams& params,
+                                 double payload_kg) {
+  const StaticWheels s = FourWheelStaticWheels(params, payload_kg);
+  return 0.5 * (s.radius_m[kRearLeft] + s.radius_m[kRearRight]);
+}
+
 }  // namespace furrow

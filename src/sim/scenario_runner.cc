@@ -307,32 +307,7 @@ CoSimOptions SimOptions(const Scenario& sc) {
 
 DesignParameters Scenario::design_parameters() const {
   DesignParameters d;
-  d.Set("max_speed_mps", vehicle.max_speed_mps());
-  d.Set("steer_max_rad", vehicle.max_steer_rad());
-  if (vehicle.model == VehicleModel::kKinematicBicycle) {
-    d.Set("wheelbase_m", vehicle.kinematic.wheelbase_m);
-    d.Set("steer_rate_max_radps", vehicle.kinematic.steer_rate_max_radps);
-  }
-  if (vehicle.model == VehicleModel::kDynamicBicycle) {
-    const auto& p = vehicle.dynamic;
-    d.Set("wheelbase_m", p.wheelbase_m);
-    d.Set("mass_kg", p.mass_kg);
-    d.Set("cg_to_front_m", p.cg_to_front_m);
-    d.Set("cg_shift_back_m", p.cg_shift_back_m);
-    d.Set("friction", p.terrain.default_mu());
-  }
-  if (vehicle.model == VehicleModel::kFourWheel) {
-    const auto& p = vehicle.four_wheel;
-    d.Set("wheelbase_m", p.wheelbase_m);
-    d.Set("mass_kg", p.mass_kg);
-    d.Set("payload_initial_kg", p.payload_initial_kg);
-    d.Set("friction", p.terrain.default_mu());
-    d.Set("rear_wheel_radius_m", p.rear_tyre.unloaded_radius_m);
-  }
-  if (vehicle.model == VehicleModel::kDifferentialDrive) {
-    d.Set("track_m", vehicle.differential.track_m);
-    d.Set("mass_kg", vehicle.differential.mass_kg);
-  }
+  AddVehicleDesignParameters(vehicle, &d);
   AddDesignParameters(mission, &d);
   d.Set("pose_period_s", DurationSeconds(sensors.pose.period_ns));
   return d;

@@ -3,9 +3,11 @@
 /// A vehicle: which model it uses, that model's parameters, and its
 /// actuators' dead times; and the factory that builds its plant.
 
+#include <array>
 #include <memory>
 #include <string>
 
+#include "furrow/core/contract.h"
 #include "furrow/core/time.h"
 #include "furrow/plant/differential_drive.h"
 #include "furrow/plant/dynamic_bicycle.h"
@@ -56,5 +58,33 @@ struct VehicleSpec {
 /// Builds the plant of the selected model; throws ArgumentError if its
 /// parameters are invalid.
 std::unique_ptr<Plant> MakePlant(const VehicleSpec& spec);
+
+/// Adds the vehicle's design parameters to *d: max_speed_mps and
+/// steer_max_rad; per model wheelbase_m, steer_rate_max_radps (kinematic),
+/// mass_kg, cg_to_front_m, cg_shift_back_m, friction (dynamic bicycle),
+/// payload_initial_kg, rear_wheel_radius_m (four wheel), track_m
+/// (differential drive).
+void AddVehicleDesignParameters(const VehicleSpec& spec, DesignParameters* d);
+
+/// How far the plant's reference point lies ahead of the rear axle, where
+/// a vehicle's odometry measures its speed: b of the dynamic bicycle, b at
+/// the initial payload of the four-wheel vehicle (FourWheelVehicle::Mass),
+/// 0 for the kinematic bicycle and the differential drive (their reference
+/// point is the rear axle's or the wheels' centre).
+double ReferenceAheadOfRearAxle(const VehicleSpec& spec);
+
+/// The static state of a four-wheel vehicle at rest, level, with no drive
+/// force, carrying payload_kg: its wheel loads (N) and effective radii (m),
+/// in WheelIndex order, as the plant computes them.
+struct StaticWheels {
+  std::array<double, 4> fz_n{};
+  std::array<double, 4> radius_m{};
+};
+StaticWheels FourWheelStaticWheels(const FourWheelParams& params,
+                                   double payload_kg);
+
+/// The mean effective radius of the two rear tyres at rest with payload_kg.
+double FourWheelStaticRearRadius(const FourWheelParams& params,
+                                 double payload_kg);
 
 }  // namespace furrow

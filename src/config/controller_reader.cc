@@ -1,0 +1,606 @@
+// The control side's section readers: the map (`world`), the `controller`
+// section (with the EKF's localisation, the feeding sequence and a speed
+// schedule) and the `route` section.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config/section_readers.h"
+#include "furrow/control/speed_control.h"
+#include "furrow/core/angles.h"
+#include "furrow/core/error.h"
+
+namespace furrow::io {
+
+std::string Fmt(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+std::string Resolve(const std::string& base_file, const std::string& rel) {
+  namespace fs = std::filesystem;
+  fs::path p(rel);
+  if (p.is_absolute()) return p.string();
+  return (fs::path(base_file).parent_path() / p).lexically_normal().string();
+}
+
+Vec2 ReadVec2(const Value& v) {
+  const auto xy = v.AsSequence(2, 2);
+  return Vec2(xy[0].AsDouble(), xy[1].AsDouble());
+}
+
+std::vector<Vec2> ReadPoints(const Value& v, std::size_t min_len,
+                             bool distinct_consecutive) {
+  std::vector<Vec2> pts;
+  for (const Value& w : v.AsSequence(min_len)) {
+    const auto xy = w.AsSequence(2, 2);
+    pts.emplace_back(xy[0].AsDouble(), xy[1].AsDouble());
+    if (distinct_consecutive && pts.size() >= 2 &&
+        (pts.back() - pts[pts.size() - 2]).norm() <= 0.0) {
+      w.Fail("waypoint repeats the previous one; consecutive waypoints "
+             "must differ");
+    }
+  }
+  return pts;
+}
+
+Pose2 ReadInitialPose(const std::optional<Value>& ip) {
+  Pose2 pose;
+  if (ip) {
+    MapReader pm(*ip, {"x_m", "y_m", "yaw_deg"});
+    pose.x_m = pm.Double("x_m", Range::Any(), 0.0);
+    pose.y_m = pm.Double("y_m", Range::Any(), 0.0);
+    pose.yaw_rad =
+        DegToRad(pm.Double("yaw_deg", Range::Closed(-360.0, 360.0), 0.0));
+  }
+  return pose;
+}
+
+World ReadWorld(const Value& v) {
+  World world;
+  World* w = &world;
+  MapReader m(v, {"cage_row", "tags", "landmarks", "walls"});
+  if (auto cr = m.Optional("cage_row")) {
+    MapReader c(*cr, {"origin", "angle_deg", "num_cages", "cage_length_m",
+                      "placement_length_m", "portion_kg", "tag_spacing_m",
+                      "tag_offset_m", "lane_entry_m", "door_pole_gap_m"});
+    CageRowSpec spec;
+    if (auto o = c.Optional("origin")) spec.origin = ReadVec2(*o);
+    spec.angle_rad = DegToRad(c.Double("angle_deg", Range::Closed(-360, 360), 0.0));
+    if (auto n = c.Optional("num_cages")) {
+      spec.num_cages = static_cast<int>(n->AsInt(1, 10000));
+    }
+    spec.cage_length_m = c.Double("cage_length_m", Range::Positive(), spec.cage_length_m);
+    const std::optional<Value> plv = c.Optional("placement_length_m");
+    spec.placement_length_m =
+        plv ? plv->AsDouble(Range::OpenClosed(0.0, spec.cage_length_m))
+            : std::min(spec.placement_length_m, spec.cage_length_m);
+    spec.portion_kg = c.Double("portion_kg", Range::Closed(0.08, 0.3), spec.portion_kg);
+    spec.tag_spacing_m = c.Double("tag_spacing_m", Range::Positive(), spec.tag_spacing_m);
+    spec.tag_offset_m = c.Double("tag_offset_m", Range::Positive(), spec.tag_offset_m);
+    spec.lane_entry_m = c.Double("lane_entry_m", Range::NonNegative(), spec.lane_entry_m);
+    spec.door_pole_gap_m = c.Double("door_pole_gap_m", Range::Positive(), spec.door_pole_gap_m);
+    *w = GenerateCageRow(spec);
+  }
+  if (auto tv = m.Optional("tags")) {
+    for (const Value& t : tv->AsSequence()) {
+      MapReader tm(t, {"id", "position"});
+      const Value idv = tm.Required("id");
+      const int id = static_cast<int>(idv.AsInt(0, 1000000000));
+      if (w->FindTag(id) >= 0) {
+        idv.Fail("tag id " + std::to_string(id) +
+                 " is already used (cage-row tags are numbered from 100)");
+      }
+      w->tags.push_back({id, ReadVec2(tm.Required("position"))});
+    }
+  }
+  if (auto lv = m.Optional("landmarks")) {
+    for (const Value& l : lv->AsSequence()) {
+      MapReader lm(l, {"id", "position"});
+      const Value idv = lm.Required("id");
+      const int id = static_cast<int>(idv.AsInt(0, 1000000000));
+      if (w->FindLandmark(id) >= 0) {
+        idv.Fail("landmark id " + std::to_string(id) +
+                 " is already used (cage-row door poles are 1 to 4)");
+      }
+      w->landmarks.push_back({id, ReadVec2(lm.Required("position"))});
+    }
+  }
+  if (auto wv = m.Optional("walls")) {
+    for (const Value& x : wv->AsSequence()) {
+      MapReader wm(x, {"from", "to"});
+      const Wall wall{ReadVec2(wm.Required("from")), ReadVec2(wm.Required("to"))};
+      if (!((wall.b - wall.a).norm() > 0.0)) {
+        x.Fail("wall has zero length; expected distinct from and to");
+      }
+      w->walls.push_back(wall);
+    }
+  }
+  return world;
+}
+
+namespace {
+
+// Waypoints for method 1 and the LCM monitor: element ends, and points
+// every 10 degrees along arcs.
+std::vector<Vec2> SampleWaypoints(const std::vector<RouteElement>& elements) {
+  std::vector<Vec2> w{elements.front().start};
+  for (const RouteElement& e : elements) {
+    if (e.kind == RouteElement::Kind::kArc) {
+      const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
+      for (int k = 1; k < n; ++k) w.push_back(e.PointAt(e.length_m() * k / n));
+    }
+    w.push_back(e.stop);
+  }
+  return w;
+}
+
+std::optional<TrackerMethod> ParseMethod(const Value& v) {
+  const std::string m = v.AsEnum(
+      {"heading_error", "lateral_error", "line_segment", "pure_pursuit", "stanley"});
+  if (m == "heading_error") return TrackerMethod::kHeadingError;
+  if (m == "lateral_error") return TrackerMethod::kLateralError;
+  if (m == "line_segment") return TrackerMethod::kLineSegment;
+  if (m == "pure_pursuit") return TrackerMethod::kPurePursuit;
+  return TrackerMethod::kStanley;
+}
+
+// A route of elements, each starting where (and heading the way) the
+// previous one stops: {line_m: L} or {arc: {radius_m, sweep_deg, turn}},
+// each with an optional tracker method.
+void ReadRouteElements(const Value& start_v, double heading, const Value& list,
+                       MissionConfig* mc, bool* any_method) {
+  Vec2 p = ReadVec2(start_v);
+  double h = heading;
+  mc->route_elements.clear();
+  mc->element_methods.clear();
+  std::vector<std::optional<TrackerMethod>> methods;
+  for (const Value& ev : list.AsSequence(1)) {
+    MapReader em(ev, {"line_m", "arc", "tracker"});
+    std::optional<Value> line = em.Optional("line_m");
+    std::optional<Value> arc = em.Optional("arc");
+    if (line.has_value() == arc.has_value()) {
+      ev.Fail("an element is either {line_m: length} or {arc: {...}}");
+    }
+    if (line) {
+      const double len = line->AsDouble(Range::Positive());
+      const Vec2 q = p + len * Vec2(std::cos(h), std::sin(h));
+      mc->route_elements.push_back(RouteElement::Line(p, q));
+      p = q;
+    } else {
+      MapReader am(*arc, {"radius_m", "sweep_deg", "turn"});
+      const double r = am.Double("radius_m", Range::Positive());
+      const double sweep = DegToRad(am.Double("sweep_deg", Range::OpenClosed(0.0, 360.0)));
+      const bool left = am.Required("turn").AsEnum({"left", "right"}) == "left";
+      const Vec2 n = left ? Vec2(-std::sin(h), std::cos(h)) : Vec2(std::sin(h), -std::cos(h));
+      const RouteElement e = RouteElement::Arc(p, p + r * n, sweep, left);
+      mc->route_elements.push_back(e);
+      p = e.stop;
+      h = WrapToPi(h + (left ? sweep : -sweep));
+    }
+    if (auto t = em.Optional("tracker")) {
+      methods.push_back(ParseMethod(*t));
+      *any_method = true;
+    } else {
+      methods.push_back(std::nullopt);
+    }
+  }
+  for (const auto& m : methods) {
+    mc->element_methods.push_back(m.value_or(mc->tracker_method));
+  }
+  mc->waypoints = SampleWaypoints(mc->route_elements);
+}
+
+// The EKF controller's configuration: its map is the world, its sensor
+// geometry and noise those fitted (a well-calibrated robot).
+void ReadLocalization(const Value* v, const ControllerContext& ctx,
+                      EkfTrackerConfig* c) {
+  const SensorFacts& ss = ctx.sensors;
+  const VehicleFacts& vs = ctx.vehicle;
+  const Pose2& initial_pose = ctx.initial_pose;
+  c->initial_pose = initial_pose;
+  c->wheel_radius_m = vs.rear_wheel_radius_m;
+  c->initial_payload_kg = vs.four_wheel ? vs.payload_initial_kg : 0.0;
+  // The odometry measures the rear axle's speed; the plant's reference
+  // point (the CG of the dynamic models) lies b ahead of it.
+  c->ekf.reference_ahead_m = vs.reference_ahead_m;
+  c->counts_per_revolution = ss.counts_per_revolution;
+  c->camera_offset_m = ss.vision_mount_offset_m;
+  c->range_sigma_m = std::max(ss.range_noise_m, 1e-3);
+  c->bearing_sigma_rad = std::max(ss.bearing_noise_rad, 1e-3);
+  c->wall_distance_sigma_m = std::max(ss.wall_distance_noise_m, 1e-3);
+  c->wall_angle_sigma_rad = std::max(ss.wall_angle_noise_rad, 1e-3);
+  c->gnss_antenna_offset_m = ss.gnss_antenna_offset_m;
+  c->gnss_sigma_m = std::max(ss.gnss_noise_m, 1e-3);
+  // The controller uses the latest gyro sample at each step, so its input
+  // noise is the sample noise; twice it leaves room for the bias drift.
+  c->ekf.yaw_rate_noise_radps = 2.0 * std::max(ss.imu_rate_noise_radps, 1e-4);
+  c->readers.clear();
+  for (const auto& r : ss.tag_readers) {
+    c->readers.push_back({r.mount_offset_m, r.half_length_m, r.half_width_m});
+  }
+  c->tags.clear();
+  for (const auto& t : ctx.world.tags) c->tags.push_back({t.id, t.position});
+  c->landmarks.clear();
+  for (const auto& l : ctx.world.landmarks) c->landmarks.push_back({l.id, l.position});
+  c->walls.clear();
+  for (const auto& w : ctx.world.walls) c->walls.push_back({w.a, w.angle_rad()});
+  if (v == nullptr) return;
+  MapReader m(*v, {"wheel_radius_m", "initial_position_sigma_m",
+                   "initial_yaw_sigma_deg", "speed_noise_mps",
+                   "yaw_rate_noise_radps", "use_vision", "use_tags", "use_gnss",
+                   "tag_along_sigma_m", "gate_chi2", "radius_mode", "precalibration",
+                   "precalibration_error_m", "dual_tag", "initial_pose"});
+  // `auto` radii come from the plant's own model of the rear tyres, which
+  // needs a four-wheel vehicle with a payload to vary.
+  auto need_payload = [&](const Value& at, const std::string& what,
+                          const std::string& instead) {
+    if (!vs.four_wheel) {
+      at.Fail(what + " needs a vehicle of model four_wheel (the rear "
+              "effective radius by payload), not " + vs.model + "; give " +
+              instead);
+    }
+    if (!(vs.payload_max_kg > 0.0)) {
+      at.Fail(what + " needs a payload to vary: the vehicle's "
+              "payload.max_mass_kg is " + Fmt(vs.payload_max_kg));
+    }
+    if (vs.rear_radius_by_payload.size() != 11) {
+      at.Fail(what + " is the simulator's static rear radius from its tyre "
+              "model, which a controller process does not have; give " +
+              instead);
+    }
+  };
+  auto is_auto = [](const Value& x) {
+    return x.IsScalar() && x.node().Tag() != "!" && x.node().Scalar() == "auto";
+  };
+  // The believed start: the scenario's initial_pose unless given here, key
+  // by key (the operator's nominal placement where the robot is misplaced).
+  if (auto ip = m.Optional("initial_pose")) {
+    MapReader pm(*ip, {"x_m", "y_m", "yaw_deg"});
+    c->initial_pose.x_m = pm.Double("x_m", Range::Any(), initial_pose.x_m);
+    c->initial_pose.y_m = pm.Double("y_m", Range::Any(), initial_pose.y_m);
+    c->initial_pose.yaw_rad = DegToRad(pm.Double(
+        "yaw_deg", Range::Closed(-360.0, 360.0), RadToDeg(initial_pose.yaw_rad)));
+  }
+  if (auto rm = m.Optional("radius_mode")) {
+    const std::string mode =
+        rm->AsEnum({"static", "precalibration", "estimator", "dual_tag"});
+    c->radius_mode = mode == "static" ? RadiusMode::kStatic
+                     : mode == "precalibration" ? RadiusMode::kPreCalibration
+                     : mode == "estimator" ? RadiusMode::kEstimator
+                                           : RadiusMode::kDualTag;
+    if (c->radius_mode == RadiusMode::kEstimator && !ss.has_radius_estimator) {
+      rm->Fail("radius mode estimator needs sensors.radius_estimator");
+    }
+    if (c->radius_mode == RadiusMode::kDualTag && c->readers.size() < 2) {
+      rm->Fail("radius mode dual_tag needs two sensors.tag_readers (0 ahead of 1)");
+    }
+    if (c->radius_mode == RadiusMode::kDualTag &&
+        !(c->readers[0].offset_m.x() - c->readers[1].offset_m.x() >
+          c->readers[0].half_length_m + c->readers[1].half_length_m)) {
+      rm->Fail("radius mode dual_tag needs tag reader 0 ahead of reader 1 by "
+               "more than their zones' half lengths");
+    }
+  }
+  if (auto pt = m.Optional("precalibration"); pt && is_auto(*pt)) {
+    // The true rear effective radius at 0, 10, ..., 100 % of the payload
+    // capacity (the thesis' pre-measured table).
+    need_payload(*pt, "precalibration: auto", "a table of [kg, m] rows");
+    c->precalibration = vs.rear_radius_by_payload;
+  } else if (pt) {
+    for (const Value& row : pt->AsSequence(1)) {
+      const auto xy = row.AsSequence(2, 2);
+      const double kg = xy[0].AsDouble(Range::NonNegative());
+      const double r = xy[1].AsDouble(Range::Positive());
+      if (!c->precalibration.empty() && !(kg > c->precalibration.back().first)) {
+        xy[0].Fail("payloads must increase down the table");
+      }
+      c->precalibration.emplace_back(kg, r);
+    }
+  }
+  if (c->radius_mode == RadiusMode::kPreCalibration && c->precalibration.empty()) {
+    m.value().Fail("radius mode precalibration needs a precalibration table");
+  }
+  c->precalibration_error_m =
+      m.Double("precalibration_error_m", Range::Any(), c->precalibration_error_m);
+  if (auto dv = m.Optional("dual_tag")) {
+    MapReader dm(*dv, {"window_passes", "cauchy_scale", "edge_sigma_m"});
+    if (auto w = dm.Optional("window_passes")) {
+      c->dual_tag.window_passes = static_cast<int>(w->AsInt(1, 1000));
+    }
+    c->dual_tag.cauchy_scale =
+        dm.Double("cauchy_scale", Range::NonNegative(), c->dual_tag.cauchy_scale);
+    c->dual_tag.edge_sigma_m =
+        dm.Double("edge_sigma_m", Range::Positive(), c->dual_tag.edge_sigma_m);
+  }
+  if (auto wr = m.Optional("wheel_radius_m"); wr && is_auto(*wr)) {
+    // The thesis' Static estimate: the mean of the rear effective radius
+    // with the empty and with the full payload.
+    need_payload(*wr, "wheel_radius_m: auto", "a radius in m");
+    c->wheel_radius_m = 0.5 * (vs.rear_radius_by_payload.front().second +
+                               vs.rear_radius_by_payload.back().second);
+  } else if (wr) {
+    c->wheel_radius_m = wr->AsDouble(Range::Positive());
+  }
+  c->initial_position_sigma_m = m.Double("initial_position_sigma_m", Range::Positive(),
+                                         c->initial_position_sigma_m);
+  c->initial_yaw_sigma_rad = DegToRad(m.Double(
+      "initial_yaw_sigma_deg", Range::Positive(), RadToDeg(c->initial_yaw_sigma_rad)));
+  c->ekf.speed_noise_mps =
+      m.Double("speed_noise_mps", Range::NonNegative(), c->ekf.speed_noise_mps);
+  c->ekf.yaw_rate_noise_radps = m.Double("yaw_rate_noise_radps", Range::NonNegative(),
+                                         c->ekf.yaw_rate_noise_radps);
+  c->tag_along_sigma_m =
+      m.Double("tag_along_sigma_m", Range::Positive(), c->tag_along_sigma_m);
+  c->ekf.gate_2d = m.Double("gate_chi2", Range::Positive(), c->ekf.gate_2d);
+  c->use_vision = m.Bool("use_vision", c->use_vision);
+  c->use_tags = m.Bool("use_tags", c->use_tags);
+  c->use_gnss = m.Bool("use_gnss", c->use_gnss);
+}
+
+}  // namespace
+
+ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) {
+  ControllerSection sc;
+  const VehicleFacts& vs = ctx.vehicle;
+  std::optional<Value> speed_schedule;
+  {
+    MapReader cm(cv, {"type", "period_s", "lookahead_m", "heading_gain",
+                      "cruise_speed_mps", "goal_tolerance_m", "commands",
+                      "localization", "method", "lookahead_time_s",
+                      "lateral_gain_radpm", "stanley_gain",
+                      "stanley_softening_mps", "max_accel_mps2", "feeding",
+                      "speed_schedule"});
+    const std::string type = cm.Required("type").AsEnum(
+        {"heading_error", "ekf_heading_error", "path_tracker", "playback"});
+    {
+      // Keys of another controller type are errors, not silently ignored.
+      const std::vector<std::string> common = {"type", "period_s"};
+      std::vector<std::string> own;
+      if (type == "heading_error") {
+        own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m",
+               "speed_schedule"};
+      } else if (type == "ekf_heading_error") {
+        own = {"lookahead_m", "heading_gain", "cruise_speed_mps", "goal_tolerance_m",
+               "localization", "feeding", "speed_schedule"};
+      } else if (type == "path_tracker") {
+        own = {"method", "lookahead_m", "lookahead_time_s", "lateral_gain_radpm",
+               "heading_gain", "stanley_gain", "stanley_softening_mps",
+               "cruise_speed_mps", "max_accel_mps2", "goal_tolerance_m",
+               "speed_schedule"};
+      } else {
+        own = {"commands"};
+      }
+      for (const auto& kv : cv.node()) {
+        const std::string k = kv.first.Scalar();
+        if (std::find(common.begin(), common.end(), k) == common.end() &&
+            std::find(own.begin(), own.end(), k) == own.end()) {
+          cv.Child(kv.first, "controller." + k)
+              .Fail("key '" + k + "' does not apply to controller type " + type);
+        }
+      }
+    }
+    if (type != "playback" && !vs.speed_drive) {
+      cv.Fail("controller type " + type + " commands a speed, but the "
+              "vehicle's drive is in torque mode; use drive.mode: speed or "
+              "a playback of torque commands");
+    }
+    speed_schedule = cm.Optional("speed_schedule");
+    if (type == "path_tracker") {
+      sc.mission.kind = ControllerKind::kPathTracker;
+      sc.mission.control_period_ns = FromSeconds(cm.Double("period_s", kPeriodRange));
+      TrackerParams& tp = sc.mission.tracker_params;
+      if (auto mv = cm.Optional("method")) sc.mission.tracker_method = *ParseMethod(*mv);
+      tp.lookahead_m = cm.Double("lookahead_m", Range::Positive(), tp.lookahead_m);
+      tp.lookahead_time_s =
+          cm.Double("lookahead_time_s", Range::NonNegative(), tp.lookahead_time_s);
+      tp.lateral_gain_radpm =
+          cm.Double("lateral_gain_radpm", Range::Positive(), tp.lateral_gain_radpm);
+      tp.heading_gain = cm.Double("heading_gain", Range::Positive(), tp.heading_gain);
+      tp.stanley_gain = cm.Double("stanley_gain", Range::Positive(), tp.stanley_gain);
+      tp.stanley_softening_mps = cm.Double("stanley_softening_mps", Range::Positive(),
+                                           tp.stanley_softening_mps);
+      sc.mission.tracker.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
+      sc.mission.tracker.goal_tolerance_m =
+          cm.Double("goal_tolerance_m", Range::Positive(), sc.mission.tracker.goal_tolerance_m);
+      sc.mission.max_accel_mps2 = cm.Double("max_accel_mps2", Range::Positive(), sc.mission.max_accel_mps2);
+      if (sc.mission.tracker.cruise_speed_mps > vs.max_speed_mps) {
+        cm.Required("cruise_speed_mps")
+            .Fail("value " + Fmt(sc.mission.tracker.cruise_speed_mps) +
+                  " exceeds the vehicle's drive.max_speed_mps " +
+                  Fmt(vs.max_speed_mps));
+      }
+      tp.wheelbase_m = vs.tracker_wheelbase_m;
+      tp.steer_max_rad = vs.tracker_steer_max_rad;
+    } else if (type == "heading_error" || type == "ekf_heading_error") {
+      sc.mission.kind = type == "heading_error" ? ControllerKind::kHeadingError
+                                              : ControllerKind::kEkfHeadingError;
+      if (sc.mission.kind == ControllerKind::kEkfHeadingError) {
+        if (!ctx.sensors.has_encoders || !ctx.sensors.has_imu) {
+          cv.Fail("controller type ekf_heading_error needs sensors.encoders "
+                  "and sensors.imu (its odometry)");
+        }
+        if (!vs.has_wheel_rotation) {
+          cv.Fail("controller type ekf_heading_error needs wheel rotation for "
+                  "its encoders; the kinematic bicycle has none (use a "
+                  "dynamic model)");
+        }
+        std::optional<Value> lv = cm.Optional("localization");
+        ReadLocalization(lv ? &*lv : nullptr, ctx, &sc.mission.localization);
+        if (auto fv = cm.Optional("feeding")) {
+          if (ctx.world.cages.empty()) {
+            fv->Fail("feeding needs cages: give world.cage_row");
+          }
+          MapReader fm(*fv, {"outlet_offset", "dispense_rate_kgps",
+                             "arm_deploy_time_s", "arm_retract_time_s",
+                             "feeding_speed_mps", "entry_margin_m",
+                             "exit_margin_m", "tolerance_m", "bulk_rate_kgps"});
+          FeedingParams& f = sc.mission.feeding;
+          f.row_origin = ctx.world.row_origin;
+          f.row_angle_rad = ctx.world.row_angle_rad;
+          f.targets.clear();
+          for (const Cage& c : ctx.world.cages) {
+            f.targets.push_back({0.5 * (c.placement_start_m + c.placement_end_m),
+                                 c.portion_kg});
+          }
+          if (auto o = fm.Optional("outlet_offset")) f.outlet_offset_m = ReadVec2(*o);
+          f.dispense_rate_kgps =
+              fm.Double("dispense_rate_kgps", Range::Positive(), f.dispense_rate_kgps);
+          f.arm_deploy_time_s =
+              fm.Double("arm_deploy_time_s", Range::NonNegative(), f.arm_deploy_time_s);
+          f.arm_retract_time_s =
+              fm.Double("arm_retract_time_s", Range::NonNegative(), f.arm_retract_time_s);
+          f.feeding_speed_mps = fm.Double("feeding_speed_mps", Range::OpenClosed(0.0, 0.25),
+                                          f.feeding_speed_mps);
+          f.entry_s_m = ctx.world.cages.front().start_m -
+                        fm.Double("entry_margin_m", Range::NonNegative(), 0.5);
+          f.exit_s_m = ctx.world.cages.back().end_m +
+                       fm.Double("exit_margin_m", Range::NonNegative(), 0.5);
+          sc.feeding_tolerance_m =
+              fm.Double("tolerance_m", Range::Positive(), sc.feeding_tolerance_m);
+          f.bulk_rate_kgps = fm.Double("bulk_rate_kgps", Range::NonNegative(), 0.0);
+          sc.mission.has_feeding = true;
+        }
+      }
+      sc.mission.control_period_ns = FromSeconds(cm.Double("period_s", kPeriodRange));
+      HeadingErrorTrackerParams& t = sc.mission.tracker;
+      t.lookahead_m = cm.Double("lookahead_m", Range::Positive());
+      t.heading_gain = cm.Double("heading_gain", Range::Positive());
+      t.cruise_speed_mps = cm.Double("cruise_speed_mps", Range::Positive());
+      t.goal_tolerance_m =
+          cm.Double("goal_tolerance_m", Range::Positive(), t.goal_tolerance_m);
+      // (A differential drive's steer command becomes a yaw-rate demand
+      // through the plant's virtual wheelbase: a generous virtual angle.)
+      t.steer_max_rad = vs.tracker_steer_max_rad;
+      if (t.cruise_speed_mps > vs.max_speed_mps) {
+        cm.Required("cruise_speed_mps")
+            .Fail("value " + Fmt(t.cruise_speed_mps) +
+                  " exceeds the vehicle's drive.max_speed_mps " +
+                  Fmt(vs.max_speed_mps) + "; expected <= " +
+                  Fmt(vs.max_speed_mps));
+      }
+    } else {
+      sc.mission.kind = ControllerKind::kPlayback;
+      sc.mission.control_period_ns = FromSeconds(cm.Double("period_s", kPeriodRange, 0.05));
+      sc.commands = cm.Required("commands");
+    }
+  }
+
+  // Adaptive speed: the cruise speed from a table over a design parameter
+  // (the thesis' ASuBot result: the viable speed for each CG shift).
+  if (auto ss_in = speed_schedule) {
+    // A mapping, or the name of a file holding one (as `furrow study`
+    // writes its viable-speed tables).
+    std::optional<Value> ss = ss_in;
+    if (ss_in->IsScalar()) {
+      const std::string file = Resolve(ctx.scenario_file, ss_in->AsString());
+      try {
+        ss = io::LoadYamlFile(file);
+      } catch (const InputError& e) {
+        if (e.where().line == 0) ss_in->Fail(e.what());
+        throw;
+      }
+    }
+    MapReader sm(*ss, {"parameter", "table"});
+    const Value pv = sm.Required("parameter");
+    const std::string param = pv.AsString();
+    DesignParameters dp = vs.design_parameters;
+    AddDesignParameters(sc.mission, &dp);
+    if (!dp.Has(param)) {
+      std::string names;
+      for (const auto& [k, v] : dp.values()) names += (names.empty() ? "" : ", ") + k;
+      pv.Fail("no design parameter '" + param + "'; this scenario has: " + names);
+    }
+    std::vector<std::pair<double, double>> table;
+    const Value tv = sm.Required("table");
+    for (const Value& row : tv.AsSequence(1)) {
+      const auto xy = row.AsSequence(2, 2);
+      table.emplace_back(xy[0].AsDouble(), xy[1].AsDouble(Range::Positive()));
+    }
+    try {
+      const double v = SpeedSchedule(table).At(dp.Get(param));
+      if (v > vs.max_speed_mps) {
+        tv.Fail("scheduled speed " + Fmt(v) + " m/s exceeds the vehicle's "
+                "drive.max_speed_mps " + Fmt(vs.max_speed_mps));
+      }
+      sc.mission.tracker.cruise_speed_mps = v;
+    } catch (const ArgumentError& e) {
+      tv.Fail(e.what());
+    }
+  }
+
+  return sc;
+}
+
+void ReadRoute(const std::optional<Value>& rv, const Value& root,
+               MissionConfig* mc, RouteCoverage* coverage) {
+  if (rv) {
+    MapReader rm(*rv, {"waypoints", "start", "heading_deg", "elements", "coverage"});
+    std::optional<Value> wv = rm.Optional("waypoints");
+    std::optional<Value> ev = rm.Optional("elements");
+    std::optional<Value> cov = rm.Optional("coverage");
+    if ((wv ? 1 : 0) + (ev ? 1 : 0) + (cov ? 1 : 0) != 1) {
+      rv->Fail("a route has one of: waypoints, start + elements, coverage");
+    }
+    if (cov) {
+      MapReader cm2(*cov, {"field", "working_width_m", "driving_angle_deg",
+                           "headland_passes", "turn_radius_m"});
+      CoverageParams cp;
+      const Value fv = cm2.Required("field");
+      cp.field = ReadPoints(fv, 3, true);
+      cp.working_width_m = cm2.Double("working_width_m", Range::Positive());
+      cp.driving_angle_rad =
+          DegToRad(cm2.Double("driving_angle_deg", Range::Closed(-360, 360), 0.0));
+      if (auto h = cm2.Optional("headland_passes")) {
+        cp.headland_passes = static_cast<int>(h->AsInt(0, 100));
+      }
+      cp.turn_radius_m = cm2.Double("turn_radius_m", Range::Positive());
+      CoveragePlan plan;
+      try {
+        plan = PlanCoverage(cp);
+      } catch (const ArgumentError& e) {
+        fv.Fail(e.what());
+      }
+      mc->route_elements = plan.route.elements();
+      coverage->element_working = plan.working;
+      coverage->field = cp.field;
+      coverage->working_width_m = cp.working_width_m;
+      mc->element_methods.assign(mc->route_elements.size(), mc->tracker_method);
+      mc->waypoints = SampleWaypoints(mc->route_elements);
+    }
+    if (wv || cov) {
+      for (const char* k : {"start", "heading_deg"}) {
+        if (auto x = rm.Optional(k)) {
+          x->Fail(std::string(k) + " applies to a route of elements, not " +
+                  (wv ? "waypoints" : "a coverage plan"));
+        }
+      }
+    }
+    if (cov) {
+      // planned above
+    } else if (wv) {
+      mc->waypoints = ReadPoints(*wv, 2, true);
+    } else {
+      bool any_method = false;
+      const Value start = rm.Required("start");
+      ReadRouteElements(start,
+                        DegToRad(rm.Double("heading_deg", Range::Closed(-360, 360), 0.0)),
+                        *ev, mc, &any_method);
+      if (any_method && mc->kind != ControllerKind::kPathTracker) {
+        ev->Fail("per-element trackers apply to controller type path_tracker");
+      }
+    }
+  } else if (mc->kind != ControllerKind::kPlayback) {
+    root.Fail("missing required key 'route' (the heading_error controllers "
+              "follow a route)");
+  }
+}
+
+}  // namespace furrow::io
