@@ -8,10 +8,10 @@ furrow_set_warnings(furrow)
 install(TARGETS furrow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The deployable controller as a process: the scenario's MissionController
-# (furrow::control) on LCM. It reads its configuration with the scenario
-# loader (furrow::io); the controller itself needs only furrow::deploy.
+# (furrow::control) on LCM (furrow::deploy), configured by the control
+# side's reader (furrow::config: yaml-cpp, no simulator).
 add_executable(furrow-controller furrow_controller/main.cc)
-target_link_libraries(furrow-controller PRIVATE furrow::deploy furrow::io
+target_link_libraries(furrow-controller PRIVATE furrow::deploy furrow::config
   CLI11::CLI11)
 target_compile_definitions(furrow-controller PRIVATE
   FURROW_VERSION="${PROJECT_VERSION}")

@@ -1,6 +1,7 @@
 // furrow-controller: the deployable controller as an LCM process. It builds
 // the controller of a scenario file (its `controller` section, route and
-// map; the vehicle and world it reads only for what the controller knows)
+// map, read by furrow::config; the vehicle's files and the sensors it reads
+// only for what the controller knows)
 // and runs it as a ControllerNode (furrow/deploy/controller_node.h):
 //   furrow-controller CONFIG.yaml [--lcm URL] [--lockstep] [--watchdog S]
 //                     [--period S] [--prefix P] [--duration S]
@@ -26,9 +27,8 @@
 #include "furrow/core/blas_threads.h"
 #include "furrow/core/error.h"
 #include "furrow/deploy/controller_node.h"
-#include "furrow/io/scenario_loader.h"
+#include "furrow/config/mission_loader.h"
 #include "furrow/lcm/event_log.h"
-#include "furrow/sim/scenario_runner.h"
 
 namespace {
 
@@ -93,9 +93,9 @@ int main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitBadInput;
   }
 
-  furrow::LoadedScenario loaded;
+  furrow::LoadedMission loaded;
   try {
-    loaded = furrow::LoadScenario(config);
+    loaded = furrow::LoadMissionConfig(config);
   } catch (const furrow::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;
@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   options.lockstep = lockstep;
   options.control_period_s =
       period_s.value_or(
-          furrow::DurationSeconds(loaded.scenario.mission.control_period_ns));
+          furrow::DurationSeconds(loaded.mission.control_period_ns));
   options.watchdog_max_age_s = watchdog_s;
   std::string why;
   if (!options.IsValid(&why)) {
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
   }
   try {
     node = std::make_unique<furrow::ControllerNode>(
-        bridge.get(), log.get(), loaded.scenario.mission,
+        bridge.get(), log.get(), loaded.mission,
         options);
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", config.c_str(), e.what());
@@ -150,8 +150,8 @@ int main(int argc, char** argv) {
   if (!quiet) {
     std::printf("furrow-controller: %s controller of '%s' on %s, %s, "
                 "watchdog %s\n",
-                furrow::ControllerKindName(loaded.scenario.mission.kind),
-                loaded.scenario.name.c_str(), url.c_str(),
+                furrow::ControllerKindName(loaded.mission.kind),
+                loaded.name.c_str(), url.c_str(),
                 lockstep ? "lockstep (steps on FURROW_TICK)"
                          : ("free running at " +
                             std::to_string(options.control_period_s) + " s")

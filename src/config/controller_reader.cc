@@ -1,6 +1,6 @@
-// The control side's section readers: the map (`world`), the `controller`
-// section (with the EKF's localisation, the feeding sequence and a speed
-// schedule) and the `route` section.
+// The `controller` section (with the EKF's localisation, the feeding
+// sequence and a speed schedule), and the small readers the control side's
+// sections share.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -51,6 +51,16 @@ std::vector<Vec2> ReadPoints(const Value& v, std::size_t min_len,
   return pts;
 }
 
+std::optional<TrackerMethod> ParseMethod(const Value& v) {
+  const std::string m = v.AsEnum(
+      {"heading_error", "lateral_error", "line_segment", "pure_pursuit", "stanley"});
+  if (m == "heading_error") return TrackerMethod::kHeadingError;
+  if (m == "lateral_error") return TrackerMethod::kLateralError;
+  if (m == "line_segment") return TrackerMethod::kLineSegment;
+  if (m == "pure_pursuit") return TrackerMethod::kPurePursuit;
+  return TrackerMethod::kStanley;
+}
+
 Pose2 ReadInitialPose(const std::optional<Value>& ip) {
   Pose2 pose;
   if (ip) {
@@ -63,140 +73,7 @@ Pose2 ReadInitialPose(const std::optional<Value>& ip) {
   return pose;
 }
 
-World ReadWorld(const Value& v) {
-  World world;
-  World* w = &world;
-  MapReader m(v, {"cage_row", "tags", "landmarks", "walls"});
-  if (auto cr = m.Optional("cage_row")) {
-    MapReader c(*cr, {"origin", "angle_deg", "num_cages", "cage_length_m",
-                      "placement_length_m", "portion_kg", "tag_spacing_m",
-                      "tag_offset_m", "lane_entry_m", "door_pole_gap_m"});
-    CageRowSpec spec;
-    if (auto o = c.Optional("origin")) spec.origin = ReadVec2(*o);
-    spec.angle_rad = DegToRad(c.Double("angle_deg", Range::Closed(-360, 360), 0.0));
-    if (auto n = c.Optional("num_cages")) {
-      spec.num_cages = static_cast<int>(n->AsInt(1, 10000));
-    }
-    spec.cage_length_m = c.Double("cage_length_m", Range::Positive(), spec.cage_length_m);
-    const std::optional<Value> plv = c.Optional("placement_length_m");
-    spec.placement_length_m =
-        plv ? plv->AsDouble(Range::OpenClosed(0.0, spec.cage_length_m))
-            : std::min(spec.placement_length_m, spec.cage_length_m);
-    spec.portion_kg = c.Double("portion_kg", Range::Closed(0.08, 0.3), spec.portion_kg);
-    spec.tag_spacing_m = c.Double("tag_spacing_m", Range::Positive(), spec.tag_spacing_m);
-    spec.tag_offset_m = c.Double("tag_offset_m", Range::Positive(), spec.tag_offset_m);
-    spec.lane_entry_m = c.Double("lane_entry_m", Range::NonNegative(), spec.lane_entry_m);
-    spec.door_pole_gap_m = c.Double("door_pole_gap_m", Range::Positive(), spec.door_pole_gap_m);
-    *w = GenerateCageRow(spec);
-  }
-  if (auto tv = m.Optional("tags")) {
-    for (const Value& t : tv->AsSequence()) {
-      MapReader tm(t, {"id", "position"});
-      const Value idv = tm.Required("id");
-      const int id = static_cast<int>(idv.AsInt(0, 1000000000));
-      if (w->FindTag(id) >= 0) {
-        idv.Fail("tag id " + std::to_string(id) +
-                 " is already used (cage-row tags are numbered from 100)");
-      }
-      w->tags.push_back({id, ReadVec2(tm.Required("position"))});
-    }
-  }
-  if (auto lv = m.Optional("landmarks")) {
-    for (const Value& l : lv->AsSequence()) {
-      MapReader lm(l, {"id", "position"});
-      const Value idv = lm.Required("id");
-      const int id = static_cast<int>(idv.AsInt(0, 1000000000));
-      if (w->FindLandmark(id) >= 0) {
-        idv.Fail("landmark id " + std::to_string(id) +
-                 " is already used (cage-row door poles are 1 to 4)");
-      }
-      w->landmarks.push_back({id, ReadVec2(lm.Required("position"))});
-    }
-  }
-  if (auto wv = m.Optional("walls")) {
-    for (const Value& x : wv->AsSequence()) {
-      MapReader wm(x, {"from", "to"});
-      const Wall wall{ReadVec2(wm.Required("from")), ReadVec2(wm.Required("to"))};
-      if (!((wall.b - wall.a).norm() > 0.0)) {
-        x.Fail("wall has zero length; expected distinct from and to");
-      }
-      w->walls.push_back(wall);
-    }
-  }
-  return world;
-}
-
 namespace {
-
-// Waypoints for method 1 and the LCM monitor: element ends, and points
-// every 10 degrees along arcs.
-std::vector<Vec2> SampleWaypoints(const std::vector<RouteElement>& elements) {
-  std::vector<Vec2> w{elements.front().start};
-  for (const RouteElement& e : elements) {
-    if (e.kind == RouteElement::Kind::kArc) {
-      const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
-      for (int k = 1; k < n; ++k) w.push_back(e.PointAt(e.length_m() * k / n));
-    }
-    w.push_back(e.stop);
-  }
-  return w;
-}
-
-std::optional<TrackerMethod> ParseMethod(const Value& v) {
-  const std::string m = v.AsEnum(
-      {"heading_error", "lateral_error", "line_segment", "pure_pursuit", "stanley"});
-  if (m == "heading_error") return TrackerMethod::kHeadingError;
-  if (m == "lateral_error") return TrackerMethod::kLateralError;
-  if (m == "line_segment") return TrackerMethod::kLineSegment;
-  if (m == "pure_pursuit") return TrackerMethod::kPurePursuit;
-  return TrackerMethod::kStanley;
-}
-
-// A route of elements, each starting where (and heading the way) the
-// previous one stops: {line_m: L} or {arc: {radius_m, sweep_deg, turn}},
-// each with an optional tracker method.
-void ReadRouteElements(const Value& start_v, double heading, const Value& list,
-                       MissionConfig* mc, bool* any_method) {
-  Vec2 p = ReadVec2(start_v);
-  double h = heading;
-  mc->route_elements.clear();
-  mc->element_methods.clear();
-  std::vector<std::optional<TrackerMethod>> methods;
-  for (const Value& ev : list.AsSequence(1)) {
-    MapReader em(ev, {"line_m", "arc", "tracker"});
-    std::optional<Value> line = em.Optional("line_m");
-    std::optional<Value> arc = em.Optional("arc");
-    if (line.has_value() == arc.has_value()) {
-      ev.Fail("an element is either {line_m: length} or {arc: {...}}");
-    }
-    if (line) {
-      const double len = line->AsDouble(Range::Positive());
-      const Vec2 q = p + len * Vec2(std::cos(h), std::sin(h));
-      mc->route_elements.push_back(RouteElement::Line(p, q));
-      p = q;
-    } else {
-      MapReader am(*arc, {"radius_m", "sweep_deg", "turn"});
-      const double r = am.Double("radius_m", Range::Positive());
-      const double sweep = DegToRad(am.Double("sweep_deg", Range::OpenClosed(0.0, 360.0)));
-      const bool left = am.Required("turn").AsEnum({"left", "right"}) == "left";
-      const Vec2 n = left ? Vec2(-std::sin(h), std::cos(h)) : Vec2(std::sin(h), -std::cos(h));
-      const RouteElement e = RouteElement::Arc(p, p + r * n, sweep, left);
-      mc->route_elements.push_back(e);
-      p = e.stop;
-      h = WrapToPi(h + (left ? sweep : -sweep));
-    }
-    if (auto t = em.Optional("tracker")) {
-      methods.push_back(ParseMethod(*t));
-      *any_method = true;
-    } else {
-      methods.push_back(std::nullopt);
-    }
-  }
-  for (const auto& m : methods) {
-    mc->element_methods.push_back(m.value_or(mc->tracker_method));
-  }
-  mc->waypoints = SampleWaypoints(mc->route_elements);
-}
 
 // The EKF controller's configuration: its map is the world, its sensor
 // geometry and noise those fitted (a well-calibrated robot).
@@ -537,70 +414,6 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
   }
 
   return sc;
-}
-
-void ReadRoute(const std::optional<Value>& rv, const Value& root,
-               MissionConfig* mc, RouteCoverage* coverage) {
-  if (rv) {
-    MapReader rm(*rv, {"waypoints", "start", "heading_deg", "elements", "coverage"});
-    std::optional<Value> wv = rm.Optional("waypoints");
-    std::optional<Value> ev = rm.Optional("elements");
-    std::optional<Value> cov = rm.Optional("coverage");
-    if ((wv ? 1 : 0) + (ev ? 1 : 0) + (cov ? 1 : 0) != 1) {
-      rv->Fail("a route has one of: waypoints, start + elements, coverage");
-    }
-    if (cov) {
-      MapReader cm2(*cov, {"field", "working_width_m", "driving_angle_deg",
-                           "headland_passes", "turn_radius_m"});
-      CoverageParams cp;
-      const Value fv = cm2.Required("field");
-      cp.field = ReadPoints(fv, 3, true);
-      cp.working_width_m = cm2.Double("working_width_m", Range::Positive());
-      cp.driving_angle_rad =
-          DegToRad(cm2.Double("driving_angle_deg", Range::Closed(-360, 360), 0.0));
-      if (auto h = cm2.Optional("headland_passes")) {
-        cp.headland_passes = static_cast<int>(h->AsInt(0, 100));
-      }
-      cp.turn_radius_m = cm2.Double("turn_radius_m", Range::Positive());
-      CoveragePlan plan;
-      try {
-        plan = PlanCoverage(cp);
-      } catch (const ArgumentError& e) {
-        fv.Fail(e.what());
-      }
-      mc->route_elements = plan.route.elements();
-      coverage->element_working = plan.working;
-      coverage->field = cp.field;
-      coverage->working_width_m = cp.working_width_m;
-      mc->element_methods.assign(mc->route_elements.size(), mc->tracker_method);
-      mc->waypoints = SampleWaypoints(mc->route_elements);
-    }
-    if (wv || cov) {
-      for (const char* k : {"start", "heading_deg"}) {
-        if (auto x = rm.Optional(k)) {
-          x->Fail(std::string(k) + " applies to a route of elements, not " +
-                  (wv ? "waypoints" : "a coverage plan"));
-        }
-      }
-    }
-    if (cov) {
-      // planned above
-    } else if (wv) {
-      mc->waypoints = ReadPoints(*wv, 2, true);
-    } else {
-      bool any_method = false;
-      const Value start = rm.Required("start");
-      ReadRouteElements(start,
-                        DegToRad(rm.Double("heading_deg", Range::Closed(-360, 360), 0.0)),
-                        *ev, mc, &any_method);
-      if (any_method && mc->kind != ControllerKind::kPathTracker) {
-        ev->Fail("per-element trackers apply to controller type path_tracker");
-      }
-    }
-  } else if (mc->kind != ControllerKind::kPlayback) {
-    root.Fail("missing required key 'route' (the heading_error controllers "
-              "follow a route)");
-  }
 }
 
 }  // namespace furrow::io

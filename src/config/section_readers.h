@@ -36,6 +36,10 @@ Vec2 ReadVec2(const Value& v);
 std::vector<Vec2> ReadPoints(const Value& v, std::size_t min_len,
                              bool distinct_consecutive);
 
+/// A tracker method's name ("heading_error", "lateral_error",
+/// "line_segment", "pure_pursuit", "stanley").
+std::optional<TrackerMethod> ParseMethod(const Value& v);
+
 /// The `initial_pose` mapping ({x_m, y_m, yaw_deg}, each optional, 0 by
 /// default), or the origin when the key is absent.
 Pose2 ReadInitialPose(const std::optional<Value>& v);

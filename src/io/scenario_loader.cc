@@ -320,4 +320,13 @@ LoadedScenario LoadScenario(const std::string& path,
   }
 }
 
+VehicleFacts ControllerVehicleFacts(const LoadedScenario& loaded) {
+  return io::SimVehicleFacts(loaded.scenario.vehicle, loaded.wheel_radius_m,
+                             loaded.scenario.sensors.pose);
+}
+
+SensorFacts ControllerSensorFacts(const Scenario& scenario) {
+  return io::SimSensorFacts(scenario.sensors);
+}
+
 }  // namespace furrow

@@ -35,18 +35,24 @@ struct ReaderConfig {
   Vec2 offset_m{0.0, 0.0};     ///< Zone centre, body frame.
   double half_length_m = 0.05; ///< Zone half extent along the body x.
   double half_width_m = 0.10;  ///< Zone half extent across.
+
+  friend bool operator==(const ReaderConfig&, const ReaderConfig&) = default;
 };
 
 /// A known point (tag or landmark) with its id.
 struct MapPoint {
   int id = 0;
-  Vec2 position;
+  Vec2 position{0.0, 0.0};
+
+  friend bool operator==(const MapPoint&, const MapPoint&) = default;
 };
 
 /// A known wall line.
 struct MapWall {
-  Vec2 a;
+  Vec2 a{0.0, 0.0};
   double angle_rad = 0.0;
+
+  friend bool operator==(const MapWall&, const MapWall&) = default;
 };
 
 /// Where the odometry's wheel radius comes from (the thesis' study).
@@ -86,6 +92,8 @@ struct EkfTrackerConfig {
   std::vector<MapPoint> tags, landmarks;
   std::vector<MapWall> walls;
   bool use_vision = true, use_tags = true, use_gnss = true;
+
+  friend bool operator==(const EkfTrackerConfig&, const EkfTrackerConfig&) = default;
 };
 
 /// Counters of the corrections applied and rejected.

@@ -22,6 +22,8 @@ namespace furrow {
 struct FeedingTarget {
   double centre_s_m = 0.0;   ///< Centre of the placement area along the row.
   double portion_kg = 0.15;  ///< 0.08 to 0.3 kg.
+
+  friend bool operator==(const FeedingTarget&, const FeedingTarget&) = default;
 };
 
 /// Configuration of the feeding sequence.
@@ -41,6 +43,8 @@ struct FeedingParams {
   /// feed fence; here it drains the tank so that the load, and with it the
   /// tyres' rolling radius, changes during the run).
   double bulk_rate_kgps = 0.0;
+
+  friend bool operator==(const FeedingParams&, const FeedingParams&) = default;
 };
 
 /// Phase of the sequence.

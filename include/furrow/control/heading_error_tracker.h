@@ -36,6 +36,8 @@ struct HeadingErrorTrackerParams {
 
   /// False with a message naming the field, value and range if invalid.
   bool IsValid(std::string* error) const;
+
+  friend bool operator==(const HeadingErrorTrackerParams&, const HeadingErrorTrackerParams&) = default;
 };
 
 /// Method 1 path tracker; see the file comment for the law.

@@ -69,6 +69,8 @@ struct MissionConfig {
   EkfTrackerConfig localization;   ///< kEkfHeadingError.
   bool has_feeding = false;        ///< kEkfHeadingError with the feeding
   FeedingParams feeding;           ///< sequence on its estimate.
+
+  friend bool operator==(const MissionConfig&, const MissionConfig&) = default;
 };
 
 /// Adds the controller's design parameters (the knobs a study may vary) to

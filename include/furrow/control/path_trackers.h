@@ -64,6 +64,8 @@ struct TrackerParams {
   bool IsValid(std::string* error) const;
   /// l_d at speed u.
   double Lookahead(double speed_mps) const;
+
+  friend bool operator==(const TrackerParams&, const TrackerParams&) = default;
 };
 
 /// A tracker following a route; keeps its progress along it.

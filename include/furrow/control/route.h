@@ -19,8 +19,8 @@ namespace furrow {
 struct RouteElement {
   enum class Kind { kLine, kArc };
   Kind kind = Kind::kLine;
-  Vec2 start, stop;           ///< Waypoints.
-  Vec2 centre;                ///< Arcs: the circle's centre.
+  Vec2 start{0.0, 0.0}, stop{0.0, 0.0};  ///< Waypoints.
+  Vec2 centre{0.0, 0.0};      ///< Arcs: the circle's centre.
   double radius_m = 0.0;      ///< Arcs: > 0.
   bool counter_clockwise = true;  ///< Arcs: turning left.
   double sweep_rad = 0.0;     ///< Arcs: angle from start to stop, > 0.
@@ -35,6 +35,8 @@ struct RouteElement {
   /// Point and heading at arc length s in [0, length].
   Vec2 PointAt(double s) const;
   double HeadingAt(double s) const;
+
+  friend bool operator==(const RouteElement&, const RouteElement&) = default;
 };
 
 /// Projection of a point onto a route.

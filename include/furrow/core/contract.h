@@ -173,6 +173,8 @@ class DesignParameters {
   }
   /// All parameters in name order.
   const std::map<std::string, double>& values() const { return values_; }
+  friend bool operator==(const DesignParameters&,
+                         const DesignParameters&) = default;
 
  private:
   std::map<std::string, double> values_;

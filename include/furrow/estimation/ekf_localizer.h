@@ -49,6 +49,8 @@ struct EkfOptions {
   double reference_ahead_m = 0.0;
 
   bool IsValid(std::string* error) const;
+
+  friend bool operator==(const EkfOptions&, const EkfOptions&) = default;
 };
 
 /// Outcome of one correction.

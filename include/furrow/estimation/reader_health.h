@@ -24,6 +24,8 @@ struct HealthParams {
   double misplaced_threshold_m = 0.25;
   int unread_passes = 1;          ///< K.
   double pass_margin_m = 0.15;
+
+  friend bool operator==(const HealthParams&, const HealthParams&) = default;
 };
 
 /// A warning raised by the monitor.

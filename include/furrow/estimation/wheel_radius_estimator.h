@@ -82,6 +82,8 @@ struct WheelRadiusOptions {
   double prior_sigma_m = 0.0;     ///< Prior std. dev. (0: no prior).
 
   bool IsValid(std::string* error) const;
+
+  friend bool operator==(const WheelRadiusOptions&, const WheelRadiusOptions&) = default;
 };
 
 /// The estimate over the window.

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "furrow/config/mission_loader.h"
 #include "furrow/io/urdf_vehicle.h"
 #include "furrow/sim/path_comparison.h"
 #include "furrow/sim/scenario_runner.h"
@@ -71,5 +72,15 @@ struct ScenarioOverride {
 /// threads may load the same file at once (no shared mutable state).
 LoadedScenario LoadScenario(const std::string& path,
                             const std::vector<ScenarioOverride>& overrides);
+
+/// The facts a controller knows of a loaded scenario's vehicle, as the
+/// simulator derives them from its plant models: what its controller
+/// section was read against (furrow-controller reads the same facts from
+/// the vehicle's files, config/mission_loader.h; rear_radius_by_payload it
+/// does not have).
+VehicleFacts ControllerVehicleFacts(const LoadedScenario& loaded);
+
+/// The facts a controller knows of a scenario's sensors.
+SensorFacts ControllerSensorFacts(const Scenario& scenario);
 
 }  // namespace furrow

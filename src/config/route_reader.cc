@@ -1,0 +1,143 @@
+// The `route` section: waypoints, a chain of lines and arcs (each with an
+// optional tracker method), or a coverage plan over a field.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config/section_readers.h"
+#include "furrow/control/coverage.h"
+#include "furrow/core/angles.h"
+#include "furrow/core/error.h"
+
+namespace furrow::io {
+namespace {
+
+// Waypoints for method 1 and the LCM monitor: element ends, and points
+// every 10 degrees along arcs.
+std::vector<Vec2> SampleWaypoints(const std::vector<RouteElement>& elements) {
+  std::vector<Vec2> w{elements.front().start};
+  for (const RouteElement& e : elements) {
+    if (e.kind == RouteElement::Kind::kArc) {
+      const int n = std::max(1, static_cast<int>(std::ceil(e.sweep_rad / DegToRad(10.0))));
+      for (int k = 1; k < n; ++k) w.push_back(e.PointAt(e.length_m() * k / n));
+    }
+    w.push_back(e.stop);
+  }
+  return w;
+}
+
+// A route of elements, each starting where (and heading the way) the
+// previous one stops: {line_m: L} or {arc: {radius_m, sweep_deg, turn}},
+// each with an optional tracker method.
+void ReadRouteElements(const Value& start_v, double heading, const Value& list,
+                       MissionConfig* mc, bool* any_method) {
+  Vec2 p = ReadVec2(start_v);
+  double h = heading;
+  mc->route_elements.clear();
+  mc->element_methods.clear();
+  std::vector<std::optional<TrackerMethod>> methods;
+  for (const Value& ev : list.AsSequence(1)) {
+    MapReader em(ev, {"line_m", "arc", "tracker"});
+    std::optional<Value> line = em.Optional("line_m");
+    std::optional<Value> arc = em.Optional("arc");
+    if (line.has_value() == arc.has_value()) {
+      ev.Fail("an element is either {line_m: length} or {arc: {...}}");
+    }
+    if (line) {
+      const double len = line->AsDouble(Range::Positive());
+      const Vec2 q = p + len * Vec2(std::cos(h), std::sin(h));
+      mc->route_elements.push_back(RouteElement::Line(p, q));
+      p = q;
+    } else {
+      MapReader am(*arc, {"radius_m", "sweep_deg", "turn"});
+      const double r = am.Double("radius_m", Range::Positive());
+      const double sweep = DegToRad(am.Double("sweep_deg", Range::OpenClosed(0.0, 360.0)));
+      const bool left = am.Required("turn").AsEnum({"left", "right"}) == "left";
+      const Vec2 n = left ? Vec2(-std::sin(h), std::cos(h)) : Vec2(std::sin(h), -std::cos(h));
+      const RouteElement e = RouteElement::Arc(p, p + r * n, sweep, left);
+      mc->route_elements.push_back(e);
+      p = e.stop;
+      h = WrapToPi(h + (left ? sweep : -sweep));
+    }
+    if (auto t = em.Optional("tracker")) {
+      methods.push_back(ParseMethod(*t));
+      *any_method = true;
+    } else {
+      methods.push_back(std::nullopt);
+    }
+  }
+  for (const auto& m : methods) {
+    mc->element_methods.push_back(m.value_or(mc->tracker_method));
+  }
+  mc->waypoints = SampleWaypoints(mc->route_elements);
+}
+
+}  // namespace
+
+void ReadRoute(const std::optional<Value>& rv, const Value& root,
+               MissionConfig* mc, RouteCoverage* coverage) {
+  if (rv) {
+    MapReader rm(*rv, {"waypoints", "start", "heading_deg", "elements", "coverage"});
+    std::optional<Value> wv = rm.Optional("waypoints");
+    std::optional<Value> ev = rm.Optional("elements");
+    std::optional<Value> cov = rm.Optional("coverage");
+    if ((wv ? 1 : 0) + (ev ? 1 : 0) + (cov ? 1 : 0) != 1) {
+      rv->Fail("a route has one of: waypoints, start + elements, coverage");
+    }
+    if (cov) {
+      MapReader cm2(*cov, {"field", "working_width_m", "driving_angle_deg",
+                           "headland_passes", "turn_radius_m"});
+      CoverageParams cp;
+      const Value fv = cm2.Required("field");
+      cp.field = ReadPoints(fv, 3, true);
+      cp.working_width_m = cm2.Double("working_width_m", Range::Positive());
+      cp.driving_angle_rad =
+          DegToRad(cm2.Double("driving_angle_deg", Range::Closed(-360, 360), 0.0));
+      if (auto h = cm2.Optional("headland_passes")) {
+        cp.headland_passes = static_cast<int>(h->AsInt(0, 100));
+      }
+      cp.turn_radius_m = cm2.Double("turn_radius_m", Range::Positive());
+      CoveragePlan plan;
+      try {
+        plan = PlanCoverage(cp);
+      } catch (const ArgumentError& e) {
+        fv.Fail(e.what());
+      }
+      mc->route_elements = plan.route.elements();
+      coverage->element_working = plan.working;
+      coverage->field = cp.field;
+      coverage->working_width_m = cp.working_width_m;
+      mc->element_methods.assign(mc->route_elements.size(), mc->tracker_method);
+      mc->waypoints = SampleWaypoints(mc->route_elements);
+    }
+    if (wv || cov) {
+      for (const char* k : {"start", "heading_deg"}) {
+        if (auto x = rm.Optional(k)) {
+          x->Fail(std::string(k) + " applies to a route of elements, not " +
+                  (wv ? "waypoints" : "a coverage plan"));
+        }
+      }
+    }
+    if (cov) {
+      // planned above
+    } else if (wv) {
+      mc->waypoints = ReadPoints(*wv, 2, true);
+    } else {
+      bool any_method = false;
+      const Value start = rm.Required("start");
+      ReadRouteElements(start,
+                        DegToRad(rm.Double("heading_deg", Range::Closed(-360, 360), 0.0)),
+                        *ev, mc, &any_method);
+      if (any_method && mc->kind != ControllerKind::kPathTracker) {
+        ev->Fail("per-element trackers apply to controller type path_tracker");
+      }
+    }
+  } else if (mc->kind != ControllerKind::kPlayback) {
+    root.Fail("missing required key 'route' (the heading_error controllers "
+              "follow a route)");
+  }
+}
+
+}  // namespace furrow::io
