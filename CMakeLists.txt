@@ -97,7 +97,8 @@ if(NOT FURROW_CONTROL_ONLY)
   furrow_add_library(io
     SOURCES src/io/yaml_reader.cc src/io/scenario_loader.cc
             src/io/urdf_vehicle.cc src/io/outputs.cc
-            src/io/csv_table.cc src/io/study_loader.cc src/io/study_io.cc
+            src/io/csv_table.cc src/io/study_loader.cc src/io/study_runner.cc
+            src/io/study_journal.cc src/io/study_outputs.cc
     PUBLIC_LINKS furrow::sim furrow::dse
     PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
 

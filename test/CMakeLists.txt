@@ -157,3 +157,8 @@ furrow_add_test(apps_furrow_deploy_cli_test apps/furrow_deploy_cli_test.cc
 add_dependencies(apps_furrow_deploy_cli_test furrow furrow-controller)
 target_compile_definitions(apps_furrow_deploy_cli_test PRIVATE
   FURROW_CONTROLLER_CLI="$<TARGET_FILE:furrow-controller>")
+
+# The study journal (resume) and the study directory's outputs, on a small
+# study whose runs are stood in for (io/study_fixture.h).
+furrow_add_test(io_study_journal_test io/study_journal_test.cc LIBS furrow::io)
+furrow_add_test(io_study_outputs_test io/study_outputs_test.cc LIBS furrow::io)

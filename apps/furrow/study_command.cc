@@ -16,7 +16,10 @@
 
 #include "furrow/core/error.h"
 #include "furrow/dse/task_pool.h"
-#include "furrow/io/study_io.h"
+#include "furrow/io/study_journal.h"
+#include "furrow/io/study_loader.h"
+#include "furrow/io/study_outputs.h"
+#include "furrow/io/study_runner.h"
 
 extern char** environ;
 

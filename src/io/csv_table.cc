@@ -250,4 +250,72 @@ CsvTable LoadCsvTable(const std::string& path,
   return table;
 }
 
+CsvRecords ParseCsvRecords(std::string_view text) {
+  CsvRecords out;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false, in_quotes = false, any = false;
+  int line = 1, row_line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_quotes) {
+      if (c == '\n') ++line;
+      if (c == '"') {
+        if (i + 1 < text.size() && text[i + 1] == '"') {
+          cell += '"';
+          ++i;
+        } else {
+          in_quotes = false;
+        }
+      } else {
+        cell += c;
+      }
+      continue;
+    }
+    if (c == '"' && cell.empty() && !quoted) {
+      in_quotes = quoted = any = true;
+    } else if (c == ',') {
+      row.push_back(cell);
+      cell.clear();
+      quoted = false;
+      any = true;
+    } else if (c == '\n' || c == '\r') {
+      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+      if (any || !cell.empty()) {
+        row.push_back(cell);
+        out.rows.push_back(row);
+        out.lines.push_back(row_line);
+      }
+      row.clear();
+      cell.clear();
+      quoted = any = false;
+      out.complete_bytes = i + 1;
+      row_line = ++line;
+    } else {
+      cell += c;
+      any = true;
+    }
+  }
+  return out;
+}
+
+std::string FormatCsvRecord(const std::vector<std::string>& cells) {
+  std::string s;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i > 0) s += ',';
+    const std::string& c = cells[i];
+    if (c.find_first_of(",\"\r\n") == std::string::npos) {
+      s += c;
+      continue;
+    }
+    s += '"';
+    for (char ch : c) {
+      if (ch == '"') s += '"';
+      s += ch;
+    }
+    s += '"';
+  }
+  return s + '\n';
+}
+
 }  // namespace furrow

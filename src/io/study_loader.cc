@@ -7,7 +7,8 @@
 #include <set>
 
 #include "furrow/core/error.h"
-#include "furrow/io/study_io.h"
+#include "furrow/io/study_loader.h"
+#include "furrow/io/study_runner.h"
 #include "yaml_reader.h"
 
 namespace furrow {

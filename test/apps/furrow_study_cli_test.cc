@@ -22,7 +22,9 @@
 #include <vector>
 
 #include "furrow/core/error.h"
-#include "furrow/io/study_io.h"
+#include "furrow/io/scenario_loader.h"
+#include "furrow/io/study_journal.h"
+#include "furrow/io/study_loader.h"
 #include "../file_text.h"
 
 extern char** environ;

@@ -1,6 +1,7 @@
-// Tests of LoadCsvTable. Each test writes its files into its own temporary
-// directory; every error is checked for its type (InputError), the file, the
-// 1-based line and character column, the field and the problem text.
+// Tests of LoadCsvTable, and of ParseCsvRecords and FormatCsvRecord. Each
+// test writes its files into its own temporary directory; every error is
+// checked for its type (InputError), the file, the 1-based line and
+// character column, the field and the problem text.
 
 #include "furrow/io/csv_table.h"
 
@@ -373,6 +374,49 @@ TEST_F(CsvTableTest, CommentMustStartTheLine) {
   const InputError e = Error("t,speed,steer\n0,1,2 # go\n");
   EXPECT_LOCATED(e, path_, 2, 5, "steer");
   EXPECT_THAT(e.problem(), HasSubstr("'2 # go' is not a number"));
+}
+
+// ---- ParseCsvRecords / FormatCsvRecord ----------------------------------
+
+TEST(CsvRecords, FormattedRecordsParseBackToTheirCells) {
+  const std::vector<std::vector<std::string>> rows = {
+      {"run_id", "status", "message"},
+      {"1", "failed", "a, b"},
+      {"2", "ok", "say \"hi\""},
+      {"3", "failed", "two\nlines"},
+      {"4", "", " blanks kept "},
+      {"", "", ""}};
+  std::string text;
+  for (const auto& r : rows) text += FormatCsvRecord(r);
+  EXPECT_EQ(FormatCsvRecord(rows[1]), "1,failed,\"a, b\"\n");
+  EXPECT_EQ(FormatCsvRecord(rows[2]), "2,ok,\"say \"\"hi\"\"\"\n");
+  const CsvRecords parsed = ParseCsvRecords(text);
+  EXPECT_EQ(parsed.rows, rows);
+  // Each record's first line; the quoted line break moves the next ones.
+  EXPECT_EQ(parsed.lines, (std::vector<int>{1, 2, 3, 4, 6, 7}));
+  EXPECT_EQ(parsed.complete_bytes, text.size());
+}
+
+TEST(CsvRecords, LineBreaksOfEveryKindEndARecordAndEmptyLinesAreNone) {
+  const std::string text = "a,b\r\n\r\nc,d\re,f\n\n";
+  const CsvRecords r = ParseCsvRecords(text);
+  EXPECT_EQ(r.rows, (std::vector<std::vector<std::string>>{
+                        {"a", "b"}, {"c", "d"}, {"e", "f"}}));
+  EXPECT_EQ(r.lines, (std::vector<int>{1, 3, 4}));
+  EXPECT_EQ(r.complete_bytes, text.size());
+}
+
+TEST(CsvRecords, ATornLastRecordIsLeftOutAndMarked) {
+  const std::string text = "run_id,x_m\n0,1.5\n1,2";
+  const CsvRecords r = ParseCsvRecords(text);
+  EXPECT_EQ(r.rows, (std::vector<std::vector<std::string>>{{"run_id", "x_m"}, {"0", "1.5"}}));
+  EXPECT_EQ(r.complete_bytes, text.find("1,2"));
+  // A line break inside an unclosed quote does not complete the record.
+  const CsvRecords q = ParseCsvRecords("a\n\"b\nc");
+  EXPECT_EQ(q.rows, (std::vector<std::vector<std::string>>{{"a"}}));
+  EXPECT_EQ(q.complete_bytes, 2u);
+  EXPECT_TRUE(ParseCsvRecords("").rows.empty());
+  EXPECT_EQ(ParseCsvRecords("").complete_bytes, 0u);
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 #pragma once
 /// @file
-/// Numeric CSV tables with a header row, for open-loop playback (command
-/// series) and model validation (recorded paths). Every problem in the file
-/// throws InputError located at the offending cell.
+/// CSV files: numeric tables with a header row, for open-loop playback
+/// (command series) and model validation (recorded paths), where every
+/// problem in the file throws InputError located at the offending cell; and
+/// text records with RFC 4180 quoting, for files Furrow writes and reads
+/// back (a study's runs.csv and paths.csv journal).
 
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace furrow {
@@ -64,5 +68,31 @@ struct CsvTable {
 CsvTable LoadCsvTable(const std::string& path,
                       const std::vector<std::string>& required,
                       const std::vector<std::string>& optional = {});
+
+/// CSV text split into records of text cells (see ParseCsvRecords).
+struct CsvRecords {
+  std::vector<std::vector<std::string>> rows;  ///< Cells of each record.
+  std::vector<int> lines;  ///< 1-based line on which each record starts.
+  /// Byte offset just after the last complete record (one ended by a line
+  /// break outside quotes); text.size() when the text ends with one.
+  std::size_t complete_bytes = 0;
+};
+
+/// Splits CSV text into records, as written by FormatCsvRecord.
+///
+/// Format (RFC 4180): cells are separated by ','; a record ends at "\n",
+/// "\r\n" or "\r" outside quotes. A cell that starts with '"' is quoted:
+/// it runs to the next lone '"', may hold ',', '"' (written "") and line
+/// breaks, and text after its closing quote is appended to it. Blanks are
+/// kept. Empty lines are no record. A last record without a line break
+/// (a file torn while it was written) is not returned: complete_bytes is
+/// where it starts. Never throws: every text is some records.
+CsvRecords ParseCsvRecords(std::string_view text);
+
+/// One CSV record: the cells joined by ',', each quoted (with '"' doubled)
+/// when it holds ',', '"', '\r' or '\n', ended by '\n'.
+/// ParseCsvRecords(FormatCsvRecord(cells)).rows == {cells} unless `cells`
+/// is a single empty cell (an empty line, which is no record).
+std::string FormatCsvRecord(const std::vector<std::string>& cells);
 
 }  // namespace furrow

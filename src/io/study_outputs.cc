@@ -1,0 +1,309 @@
+// The study directory's outputs (candidates, searches, summary, route,
+// tables) and the terminal report.
+
+#include "furrow/io/study_outputs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "furrow/io/csv_table.h"
+#include "furrow/io/scenario_loader.h"
+#include "furrow/io/study_journal.h"
+#include "json_text.h"
+#include "study_files.h"
+
+namespace furrow {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Num(double v) { return io::StudyNumber(v); }
+
+std::string JsonNum(double v) { return std::isfinite(v) ? FormatExact(v) : "null"; }
+
+std::string JsonStr(const std::string& s) { return io::JsonQuote(s); }
+
+std::string StatsCells(const Stats& s) {
+  return Num(s.min) + ',' + Num(s.mean) + ',' + Num(s.max);
+}
+
+// The table of largest viable y per x (see StudyTable).
+std::vector<std::pair<double, double>> ViableTable(const Study& st, const StudyResult& res,
+                                                   const StudyTable& t) {
+  const std::size_t xi = static_cast<std::size_t>(st.DesignIndex(t.x));
+  const std::size_t yi = static_cast<std::size_t>(st.DesignIndex(t.y));
+  std::map<double, std::vector<std::pair<double, bool>>> by_x;
+  for (const auto& c : res.candidates) {
+    if (!c.design[xi].numeric || !c.design[yi].numeric) continue;
+    by_x[c.design[xi].number].emplace_back(c.design[yi].number, c.viable);
+  }
+  std::vector<std::pair<double, double>> out;
+  for (auto& [x, ys] : by_x) {
+    std::sort(ys.begin(), ys.end());
+    double best = kNaN;
+    // Walk up y; a y counts when every candidate at it and below is viable.
+    std::size_t i = 0;
+    while (i < ys.size()) {
+      const double y = ys[i].first;
+      bool all = true;
+      for (; i < ys.size() && ys[i].first == y; ++i) all = all && ys[i].second;
+      if (!all) break;
+      best = y;
+    }
+    if (std::isfinite(best)) out.emplace_back(x, best);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const StudyResult& res,
+                                           const std::string& dir) {
+  const Study& st = study.study;
+  std::vector<std::string> written;
+  auto path_of = [&dir](const std::string& f) { return (fs::path(dir) / f).string(); };
+
+  // runs.csv and paths.csv, in run-id order.
+  {
+    std::string runs = FormatCsvRecord(RunsCsvColumns(study));
+    std::string paths = "run_id,x_m,y_m\n";
+    for (const auto& r : res.runs) {
+      runs += RunsCsvRow(study, r);
+      paths += PathsCsvRows(r.request.run_id, r.outcome.path);
+    }
+    io::WriteFileText(path_of("runs.csv"), runs);
+    io::WriteFileText(path_of("paths.csv"), paths);
+    written.push_back(path_of("runs.csv"));
+    written.push_back(path_of("paths.csv"));
+  }
+
+  const bool search = st.search.method == SearchMethod::kGoldenSection ||
+                      st.search.method == SearchMethod::kNlopt;
+  // candidates.csv
+  {
+    std::vector<std::string> h = {"candidate"};
+    for (const auto& p : st.design) h.push_back(p.name);
+    h.insert(h.end(), {"runs", "failed", "viable", "rank", "cost", "cost_min", "cost_mean",
+                       "cost_max"});
+    for (const auto& m : st.metrics) {
+      for (const char* s : {"_min", "_mean", "_max"}) h.push_back(m + s);
+    }
+    if (search && st.search.per_instance) {
+      for (const auto& n : st.search.parameters) {
+        for (const char* s : {"_viable", "_min", "_q1", "_median", "_q3", "_max"}) {
+          h.push_back("best_" + n + s);
+        }
+      }
+    }
+    std::string text = FormatCsvRecord(h);
+    for (const auto& c : res.candidates) {
+      std::vector<std::string> row = {std::to_string(c.index)};
+      for (const auto& v : c.design) row.push_back(v.label);
+      row.push_back(std::to_string(c.runs));
+      row.push_back(std::to_string(c.failed));
+      row.push_back(c.viable ? "1" : "0");
+      row.push_back(c.rank > 0 ? std::to_string(c.rank) : "");
+      row.push_back(Num(c.cost));
+      std::string line = FormatCsvRecord(row);
+      line.pop_back();
+      line += ',' + StatsCells(c.cost_stats);
+      for (const auto& m : st.metrics) line += ',' + StatsCells(c.metrics.at(m));
+      if (search && st.search.per_instance) {
+        for (const auto& n : st.search.parameters) {
+          const auto it = c.best.find(n);
+          const Stats s = it == c.best.end() ? ComputeStats({}) : it->second;
+          line += ',' + std::to_string(s.count) + ',' + Num(s.min) + ',' + Num(s.q1) + ',' + Num(s.median) + ',' +
+                  Num(s.q3) + ',' + Num(s.max);
+        }
+      }
+      text += line + '\n';
+    }
+    io::WriteFileText(path_of("candidates.csv"), text);
+    written.push_back(path_of("candidates.csv"));
+  }
+
+  // searches.csv
+  if (search) {
+    std::vector<std::string> h = {"candidate", "instance"};
+    for (const auto& p : st.design) h.push_back(p.name);
+    h.insert(h.end(), {"best_cost", "viable", "evaluations", "converged", "message"});
+    std::string text = FormatCsvRecord(h);
+    for (const auto& s : res.searches) {
+      std::vector<std::string> row = {std::to_string(s.candidate),
+                                      s.instance < 0 ? "" : std::to_string(s.instance)};
+      const auto& design = res.candidates.at(s.candidate).design;
+      for (std::size_t k = 0; k < st.design.size(); ++k) {
+        const auto it = std::find(st.search.parameters.begin(), st.search.parameters.end(),
+                                  st.design[k].name);
+        if (it != st.search.parameters.end()) {
+          const std::size_t j = static_cast<std::size_t>(it - st.search.parameters.begin());
+          row.push_back(j < s.x_best.size() ? FormatExact(s.x_best[j]) : "");
+        } else {
+          row.push_back(design[k].label);
+        }
+      }
+      row.push_back(Num(s.f_best));
+      row.push_back(s.viable ? "1" : "0");
+      row.push_back(std::to_string(s.evaluations));
+      row.push_back(s.converged ? "1" : "0");
+      row.push_back(s.message);
+      text += FormatCsvRecord(row);
+    }
+    io::WriteFileText(path_of("searches.csv"), text);
+    written.push_back(path_of("searches.csv"));
+  }
+
+  // route.csv
+  try {
+    const LoadedScenario base = LoadScenario(st.scenario_path);
+    if (base.scenario.waypoints.size() >= 2) {
+      std::string text = "x_m,y_m\n";
+      for (const auto& p : base.scenario.waypoints) {
+        text += FormatExact(p.x()) + ',' + FormatExact(p.y()) + '\n';
+      }
+      io::WriteFileText(path_of("route.csv"), text);
+      written.push_back(path_of("route.csv"));
+    }
+  } catch (const std::exception&) {
+    // The base scenario loaded when the study did; nothing to add here.
+  }
+
+  // Tables.
+  std::vector<std::string> table_files;
+  for (const auto& t : study.tables) {
+    const auto rows = ViableTable(st, res, t);
+    std::string text;
+    if (t.speed_schedule) {
+      text = "# The largest viable " + t.y + " for each " + t.x + " from study " + st.name +
+             ":\n# the value at which it and every smaller one is viable";
+      std::string cons;
+      for (const auto& c : st.criterion.constraints) cons += (cons.empty() ? "" : ", ") + c.Describe();
+      text += cons.empty() ? ".\n" : " (" + cons + " in every test condition).\n";
+      text += "# Use it as controller.speed_schedule of the scenario.\n";
+      text += "parameter: " + t.x + "\ntable:\n";
+      if (rows.empty()) text += "  []\n";
+      for (const auto& [x, y] : rows) {
+        text += "  - [" + FormatExact(x) + ", " + FormatExact(y) + "]\n";
+      }
+    } else {
+      text = t.x + "," + t.y + "\n";
+      for (const auto& [x, y] : rows) text += FormatExact(x) + "," + FormatExact(y) + "\n";
+    }
+    io::WriteFileText(path_of(t.file), text);
+    written.push_back(path_of(t.file));
+    table_files.push_back(t.file);
+  }
+
+  // summary.json
+  {
+    std::ostringstream j;
+    j << "{\n";
+    j << "  \"study\": " << JsonStr(st.name) << ",\n";
+    j << "  \"study_file\": " << JsonStr(study.study_path) << ",\n";
+    j << "  \"scenario\": " << JsonStr(st.scenario_path) << ",\n";
+    j << "  \"seed\": " << st.seed << ",\n";
+    j << "  \"method\": " << JsonStr(SearchMethodName(st.search.method)) << ",\n";
+    j << "  \"design_parameters\": [";
+    for (std::size_t i = 0; i < st.design.size(); ++i) {
+      const auto& p = st.design[i];
+      const char* kind = p.kind == ParameterKind::kRange    ? "range"
+                         : p.kind == ParameterKind::kValues ? "values"
+                                                            : "alternatives";
+      j << (i ? ", " : "") << "{\"name\": " << JsonStr(p.name) << ", \"kind\": \"" << kind
+        << "\", \"numeric\": " << (p.IsNumeric() ? "true" : "false") << "}";
+    }
+    j << "],\n  \"test_parameters\": [";
+    for (std::size_t i = 0; i < st.test_set.parameters.size(); ++i) {
+      j << (i ? ", " : "") << JsonStr(st.test_set.parameters[i].name);
+    }
+    j << "],\n  \"test_instances\": " << st.test_set.size() << ",\n";
+    j << "  \"metrics\": [";
+    for (std::size_t i = 0; i < st.metrics.size(); ++i) j << (i ? ", " : "") << JsonStr(st.metrics[i]);
+    j << "],\n  \"criterion\": {\"cost\": " << JsonStr(st.criterion.cost->Describe())
+      << ", \"over_test_set\": " << JsonStr(AggregateName(st.criterion.over_test_set))
+      << ", \"constraints\": [";
+    for (std::size_t i = 0; i < st.criterion.constraints.size(); ++i) {
+      j << (i ? ", " : "") << JsonStr(st.criterion.constraints[i].Describe());
+    }
+    j << "]},\n";
+    j << "  \"runs\": " << res.runs.size() << ",\n";
+    j << "  \"failed\": " << res.failed << ",\n";
+    j << "  \"candidates\": " << res.candidates.size() << ",\n";
+    j << "  \"viable\": " << res.viable << ",\n";
+    j << "  \"best_candidate\": " << (res.best ? std::to_string(*res.best) : "null") << ",\n";
+    if (res.best) {
+      const auto& c = res.candidates.at(*res.best);
+      j << "  \"best\": {\"cost\": " << JsonNum(c.cost) << ", \"design\": {";
+      for (std::size_t k = 0; k < st.design.size(); ++k) {
+        j << (k ? ", " : "") << JsonStr(st.design[k].name) << ": " << JsonStr(c.design[k].label);
+      }
+      j << "}},\n";
+    }
+    j << "  \"search_parameter\": "
+      << (search ? JsonStr(st.search.parameters[0]) : std::string("null")) << ",\n";
+    if (search) {
+      j << "  \"search\": {\"per\": \"" << (st.search.per_instance ? "instance" : "candidate")
+        << "\", \"searches\": " << res.searches.size() << "},\n";
+    }
+    std::vector<std::string> map = study.map_parameters;
+    if (map.empty()) {
+      for (const auto& p : st.design) {
+        if (p.IsNumeric() && map.size() < 2) map.push_back(p.name);
+      }
+      if (map.size() < 2) map.clear();
+    }
+    if (!map.empty()) {
+      j << "  \"map_parameters\": [" << JsonStr(map[0]) << ", " << JsonStr(map[1]) << "],\n";
+    }
+    j << "  \"plot_metrics\": [";
+    for (std::size_t i = 0; i < study.plot_metrics.size(); ++i) {
+      j << (i ? ", " : "") << JsonStr(study.plot_metrics[i]);
+    }
+    j << "],\n  \"tables\": [";
+    for (std::size_t i = 0; i < table_files.size(); ++i) j << (i ? ", " : "") << JsonStr(table_files[i]);
+    j << "]\n}\n";
+    io::WriteFileText(path_of("summary.json"), j.str());
+    written.push_back(path_of("summary.json"));
+  }
+  return written;
+}
+
+std::string StudyBriefReport(const LoadedStudy& study, const StudyResult& res) {
+  const Study& st = study.study;
+  std::ostringstream o;
+  o << "study " << st.name << " (" << SearchMethodName(st.search.method) << "): "
+    << res.runs.size() << " runs (" << res.executed << " run now, " << res.resumed
+    << " resumed"
+    << (res.cached > res.resumed
+            ? ", " + std::to_string(res.cached - res.resumed) + " repeated"
+            : std::string())
+    << "), " << res.failed << " failed; " << res.candidates.size() << " candidates, "
+    << res.viable << " viable\n";
+  if (res.best) {
+    const auto& c = res.candidates.at(*res.best);
+    o << "best: candidate " << c.index;
+    for (std::size_t k = 0; k < st.design.size(); ++k) {
+      o << (k ? ", " : " (") << st.design[k].name << " = "
+        << (c.design[k].label.empty() ? "per instance" : c.design[k].label);
+    }
+    o << ") cost " << Num(c.cost) << "\n";
+  } else {
+    o << "no viable candidate\n";
+  }
+  for (const auto& t : study.tables) {
+    const auto rows = ViableTable(st, res, t);
+    o << t.file << ": largest viable " << t.y << " per " << t.x << ":";
+    if (rows.empty()) o << " none";
+    for (const auto& [x, y] : rows) o << " " << FormatExact(x) << "->" << FormatExact(y);
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace furrow

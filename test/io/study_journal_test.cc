@@ -1,0 +1,211 @@
+// Tests of StudyJournal: the runs it journals read back as the resume cache
+// exactly, a torn last line of runs.csv or paths.csv is cut off, and a
+// directory written by another study or already holding a study is refused
+// with a message naming the file.
+
+#include "furrow/io/study_journal.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../file_text.h"
+#include "furrow/core/error.h"
+#include "furrow/io/csv_table.h"
+#include "furrow/io/study_loader.h"
+#include "study_fixture.h"
+
+namespace furrow {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using furrow_test::ReadFile;
+
+class StudyJournalTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("furrow_journal_") + info->name() + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    study_ = LoadStudy(furrow_test::WriteSmallStudy(dir_).string());
+    out_ = (dir_ / "out").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs the study with the journal open on out_ and returns the result.
+  StudyResult RunJournalled(const RunFunction& run, bool resume = false) {
+    StudyJournal journal(study_, out_, resume);
+    StudyOptions options;
+    options.jobs = 1;
+    options.observer = &journal;
+    options.cache = &journal.cache();
+    return RunStudy(study_.study, run, options);
+  }
+
+  fs::path dir_;
+  LoadedStudy study_;
+  std::string out_;
+};
+
+// Equal, or both NaN.
+void ExpectSameNumber(double a, double b, const std::string& what) {
+  if (std::isnan(a) || std::isnan(b)) {
+    EXPECT_TRUE(std::isnan(a) && std::isnan(b)) << what << ": " << a << " vs " << b;
+  } else {
+    EXPECT_EQ(a, b) << what;
+  }
+}
+
+TEST_F(StudyJournalTest, ColumnsNameTheParametersAndMetrics) {
+  const std::vector<std::string> c = RunsCsvColumns(study_);
+  ASSERT_EQ(c.size(), 4u + 2u + 1u + 3u + study_.study.metrics.size() + 3u);
+  EXPECT_EQ(std::vector<std::string>(c.begin(), c.begin() + 10),
+            (std::vector<std::string>{"run_id", "candidate", "instance", "evaluation",
+                                      "cg_shift_back_m", "speed_mps", "friction", "seed",
+                                      "status", "message"}));
+  EXPECT_EQ(c[10], study_.study.metrics[0]);
+  EXPECT_EQ(std::vector<std::string>(c.end() - 3, c.end()),
+            (std::vector<std::string>{"cost", "viable", "wall_time_s"}));
+}
+
+TEST_F(StudyJournalTest, JournalledRunsReadBackAsTheResumeCache) {
+  // A message with a comma, quotes and a line break is one quoted cell.
+  const std::string message = "step 3, \"near\" the limit\nsecond line";
+  const StudyResult first = RunJournalled([&](const RunRequest& r) {
+    RunOutcome o = furrow_test::FakeRun(r);
+    if (r.run_id == 1) {
+      o.status = "failed";
+      o.message = message;
+    }
+    return o;
+  });
+  ASSERT_EQ(first.runs.size(), 8u);
+  const std::string runs = ReadFile(fs::path(out_) / "runs.csv");
+  const std::string paths = ReadFile(fs::path(out_) / "paths.csv");
+  EXPECT_EQ(ParseCsvRecords(runs).rows.size(), 9u);  // the header and 8 runs
+  EXPECT_THAT(paths, ::testing::StartsWith("run_id,x_m,y_m\n0,0,0\n"));
+
+  StudyJournal journal(study_, out_, true);
+  ASSERT_EQ(journal.cache().size(), 8u);
+  for (const RunRecord& r : first.runs) {
+    const auto it = journal.cache().find(r.request.key);
+    ASSERT_NE(it, journal.cache().end()) << r.request.key;
+    const RunOutcome& o = it->second;
+    EXPECT_EQ(o.status, r.outcome.status);
+    EXPECT_EQ(o.message, r.outcome.message);
+    EXPECT_EQ(o.path, r.outcome.path);
+    // The wall time (measured by RunStudy) is kept to the microsecond.
+    EXPECT_NEAR(o.wall_time_s, r.outcome.wall_time_s, 5e-7);
+    for (const auto& m : study_.study.metrics) {
+      const auto want = r.outcome.metrics.find(m);
+      ExpectSameNumber(o.metrics.at(m),
+                       want == r.outcome.metrics.end() ? NAN : want->second, m);
+    }
+  }
+  EXPECT_EQ(journal.cache().at(first.runs[1].request.key).message, message);
+  journal.Close();
+  // Opening to resume leaves complete files as they were.
+  EXPECT_EQ(ReadFile(fs::path(out_) / "runs.csv"), runs);
+  EXPECT_EQ(ReadFile(fs::path(out_) / "paths.csv"), paths);
+}
+
+TEST_F(StudyJournalTest, ATornLastRowIsCutOffAndRunAgain) {
+  RunJournalled(furrow_test::FakeRun);
+  const fs::path runs_path = fs::path(out_) / "runs.csv";
+  const fs::path paths_path = fs::path(out_) / "paths.csv";
+  const std::string runs = ReadFile(runs_path);
+  const std::string paths = ReadFile(paths_path);
+  // Killed while writing: half a row in each file, no line break.
+  std::ofstream(runs_path, std::ios::app) << "8,0,0,1,0,1,0.55,3,ok,";
+  std::ofstream(paths_path, std::ios::app) << "7,1.5";
+  {
+    StudyJournal journal(study_, out_, true);
+    EXPECT_EQ(journal.cache().size(), 8u);
+  }
+  EXPECT_EQ(ReadFile(runs_path), runs);
+  EXPECT_EQ(ReadFile(paths_path), paths);
+
+  // A journal holding only the first three rows: the resumed study runs
+  // the other five and journals them after them.
+  std::vector<std::string> lines = furrow_test::Lines(runs);
+  std::ofstream(runs_path) << lines[0] << "\n" << lines[1] << "\n" << lines[2] << "\n"
+                           << lines[3] << "\n" << lines[4].substr(0, 9);
+  int executed = 0;
+  const StudyResult resumed = RunJournalled(
+      [&](const RunRequest& r) {
+        ++executed;
+        return furrow_test::FakeRun(r);
+      },
+      true);
+  EXPECT_EQ(executed, 5);
+  EXPECT_EQ(resumed.resumed, 3);
+  EXPECT_EQ(ParseCsvRecords(ReadFile(runs_path)).rows.size(), 9u);
+  EXPECT_EQ(ReadFile(runs_path).substr(0, lines[0].size() + lines[1].size() +
+                                              lines[2].size() + lines[3].size() + 4),
+            lines[0] + "\n" + lines[1] + "\n" + lines[2] + "\n" + lines[3] + "\n");
+}
+
+TEST_F(StudyJournalTest, AnExistingStudyIsNotOverwritten) {
+  RunJournalled(furrow_test::FakeRun);
+  try {
+    StudyJournal journal(study_, out_, false);
+    ADD_FAILURE() << "opened a directory that holds a study";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, (fs::path(out_) / "runs.csv").string());
+    EXPECT_THAT(e.what(), HasSubstr("pass --resume to continue it"));
+  }
+}
+
+TEST_F(StudyJournalTest, AJournalOfAnotherStudyIsRefused) {
+  RunJournalled(furrow_test::FakeRun);
+  const fs::path runs_path = fs::path(out_) / "runs.csv";
+  std::string runs = ReadFile(runs_path);
+  runs.replace(runs.find("speed_mps"), 9, "speed_kph");
+  std::ofstream(runs_path) << runs;
+  try {
+    StudyJournal journal(study_, out_, true);
+    ADD_FAILURE() << "resumed another study's journal";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, runs_path.string());
+    EXPECT_EQ(e.where().line, 1);
+    EXPECT_THAT(e.what(), HasSubstr("was written by a different study: columns are "
+                                    "'run_id,candidate,instance,evaluation,"
+                                    "cg_shift_back_m,speed_kph,"));
+  }
+}
+
+TEST_F(StudyJournalTest, RowsAreTheColumnsInOrder) {
+  RunRecord r;
+  r.request.run_id = 5;
+  r.request.candidate = 2;
+  r.request.instance = 1;
+  r.request.design = {study_.study.design[0].values.at(1), study_.study.design[1].values.at(0)};
+  r.request.seed = 42;
+  r.outcome.status = "ok";
+  r.outcome.metrics["xte_max_m"] = 0.125;
+  r.outcome.wall_time_s = 1.5;
+  r.cost = 0.125;
+  r.viable = true;
+  const std::string row = RunsCsvRow(study_, r);
+  const std::vector<std::vector<std::string>> cells = ParseCsvRecords(row).rows;
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].size(), RunsCsvColumns(study_).size());
+  const std::string labels = r.request.design[0].label + "," + r.request.design[1].label +
+                             "," + study_.study.test_set.parameters[0].values.at(1).label;
+  EXPECT_THAT(row, ::testing::StartsWith("5,2,1,0," + labels + ",42,ok,,"));
+  EXPECT_THAT(row, ::testing::EndsWith(",0.125,1,1.500000\n"));
+  EXPECT_EQ(PathsCsvRows(5, {{0.0, 1.0}, {0.25, -2.5}}), "5,0,1\n5,0.25,-2.5\n");
+  EXPECT_EQ(PathsCsvRows(5, {}), "");
+}
+
+}  // namespace
+}  // namespace furrow

@@ -1,0 +1,162 @@
+// Tests of WriteStudyOutputs and StudyBriefReport on a small study whose
+// runs are stood in for (study_fixture.h): the files written, the table of
+// the largest viable speed per CG shift, candidates.csv, runs.csv and
+// paths.csv in run-id order, summary.json and the terminal report.
+
+#include "furrow/io/study_outputs.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "../file_text.h"
+#include "furrow/dse/design_space.h"
+#include "furrow/io/csv_table.h"
+#include "furrow/io/study_journal.h"
+#include "furrow/io/study_loader.h"
+#include "study_fixture.h"
+
+namespace furrow {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using furrow_test::Lines;
+using furrow_test::ReadFile;
+
+class StudyOutputsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("furrow_outputs_") + info->name() + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "out");
+    study_ = LoadStudy(furrow_test::WriteSmallStudy(dir_).string());
+    StudyOptions options;
+    options.jobs = 2;
+    result_ = RunStudy(study_.study, furrow_test::FakeRun, options);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path Out(const std::string& file) const { return dir_ / "out" / file; }
+
+  fs::path dir_;
+  LoadedStudy study_;
+  StudyResult result_;
+};
+
+TEST_F(StudyOutputsTest, WritesEveryFileAndReturnsItsPath) {
+  const std::vector<std::string> written =
+      WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+  std::vector<std::string> want;
+  for (const char* f : {"runs.csv", "paths.csv", "candidates.csv", "route.csv",
+                        "speed_schedule.yaml", "summary.json"}) {
+    want.push_back(Out(f).string());
+  }
+  EXPECT_EQ(written, want);  // a grid writes no searches.csv
+  for (const auto& f : written) EXPECT_TRUE(fs::exists(f)) << f;
+  EXPECT_FALSE(fs::exists(Out("searches.csv")));
+  // Written beside and renamed: no temporary file is left.
+  for (const auto& e : fs::directory_iterator(dir_ / "out")) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
+}
+
+TEST_F(StudyOutputsTest, TheTableIsTheLargestViableSpeedPerCgShift) {
+  WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+  // 2 m/s breaks the constraint only with the CG shifted back (FakeRun).
+  EXPECT_EQ(ReadFile(Out("speed_schedule.yaml")),
+            "# The largest viable speed_mps for each cg_shift_back_m from study small:\n"
+            "# the value at which it and every smaller one is viable (xte_max_m <= 0.2 in "
+            "every test condition).\n"
+            "# Use it as controller.speed_schedule of the scenario.\n"
+            "parameter: cg_shift_back_m\n"
+            "table:\n"
+            "  - [0, 2]\n"
+            "  - [0.1, 1]\n");
+}
+
+TEST_F(StudyOutputsTest, CandidatesHaveTheirStatsViabilityAndRank) {
+  WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+  const CsvRecords c = ParseCsvRecords(ReadFile(Out("candidates.csv")));
+  ASSERT_EQ(c.rows.size(), 5u);
+  const std::vector<std::string>& h = c.rows[0];
+  EXPECT_EQ(std::vector<std::string>(h.begin(), h.begin() + 11),
+            (std::vector<std::string>{"candidate", "cg_shift_back_m", "speed_mps", "runs",
+                                      "failed", "viable", "rank", "cost", "cost_min",
+                                      "cost_mean", "cost_max"}));
+  EXPECT_EQ(h.size(), 11u + 3u * study_.study.metrics.size());
+  // candidate, design, runs, failed, viable, rank; then the costs: the
+  // largest xte_max_m of the two frictions, and its min, mean and max.
+  const std::vector<std::vector<std::string>> want = {{"0", "0", "1", "2", "0", "1", "1"},
+                                                      {"1", "0", "2", "2", "0", "1", "2"},
+                                                      {"2", "0.1", "1", "2", "0", "1", "3"},
+                                                      {"3", "0.1", "2", "2", "0", "0", ""}};
+  const std::vector<double> cost_min = {0.05, 0.1, 0.1, 0.2};
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    const std::vector<std::string>& row = c.rows[i + 1];
+    ASSERT_EQ(row.size(), h.size());
+    EXPECT_EQ(std::vector<std::string>(row.begin(), row.begin() + 7), want[i]);
+    const double cost_max = cost_min[i] * 1.15;
+    EXPECT_NEAR(std::stod(row[7]), cost_max, 1e-12) << i;
+    EXPECT_NEAR(std::stod(row[8]), cost_min[i], 1e-12) << i;
+    EXPECT_NEAR(std::stod(row[9]), (cost_min[i] + cost_max) / 2, 1e-12) << i;
+    EXPECT_EQ(row[10], row[7]) << i;
+    // xte_max_m_min/mean/max are the cost's; an unmeasured metric is empty.
+    const auto col = std::find(h.begin(), h.end(), "xte_max_m_min") - h.begin();
+    EXPECT_EQ(std::vector<std::string>(row.begin() + col, row.begin() + col + 3),
+              std::vector<std::string>(row.begin() + 8, row.begin() + 11));
+    const auto unmeasured = std::find(h.begin(), h.end(), "b_tot_mean") - h.begin();
+    EXPECT_EQ(row[static_cast<std::size_t>(unmeasured)], "") << i;
+  }
+}
+
+TEST_F(StudyOutputsTest, RunsAndPathsAreRewrittenInRunIdOrder) {
+  WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+  std::string runs = FormatCsvRecord(RunsCsvColumns(study_));
+  std::string paths = "run_id,x_m,y_m\n";
+  for (const RunRecord& r : result_.runs) {
+    runs += RunsCsvRow(study_, r);
+    paths += PathsCsvRows(r.request.run_id, r.outcome.path);
+  }
+  EXPECT_EQ(ReadFile(Out("runs.csv")), runs);
+  EXPECT_EQ(ReadFile(Out("paths.csv")), paths);
+  EXPECT_EQ(Lines(ReadFile(Out("paths.csv"))).size(), 1u + 2u * 8u);
+  EXPECT_EQ(Lines(ReadFile(Out("route.csv")))[0], "x_m,y_m");
+}
+
+TEST_F(StudyOutputsTest, TheSummaryDescribesTheStudyAndItsOutcome) {
+  WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+  const std::string s = ReadFile(Out("summary.json"));
+  for (const char* field :
+       {"\"study\": \"small\",\n", "\"method\": \"grid\",\n", "\"test_instances\": 2,\n",
+        "\"criterion\": {\"cost\": \"xte_max_m\", \"over_test_set\": \"max\", "
+        "\"constraints\": [\"xte_max_m <= 0.2\"]},\n",
+        "\"runs\": 8,\n  \"failed\": 0,\n  \"candidates\": 4,\n  \"viable\": 3,\n"
+        "  \"best_candidate\": 0,\n",
+        "\"design\": {\"cg_shift_back_m\": \"0\", \"speed_mps\": \"1\"}},\n",
+        "\"search_parameter\": null,\n",
+        "\"map_parameters\": [\"cg_shift_back_m\", \"speed_mps\"],\n",
+        "\"tables\": [\"speed_schedule.yaml\"]\n}\n"}) {
+    EXPECT_THAT(s, HasSubstr(field));
+  }
+}
+
+TEST_F(StudyOutputsTest, TheBriefReportNamesTheBestCandidateAndTheTable) {
+  const std::string cost = FormatExact(result_.candidates[0].cost);
+  EXPECT_EQ(StudyBriefReport(study_, result_),
+            "study small (grid): 8 runs (8 run now, 0 resumed), 0 failed; 4 candidates, "
+            "3 viable\n"
+            "best: candidate 0 (cg_shift_back_m = 0, speed_mps = 1) cost " + cost + "\n"
+            "speed_schedule.yaml: largest viable speed_mps per cg_shift_back_m: 0->2 "
+            "0.1->1\n");
+}
+
+}  // namespace
+}  // namespace furrow
