@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "furrow/core/error.h"
+
 namespace furrow {
 
 namespace {
@@ -75,13 +77,13 @@ void LcmLogWriter::Write(const std::string& channel, std::int64_t timestamp_us,
   if (!error_.empty()) throw std::runtime_error(error_);
   if (channel.empty() ||
       channel.size() > static_cast<std::size_t>(kMaxLogWriteChannelBytes)) {
-    throw std::invalid_argument(
+    throw ArgumentError(
         "LCM log " + Quoted(path_) + ": channel '" + channel + "' has " +
         std::to_string(channel.size()) + " bytes; it must have 1 to " +
         std::to_string(kMaxLogWriteChannelBytes));
   }
   if (size < 0 || (data == nullptr && size > 0)) {
-    throw std::invalid_argument("LCM log " + Quoted(path_) + ": channel '" +
+    throw ArgumentError("LCM log " + Quoted(path_) + ": channel '" +
                                 channel + "': invalid data (size " +
                                 std::to_string(size) + ")");
   }
@@ -131,7 +133,7 @@ void LcmLogWriter::Fail(const std::string& what, int err) {
 }
 
 void LcmLogWriter::ThrowNotEncodable(const std::string& channel) const {
-  throw std::invalid_argument(
+  throw ArgumentError(
       "LCM log " + Quoted(path_) + ": the message for channel '" + channel +
       "' cannot be encoded (e.g. an array length disagrees with its count)");
 }

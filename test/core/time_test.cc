@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "furrow/core/error.h"
+
 namespace furrow {
 namespace {
 
@@ -20,10 +22,16 @@ TEST(TimeTest, SecondsRoundTripToNearestNanosecond) {
 }
 
 TEST(TimeTest, RejectsNonFiniteAndHugeValues) {
-  EXPECT_THROW(FromSeconds(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(FromSeconds(std::nan("")), ArgumentError);
   EXPECT_THROW(FromSeconds(std::numeric_limits<double>::infinity()),
-               std::invalid_argument);
-  EXPECT_THROW(FromSeconds(1e10), std::invalid_argument);
+               ArgumentError);
+  try {
+    FromSeconds(1e10);
+    ADD_FAILURE() << "1e10 s converted";
+  } catch (const ArgumentError& e) {
+    EXPECT_STREQ(e.what(),
+                 "time 10000000000.000000 s is not finite or out of range");
+  }
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "furrow/core/error.h"
 #include "../sim/counting_allocator.h"  // counts every allocation in g_allocs
 #include "contract_test_values.h"
 
@@ -794,25 +795,25 @@ TEST_F(EventLogTest, InvalidWritesThrowAndWriteNothing) {
   const fs::path p = File("invalid.lcmlog");
   LcmLogWriter w(p.string());
   const std::uint8_t byte = 1;
-  EXPECT_THROW(w.Write("", 0, &byte, 1), std::invalid_argument);
+  EXPECT_THROW(w.Write("", 0, &byte, 1), ArgumentError);
   EXPECT_NO_THROW(w.Write(std::string(63, 'C'), 0, &byte, 1));
   try {
     w.Write(std::string(64, 'C'), 0, &byte, 1);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected ArgumentError";
+  } catch (const ArgumentError& e) {
     EXPECT_TRUE(Matches(e.what(), "'" + p.string() +
                                       "'.* has 64 bytes; it "
                                       "must have 1 to 63"))
         << e.what();
   }
-  EXPECT_THROW(w.Write("X", 0, &byte, -1), std::invalid_argument);
-  EXPECT_THROW(w.Write("X", 0, nullptr, 1), std::invalid_argument);
+  EXPECT_THROW(w.Write("X", 0, &byte, -1), ArgumentError);
+  EXPECT_THROW(w.Write("X", 0, nullptr, 1), ArgumentError);
   furrow_lcm::vision_t bad{};
   bad.count = 2;  // but no landmarks
   try {
     w.Write("FURROW_VISION", 0, bad);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
+    FAIL() << "expected ArgumentError";
+  } catch (const ArgumentError& e) {
     EXPECT_TRUE(Matches(e.what(), "channel 'FURROW_VISION' cannot be encoded"))
         << e.what();
   }

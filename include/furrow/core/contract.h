@@ -13,9 +13,9 @@
 #include <array>
 #include <cstdint>
 #include <map>
-#include <stdexcept>
 #include <string>
 
+#include "furrow/core/error.h"
 #include "furrow/core/time.h"
 
 namespace furrow {
@@ -163,11 +163,11 @@ class DesignParameters {
   void Set(const std::string& name, double value) { values_[name] = value; }
   /// True if the parameter is present.
   bool Has(const std::string& name) const { return values_.count(name) > 0; }
-  /// The value; throws std::out_of_range naming the parameter if absent.
+  /// The value; throws ArgumentError naming the parameter if absent.
   double Get(const std::string& name) const {
     auto it = values_.find(name);
     if (it == values_.end()) {
-      throw std::out_of_range("no design parameter '" + name + "'");
+      throw ArgumentError("no design parameter '" + name + "'");
     }
     return it->second;
   }

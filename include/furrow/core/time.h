@@ -7,8 +7,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <stdexcept>
 #include <string>
+
+#include "furrow/core/error.h"
 
 namespace furrow {
 
@@ -26,12 +27,12 @@ constexpr double ToSeconds(TimeNs t_ns) {
   return static_cast<double>(t_ns) * 1e-9;
 }
 
-/// Converts seconds to the nearest nanosecond. Throws std::invalid_argument
-/// for a non-finite value or one outside +/- 9.2e9 s.
+/// Converts seconds to the nearest nanosecond. Throws ArgumentError for a
+/// non-finite value or one outside +/- 9.2e9 s.
 inline TimeNs FromSeconds(double t_sec) {
   if (!std::isfinite(t_sec) || std::fabs(t_sec) > 9.2e9) {
-    throw std::invalid_argument("time " + std::to_string(t_sec) +
-                                " s is not finite or out of range");
+    throw ArgumentError("time " + std::to_string(t_sec) +
+                        " s is not finite or out of range");
   }
   return static_cast<TimeNs>(std::llround(t_sec * 1e9));
 }

@@ -66,7 +66,7 @@ class LcmLogWriter {
 
   /// Appends one event of `size` raw bytes on `channel`, stamped
   /// `timestamp_us` (lcm-logplayer replays in timestamp order, so give
-  /// non-decreasing values). Throws std::invalid_argument (naming the path
+  /// non-decreasing values). Throws ArgumentError (naming the path
   /// and channel) for an empty channel, one longer than
   /// kMaxLogWriteChannelBytes, a negative size or null data with size > 0
   /// (nothing is written); std::runtime_error naming the path if the file is
@@ -76,7 +76,7 @@ class LcmLogWriter {
              const void* data, int size);
 
   /// Encodes a generated message (furrow_lcm::*_t) and appends it as one
-  /// event. Throws std::invalid_argument if the message cannot be encoded
+  /// event. Throws ArgumentError if the message cannot be encoded
   /// (e.g. vision_t.count disagrees with its landmarks), otherwise as the
   /// raw Write. Reuses one buffer: no heap allocation once it has grown to
   /// the largest message.
