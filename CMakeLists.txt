@@ -29,8 +29,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED QUIET)
 if(NOT FURROW_CONTROL_ONLY)
   find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode arkode)
-  find_package(NLopt CONFIG REQUIRED
-    PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
+  # NLopt's C++ build (target NLopt::nlopt_cxx). Debian and Ubuntu install
+  # two NLoptConfig.cmake, the C build's in <libdir>/cmake/nlopt and the C++
+  # build's in <libdir>/cmake/nlopt_cxx: NAMES nlopt_cxx makes the standard
+  # search (every prefix, lib/<arch>, lib*, share) look in nlopt_cxx*
+  # folders only, so the C build is never the one found.
+  find_package(NLopt CONFIG REQUIRED NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
+  if(NOT TARGET NLopt::nlopt_cxx)
+    message(FATAL_ERROR "NLopt at ${NLopt_DIR} has no NLopt::nlopt_cxx target: "
+      "Furrow needs NLopt's C++ build (Debian: libnlopt-cxx-dev); point "
+      "NLopt_DIR at its cmake/nlopt_cxx folder")
+  endif()
   find_package(urdfdom REQUIRED)
   find_package(yaml-cpp REQUIRED)
   find_package(LCM REQUIRED)
