@@ -66,7 +66,8 @@ def write_csv(path, header, rows):
 def write_study(d, name, method, design, test_params, candidates, runs,
                 searches=None, search_parameter=None, map_parameters=None,
                 route=True, path_points=30):
-    """Writes a study directory in the layout of src/io/study_io.cc.
+    """Writes a study directory in the layout of src/io/study_journal.cc and
+    src/io/study_outputs.cc.
 
     design: [(name, kind, numeric)]; candidates: [{param: value}] (a
     per-instance searched parameter: None); runs: [dict(run_id, candidate,
