@@ -162,6 +162,18 @@ if(NOT FURROW_CONTROL_ONLY)
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
   install(EXPORT furrowSimTargets NAMESPACE furrow::
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+
+  # Software in the loop, the simulator's side of the LCM contract: it links
+  # the sim targets and furrow::deploy, so it has an export of its own that
+  # find_package(furrow COMPONENTS sim) loads after both.
+  install(TARGETS furrow_sil EXPORT furrowSilTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES include/furrow/deploy/software_in_the_loop.h
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow/deploy)
+  install(EXPORT furrowSilTargets NAMESPACE furrow::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
 endif()
 
 configure_package_config_file(cmake/furrowConfig.cmake.in

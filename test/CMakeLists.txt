@@ -77,8 +77,10 @@ set_tests_properties(lcm_spy_script_missing_jar PROPERTIES
 furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_cli_test furrow)
 
-# The installed package: an outside project finds furrow and links
-# furrow::control (test/cmake/consumer).
+# The installed package: outside projects find furrow and link
+# furrow::control (test/cmake/consumer), furrow::deploy
+# (test/cmake/consumer_deploy) and furrow::sim with furrow::sil
+# (test/cmake/consumer_sim).
 add_test(NAME cmake_find_package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}

@@ -3,7 +3,9 @@
 # link line pulls any simulator dependency into furrow::control (Eigen and
 # Ceres are the controller library's own). Then the same for
 # test/cmake/consumer_deploy (furrow::deploy: the controller node, which may
-# add LCM and nothing else).
+# add LCM and nothing else), and for test/cmake/consumer_sim (furrow::sim,
+# furrow::io and furrow::sil from find_package(furrow COMPONENTS sim): it
+# runs a shipped scenario for two seconds).
 set(work ${BINARY_DIR}/consumer_test)
 file(REMOVE_RECURSE ${work})
 set(prefix ${work}/prefix)
@@ -48,3 +50,11 @@ if(pos EQUAL -1)
 endif()
 run(${work}/build_deploy/deploy_consumer)
 message(STATUS "deploy consumer: ${last_out}")
+
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/test/cmake/consumer_sim
+    -B ${work}/build_sim -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build ${work}/build_sim)
+run(${work}/build_sim/sim_consumer
+    ${SOURCE_DIR}/config/scenarios/lego_tractor.yaml ${work}/sim_consumer.lcmlog)
+message(STATUS "sim consumer: ${last_out}")

@@ -33,7 +33,9 @@ class StudyJournal : public RunObserver {
   /// Opens (creating DIR if needed) the journal of `study`, which must
   /// outlive it. Throws InputError naming the file and line at fault.
   StudyJournal(const LoadedStudy& study, const std::string& dir, bool resume);
+  /// Closes the journal files (see Close).
   ~StudyJournal() override;
+  /// Not copyable: it owns the open files.
   StudyJournal(const StudyJournal&) = delete;
   StudyJournal& operator=(const StudyJournal&) = delete;
 
