@@ -29,8 +29,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED QUIET)
 if(NOT FURROW_CONTROL_ONLY)
   find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode arkode)
-  find_package(NLopt CONFIG REQUIRED
-    PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
+  # NLopt's C++ build (target NLopt::nlopt_cxx). Debian and Ubuntu install
+  # two NLoptConfig.cmake, the C build's in <libdir>/cmake/nlopt and the C++
+  # build's in <libdir>/cmake/nlopt_cxx: NAMES nlopt_cxx makes the standard
+  # search (every prefix, lib/<arch>, lib*, share) look in nlopt_cxx*
+  # folders only, so the C build is never the one found.
+  find_package(NLopt CONFIG REQUIRED NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
+  if(NOT TARGET NLopt::nlopt_cxx)
+    message(FATAL_ERROR "NLopt at ${NLopt_DIR} has no NLopt::nlopt_cxx target: "
+      "Furrow needs NLopt's C++ build (Debian: libnlopt-cxx-dev); point "
+      "NLopt_DIR at its cmake/nlopt_cxx folder")
+  endif()
   find_package(urdfdom REQUIRED)
   find_package(yaml-cpp REQUIRED)
   find_package(LCM REQUIRED)
@@ -117,7 +126,8 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/io/scenario_loader.cc src/io/vehicle_reader.cc
             src/io/sensors_reader.cc
             src/io/urdf_vehicle.cc src/io/outputs.cc
-            src/io/csv_table.cc src/io/study_loader.cc src/io/study_io.cc
+            src/io/csv_table.cc src/io/study_loader.cc src/io/study_runner.cc
+            src/io/study_journal.cc src/io/study_outputs.cc
     PUBLIC_LINKS furrow::sim furrow::dse furrow::config
     PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
   target_include_directories(furrow_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -173,6 +183,18 @@ if(NOT FURROW_CONTROL_ONLY)
                     include/furrow/sim include/furrow/dse include/furrow/io
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow)
   install(EXPORT furrowSimTargets NAMESPACE furrow::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
+
+  # Software in the loop, the simulator's side of the LCM contract: it links
+  # the sim targets and furrow::deploy, so it has an export of its own that
+  # find_package(furrow COMPONENTS sim) loads after both.
+  install(TARGETS furrow_sil EXPORT furrowSilTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES include/furrow/deploy/software_in_the_loop.h
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/furrow/deploy)
+  install(EXPORT furrowSilTargets NAMESPACE furrow::
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/furrow)
 endif()
 

@@ -19,6 +19,7 @@ endfunction()
 
 furrow_add_test(core_geometry_test core/geometry_test.cc LIBS furrow::core)
 furrow_add_test(core_time_test core/time_test.cc LIBS furrow::core)
+furrow_add_test(core_contract_test core/contract_test.cc LIBS furrow::core)
 furrow_add_test(control_heading_error_tracker_test
   control/heading_error_tracker_test.cc LIBS furrow::control)
 furrow_add_test(plant_kinematic_bicycle_test plant/kinematic_bicycle_test.cc
@@ -76,8 +77,10 @@ set_tests_properties(lcm_spy_script_missing_jar PROPERTIES
 furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_cli_test furrow)
 
-# The installed package: an outside project finds furrow and links
-# furrow::control (test/cmake/consumer).
+# The installed package: outside projects find furrow and link
+# furrow::control (test/cmake/consumer), furrow::deploy
+# (test/cmake/consumer_deploy) and furrow::sim with furrow::sil
+# (test/cmake/consumer_sim).
 add_test(NAME cmake_find_package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
@@ -164,3 +167,8 @@ furrow_add_test(apps_furrow_deploy_cli_test apps/furrow_deploy_cli_test.cc
 add_dependencies(apps_furrow_deploy_cli_test furrow furrow-controller)
 target_compile_definitions(apps_furrow_deploy_cli_test PRIVATE
   FURROW_CONTROLLER_CLI="$<TARGET_FILE:furrow-controller>")
+
+# The study journal (resume) and the study directory's outputs, on a small
+# study whose runs are stood in for (io/study_fixture.h).
+furrow_add_test(io_study_journal_test io/study_journal_test.cc LIBS furrow::io)
+furrow_add_test(io_study_outputs_test io/study_outputs_test.cc LIBS furrow::io)
