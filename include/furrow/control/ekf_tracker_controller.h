@@ -24,6 +24,7 @@
 
 #include "furrow/control/heading_error_tracker.h"
 #include "furrow/core/contract.h"
+#include "furrow/core/mission_report.h"
 #include "furrow/estimation/ekf_localizer.h"
 #include "furrow/estimation/reader_health.h"
 #include "furrow/estimation/wheel_radius_estimator.h"
@@ -47,15 +48,6 @@ struct MapPoint {
 struct MapWall {
   Vec2 a;
   double angle_rad = 0.0;
-};
-
-/// Where the odometry's wheel radius comes from (the thesis' study).
-enum class RadiusMode {
-  kStatic,          ///< A fixed radius (e.g. the mean of empty and full).
-  kPreCalibration,  ///< A table of radius by payload, plus its stated error.
-  kDualTag,         ///< The dual-tag-reader estimate, once there is one.
-  kEstimator,       ///< The vision-based estimate (Monitored::radius), the
-                    ///< last one received (before the feeding area).
 };
 
 /// Configuration of EkfTrackerController.
@@ -86,13 +78,6 @@ struct EkfTrackerConfig {
   std::vector<MapPoint> tags, landmarks;
   std::vector<MapWall> walls;
   bool use_vision = true, use_tags = true, use_gnss = true;
-};
-
-/// Counters of the corrections applied and rejected.
-struct EkfTrackerStats {
-  long predictions = 0;
-  long landmark_updates = 0, wall_updates = 0, tag_updates = 0, gnss_updates = 0;
-  long rejected = 0;
 };
 
 class EkfTrackerController {

@@ -15,6 +15,7 @@
 
 #include "furrow/core/contract.h"
 #include "furrow/core/geometry.h"
+#include "furrow/core/mission_report.h"
 
 namespace furrow {
 
@@ -42,9 +43,6 @@ struct FeedingParams {
   /// tyres' rolling radius, changes during the run).
   double bulk_rate_kgps = 0.0;
 };
-
-/// Phase of the sequence.
-enum class FeedingPhase { kApproach, kDeploying, kFeeding, kRetracting, kDone };
 
 /// The sequencer: it shapes the route tracker's command.
 class FeedingSequencer {

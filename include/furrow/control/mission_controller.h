@@ -34,6 +34,7 @@
 #include "furrow/control/path_trackers.h"
 #include "furrow/control/route.h"
 #include "furrow/core/contract.h"
+#include "furrow/core/mission_report.h"
 #include "furrow/core/time.h"
 
 namespace furrow {
@@ -69,22 +70,6 @@ struct MissionConfig {
   EkfTrackerConfig localization;   ///< kEkfHeadingError.
   bool has_feeding = false;        ///< kEkfHeadingError with the feeding
   FeedingParams feeding;           ///< sequence on its estimate.
-};
-
-/// What a mission controller reports of itself after a step, for metrics
-/// and monitoring (plain data, no allocation to copy).
-struct MissionReport {
-  bool has_estimate = false;  ///< kEkfHeadingError: the fields below hold.
-  Pose2 estimate;             ///< EKF pose of the reference point.
-  double var_x_m2 = 0.0, var_y_m2 = 0.0, var_yaw_rad2 = 0.0, cov_xy_m2 = 0.0;
-  double wheel_radius_m = 0.0;        ///< Radius the odometry uses now.
-  double wheel_radius_sigma_m = 0.0;  ///< Dual-tag estimate's sigma.
-  int radius_passes = 0;              ///< Dual-tag passes used.
-  RadiusMode radius_mode = RadiusMode::kStatic;
-  EkfTrackerStats stats;              ///< Corrections applied, rejected.
-  bool has_feeding = false;           ///< The feeding fields below hold.
-  FeedingPhase feeding_phase = FeedingPhase::kApproach;
-  std::size_t next_target = 0;        ///< Next cage to feed.
 };
 
 /// The scenario's controller (see the file comment). Not copyable: it

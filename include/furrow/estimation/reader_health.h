@@ -16,6 +16,7 @@
 
 #include "furrow/core/contract.h"
 #include "furrow/core/geometry.h"
+#include "furrow/core/health_warning.h"
 
 namespace furrow {
 
@@ -24,17 +25,6 @@ struct HealthParams {
   double misplaced_threshold_m = 0.25;
   int unread_passes = 1;          ///< K.
   double pass_margin_m = 0.15;
-};
-
-/// A warning raised by the monitor.
-struct HealthWarning {
-  enum class Kind { kReaderMissing, kTagMisplaced, kTagUnread };
-  Kind kind = Kind::kReaderMissing;
-  TimeNs t_ns = 0;
-  int reader = -1;
-  int tag_id = -1;
-  double value = 0.0;   ///< Streak length, position error (m) or passes.
-  std::string message;
 };
 
 /// A reader as the monitor knows it.

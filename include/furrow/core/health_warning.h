@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// A reader-health warning (estimation/reader_health.h raises them): plain
+/// data in core, so that the LCM layer carries it as event_t
+/// (lcm/contract_messages.h) without a mirror struct.
+
+#include <initializer_list>
+#include <string>
+
+#include "furrow/core/time.h"
+
+namespace furrow {
+
+/// A warning raised by the reader-health monitor.
+struct HealthWarning {
+  /// What was found: a reader missing tags others read, a tag away from
+  /// its mapped position, a tag no reader read.
+  enum class Kind { kReaderMissing, kTagMisplaced, kTagUnread };
+  Kind kind = Kind::kReaderMissing;  ///< What was found.
+  TimeNs t_ns = 0;                   ///< When it was raised.
+  int reader = -1;                   ///< Reader index, -1 if none.
+  int tag_id = -1;                   ///< Tag id, -1 if none.
+  double value = 0.0;   ///< Streak length, position error (m) or passes.
+  std::string message;  ///< Human-readable text.
+};
+
+/// The kind's machine-readable name (event_t::kind): "reader_missing",
+/// "tag_misplaced" or "tag_unread".
+constexpr const char* HealthWarningKindName(HealthWarning::Kind kind) {
+  switch (kind) {
+    case HealthWarning::Kind::kReaderMissing: return "reader_missing";
+    case HealthWarning::Kind::kTagMisplaced: return "tag_misplaced";
+    case HealthWarning::Kind::kTagUnread: return "tag_unread";
+  }
+  return "";
+}
+
+/// The kind named `name` (HealthWarningKindName) into *kind; false, and
+/// *kind untouched, for any other name.
+inline bool ParseHealthWarningKind(const std::string& name,
+                                   HealthWarning::Kind* kind) {
+  for (HealthWarning::Kind k :
+       {HealthWarning::Kind::kReaderMissing, HealthWarning::Kind::kTagMisplaced,
+        HealthWarning::Kind::kTagUnread}) {
+    if (name == HealthWarningKindName(k)) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace furrow
