@@ -17,9 +17,12 @@
 #include <furrow_lcm/vehicle_state_t.hpp>
 #include <furrow_lcm/vision_t.hpp>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "furrow/lcm/lcm_bridge.h"
+#include "furrow/lcm/message_fields.h"
 
 namespace furrow {
 namespace {
@@ -167,79 +170,13 @@ class FieldText {
   bool has_utime_ = false;
 };
 
-// ---- the fields of each type, in .lcm declaration order --------------------
-// When a .lcm file gains a field, add it here (DescribeMessage otherwise
-// reports "+N bytes in fields the catalog does not list", and the catalog
-// test fails).
+// ---- the fields of each type: its list in message_fields.h ----------------
+// When a .lcm file gains a field that the list does not name,
+// DescribeMessage reports "+N bytes in fields the catalog does not list"
+// (and the catalog test fails).
 
-void Fields(const furrow_lcm::vehicle_state_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("x_m", m.x_m);
-  f->Field("y_m", m.y_m);
-  f->Field("yaw_rad", m.yaw_rad);
-  f->Field("speed_mps", m.speed_mps);
-  f->Field("steer_rad", m.steer_rad);
-  f->Field("xte_m", m.xte_m);
-  f->Field("speed_cmd_mps", m.speed_cmd_mps);
-  f->Field("steer_cmd_rad", m.steer_cmd_rad);
-  f->Field("segment", m.segment);
-}
-
-void Fields(const furrow_lcm::pose_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("stamp_ns", m.stamp_ns);
-  f->Flag("valid", m.valid);
-  f->Field("x_m", m.x_m);
-  f->Field("y_m", m.y_m);
-  f->Field("yaw_rad", m.yaw_rad);
-}
-
-void Fields(const furrow_lcm::gnss_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("stamp_ns", m.stamp_ns);
-  f->Flag("valid", m.valid);
-  f->Field("seq", m.seq);
-  f->Field("x_m", m.x_m);
-  f->Field("y_m", m.y_m);
-}
-
-void Fields(const furrow_lcm::imu_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("stamp_ns", m.stamp_ns);
-  f->Flag("valid", m.valid);
-  f->Field("seq", m.seq);
-  f->Field("yaw_rate_radps", m.yaw_rate_radps);
-  f->Field("roll_rate_radps", m.roll_rate_radps);
-}
-
-void Fields(const furrow_lcm::encoders_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("stamp_ns", m.stamp_ns);
-  f->Flag("valid", m.valid);
-  f->Field("seq", m.seq);
-  f->Field("rear_left_count", m.rear_left_count);
-  f->Field("rear_right_count", m.rear_right_count);
-  f->Field("steer_left_rad", m.steer_left_rad);
-  f->Field("steer_right_rad", m.steer_right_rad);
-}
-
-void Fields(const furrow_lcm::tag_edge_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("index", m.index);
-  f->Field("edge_ns", m.edge_ns);
-  f->Field("report_ns", m.report_ns);
-  f->Field("reader", m.reader);
-  f->Field("tag_id", m.tag_id);
-  f->Flag("entering", m.entering);
-  f->Field("rear_left_count", m.rear_left_count);
-  f->Field("rear_right_count", m.rear_right_count);
-}
-
-void Fields(const furrow_lcm::landmark_t& m, FieldText* f) {
-  f->Field("id", m.id);
-  f->Field("range_m", m.range_m);
-  f->Field("bearing_rad", m.bearing_rad);
-}
+template <class Msg>
+void Fields(const Msg& m, FieldText* f);
 
 // An array of structs as [{k=v,k=v},{...}].
 template <class Element>
@@ -260,78 +197,53 @@ void StructArray(const char* key, const std::vector<Element>& elements,
   f->Formatted(key, text, bytes);
 }
 
-void Fields(const furrow_lcm::vision_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("stamp_ns", m.stamp_ns);
-  f->Flag("valid", m.valid);
-  f->Field("seq", m.seq);
-  f->Field("count", m.count);
-  StructArray("landmarks", m.landmarks, f);
-  f->Flag("wall_valid", m.wall_valid);
-  f->Field("wall_index", m.wall_index);
-  f->Field("wall_distance_m", m.wall_distance_m);
-  f->Field("wall_angle_rad", m.wall_angle_rad);
-}
+// The visitor that prints a message's fields, whatever part they carry.
+template <class Msg>
+class FieldPrinter {
+ public:
+  FieldPrinter(const Msg& m, FieldText* f) : m_(m), f_(f) {}
 
-void Fields(const furrow_lcm::radius_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("stamp_ns", m.stamp_ns);
-  f->Flag("valid", m.valid);
-  f->Field("seq", m.seq);
-  f->Field("radius_m", m.radius_m);
-}
+  template <class T>
+  void Wire(const char* name, T Msg::*member, std::string_view unit) {
+    Print(name, m_.*member, unit);
+  }
+  template <class PM, class T>
+  void Field(const char* name, const PM&, T Msg::*member,
+             std::string_view unit) {
+    Print(name, m_.*member, unit);
+  }
+  template <class T, class E, class D>
+  void Converted(const char* name, T Msg::*member, std::string_view unit,
+                 const E&, const D&) {
+    Print(name, m_.*member, unit);
+  }
+  template <class CP, class C, class AP, class A>
+  void Sequence(const char* count_name, const CP&, C Msg::*count,
+                const char* name, const AP&, A Msg::*array) {
+    Print(count_name, m_.*count, "1");
+    StructArray(name, m_.*array, f_);
+  }
 
-void Fields(const furrow_lcm::command_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("tick", m.tick);
-  f->Field("t_ns", m.t_ns);
-  f->Field("speed_cmd_mps", m.speed_cmd_mps);
-  f->Field("steer_cmd_rad", m.steer_cmd_rad);
-  f->Field("left_speed_cmd_mps", m.left_speed_cmd_mps);
-  f->Field("right_speed_cmd_mps", m.right_speed_cmd_mps);
-  f->Field("dispense_rate_kgps", m.dispense_rate_kgps);
-  f->Field("drive_torque_cmd_nm", m.drive_torque_cmd_nm);
-  f->Flag("done", m.done);
-}
+ private:
+  template <class T>
+  void Print(const char* name, const T& v, std::string_view unit) {
+    if constexpr (std::is_same_v<T, std::int8_t>) {
+      if (unit == kBoolUnit) {
+        f_->Flag(name, v);
+        return;
+      }
+    }
+    f_->Field(name, v);
+  }
 
-void Fields(const furrow_lcm::control_tick_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("tick", m.tick);
-  f->Field("t_ns", m.t_ns);
-}
+  const Msg& m_;
+  FieldText* f_;
+};
 
-void Fields(const furrow_lcm::estimator_state_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("t_ns", m.t_ns);
-  f->Field("x_m", m.x_m);
-  f->Field("y_m", m.y_m);
-  f->Field("yaw_rad", m.yaw_rad);
-  f->Field("var_x_m2", m.var_x_m2);
-  f->Field("var_y_m2", m.var_y_m2);
-  f->Field("var_yaw_rad2", m.var_yaw_rad2);
-  f->Field("cov_xy_m2", m.cov_xy_m2);
-  f->Field("wheel_radius_m", m.wheel_radius_m);
-  f->Field("wheel_radius_sigma_m", m.wheel_radius_sigma_m);
-  f->Field("radius_mode", m.radius_mode);
-  f->Field("radius_passes", m.radius_passes);
-  f->Field("predictions", m.predictions);
-  f->Field("landmark_updates", m.landmark_updates);
-  f->Field("wall_updates", m.wall_updates);
-  f->Field("tag_updates", m.tag_updates);
-  f->Field("gnss_updates", m.gnss_updates);
-  f->Field("rejected", m.rejected);
-  f->Field("feeding_phase", m.feeding_phase);
-  f->Field("next_target", m.next_target);
-}
-
-void Fields(const furrow_lcm::event_t& m, FieldText* f) {
-  f->Field("utime", m.utime);
-  f->Field("t_ns", m.t_ns);
-  f->Field("kind", m.kind);
-  f->Field("text", m.text);
-  f->Field("reader", m.reader);
-  f->Field("tag_id", m.tag_id);
-  f->Field("value", m.value);
+template <class Msg>
+void Fields(const Msg& m, FieldText* f) {
+  FieldPrinter<Msg> printer(m, f);
+  MessageFields<Msg>::Visit(printer);
 }
 
 // ---- decoding ---------------------------------------------------------------

@@ -54,6 +54,7 @@
 
 #include "furrow/core/contract.h"
 #include "furrow/core/time.h"
+#include "furrow/lcm/message_fields.h"
 
 namespace furrow {
 
