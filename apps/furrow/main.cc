@@ -333,7 +333,7 @@ int Run(const RunArgs& a) {
                   st.stale_commands, st.resends, 1e3 * st.max_wait_s,
                   st.instants_without_command, st.instants_stale,
                   a.controller_timeout_s);
-      for (const furrow::EventReport& e : remote->events()) {
+      for (const furrow_lcm::event_t& e : remote->events()) {
         std::printf("controller    %.3f s %s: %s\n", furrow::ToSeconds(e.t_ns),
                     e.kind.c_str(), e.text.c_str());
       }

@@ -12,31 +12,6 @@
 
 namespace furrow {
 
-EstimatorState ToEstimatorState(const MissionReport& r, TimeNs t_ns) {
-  EstimatorState s;
-  s.t_ns = t_ns;
-  s.x_m = r.estimate.x_m;
-  s.y_m = r.estimate.y_m;
-  s.yaw_rad = r.estimate.yaw_rad;
-  s.var_x_m2 = r.var_x_m2;
-  s.var_y_m2 = r.var_y_m2;
-  s.var_yaw_rad2 = r.var_yaw_rad2;
-  s.cov_xy_m2 = r.cov_xy_m2;
-  s.wheel_radius_m = r.wheel_radius_m;
-  s.wheel_radius_sigma_m = r.wheel_radius_sigma_m;
-  s.radius_mode = static_cast<int>(r.radius_mode);
-  s.radius_passes = r.radius_passes;
-  s.predictions = r.stats.predictions;
-  s.landmark_updates = r.stats.landmark_updates;
-  s.wall_updates = r.stats.wall_updates;
-  s.tag_updates = r.stats.tag_updates;
-  s.gnss_updates = r.stats.gnss_updates;
-  s.rejected = r.stats.rejected;
-  s.feeding_phase = r.has_feeding ? static_cast<int>(r.feeding_phase) : -1;
-  s.next_target = r.has_feeding ? static_cast<int>(r.next_target) : -1;
-  return s;
-}
-
 void ApplySafeStop(Controlled* c) {
   c->speed_cmd_mps = 0.0;
   c->left_speed_cmd_mps = 0.0;
@@ -45,32 +20,16 @@ void ApplySafeStop(Controlled* c) {
   c->dispense_rate_kgps = 0.0;
 }
 
-EventReport ToEventReport(const HealthWarning& w) {
-  EventReport e;
-  e.t_ns = w.t_ns;
-  switch (w.kind) {
-    case HealthWarning::Kind::kReaderMissing: e.kind = "reader_missing"; break;
-    case HealthWarning::Kind::kTagMisplaced: e.kind = "tag_misplaced"; break;
-    case HealthWarning::Kind::kTagUnread: e.kind = "tag_unread"; break;
-  }
-  e.text = w.message;
-  e.reader = w.reader;
-  e.tag_id = w.tag_id;
-  e.value = w.value;
-  return e;
-}
-
 void SendControllerOutputs(ContractOutlet* outlet, const ContractChannels& ch,
                            long tick, TimeNs t_ns, const MissionReport& report,
                            const std::vector<HealthWarning>& warnings,
                            std::size_t* warnings_sent,
                            const Controlled& command, bool done) {
   for (; *warnings_sent < warnings.size(); ++*warnings_sent) {
-    outlet->Send(ch.event, ToMessage(ToEventReport(warnings[*warnings_sent]),
-                                     t_ns));
+    outlet->Send(ch.event, ToMessage(warnings[*warnings_sent], t_ns));
   }
   if (report.has_estimate) {
-    outlet->Send(ch.estimate, ToMessage(ToEstimatorState(report, t_ns), t_ns));
+    outlet->Send(ch.estimate, ToMessage(report, t_ns, t_ns));
   }
   outlet->Send(ch.command, ToMessage(command, tick, t_ns, done));
 }
@@ -201,23 +160,20 @@ void ControllerNode::StepAt(long tick, TimeNs t_ns, double input_age_s) {
     ApplySafeStop(&command_);
     mission_->Hold(t_ns);
     if (!stop_announced_) {
-      EventReport e;
-      e.t_ns = t_ns;
-      e.kind = "watchdog_stop";
       char buf[200];
+      double value = -1.0;
       if (have_input_) {
         std::snprintf(buf, sizeof buf,
                       "no monitored input for %.3f s (limit %.3f s): safe "
                       "stop",
                       input_age_s, options_.watchdog_max_age_s);
-        e.value = input_age_s;
+        value = input_age_s;
       } else {
         std::snprintf(buf, sizeof buf,
                       "no monitored input yet: holding the vehicle stopped");
-        e.value = -1.0;
       }
-      e.text = buf;
-      outlet_.Send(ch.event, ToMessage(e, t_ns));
+      outlet_.Send(ch.event,
+                   MakeEvent(t_ns, "watchdog_stop", buf, value, t_ns));
       stop_announced_ = true;
       ++stats_.watchdog_stops;
     }
@@ -225,22 +181,18 @@ void ControllerNode::StepAt(long tick, TimeNs t_ns, double input_age_s) {
     done_sent_ = false;
     const MissionReport r = mission_->report();
     if (r.has_estimate) {
-      outlet_.Send(ch.estimate, ToMessage(ToEstimatorState(r, t_ns), t_ns));
+      outlet_.Send(ch.estimate, ToMessage(r, t_ns, t_ns));
     }
     outlet_.Send(ch.command, ToMessage(command_, tick, t_ns, false));
     return;
   }
   if (stopped_ && stop_announced_) {
-    EventReport e;
-    e.t_ns = t_ns;
-    e.kind = "watchdog_resume";
     char buf[160];
     std::snprintf(buf, sizeof buf,
                   "monitored input is back (age %.3f s): control resumed",
                   input_age_s);
-    e.text = buf;
-    e.value = input_age_s;
-    outlet_.Send(ch.event, ToMessage(e, t_ns));
+    outlet_.Send(ch.event, MakeEvent(t_ns, "watchdog_resume", buf,
+                                     input_age_s, t_ns));
     ++stats_.watchdog_resumes;
   }
   stopped_ = false;
@@ -257,7 +209,7 @@ void ControllerNode::Resend(TimeNs t_ns) {
   const ContractChannels& ch = options_.channels;
   const MissionReport r = mission_->report();
   if (r.has_estimate) {
-    outlet_.Send(ch.estimate, ToMessage(ToEstimatorState(r, t_ns), t_ns));
+    outlet_.Send(ch.estimate, ToMessage(r, t_ns, t_ns));
   }
   outlet_.Send(ch.command, ToMessage(command_, static_cast<long>(last_tick_),
                                      t_ns, done_sent_));

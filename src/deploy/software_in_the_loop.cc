@@ -9,54 +9,6 @@
 #include "furrow/core/error.h"
 
 namespace furrow {
-namespace {
-
-void ApplyEstimate(const EstimatorState& s, MissionReport* r) {
-  r->has_estimate = true;
-  r->estimate = Pose2{s.x_m, s.y_m, s.yaw_rad};
-  r->var_x_m2 = s.var_x_m2;
-  r->var_y_m2 = s.var_y_m2;
-  r->var_yaw_rad2 = s.var_yaw_rad2;
-  r->cov_xy_m2 = s.cov_xy_m2;
-  r->wheel_radius_m = s.wheel_radius_m;
-  r->wheel_radius_sigma_m = s.wheel_radius_sigma_m;
-  r->radius_passes = s.radius_passes;
-  r->radius_mode = static_cast<RadiusMode>(s.radius_mode);
-  r->stats.predictions = static_cast<long>(s.predictions);
-  r->stats.landmark_updates = static_cast<long>(s.landmark_updates);
-  r->stats.wall_updates = static_cast<long>(s.wall_updates);
-  r->stats.tag_updates = static_cast<long>(s.tag_updates);
-  r->stats.gnss_updates = static_cast<long>(s.gnss_updates);
-  r->stats.rejected = static_cast<long>(s.rejected);
-  r->has_feeding = s.feeding_phase >= 0;
-  if (r->has_feeding) {
-    r->feeding_phase = static_cast<FeedingPhase>(s.feeding_phase);
-    r->next_target = static_cast<std::size_t>(s.next_target < 0 ? 0 : s.next_target);
-  }
-}
-
-// A reader-health event back as the warning it came from; false for other
-// kinds (watchdog events).
-bool ToHealthWarning(const EventReport& e, HealthWarning* w) {
-  if (e.kind == "reader_missing") {
-    w->kind = HealthWarning::Kind::kReaderMissing;
-  } else if (e.kind == "tag_misplaced") {
-    w->kind = HealthWarning::Kind::kTagMisplaced;
-  } else if (e.kind == "tag_unread") {
-    w->kind = HealthWarning::Kind::kTagUnread;
-  } else {
-    return false;
-  }
-  w->t_ns = e.t_ns;
-  w->reader = e.reader;
-  w->tag_id = e.tag_id;
-  w->value = e.value;
-  w->message = e.text;
-  return true;
-}
-
-}  // namespace
-
 bool RemoteMissionOptions::IsValid(std::string* error) const {
   auto bad = [error](const char* field, double v) {
     if (error != nullptr) {
@@ -100,23 +52,18 @@ RemoteMission::RemoteMission(LcmBridge* bridge, LcmLogWriter* log,
       [this, c = ch.estimate](const furrow_lcm::estimator_state_t& m) {
         outlet_.Record(c, m);
         ++stats_.estimates;
-        EstimatorState s;
-        FromMessage(m, &s);
-        ApplyEstimate(s, &report_);
+        FromMessage(m, &report_, &estimate_t_ns_);
         have_estimate_ = true;
-        estimate_t_ns_ = s.t_ns;
       }));
   subscriptions_.push_back(bridge_->Subscribe<furrow_lcm::event_t>(
       ch.event, [this, c = ch.event](const furrow_lcm::event_t& m) {
         outlet_.Record(c, m);
         ++stats_.events;
-        EventReport e;
-        FromMessage(m, &e);
         HealthWarning w;
-        if (ToHealthWarning(e, &w)) {
+        if (FromMessage(m, &w)) {
           warnings_.push_back(std::move(w));
         } else {
-          events_.push_back(std::move(e));
+          events_.push_back(m);
         }
       }));
 }

@@ -141,81 +141,47 @@ furrow_lcm::control_tick_t MakeControlTick(long tick, TimeNs t_ns) {
   return msg;
 }
 
-// ---- estimator state and events
-// ------------------------------------------------
+// ---- estimator state and events --------------------------------------------
 
-furrow_lcm::estimator_state_t ToMessage(const EstimatorState& s,
+furrow_lcm::estimator_state_t ToMessage(const MissionReport& r, TimeNs t_ns,
                                         TimeNs now_ns) {
-  furrow_lcm::estimator_state_t msg{};
-  msg.utime = UtimeFromNs(now_ns);
-  msg.t_ns = s.t_ns;
-  msg.x_m = s.x_m;
-  msg.y_m = s.y_m;
-  msg.yaw_rad = s.yaw_rad;
-  msg.var_x_m2 = s.var_x_m2;
-  msg.var_y_m2 = s.var_y_m2;
-  msg.var_yaw_rad2 = s.var_yaw_rad2;
-  msg.cov_xy_m2 = s.cov_xy_m2;
-  msg.wheel_radius_m = s.wheel_radius_m;
-  msg.wheel_radius_sigma_m = s.wheel_radius_sigma_m;
-  msg.radius_mode = NarrowToInt8(s.radius_mode);
-  msg.radius_passes = s.radius_passes;
-  msg.predictions = s.predictions;
-  msg.landmark_updates = s.landmark_updates;
-  msg.wall_updates = s.wall_updates;
-  msg.tag_updates = s.tag_updates;
-  msg.gnss_updates = s.gnss_updates;
-  msg.rejected = s.rejected;
-  msg.feeding_phase = NarrowToInt8(s.feeding_phase);
-  msg.next_target = s.next_target;
+  furrow_lcm::estimator_state_t msg =
+      Stamped<furrow_lcm::estimator_state_t>(r, now_ns);
+  msg.t_ns = t_ns;
   return msg;
 }
 
-bool FromMessage(const furrow_lcm::estimator_state_t& msg,
-                 EstimatorState* out) {
-  out->t_ns = msg.t_ns;
-  out->x_m = msg.x_m;
-  out->y_m = msg.y_m;
-  out->yaw_rad = msg.yaw_rad;
-  out->var_x_m2 = msg.var_x_m2;
-  out->var_y_m2 = msg.var_y_m2;
-  out->var_yaw_rad2 = msg.var_yaw_rad2;
-  out->cov_xy_m2 = msg.cov_xy_m2;
-  out->wheel_radius_m = msg.wheel_radius_m;
-  out->wheel_radius_sigma_m = msg.wheel_radius_sigma_m;
-  out->radius_mode = msg.radius_mode;
-  out->radius_passes = msg.radius_passes;
-  out->predictions = msg.predictions;
-  out->landmark_updates = msg.landmark_updates;
-  out->wall_updates = msg.wall_updates;
-  out->tag_updates = msg.tag_updates;
-  out->gnss_updates = msg.gnss_updates;
-  out->rejected = msg.rejected;
-  out->feeding_phase = msg.feeding_phase;
-  out->next_target = msg.next_target;
+bool FromMessage(const furrow_lcm::estimator_state_t& msg, MissionReport* out,
+                 TimeNs* t_ns) {
+  out->has_estimate = true;
+  PartFromMessage(msg, out);
+  if (t_ns != nullptr) *t_ns = msg.t_ns;
   return true;
 }
 
-furrow_lcm::event_t ToMessage(const EventReport& e, TimeNs now_ns) {
+furrow_lcm::event_t ToMessage(const HealthWarning& w, TimeNs now_ns) {
+  return Stamped<furrow_lcm::event_t>(w, now_ns);
+}
+
+bool FromMessage(const furrow_lcm::event_t& msg, HealthWarning* out) {
+  HealthWarning::Kind kind{};
+  if (!ParseHealthWarningKind(msg.kind, &kind)) return false;
+  PartFromMessage(msg, out);
+  return true;
+}
+
+furrow_lcm::event_t MakeEvent(TimeNs t_ns, const std::string& kind,
+                              const std::string& text, double value,
+                              TimeNs now_ns) {
   furrow_lcm::event_t msg{};
   msg.utime = UtimeFromNs(now_ns);
-  msg.t_ns = e.t_ns;
-  msg.kind = e.kind;
-  msg.text = e.text;
-  msg.reader = e.reader;
-  msg.tag_id = e.tag_id;
-  msg.value = e.value;
+  msg.t_ns = t_ns;
+  msg.kind = kind;
+  msg.text = text;
+  msg.reader = -1;
+  msg.tag_id = -1;
+  msg.value = value;
   return msg;
-}
-
-bool FromMessage(const furrow_lcm::event_t& msg, EventReport* out) {
-  out->t_ns = msg.t_ns;
-  out->kind = msg.kind;
-  out->text = msg.text;
-  out->reader = msg.reader;
-  out->tag_id = msg.tag_id;
-  out->value = msg.value;
-  return true;
 }
 
 // ---- streaming

@@ -436,7 +436,7 @@ TEST_F(DeployCliTest, WatchdogStopsAndResumesTheControllerAcrossProcesses) {
   };
   struct Event {
     long order;
-    furrow::EventReport report;
+    furrow_lcm::event_t report;
   };
   std::vector<Received> commands;
   std::vector<Event> events;
@@ -447,9 +447,7 @@ TEST_F(DeployCliTest, WatchdogStopsAndResumesTheControllerAcrossProcesses) {
       });
   bridge.Subscribe<furrow_lcm::event_t>(
       "FURROW_EVENT", [&](const furrow_lcm::event_t& m) {
-        Event e{++order, {}};
-        EXPECT_TRUE(furrow::FromMessage(m, &e.report));
-        events.push_back(e);
+        events.push_back(Event{++order, m});
       });
 
   // The test's time base: nanoseconds of the steady clock since `epoch`,

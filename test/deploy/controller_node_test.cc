@@ -247,11 +247,8 @@ class NodeHarness {
           estimates.push_back(e);
         });
     bridge_.Subscribe<furrow_lcm::event_t>(
-        "FURROW_EVENT", [this](const furrow_lcm::event_t& e) {
-          EventReport r;
-          FromMessage(e, &r);
-          events.push_back(r);
-        });
+        "FURROW_EVENT",
+        [this](const furrow_lcm::event_t& e) { events.push_back(e); });
   }
   // One control instant: the pose (if `with_input`) and the tick.
   void Tick(TimeNs t, bool with_input, double x_m = -1.0) {
@@ -274,7 +271,7 @@ class NodeHarness {
   LcmBridge& bridge() { return bridge_; }
   ControllerNode& node() { return *node_; }
   std::vector<furrow_lcm::command_t> commands;
-  std::vector<EventReport> events;
+  std::vector<furrow_lcm::event_t> events;
 
  private:
   LcmBridge bridge_;

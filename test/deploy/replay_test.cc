@@ -143,9 +143,8 @@ TEST_F(ReplayTest, CommandsUnderAWatchdogStopAreNotCompared) {
     while (in.Next(&r)) {
       if (r.channel == "FURROW_TICK") continue;
       if (r.channel == "FURROW_COMMAND" && ++commands == 491) {
-        EventReport e;
-        e.kind = "watchdog_stop";
-        w.Write("FURROW_EVENT", r.timestamp_us, ToMessage(e, 0));
+        w.Write("FURROW_EVENT", r.timestamp_us,
+                MakeEvent(0, "watchdog_stop", "", 0.0, 0));
       }
       if (r.channel == "FURROW_COMMAND" && commands >= 491) {
         furrow_lcm::command_t c{};

@@ -72,31 +72,19 @@ TEST(ContractMessagesTest, EveryPartConvertsExactly) {
     EXPECT_EQ(c, c2);
     EXPECT_EQ(Encode(ToMessage(c2, tick, t, cm.done)), Encode(cm));
 
-    EstimatorState s{v.I64(),
-                     v.D(),
-                     v.D(),
-                     v.D(),
-                     v.D(),
-                     v.D(),
-                     v.D(),
-                     v.D(),
-                     v.D(),
-                     v.D(),
-                     static_cast<int>(v.rng()() % 4)};
-    s.radius_passes = v.I32();
-    s.predictions = v.I64();
-    s.landmark_updates = v.I64();
-    s.wall_updates = v.I64();
-    s.tag_updates = v.I64();
-    s.gnss_updates = v.I64();
-    s.rejected = v.I64();
-    s.feeding_phase = static_cast<int>(v.rng()() % 6) - 1;
-    s.next_target = v.I32();
-    ExpectExact(s, now);
+    const MissionReport r = RandomReport(v);
+    const TimeNs at = v.I64();
+    const auto rm = ToMessage(r, at, now);
+    EXPECT_EQ(rm.t_ns, at);
+    EXPECT_EQ(rm.utime, UtimeFromNs(now));
+    MissionReport r2;
+    TimeNs at2 = 0;
+    ASSERT_TRUE(FromMessage(rm, &r2, &at2));
+    EXPECT_EQ(at2, at);
+    EXPECT_TRUE(r == r2);
+    EXPECT_EQ(Encode(ToMessage(r2, at2, now)), Encode(rm));
 
-    EventReport ev{v.I64(), "tag_misplaced", "tag " + std::to_string(i),
-                   v.I32(), v.I32(),         v.D()};
-    ExpectExact(ev, now);
+    ExpectExact(RandomWarning(v, "tag " + std::to_string(i)), now);
   }
 }
 
@@ -183,11 +171,12 @@ TEST(ContractMessagesTest, RadiusModeValuesFollowTheControllerEnum) {
             furrow_lcm::estimator_state_t::RADIUS_DUAL_TAG);
   EXPECT_EQ(static_cast<int>(RadiusMode::kEstimator),
             furrow_lcm::estimator_state_t::RADIUS_ESTIMATOR);
-  EstimatorState s;
-  s.radius_mode = 1000;  // does not fit int8
-  s.feeding_phase = -200;
-  EXPECT_EQ(ToMessage(s, 0).radius_mode, -1);
-  EXPECT_EQ(ToMessage(s, 0).feeding_phase, -1);
+  MissionReport s;
+  s.radius_mode = static_cast<RadiusMode>(1000);  // does not fit int8
+  s.has_feeding = true;
+  s.feeding_phase = static_cast<FeedingPhase>(-200);
+  EXPECT_EQ(ToMessage(s, 0, 0).radius_mode, -1);
+  EXPECT_EQ(ToMessage(s, 0, 0).feeding_phase, -1);
 }
 
 // The int8 feeding phase follows furrow::FeedingPhase's order.

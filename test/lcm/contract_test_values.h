@@ -10,9 +10,12 @@
 #include <iterator>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "furrow/core/contract.h"
+#include "furrow/core/health_warning.h"
+#include "furrow/core/mission_report.h"
 
 namespace furrow::lcm_test {
 
@@ -115,6 +118,42 @@ inline RadiusMeasurement RandomRadius(Values& v) {
 }
 inline Controlled RandomControlled(Values& v) {
   return Controlled{v.D(), v.D(), v.D(), v.D(), v.D(), v.D()};
+}
+// A report with an estimate (the only kind a controller sends), with or
+// without a feeding sequence (without one, the feeding fields are default,
+// as a controller reports them).
+inline MissionReport RandomReport(Values& v) {
+  MissionReport r;
+  r.has_estimate = true;
+  r.estimate = Pose2{v.D(), v.D(), v.D()};
+  r.var_x_m2 = v.D();
+  r.var_y_m2 = v.D();
+  r.var_yaw_rad2 = v.D();
+  r.cov_xy_m2 = v.D();
+  r.wheel_radius_m = v.D();
+  r.wheel_radius_sigma_m = v.D();
+  r.radius_passes = v.I32();
+  r.radius_mode = static_cast<RadiusMode>(v.rng()() % 4);
+  r.stats = EkfTrackerStats{v.I64(), v.I64(), v.I64(),
+                            v.I64(), v.I64(), v.I64()};
+  r.has_feeding = v.B();
+  if (r.has_feeding) {
+    r.feeding_phase = static_cast<FeedingPhase>(v.rng()() % 5);
+    r.next_target = static_cast<std::size_t>(
+        v.rng()() % (static_cast<std::uint64_t>(
+                         std::numeric_limits<std::int32_t>::max()) + 1));
+  }
+  return r;
+}
+inline HealthWarning RandomWarning(Values& v, const std::string& message) {
+  HealthWarning w;
+  w.kind = static_cast<HealthWarning::Kind>(v.rng()() % 3);
+  w.t_ns = v.I64();
+  w.reader = v.I32();
+  w.tag_id = v.I32();
+  w.value = v.D();
+  w.message = message;
+  return w;
 }
 
 }  // namespace furrow::lcm_test

@@ -133,14 +133,18 @@ TEST(LcmBridgeTest, EveryContractMessageRoundTripsExactly) {
                   [&](const Controlled& c) { return ToMessage(c, tick, now); }),
               cmd);
 
-    const EstimatorState est{v.I64(), v.D(), v.D(), v.D(), v.D(), v.D(),
-                             v.D(),   v.D(), v.D(), v.D(), i % 4};
-    EXPECT_EQ(
-        RoundTrip<furrow_lcm::estimator_state_t>(bridge, ch.estimate, est, at),
-        est);
-    const EventReport ev{
-        v.I64(), "reader_missing", "reader 1 missed 3 tags that reader 0 read",
-        v.I32(), v.I32(),          v.D()};
+    MissionReport est = RandomReport(v);
+    est.radius_mode = static_cast<RadiusMode>(i % 4);
+    const TimeNs est_t = v.I64();
+    EXPECT_EQ(RoundTrip<furrow_lcm::estimator_state_t>(
+                  bridge, ch.estimate, est,
+                  [&](const MissionReport& r) {
+                    return ToMessage(r, est_t, now);
+                  }),
+              est);
+    HealthWarning ev =
+        RandomWarning(v, "reader 1 missed 3 tags that reader 0 read");
+    ev.kind = HealthWarning::Kind::kReaderMissing;
     EXPECT_EQ(RoundTrip<furrow_lcm::event_t>(bridge, ch.event, ev, at), ev);
 
     // The lockstep tick and the simulator's state have no contract struct:
@@ -233,7 +237,7 @@ TEST(LcmBridgeTest, UndecodableMessagesAreCountedAndIgnored) {
   // event_t with a negative or zero string length (the generated decoder
   // throws std::length_error for these).
   std::vector<std::uint8_t> ev =
-      Encode(ToMessage(EventReport{1, "k", "t", 0, 0, 0.0}, 0));
+      Encode(MakeEvent(1, "k", "t", 0.0, 0));
   const std::size_t kind_len_at = 8 + 8 + 8;  // hash, utime, t_ns
   ASSERT_EQ(ev[kind_len_at + 3], 2);          // "k" + NUL
   for (const std::uint8_t b : {std::uint8_t{0x00}, std::uint8_t{0xff}}) {
@@ -403,10 +407,8 @@ TEST(LcmBridgeTest, AnEventWithAnImpossibleStringLengthIsRejected) {
   int delivered = 0;
   bridge.Subscribe<furrow_lcm::event_t>(
       "FURROW_EVENT", [&](const furrow_lcm::event_t&) { ++delivered; });
-  EventReport e;
-  e.kind = "watchdog_stop";
-  e.text = "x";
-  const std::vector<std::uint8_t> bytes = lcm_test::Encode(ToMessage(e, 0));
+  const std::vector<std::uint8_t> bytes =
+      lcm_test::Encode(MakeEvent(0, "watchdog_stop", "x", 0.0, 0));
   ASSERT_TRUE(bridge.PublishRaw("FURROW_EVENT", bytes.data(),
                                 static_cast<int>(bytes.size())));
   std::vector<std::uint8_t> bad = bytes;

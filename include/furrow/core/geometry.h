@@ -18,6 +18,7 @@ struct Pose2 {
   double x_m = 0.0;
   double y_m = 0.0;
   double yaw_rad = 0.0;
+  friend bool operator==(const Pose2&, const Pose2&) = default;
 };
 
 /// Result of projecting a point onto a segment.

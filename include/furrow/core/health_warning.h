@@ -22,6 +22,7 @@ struct HealthWarning {
   int tag_id = -1;                   ///< Tag id, -1 if none.
   double value = 0.0;   ///< Streak length, position error (m) or passes.
   std::string message;  ///< Human-readable text.
+  friend bool operator==(const HealthWarning&, const HealthWarning&) = default;
 };
 
 /// The kind's machine-readable name (event_t::kind): "reader_missing",

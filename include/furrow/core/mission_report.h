@@ -34,6 +34,8 @@ struct EkfTrackerStats {
       tag_updates = 0,        ///< tag edge corrections,
       gnss_updates = 0;       ///< GNSS fix corrections.
   long rejected = 0;          ///< Measurements rejected by the gate.
+  friend bool operator==(const EkfTrackerStats&,
+                         const EkfTrackerStats&) = default;
 };
 
 /// What a mission controller reports of itself after a step, for metrics
@@ -50,6 +52,7 @@ struct MissionReport {
   bool has_feeding = false;           ///< The feeding fields below hold.
   FeedingPhase feeding_phase = FeedingPhase::kApproach;  ///< Its phase.
   std::size_t next_target = 0;        ///< Next cage to feed.
+  friend bool operator==(const MissionReport&, const MissionReport&) = default;
 };
 
 }  // namespace furrow

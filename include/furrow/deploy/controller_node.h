@@ -59,16 +59,9 @@
 
 namespace furrow {
 
-/// The estimator state a mission reports at t (for estimator_state_t).
-EstimatorState ToEstimatorState(const MissionReport& report, TimeNs t_ns);
-
 /// The watchdog's safe stop: speed, side speeds, drive torque and outflow
 /// 0; the steer (and nothing else) kept.
 void ApplySafeStop(Controlled* c);
-
-/// A reader-health warning as an event: kind "reader_missing",
-/// "tag_misplaced" or "tag_unread", its message, reader, tag and value.
-EventReport ToEventReport(const HealthWarning& warning);
 
 /// Where a controller's (or a simulator's) messages go: an LCM bridge, an
 /// event log, or both (either may be null). A message is logged with its

@@ -99,7 +99,7 @@ class RemoteMission final : public MissionTask {
   const std::string& message() const { return message_; }
   const RemoteMissionStats& stats() const { return stats_; }
   /// Watchdog and other non-health events the controller sent.
-  const std::vector<EventReport>& events() const { return events_; }
+  const std::vector<furrow_lcm::event_t>& events() const { return events_; }
 
  private:
   bool Answered(long tick, TimeNs t_ns) const;
@@ -118,7 +118,7 @@ class RemoteMission final : public MissionTask {
   TimeNs estimate_t_ns_ = 0;
   MissionReport report_;
   std::vector<HealthWarning> warnings_;
-  std::vector<EventReport> events_;
+  std::vector<furrow_lcm::event_t> events_;
   bool done_ = false, timed_out_ = false;
   std::string message_;
   RemoteMissionStats stats_;

@@ -53,6 +53,8 @@
 #include <utility>
 
 #include "furrow/core/contract.h"
+#include "furrow/core/health_warning.h"
+#include "furrow/core/mission_report.h"
 #include "furrow/core/time.h"
 #include "furrow/lcm/message_fields.h"
 
@@ -154,50 +156,36 @@ furrow_lcm::control_tick_t MakeControlTick(long tick, TimeNs t_ns);
 
 // ---- estimator state and events ---------------------------------------------
 
-/// What a controller's estimator holds, for monitoring (estimator_state_t).
-/// radius_mode takes estimator_state_t::RADIUS_* (the order of
-/// furrow::RadiusMode, so static_cast<int>(mode) is the value).
-struct EstimatorState {
-  TimeNs t_ns = 0;  ///< Instant of the estimate.
-  double x_m = 0.0, y_m = 0.0, yaw_rad = 0.0;
-  double var_x_m2 = 0.0, var_y_m2 = 0.0, var_yaw_rad2 = 0.0;
-  double cov_xy_m2 = 0.0;
-  double wheel_radius_m = 0.0;        ///< Radius the odometry uses now.
-  double wheel_radius_sigma_m = 0.0;  ///< Its standard deviation, 0 if none.
-  int radius_mode = 0;                ///< estimator_state_t::RADIUS_*.
-  int radius_passes = 0;              ///< Dual-tag passes in the estimate.
-  /// Corrections applied so far, and measurements rejected.
-  std::int64_t predictions = 0, landmark_updates = 0, wall_updates = 0,
-               tag_updates = 0, gnss_updates = 0, rejected = 0;
-  /// estimator_state_t::FEEDING_* (the order of furrow::FeedingPhase), -1
-  /// without a feeding sequence.
-  int feeding_phase = -1;
-  int next_target = -1;  ///< Next cage to feed, -1 without a sequence.
-  friend bool operator==(const EstimatorState&,
-                         const EstimatorState&) = default;
-};
+/// MissionReport <-> estimator_state_t: the report's estimate at instant
+/// t_ns (the message's t_ns; a report has no time of its own), utime =
+/// UtimeFromNs(now_ns). radius_mode takes estimator_state_t::RADIUS_* and
+/// feeding_phase FEEDING_* (the orders of furrow::RadiusMode and
+/// furrow::FeedingPhase); both narrow to int8 (values outside [-128, 127]
+/// become -1). Without has_feeding, feeding_phase and next_target are -1.
+furrow_lcm::estimator_state_t ToMessage(const MissionReport& r, TimeNs t_ns,
+                                        TimeNs now_ns);
+/// Sets the estimate's fields of *out from the message, and has_estimate.
+/// A feeding_phase >= 0 sets has_feeding, the phase and next_target (a
+/// negative one as 0); a negative one clears has_feeding and keeps the
+/// phase and next_target. *t_ns, unless null, gets the estimate's instant.
+/// Always true.
+bool FromMessage(const furrow_lcm::estimator_state_t& msg, MissionReport* out,
+                 TimeNs* t_ns = nullptr);
 
-/// EstimatorState <-> estimator_state_t. ToMessage narrows radius_mode and
-/// feeding_phase to int8 (values outside [-128, 127] become -1).
-furrow_lcm::estimator_state_t ToMessage(const EstimatorState& s, TimeNs now_ns);
-bool FromMessage(const furrow_lcm::estimator_state_t& msg, EstimatorState* out);
+/// HealthWarning <-> event_t: kind "reader_missing", "tag_misplaced" or
+/// "tag_unread" (HealthWarningKindName), text the warning's message, with
+/// its instant, reader, tag and value.
+furrow_lcm::event_t ToMessage(const HealthWarning& w, TimeNs now_ns);
+/// False, and *out untouched, when msg.kind is no reader-health kind (a
+/// watchdog event: see MakeEvent).
+bool FromMessage(const furrow_lcm::event_t& msg, HealthWarning* out);
 
-/// A warning or event (event_t), e.g. a reader-health warning: kind
-/// "reader_missing", "tag_misplaced" or "tag_unread", with its reader, tag
-/// and value (HealthWarning's fields).
-struct EventReport {
-  TimeNs t_ns = 0;   ///< When it was raised.
-  std::string kind;  ///< Short machine-readable kind.
-  std::string text;  ///< Human-readable message.
-  int reader = -1;   ///< Reader index, -1 if none.
-  int tag_id = -1;   ///< Tag id, -1 if none.
-  double value = 0.0;
-  friend bool operator==(const EventReport&, const EventReport&) = default;
-};
-
-/// EventReport <-> event_t.
-furrow_lcm::event_t ToMessage(const EventReport& e, TimeNs now_ns);
-bool FromMessage(const furrow_lcm::event_t& msg, EventReport* out);
+/// An event that is no reader-health warning (the watchdog's
+/// "watchdog_stop" and "watchdog_resume"): raised at t_ns with its kind,
+/// text and value, reader and tag -1, utime = UtimeFromNs(now_ns).
+furrow_lcm::event_t MakeEvent(TimeNs t_ns, const std::string& kind,
+                              const std::string& text, double value,
+                              TimeNs now_ns);
 
 // ---- streaming a Monitored
 // ---------------------------------------------------
