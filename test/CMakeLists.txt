@@ -47,6 +47,8 @@ furrow_add_test(lcm_contract_messages_test lcm/contract_messages_test.cc
   LIBS furrow::lcm furrow::io)
 furrow_add_test(lcm_message_catalog_test lcm/message_catalog_test.cc
   LIBS furrow::lcm)
+furrow_add_test(lcm_message_fields_test lcm/message_fields_test.cc
+  LIBS furrow::lcm)
 furrow_add_test(lcm_event_log_test lcm/event_log_test.cc LIBS furrow::lcm)
 furrow_add_test(deploy_controller_node_test deploy/controller_node_test.cc
   LIBS furrow::sil furrow::io)

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// The controller contract over LCM: converters between the contract structs
-/// (core/contract.h) and the messages of lcmtypes/*.lcm (package furrow_lcm),
-/// and the two halves that stream a Monitored part by part: a
+/// (core/contract.h, and the controller's MissionReport and HealthWarning)
+/// and the messages of lcmtypes/*.lcm (package furrow_lcm), each derived
+/// from the message's one field list (message_fields.h), and the two halves that stream a Monitored part by part: a
 /// MonitoredPublisher on the sender (sends only what changed) and a
 /// MonitoredAssembler on the receiver (rebuilds the Monitored).
 ///
