@@ -413,7 +413,10 @@ struct MessageFields<furrow_lcm::event_t> {
 
 // ---- the visitors the converters are made of --------------------------------
 
+/// Implementation details of the visitors (not part of the API).
 namespace message_fields_detail {
+
+// The member a list entry names, in `part` (const or not).
 
 template <class P, class Owner, class T>
 constexpr auto& MemberOf(P& part, T Owner::*member) {
@@ -424,6 +427,7 @@ constexpr auto& MemberOf(P& part, const NestedMember<Owner, Outer, T>& m) {
   return (part.*m.outer).*m.inner;
 }
 
+// Equality, doubles by bit pattern.
 inline bool SameValue(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
