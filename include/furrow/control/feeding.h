@@ -15,6 +15,7 @@
 
 #include "furrow/core/contract.h"
 #include "furrow/core/geometry.h"
+#include "furrow/core/mission_report.h"
 
 namespace furrow {
 
@@ -46,9 +47,6 @@ struct FeedingParams {
 
   friend bool operator==(const FeedingParams&, const FeedingParams&) = default;
 };
-
-/// Phase of the sequence.
-enum class FeedingPhase { kApproach, kDeploying, kFeeding, kRetracting, kDone };
 
 /// The sequencer: it shapes the route tracker's command.
 class FeedingSequencer {
