@@ -51,6 +51,26 @@ endif()
 run(${work}/build_deploy/deploy_consumer)
 message(STATUS "deploy consumer: ${last_out}")
 
+# The installed furrow-controller: the deployable process links the
+# controller library, LCM and yaml-cpp (its scenario reader), and none of
+# the simulator's libraries.
+find_program(READELF readelf REQUIRED)
+run(${READELF} -d ${prefix}/bin/furrow-controller)
+set(needed "${last_out}")
+foreach(dep sundials nlopt urdfdom console_bridge tinyxml)
+  string(FIND "${needed}" "${dep}" pos)
+  if(NOT pos EQUAL -1)
+    message(FATAL_ERROR "furrow-controller links '${dep}':\n${needed}")
+  endif()
+endforeach()
+foreach(dep liblcm libyaml-cpp)
+  string(FIND "${needed}" "${dep}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "furrow-controller does not link '${dep}':\n${needed}")
+  endif()
+endforeach()
+message(STATUS "furrow-controller links control + LCM + yaml-cpp only")
+
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/test/cmake/consumer_sim
     -B ${work}/build_sim -DCMAKE_PREFIX_PATH=${prefix}
     -DCMAKE_BUILD_TYPE=Release)

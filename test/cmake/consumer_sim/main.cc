@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     furrow::LcmLogWriter log(argv[2]);
     std::unique_ptr<furrow::MissionTask> mission = furrow::MakeInProcessMission(sc);
     std::vector<furrow::ExtraObserver> extra;
-    extra.push_back({"contract_stream", furrow::FromSeconds(sc.control_period_s),
+    extra.push_back({"contract_stream", sc.mission.control_period_ns,
                      std::make_unique<furrow::ContractStreamObserver>(nullptr, &log,
                                                                       mission.get())});
     r = furrow::RunScenario(sc, std::move(extra), mission.get());
