@@ -152,6 +152,13 @@ if(DEFINED ENV{FURROW_VENV} AND NOT "$ENV{FURROW_VENV}" STREQUAL "")
 else()
   set(FURROW_PLOT_VENV "${PROJECT_SOURCE_DIR}/.venv-plot")
 endif()
+# docs/architecture.md's picture, tables and layering against CMakeLists.txt
+# and every #include of the sources.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME architecture_doc
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/test/scripts/architecture_doc_test.py
+          ${CMAKE_SOURCE_DIR})
+
 add_test(NAME scripts.plot_study
   COMMAND sh -c "if [ -x \"$0\" ]; then exec \"$0\" \"$1\"; fi; echo \"scripts.plot_study: FAILED: no plotting venv (no $0): run scripts/setup_plot_env.sh\" >&2; exit 1"
     ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_study_test.py
