@@ -330,10 +330,10 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
           if (auto o = fm.Optional("outlet_offset")) f.outlet_offset_m = ReadVec2(*o);
           f.dispense_rate_kgps =
               fm.Double("dispense_rate_kgps", Range::Positive(), f.dispense_rate_kgps);
-          f.arm_deploy_time_s =
-              fm.Double("arm_deploy_time_s", Range::NonNegative(), f.arm_deploy_time_s);
-          f.arm_retract_time_s =
-              fm.Double("arm_retract_time_s", Range::NonNegative(), f.arm_retract_time_s);
+          f.arm_deploy_time_ns = FromSeconds(fm.Double(
+              "arm_deploy_time_s", Range::NonNegative(), DurationSeconds(f.arm_deploy_time_ns)));
+          f.arm_retract_time_ns = FromSeconds(fm.Double(
+              "arm_retract_time_s", Range::NonNegative(), DurationSeconds(f.arm_retract_time_ns)));
           f.feeding_speed_mps = fm.Double("feeding_speed_mps", Range::OpenClosed(0.0, 0.25),
                                           f.feeding_speed_mps);
           f.entry_s_m = ctx.world.cages.front().start_m -

@@ -10,7 +10,7 @@ namespace furrow {
 FeedingSequencer::FeedingSequencer(const FeedingParams& p) : p_(p) {
   if (!(p.dispense_rate_kgps > 0.0)) throw ArgumentError("feeding: dispense_rate_kgps must be > 0");
   if (!(p.feeding_speed_mps > 0.0)) throw ArgumentError("feeding: feeding_speed_mps must be > 0");
-  if (!(p.arm_deploy_time_s >= 0.0) || !(p.arm_retract_time_s >= 0.0))
+  if (!(p.arm_deploy_time_ns >= 0) || !(p.arm_retract_time_ns >= 0))
     throw ArgumentError("feeding: arm times must be >= 0");
   for (std::size_t i = 0; i < p.targets.size(); ++i) {
     const double m = p.targets[i].portion_kg;
@@ -58,7 +58,7 @@ void FeedingSequencer::Step(TimeNs t, const Pose2& est, const Controlled& tracke
       break;
     case FeedingPhase::kDeploying:
       out->speed_cmd_mps = 0.0;
-      if (ToSeconds(t - phase_start_) >= p_.arm_deploy_time_s) phase_ = FeedingPhase::kFeeding;
+      if (t - phase_start_ >= p_.arm_deploy_time_ns) phase_ = FeedingPhase::kFeeding;
       break;
     case FeedingPhase::kFeeding: {
       out->speed_cmd_mps = std::min(tracked.speed_cmd_mps, p_.feeding_speed_mps);
@@ -95,7 +95,7 @@ void FeedingSequencer::Step(TimeNs t, const Pose2& est, const Controlled& tracke
     }
     case FeedingPhase::kRetracting:
       out->speed_cmd_mps = 0.0;
-      if (ToSeconds(t - phase_start_) >= p_.arm_retract_time_s) phase_ = FeedingPhase::kDone;
+      if (t - phase_start_ >= p_.arm_retract_time_ns) phase_ = FeedingPhase::kDone;
       break;
     case FeedingPhase::kDone:
       break;

@@ -119,8 +119,9 @@ RecordedPath ReadRecordedPath(const std::string& path) {
 // The footprint of a four-wheel feeder about its reference point (the CG at
 // the initial payload): the wheels' extent plus the tyre radius, the track
 // plus 0.1 m.
-Footprint FeedingFootprint(const FourWheelParams& fw) {
-  const double b = FourWheelVehicle(fw).Mass(fw.payload_initial_kg).b_m;
+Footprint FeedingFootprint(const VehicleSpec& vs) {
+  const FourWheelParams& fw = vs.four_wheel;
+  const double b = ReferenceAheadOfRearAxle(vs);
   Footprint f;
   f.rear_m = -b - fw.rear_tyre.unloaded_radius_m;
   f.front_m = fw.wheelbase_m - b + fw.front_tyre.unloaded_radius_m;
@@ -229,7 +230,7 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     sc.mission = std::move(cs.mission);
     sc.feeding_check.tolerance_m = cs.feeding_tolerance_m;
     if (sc.mission.has_feeding && vs.model == VehicleModel::kFourWheel) {
-      sc.feeding_check.footprint = FeedingFootprint(vs.four_wheel);
+      sc.feeding_check.footprint = FeedingFootprint(vs);
     }
     if (cs.commands) {
       const Value& f = *cs.commands;

@@ -1,5 +1,6 @@
 // The sensors: the `sensors` section and the `pose_sensor`, and the facts a
 // controller knows of them.
+#include <cmath>
 #include <string>
 
 #include "furrow/core/angles.h"
@@ -52,7 +53,11 @@ void ReadSensors(const Value& v, SensorSuite* ss) {
       for (const Value& w : o->AsSequence()) {
         const Vec2 ab = ReadVec2(w);
         if (!(ab.y() > ab.x())) w.Fail("outage end must be after its start");
-        ss->gnss.outages_s.emplace_back(ab.x(), ab.y());
+        if (!(std::fabs(ab.x()) <= 9.2e9 && std::fabs(ab.y()) <= 9.2e9)) {
+          w.Fail("outage [" + Fmt(ab.x()) + ", " + Fmt(ab.y()) +
+                 "] s; expected times within +/- 9.2e9 s");
+        }
+        ss->gnss.outages_ns.emplace_back(FromSeconds(ab.x()), FromSeconds(ab.y()));
       }
     }
   }

@@ -28,9 +28,8 @@ GnssSensor::GnssSensor(const GnssParams& p, std::uint64_t seed)
 }
 
 void GnssSensor::Poll(TimeNs t, const PlantOutputs& y, GnssMeasurement* out) {
-  const double ts = ToSeconds(t);
   bool outage = false;
-  for (const auto& w : p_.outages_s) outage = outage || (ts >= w.first && ts < w.second);
+  for (const auto& w : p_.outages_ns) outage = outage || (t >= w.first && t < w.second);
   // Draw the noise every poll so the stream does not depend on outages.
   const double nx = rng_.Normal(0.0, p_.noise_m), ny = rng_.Normal(0.0, p_.noise_m);
   const bool dropped = rng_.Uniform() < p_.timing.dropout_probability;

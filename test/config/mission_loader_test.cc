@@ -65,7 +65,7 @@ std::vector<std::string> ShippedScenarios() {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ShippedScenarioTest,
                          ::testing::ValuesIn(ShippedScenarios()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& p) { return p.param; });
 
 TEST(ShippedScenarioList, CoversEveryKindOfController) {
   std::vector<std::string> kinds;

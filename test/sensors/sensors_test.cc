@@ -188,7 +188,7 @@ TEST(GnssTest, LatencyAndOutages) {
   GnssParams p;
   p.timing = {100 * kNsPerMs, 300 * kNsPerMs, 0.0};
   p.noise_m = 0.0;
-  p.outages_s = {{1.0, 2.0}};
+  p.outages_ns = {{kNsPerSec, 2 * kNsPerSec}};
   GnssSensor g(p, 1);
   GnssMeasurement m;
   PlantOutputs y;

@@ -37,8 +37,8 @@ struct FeedingParams {
   Vec2 outlet_offset_m{0.0, -0.8};     ///< Outlet in the body frame.
   double feeding_speed_mps = 0.25;     ///< Speed cap along the row.
   double dispense_rate_kgps = 1.0;     ///< q, > 0.
-  double arm_deploy_time_s = 3.0;
-  double arm_retract_time_s = 3.0;
+  TimeNs arm_deploy_time_ns = 3 * kNsPerSec;   ///< Deploying, >= 0.
+  TimeNs arm_retract_time_ns = 3 * kNsPerSec;  ///< Retracting, >= 0.
   /// Bulk discharge along the row (kg/s, 0 for none): a continuous outflow
   /// while feeding, beside the portions (a feed wagon unloading along a
   /// feed fence; here it drains the tank so that the load, and with it the

@@ -22,7 +22,7 @@ struct GnssParams {
   Vec2 antenna_offset_m{0.0, 0.0};
   double noise_m = 0.02;  ///< Std. dev. per axis.
   Vec2 bias_m{0.0, 0.0};  ///< Constant world-frame offset.
-  std::vector<std::pair<double, double>> outages_s;  ///< [start, end) windows.
+  std::vector<std::pair<TimeNs, TimeNs>> outages_ns;  ///< [start, end) windows.
 };
 
 class GnssSensor {
