@@ -174,3 +174,13 @@ target_compile_definitions(apps_furrow_deploy_cli_test PRIVATE
 # study whose runs are stood in for (io/study_fixture.h).
 furrow_add_test(io_study_journal_test io/study_journal_test.cc LIBS furrow::io)
 furrow_add_test(io_study_outputs_test io/study_outputs_test.cc LIBS furrow::io)
+
+# Unit tests of their own for what the whole-scenario tests exercise only
+# through runs: the mission controller, the EKF tracking controller, reader
+# health, the remote mission (over memq://) and the run output writers.
+furrow_add_test(control_mission_controller_test
+  control/mission_controller_test.cc LIBS furrow::control)
+furrow_add_test(control_ekf_tracker_controller_test
+  control/ekf_tracker_controller_test.cc LIBS furrow::control)
+furrow_add_test(estimation_reader_health_test
+  estimation/reader_health_test.cc LIBS furrow::control)
