@@ -184,3 +184,6 @@ furrow_add_test(control_ekf_tracker_controller_test
   control/ekf_tracker_controller_test.cc LIBS furrow::control)
 furrow_add_test(estimation_reader_health_test
   estimation/reader_health_test.cc LIBS furrow::control)
+furrow_add_test(deploy_software_in_the_loop_test
+  deploy/software_in_the_loop_test.cc LIBS furrow::sil)
+furrow_add_test(io_outputs_test io/outputs_test.cc LIBS furrow::io)
