@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -84,6 +85,7 @@ TEST_P(RemoteMissionTest, ReproducesTheInProcessControllerBitForBit) {
   Controlled c_remote, c_local;
   constexpr int kSteps = 200;  // past the route's end at 0.02 m a step
   int done_at = -1;
+  double max_speed = 0.0, max_steer = 0.0;
   for (int k = 0; k < kSteps; ++k) {
     const TimeNs t = k * kPeriodNs;
     const Monitored m = MonitoredAt(k, t);
@@ -102,9 +104,13 @@ TEST_P(RemoteMissionTest, ReproducesTheInProcessControllerBitForBit) {
           << "step " << k;
     }
     if (done_at < 0 && local.done()) done_at = k;
+    max_speed = std::max(max_speed, c_local.speed_cmd_mps);
+    max_steer = std::max(max_steer, std::fabs(c_local.steer_cmd_rad));
   }
   // The run reached the route's end, and the commands were not trivial.
   EXPECT_GT(done_at, 100);
+  EXPECT_GT(max_speed, 0.1);
+  EXPECT_GT(max_steer, 0.01);
   EXPECT_EQ(remote.stats().ticks, kSteps);
   EXPECT_GE(remote.stats().commands, kSteps);
   EXPECT_EQ(node.stats().mission_steps, kSteps);
