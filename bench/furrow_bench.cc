@@ -18,6 +18,7 @@
 #include "furrow/deploy/controller_node.h"
 #include "furrow/deploy/software_in_the_loop.h"
 #include "furrow/dse/study.h"
+#include "furrow/config/mission_loader.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/lcm/event_log.h"
 #include "furrow/plant/kinematic_bicycle.h"
@@ -136,7 +137,33 @@ const char* const kShippedScenarios[] = {
 void RegisterScenarioBenchmarks();
 namespace {
 }  // namespace
+// Reading a scenario file: the simulator's LoadScenario (vehicle, URDF,
+// sensors, world, controller against the plant's facts, route), and the
+// controller process's LoadMissionConfig (the same file without the
+// simulator). A study loads the scenario once per run, so this is its
+// per-run set-up cost.
+void BM_LoadScenario(benchmark::State& state, const std::string& name,
+                     bool controller_process) {
+  const std::string path = FURROW_SOURCE_DIR "/config/scenarios/" + name + ".yaml";
+  for (auto _ : state) {
+    if (controller_process) {
+      benchmark::DoNotOptimize(LoadMissionConfig(path).mission.control_period_ns);
+    } else {
+      benchmark::DoNotOptimize(LoadScenario(path).scenario.mission.control_period_ns);
+    }
+  }
+}
+
 void RegisterScenarioBenchmarks() {
+  for (const char* name : {"lego_tractor", "asubot_route", "mink_feeding"}) {
+    for (bool ctl : {false, true}) {
+      benchmark::RegisterBenchmark(
+          (std::string(ctl ? "BM_LoadMissionConfig/" : "BM_LoadScenario/") + name)
+              .c_str(),
+          [name, ctl](benchmark::State& st) { BM_LoadScenario(st, name, ctl); })
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
   for (const char* name : kShippedScenarios) {
     for (MethodChoice c :
          {MethodChoice::kScenario, MethodChoice::kReference,
