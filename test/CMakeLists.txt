@@ -20,6 +20,7 @@ endfunction()
 furrow_add_test(core_geometry_test core/geometry_test.cc LIBS furrow::core)
 furrow_add_test(core_time_test core/time_test.cc LIBS furrow::core)
 furrow_add_test(core_contract_test core/contract_test.cc LIBS furrow::core)
+furrow_add_test(core_validity_test core/validity_test.cc LIBS furrow::core)
 furrow_add_test(control_heading_error_tracker_test
   control/heading_error_tracker_test.cc LIBS furrow::control)
 furrow_add_test(plant_kinematic_bicycle_test plant/kinematic_bicycle_test.cc

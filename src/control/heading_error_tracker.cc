@@ -5,26 +5,21 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool HeadingErrorTrackerParams::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& field, double v, const char* exp) {
-    if (error != nullptr) {
-      *error = field + " = " + std::to_string(v) + ", expected " + exp;
-    }
-    return false;
-  };
   if (!(lookahead_m > 0.0) || !std::isfinite(lookahead_m))
-    return fail("lookahead_m", lookahead_m, "> 0");
+    return InvalidField(error, "lookahead_m", lookahead_m, "> 0");
   if (!(heading_gain > 0.0) || !std::isfinite(heading_gain))
-    return fail("heading_gain", heading_gain, "> 0");
+    return InvalidField(error, "heading_gain", heading_gain, "> 0");
   if (!(steer_max_rad > 0.0 && steer_max_rad < kPi / 2))
-    return fail("steer_max_rad", steer_max_rad, "in (0, pi/2)");
+    return InvalidField(error, "steer_max_rad", steer_max_rad, "in (0, pi/2)");
   if (!(cruise_speed_mps > 0.0) || !std::isfinite(cruise_speed_mps))
-    return fail("cruise_speed_mps", cruise_speed_mps, "> 0");
+    return InvalidField(error, "cruise_speed_mps", cruise_speed_mps, "> 0");
   if (!(goal_tolerance_m > 0.0) || !std::isfinite(goal_tolerance_m))
-    return fail("goal_tolerance_m", goal_tolerance_m, "> 0");
+    return InvalidField(error, "goal_tolerance_m", goal_tolerance_m, "> 0");
   return true;
 }
 

@@ -5,6 +5,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
@@ -20,21 +21,24 @@ const char* TrackerMethodName(TrackerMethod m) {
 }
 
 bool TrackerParams::IsValid(std::string* error) const {
-  auto fail = [error](const char* f, double v, const char* e) {
-    if (error != nullptr) *error = std::string(f) + " = " + std::to_string(v) + ", expected " + e;
-    return false;
-  };
   auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
-  if (!pos(lookahead_m)) return fail("lookahead_m", lookahead_m, "> 0");
-  if (!(lookahead_time_s >= 0.0)) return fail("lookahead_time_s", lookahead_time_s, ">= 0");
-  if (!pos(lateral_gain_radpm)) return fail("lateral_gain_radpm", lateral_gain_radpm, "> 0");
-  if (!pos(heading_gain)) return fail("heading_gain", heading_gain, "> 0");
-  if (!pos(stanley_gain)) return fail("stanley_gain", stanley_gain, "> 0");
+  if (!pos(lookahead_m))
+    return InvalidField(error, "lookahead_m", lookahead_m, "> 0");
+  if (!(lookahead_time_s >= 0.0))
+    return InvalidField(error, "lookahead_time_s", lookahead_time_s, ">= 0");
+  if (!pos(lateral_gain_radpm))
+    return InvalidField(error, "lateral_gain_radpm", lateral_gain_radpm, "> 0");
+  if (!pos(heading_gain))
+    return InvalidField(error, "heading_gain", heading_gain, "> 0");
+  if (!pos(stanley_gain))
+    return InvalidField(error, "stanley_gain", stanley_gain, "> 0");
   if (!pos(stanley_softening_mps))
-    return fail("stanley_softening_mps", stanley_softening_mps, "> 0");
-  if (!pos(wheelbase_m)) return fail("wheelbase_m", wheelbase_m, "> 0");
+    return InvalidField(error, "stanley_softening_mps", stanley_softening_mps,
+                        "> 0");
+  if (!pos(wheelbase_m))
+    return InvalidField(error, "wheelbase_m", wheelbase_m, "> 0");
   if (!(steer_max_rad > 0.0 && steer_max_rad < kPi / 2))
-    return fail("steer_max_rad", steer_max_rad, "in (0, pi/2)");
+    return InvalidField(error, "steer_max_rad", steer_max_rad, "in (0, pi/2)");
   return true;
 }
 

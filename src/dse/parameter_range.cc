@@ -3,27 +3,23 @@
 #include <cmath>
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool ParameterRange::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
   if (!std::isfinite(min) || !std::isfinite(max)) {
-    return fail("min and max must be finite");
+    return Invalid(error, "min and max must be finite");
   }
   if (!(step > 0.0) || !std::isfinite(step)) {
-    return fail("step = " + std::to_string(step) + ", expected > 0");
+    return InvalidField(error, "step", step, "> 0");
   }
   if (max < min) {
-    return fail("max = " + std::to_string(max) + ", expected >= min = " +
-                std::to_string(min));
+    return InvalidField(error, "max", max, ">= min = " + std::to_string(min));
   }
   if ((max - min) / step > 1e7) {
-    return fail("(max - min) / step = " + std::to_string((max - min) / step) +
-                ", expected at most 1e7 values");
+    return InvalidField(error, "(max - min) / step", (max - min) / step,
+                        "at most 1e7 values");
   }
   return true;
 }

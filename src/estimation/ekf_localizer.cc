@@ -5,6 +5,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 namespace {
@@ -22,20 +23,18 @@ double SincPrime(double a) {
 }  // namespace
 
 bool EkfOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* f, double v) {
-    if (error != nullptr) {
-      *error = std::string(f) + " = " + std::to_string(v) + ", expected >= 0";
-    }
-    return false;
-  };
-  if (!(speed_noise_mps >= 0)) return fail("speed_noise_mps", speed_noise_mps);
+  if (!(speed_noise_mps >= 0))
+    return InvalidField(error, "speed_noise_mps", speed_noise_mps, ">= 0");
   if (!(yaw_rate_noise_radps >= 0))
-    return fail("yaw_rate_noise_radps", yaw_rate_noise_radps);
+    return InvalidField(error, "yaw_rate_noise_radps", yaw_rate_noise_radps,
+                        ">= 0");
   if (!(position_random_walk_m2_per_s >= 0))
-    return fail("position_random_walk_m2_per_s", position_random_walk_m2_per_s);
+    return InvalidField(error, "position_random_walk_m2_per_s",
+                        position_random_walk_m2_per_s, ">= 0");
   if (!(yaw_random_walk_rad2_per_s >= 0))
-    return fail("yaw_random_walk_rad2_per_s", yaw_random_walk_rad2_per_s);
-  if (!(gate_2d > 0)) return fail("gate_2d", gate_2d);
+    return InvalidField(error, "yaw_random_walk_rad2_per_s",
+                        yaw_random_walk_rad2_per_s, ">= 0");
+  if (!(gate_2d > 0)) return InvalidField(error, "gate_2d", gate_2d, ">= 0");
   return true;
 }
 

@@ -10,6 +10,7 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
@@ -44,14 +45,12 @@ double PassSpeed(const std::vector<EdgeDistance>& d) {
 }
 
 bool WheelRadiusOptions::IsValid(std::string* error) const {
-  auto fail = [error](const char* m) {
-    if (error != nullptr) *error = m;
-    return false;
-  };
-  if (window_passes < 1) return fail("window_passes must be >= 1");
-  if (!(cauchy_scale >= 0.0)) return fail("cauchy_scale must be >= 0");
-  if (!(edge_sigma_m > 0.0)) return fail("edge_sigma_m must be > 0");
-  if (!(prior_sigma_m >= 0.0)) return fail("prior_sigma_m must be >= 0");
+  if (window_passes < 1) return Invalid(error, "window_passes must be >= 1");
+  if (!(cauchy_scale >= 0.0))
+    return Invalid(error, "cauchy_scale must be >= 0");
+  if (!(edge_sigma_m > 0.0)) return Invalid(error, "edge_sigma_m must be > 0");
+  if (!(prior_sigma_m >= 0.0))
+    return Invalid(error, "prior_sigma_m must be >= 0");
   return true;
 }
 

@@ -4,27 +4,28 @@
 
 #include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool DifferentialDriveParams::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& f, double v, const char* e) {
-    if (error != nullptr) *error = f + " = " + std::to_string(v) + ", expected " + e;
-    return false;
-  };
   auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
-  if (!pos(mass_kg)) return fail("mass_kg", mass_kg, "> 0");
+  if (!pos(mass_kg)) return InvalidField(error, "mass_kg", mass_kg, "> 0");
   if (!pos(yaw_inertia_kg_m2))
-    return fail("yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
-  if (!pos(track_m)) return fail("track_m", track_m, "> 0");
+    return InvalidField(error, "yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
+  if (!pos(track_m)) return InvalidField(error, "track_m", track_m, "> 0");
   if (wheel_x_m.empty())
-    return fail("wheel_x_m (count)", 0, "at least one wheel per side");
-  if (!pos(wheel_radius_m)) return fail("wheel_radius_m", wheel_radius_m, "> 0");
+    return InvalidField(error, "wheel_x_m (count)", 0,
+                        "at least one wheel per side");
+  if (!pos(wheel_radius_m))
+    return InvalidField(error, "wheel_radius_m", wheel_radius_m, "> 0");
   if (!(lateral_friction >= 0.0))
-    return fail("lateral_friction", lateral_friction, ">= 0");
-  if (!pos(slip_speed_mps)) return fail("slip_speed_mps", slip_speed_mps, "> 0");
+    return InvalidField(error, "lateral_friction", lateral_friction, ">= 0");
+  if (!pos(slip_speed_mps))
+    return InvalidField(error, "slip_speed_mps", slip_speed_mps, "> 0");
   if (!pos(virtual_wheelbase_m))
-    return fail("virtual_wheelbase_m", virtual_wheelbase_m, "> 0");
+    return InvalidField(error, "virtual_wheelbase_m", virtual_wheelbase_m,
+                        "> 0");
   return drive.IsValid(error);
 }
 

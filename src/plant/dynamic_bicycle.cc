@@ -4,26 +4,24 @@
 
 #include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool DynamicBicycleParams::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& f, double v, const char* e) {
-    if (error != nullptr) *error = f + " = " + std::to_string(v) + ", expected " + e;
-    return false;
-  };
   auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
-  if (!pos(mass_kg)) return fail("mass_kg", mass_kg, "> 0");
+  if (!pos(mass_kg)) return InvalidField(error, "mass_kg", mass_kg, "> 0");
   if (!pos(yaw_inertia_kg_m2))
-    return fail("yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
-  if (!pos(wheelbase_m)) return fail("wheelbase_m", wheelbase_m, "> 0");
+    return InvalidField(error, "yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
+  if (!pos(wheelbase_m))
+    return InvalidField(error, "wheelbase_m", wheelbase_m, "> 0");
   if (!(a_m() > 0.0 && a_m() < wheelbase_m))
-    return fail("cg_to_front_m + cg_shift_back_m", a_m(),
-                "in (0, wheelbase_m)");
+    return InvalidField(error, "cg_to_front_m + cg_shift_back_m", a_m(),
+                        "in (0, wheelbase_m)");
   if (!(cg_height_m >= 0.0) || !std::isfinite(cg_height_m))
-    return fail("cg_height_m", cg_height_m, ">= 0");
+    return InvalidField(error, "cg_height_m", cg_height_m, ">= 0");
   if (tyres_per_axle < 1 || tyres_per_axle > 2)
-    return fail("tyres_per_axle", tyres_per_axle, "1 or 2");
+    return InvalidField(error, "tyres_per_axle", tyres_per_axle, "1 or 2");
   std::string why;
   if (!front_tyre.IsValid(&why)) {
     if (error != nullptr) *error = "front tyre " + why;
@@ -35,12 +33,13 @@ bool DynamicBicycleParams::IsValid(std::string* error) const {
   }
   if (!steering.IsValid(error) || !drive.IsValid(error)) return false;
   if (!(blend_low_mps >= 0.0) || !(blend_high_mps >= 0.0))
-    return fail("blend_low_mps", blend_low_mps, ">= 0");
+    return InvalidField(error, "blend_low_mps", blend_low_mps, ">= 0");
   if (!pos(kinematic_relaxation_s))
-    return fail("kinematic_relaxation_s", kinematic_relaxation_s, "> 0");
+    return InvalidField(error, "kinematic_relaxation_s", kinematic_relaxation_s,
+                        "> 0");
   if (!(std::fabs(initial_steer_rad) <= steering.max_angle_rad))
-    return fail("initial_steer_rad", initial_steer_rad,
-                "within the steering angle limit");
+    return InvalidField(error, "initial_steer_rad", initial_steer_rad,
+                        "within the steering angle limit");
   return true;
 }
 

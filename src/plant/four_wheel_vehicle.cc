@@ -4,44 +4,49 @@
 
 #include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool FourWheelParams::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& f, double v, const char* e) {
-    if (error != nullptr) *error = f + " = " + std::to_string(v) + ", expected " + e;
-    return false;
-  };
   auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
-  if (!pos(mass_kg)) return fail("mass_kg", mass_kg, "> 0");
-  if (!pos(wheelbase_m)) return fail("wheelbase_m", wheelbase_m, "> 0");
+  if (!pos(mass_kg)) return InvalidField(error, "mass_kg", mass_kg, "> 0");
+  if (!pos(wheelbase_m))
+    return InvalidField(error, "wheelbase_m", wheelbase_m, "> 0");
   if (!(cg_x_m > 0.0 && cg_x_m < wheelbase_m))
-    return fail("cg_x_m", cg_x_m, "in (0, wheelbase_m)");
+    return InvalidField(error, "cg_x_m", cg_x_m, "in (0, wheelbase_m)");
   if (!(payload_cg_x_m > 0.0 && payload_cg_x_m < wheelbase_m))
-    return fail("payload_cg_x_m", payload_cg_x_m, "in (0, wheelbase_m)");
-  if (!(cg_height_m >= 0.0)) return fail("cg_height_m", cg_height_m, ">= 0");
+    return InvalidField(error, "payload_cg_x_m", payload_cg_x_m,
+                        "in (0, wheelbase_m)");
+  if (!(cg_height_m >= 0.0))
+    return InvalidField(error, "cg_height_m", cg_height_m, ">= 0");
   if (!(payload_cg_z_m >= 0.0))
-    return fail("payload_cg_z_m", payload_cg_z_m, ">= 0");
+    return InvalidField(error, "payload_cg_z_m", payload_cg_z_m, ">= 0");
   if (!pos(yaw_inertia_kg_m2))
-    return fail("yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
+    return InvalidField(error, "yaw_inertia_kg_m2", yaw_inertia_kg_m2, "> 0");
   if (!pos(roll_inertia_kg_m2))
-    return fail("roll_inertia_kg_m2", roll_inertia_kg_m2, "> 0");
-  if (!pos(front_track_m)) return fail("front_track_m", front_track_m, "> 0");
-  if (!pos(rear_track_m)) return fail("rear_track_m", rear_track_m, "> 0");
+    return InvalidField(error, "roll_inertia_kg_m2", roll_inertia_kg_m2, "> 0");
+  if (!pos(front_track_m))
+    return InvalidField(error, "front_track_m", front_track_m, "> 0");
+  if (!pos(rear_track_m))
+    return InvalidField(error, "rear_track_m", rear_track_m, "> 0");
   if (!(payload_max_kg >= 0.0))
-    return fail("payload_max_kg", payload_max_kg, ">= 0");
+    return InvalidField(error, "payload_max_kg", payload_max_kg, ">= 0");
   if (!(payload_initial_kg >= 0.0 && payload_initial_kg <= payload_max_kg))
-    return fail("payload_initial_kg", payload_initial_kg, "in [0, payload_max_kg]");
+    return InvalidField(error, "payload_initial_kg", payload_initial_kg,
+                        "in [0, payload_max_kg]");
   // Roll stability: the roll spring must beat gravity's overturning moment
   // at the heaviest load and highest CG.
   const double m_full = mass_kg + payload_max_kg;
   const double h_full =
       (mass_kg * cg_height_m + payload_max_kg * payload_cg_z_m) / m_full;
   if (!(roll_stiffness_nm_per_rad > m_full * kGravity * h_full))
-    return fail("roll_stiffness_nm_per_rad", roll_stiffness_nm_per_rad,
-                "> M g H at full load (else the body rolls over statically)");
+    return InvalidField(
+        error, "roll_stiffness_nm_per_rad", roll_stiffness_nm_per_rad,
+        "> M g H at full load (else the body rolls over statically)");
   if (!(roll_damping_nms_per_rad >= 0.0))
-    return fail("roll_damping_nms_per_rad", roll_damping_nms_per_rad, ">= 0");
+    return InvalidField(error, "roll_damping_nms_per_rad",
+                        roll_damping_nms_per_rad, ">= 0");
   std::string why;
   if (!front_tyre.IsValid(&why) || !rear_tyre.IsValid(&why)) {
     if (error != nullptr) *error = "tyre " + why;
@@ -49,10 +54,11 @@ bool FourWheelParams::IsValid(std::string* error) const {
   }
   if (!steering.IsValid(error) || !drive.IsValid(error)) return false;
   if (!pos(kinematic_relaxation_s))
-    return fail("kinematic_relaxation_s", kinematic_relaxation_s, "> 0");
+    return InvalidField(error, "kinematic_relaxation_s", kinematic_relaxation_s,
+                        "> 0");
   if (!(std::fabs(initial_steer_rad) <= steering.max_angle_rad))
-    return fail("initial_steer_rad", initial_steer_rad,
-                "within the steering angle limit");
+    return InvalidField(error, "initial_steer_rad", initial_steer_rad,
+                        "within the steering angle limit");
   return true;
 }
 

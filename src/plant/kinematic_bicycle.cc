@@ -4,40 +4,39 @@
 
 #include "autodiff_jacobian.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool KinematicBicycleParams::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& field, double v,
-                      const std::string& expected) {
-    if (error != nullptr) {
-      *error = field + " = " + std::to_string(v) + ", expected " + expected;
-    }
-    return false;
-  };
   auto finite = [](double v) { return std::isfinite(v); };
   if (!(wheelbase_m > 0.0) || !finite(wheelbase_m))
-    return fail("wheelbase_m", wheelbase_m, "> 0");
+    return InvalidField(error, "wheelbase_m", wheelbase_m, "> 0");
   if (!(steer_max_rad > 0.0 && steer_max_rad < kPi / 2))
-    return fail("steer_max_rad", steer_max_rad, "in (0, pi/2)");
+    return InvalidField(error, "steer_max_rad", steer_max_rad, "in (0, pi/2)");
   if (!(steer_rate_max_radps > 0.0) || !finite(steer_rate_max_radps))
-    return fail("steer_rate_max_radps", steer_rate_max_radps, "> 0");
+    return InvalidField(error, "steer_rate_max_radps", steer_rate_max_radps,
+                        "> 0");
   if (!(steer_time_constant_s > 0.0) || !finite(steer_time_constant_s))
-    return fail("steer_time_constant_s", steer_time_constant_s, "> 0");
+    return InvalidField(error, "steer_time_constant_s", steer_time_constant_s,
+                        "> 0");
   if (!(speed_max_mps > 0.0) || !finite(speed_max_mps))
-    return fail("speed_max_mps", speed_max_mps, "> 0");
+    return InvalidField(error, "speed_max_mps", speed_max_mps, "> 0");
   if (!(drive_time_constant_s > 0.0) || !finite(drive_time_constant_s))
-    return fail("drive_time_constant_s", drive_time_constant_s, "> 0");
+    return InvalidField(error, "drive_time_constant_s", drive_time_constant_s,
+                        "> 0");
   if (!(accel_max_mps2 > 0.0))
-    return fail("accel_max_mps2", accel_max_mps2, "> 0");
+    return InvalidField(error, "accel_max_mps2", accel_max_mps2, "> 0");
   if (!finite(initial_pose.x_m) || !finite(initial_pose.y_m) ||
       !finite(initial_pose.yaw_rad))
-    return fail("initial_pose", initial_pose.x_m, "finite values");
+    return InvalidField(error, "initial_pose", initial_pose.x_m,
+                        "finite values");
   if (!(std::fabs(initial_steer_rad) <= steer_max_rad))
-    return fail("initial_steer_rad", initial_steer_rad,
-                "within +/- steer_max_rad");
+    return InvalidField(error, "initial_steer_rad", initial_steer_rad,
+                        "within +/- steer_max_rad");
   if (!finite(initial_speed_mps))
-    return fail("initial_speed_mps", initial_speed_mps, "finite");
+    return InvalidField(error, "initial_speed_mps", initial_speed_mps,
+                        "finite");
   return true;
 }
 

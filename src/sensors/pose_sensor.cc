@@ -4,21 +4,17 @@
 
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool PoseSensorParams::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& field, double v, const char* exp) {
-    if (error != nullptr) {
-      *error = field + " = " + std::to_string(v) + ", expected " + exp;
-    }
-    return false;
-  };
-  if (!(period_ns > 0)) return fail("period_s", DurationSeconds(period_ns), "> 0");
+  if (!(period_ns > 0))
+    return InvalidField(error, "period_s", DurationSeconds(period_ns), "> 0");
   if (!(position_noise_m >= 0.0) || !std::isfinite(position_noise_m))
-    return fail("position_noise_m", position_noise_m, ">= 0");
+    return InvalidField(error, "position_noise_m", position_noise_m, ">= 0");
   if (!(yaw_noise_rad >= 0.0) || !std::isfinite(yaw_noise_rad))
-    return fail("yaw_noise_rad", yaw_noise_rad, ">= 0");
+    return InvalidField(error, "yaw_noise_rad", yaw_noise_rad, ">= 0");
   return true;
 }
 

@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 #include "one_step_solver.h"
 
 namespace furrow {
@@ -34,29 +35,26 @@ const char* IntegratorMethodName(IntegratorOptions::Method m) {
 }
 
 bool IntegratorOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& msg) {
-    if (error != nullptr) *error = msg;
-    return false;
-  };
   if (!(rel_tol > 0.0) || !std::isfinite(rel_tol)) {
-    return fail("rel_tol = " + std::to_string(rel_tol) + ", expected > 0");
+    return InvalidField(error, "rel_tol", rel_tol, "> 0");
   }
   if (!(abs_tol > 0.0) || !std::isfinite(abs_tol)) {
-    return fail("abs_tol = " + std::to_string(abs_tol) + ", expected > 0");
+    return InvalidField(error, "abs_tol", abs_tol, "> 0");
   }
   if (!(max_step_s >= 0.0) || !std::isfinite(max_step_s)) {
-    return fail("max_step_s = " + std::to_string(max_step_s) +
-                ", expected >= 0 (0 for no limit)");
+    return InvalidField(error, "max_step_s", max_step_s,
+                        ">= 0 (0 for no limit)");
   }
   if (max_num_steps <= 0) {
-    return fail("max_num_steps = " + std::to_string(max_num_steps) +
-                ", expected > 0");
+    return Invalid(error, "max_num_steps = " + std::to_string(max_num_steps) +
+                              ", expected > 0");
   }
   if (method != Method::kErk && method != Method::kAdams &&
       method != Method::kBdf && method != Method::kDopri5 &&
       method != Method::kRos34pw2) {
-    return fail("method = " + std::to_string(static_cast<int>(method)) +
-                ", expected dopri5, ros34pw2, erk, adams or bdf");
+    return Invalid(error,
+                   "method = " + std::to_string(static_cast<int>(method)) +
+                       ", expected dopri5, ros34pw2, erk, adams or bdf");
   }
   return true;
 }

@@ -12,6 +12,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/core/time.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
@@ -22,14 +23,14 @@ struct SensorTiming {
   double dropout_probability = 0.0;  ///< In [0, 1).
 
   bool IsValid(std::string* error) const {
-    auto fail = [error](const char* f, double v, const char* e) {
-      if (error != nullptr) *error = std::string(f) + " = " + std::to_string(v) + ", expected " + e;
-      return false;
-    };
-    if (!(period_ns > 0)) return fail("period_s", DurationSeconds(period_ns), "> 0");
-    if (!(latency_ns >= 0)) return fail("latency_s", DurationSeconds(latency_ns), ">= 0");
+    if (!(period_ns > 0))
+      return InvalidField(error, "period_s", DurationSeconds(period_ns), "> 0");
+    if (!(latency_ns >= 0))
+      return InvalidField(error, "latency_s", DurationSeconds(latency_ns),
+                          ">= 0");
     if (!(dropout_probability >= 0.0 && dropout_probability < 1.0))
-      return fail("dropout_probability", dropout_probability, "in [0, 1)");
+      return InvalidField(error, "dropout_probability", dropout_probability,
+                          "in [0, 1)");
     return true;
   }
 };
