@@ -3,6 +3,7 @@
 // text file into it.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -11,12 +12,13 @@
 namespace furrow_test {
 
 /// A fresh directory under the system's temporary directory, named after
-/// the running test (and `tag`), removed on destruction.
+/// the process id and the running test (and `tag`), removed on destruction.
+/// The process id keeps apart the same test run at once from two builds.
 class TempDir {
  public:
   explicit TempDir(const std::string& tag = "") {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "furrow_test";
+    std::string name = "furrow_test_" + std::to_string(::getpid());
     if (info != nullptr) {
       name += std::string("_") + info->test_suite_name() + "_" + info->name();
     }

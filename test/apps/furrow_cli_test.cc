@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "../file_text.h"
+#include "../temp_dir.h"
 
 namespace {
 
@@ -127,23 +128,6 @@ struct CliResult {
 
 class FurrowCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" +
-                       info->name();
-    for (char& c : name) {
-      if (c == '/') c = '_';  // parameterized test names
-    }
-    dir_ = fs::temp_directory_path() /
-           ("furrow_cli_test_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
   // Runs `furrow args...` and returns its exit status and output. A process
   // killed by a signal (a crash) is a test failure.
   CliResult Cli(const std::vector<std::string>& args) {
@@ -190,7 +174,8 @@ class FurrowCliTest : public ::testing::Test {
     return (dir_ / name).string();
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 // ---------------------------------------------------------------------------

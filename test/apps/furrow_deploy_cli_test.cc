@@ -40,6 +40,7 @@
 #include "furrow/lcm/event_log.h"
 #include "furrow/lcm/lcm_bridge.h"
 #include "../file_text.h"
+#include "../temp_dir.h"
 
 extern char** environ;
 
@@ -217,18 +218,8 @@ int OpenSockets(pid_t pid) {
 
 class DeployCliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ =
-        fs::temp_directory_path() /
-        ("furrow_deploy_cli_" + std::to_string(getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
   void TearDown() override {
     children_.clear();  // kills what is still running
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
   }
 
   // The LCM URL of a test: the multicast group of Furrow's default URL on a
@@ -324,7 +315,8 @@ class DeployCliTest : public ::testing::Test {
         << "summary.json differs, first at " << FirstDifference(sum_a, sum_b);
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
   std::vector<std::unique_ptr<Child>> children_;
   int spawned_ = 0;
 };

@@ -26,6 +26,7 @@
 #include "furrow/io/study_journal.h"
 #include "furrow/io/study_loader.h"
 #include "../file_text.h"
+#include "../temp_dir.h"
 
 extern char** environ;
 
@@ -53,15 +54,6 @@ struct Cli {
 
 class FurrowStudyTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("furrow_study_") + info->name() + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A study over the ASuBot route shortened to `duration_s`: CG shift x
   // speed, over two frictions.
   fs::path WriteStudy(const std::string& name, int n_cg, double duration_s,
@@ -101,7 +93,8 @@ class FurrowStudyTest : public ::testing::Test {
     return r;
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 TEST_F(FurrowStudyTest, ResultsDoNotDependOnTheJobCount) {

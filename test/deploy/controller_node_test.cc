@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../lcm/contract_test_values.h"
+#include "../temp_dir.h"
 #include "furrow/deploy/replay.h"
 #include "furrow/deploy/software_in_the_loop.h"
 #include "furrow/io/scenario_loader.h"
@@ -143,9 +144,8 @@ TEST(SoftwareInTheLoopTest, LockstepFeedingRunEqualsInProcessInEveryMetric) {
 // are the same bytes: the stream is a function of the run alone.
 TEST(SoftwareInTheLoopTest, InProcessAndLockstepLogsAreIdentical) {
   const Scenario sc = LoadShort("mink_dual_tag.yaml", 20.0);
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("furrow_sil_logs_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const furrow_test::TempDir tmp;
+  const std::filesystem::path& dir = tmp.path();
   const std::string a = (dir / "in_process.lcmlog").string();
   const std::string b = (dir / "lockstep.lcmlog").string();
   {
@@ -184,7 +184,6 @@ TEST(SoftwareInTheLoopTest, InProcessAndLockstepLogsAreIdentical) {
   EXPECT_TRUE(rep.same()) << rep.BriefReport();
   EXPECT_EQ(rep.compared, rep.ticks);
   EXPECT_GT(rep.ticks, 300);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(SoftwareInTheLoopTest, AMissingControllerTimesOutAndTheRunKeepsItsTrace) {

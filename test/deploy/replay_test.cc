@@ -16,6 +16,7 @@
 #include "furrow/io/scenario_loader.h"
 #include "furrow/lcm/event_log.h"
 #include "furrow/sim/scenario_runner.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -23,10 +24,6 @@ namespace {
 class ReplayTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_replay_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
     sc_ = LoadScenario(std::string(FURROW_SOURCE_DIR) +
                        "/config/scenarios/mink_feeding.yaml")
               .scenario;
@@ -41,7 +38,6 @@ class ReplayTest : public ::testing::Test {
     RunScenario(sc_, std::move(extra), m.get());
     log.Close();
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Path(const std::string& name) const {
     return (dir_ / name).string();
   }
@@ -63,7 +59,8 @@ class ReplayTest : public ::testing::Test {
     return out;
   }
 
-  std::filesystem::path dir_;
+  furrow_test::TempDir tmp_;
+  std::filesystem::path dir_ = tmp_.path();
   Scenario sc_;
   std::string log_;
 };

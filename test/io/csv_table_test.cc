@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "furrow/core/error.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -69,19 +70,6 @@ void CheckLocated(const InputError& e, const std::string& file, int line,
 
 class CsvTableTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("furrow_csv_table_test_" + std::to_string(::getpid()) + "_" +
-            info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
   // Writes text verbatim (binary) to dir_/name and returns the path.
   std::string Write(const std::string& text,
                     const std::string& name = "cmd.csv") const {
@@ -100,7 +88,8 @@ class CsvTableTest : public ::testing::Test {
         [&] { LoadCsvTable(path_, required, optional); });
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
   std::string path_;  // file written by the last Error() call
 };
 

@@ -19,6 +19,7 @@
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 #include "furrow/io/urdf_vehicle.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -213,19 +214,6 @@ void CheckLocated(const InputError& e, const std::string& file, int line,
 // Each test gets its own directory under the system temp directory.
 class ScenarioLoaderTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("furrow_scenario_loader_test_" + std::to_string(::getpid()) + "_" +
-            info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
   // Writes text to dir_/name (creating subfolders) and returns the path.
   std::string Write(const std::string& name, const std::string& text) const {
     const fs::path p = dir_ / name;
@@ -242,7 +230,8 @@ class ScenarioLoaderTest : public ::testing::Test {
     return (dir_ / name).string();
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 // ---------------------------------------------------------------------------

@@ -27,6 +27,7 @@
 #include "furrow/io/scenario_loader.h"
 #include "furrow/plant/dynamic_bicycle.h"
 #include "../file_text.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -87,25 +88,11 @@ double RearRadiusByHand(const FourWheelParams& p, double mp) {
 
 class ScenarioOverridesTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("furrow_scenario_overrides_test_" + std::to_string(::getpid()) +
-            "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   std::string Write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream f(p, std::ios::binary);
-    f << text;
-    return p.string();
+    return tmp_.Write(name, text);
   }
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 // ---------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/io/scenario_loader.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -21,17 +22,8 @@ const std::string kVehicles = std::string(FURROW_SOURCE_DIR) + "/config/vehicles
 
 class SectionsTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_sections_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
+    return tmp_.Write(name, text);
   }
   InputError Error(const std::string& path) {
     try {
@@ -42,7 +34,8 @@ class SectionsTest : public ::testing::Test {
     ADD_FAILURE() << "no InputError for " << path;
     return InputError({}, "", "");
   }
-  std::filesystem::path dir_;
+  furrow_test::TempDir tmp_;
+  std::filesystem::path dir_ = tmp_.path();
 };
 
 // Lines 1-14 of a feeder scenario steered on its EKF.

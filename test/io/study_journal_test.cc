@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../file_text.h"
+#include "../temp_dir.h"
 #include "furrow/core/error.h"
 #include "furrow/io/csv_table.h"
 #include "furrow/io/study_loader.h"
@@ -31,15 +32,9 @@ using furrow_test::ReadFile;
 class StudyJournalTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("furrow_journal_") + info->name() + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     study_ = LoadStudy(furrow_test::WriteSmallStudy(dir_).string());
     out_ = (dir_ / "out").string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Runs the study with the journal open on out_ and returns the result.
   StudyResult RunJournalled(const RunFunction& run, bool resume = false) {
@@ -51,7 +46,8 @@ class StudyJournalTest : public ::testing::Test {
     return RunStudy(study_.study, run, options);
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
   LoadedStudy study_;
   std::string out_;
 };

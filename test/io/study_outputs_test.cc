@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../file_text.h"
+#include "../temp_dir.h"
 #include "furrow/dse/design_space.h"
 #include "furrow/io/csv_table.h"
 #include "furrow/io/study_journal.h"
@@ -32,21 +33,16 @@ using furrow_test::ReadFile;
 class StudyOutputsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("furrow_outputs_") + info->name() + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "out");
     study_ = LoadStudy(furrow_test::WriteSmallStudy(dir_).string());
     StudyOptions options;
     options.jobs = 2;
     result_ = RunStudy(study_.study, furrow_test::FakeRun, options);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   fs::path Out(const std::string& file) const { return dir_ / "out" / file; }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
   LoadedStudy study_;
   StudyResult result_;
 };

@@ -29,6 +29,7 @@
 
 #include "furrow/core/error.h"
 #include "../sim/counting_allocator.h"  // counts every allocation in g_allocs
+#include "../temp_dir.h"
 #include "contract_test_values.h"
 
 namespace furrow {
@@ -282,14 +283,6 @@ std::vector<LogRecord> ReadAll(const fs::path& path, std::string* error) {
 
 class EventLogTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("furrow_event_log_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path File(const std::string& name) const { return dir_ / name; }
 
   fs::path WriteLog(const Scenario& s, const std::string& name) const {
@@ -300,7 +293,8 @@ class EventLogTest : public ::testing::Test {
     return p;
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 // ---- round trip and format --------------------------------------------------

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../temp_dir.h"
 #include "contract_test_values.h"
 
 namespace furrow {
@@ -427,9 +428,8 @@ TEST(LcmBridgeTest, AnEventWithAnImpossibleStringLengthIsRejected) {
 
 TEST(LcmBridgeTest, CliPublishesStateToAnLcmLog) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "furrow_lcm_log_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const furrow_test::TempDir tmp;
+  const fs::path& dir = tmp.path();
   const std::string log = (dir / "state.lcmlog").string();
   const std::string cmd =
       std::string(FURROW_CLI) +
@@ -469,7 +469,6 @@ TEST(LcmBridgeTest, CliPublishesStateToAnLcmLog) {
   EXPECT_EQ(others.count("FURROW_TICK"), 0u);
   EXPECT_EQ(others["FURROW_POSE"], 201);
   EXPECT_NEAR(last_x, 10.0 * 0.2, 0.05);  // 0.2 m/s for 10 s, less the lag
-  fs::remove_all(dir);
 }
 
 }  // namespace
