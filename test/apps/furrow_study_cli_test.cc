@@ -26,6 +26,7 @@
 #include "furrow/io/study_journal.h"
 #include "furrow/io/study_loader.h"
 #include "../file_text.h"
+#include "../input_error_message.h"
 #include "../temp_dir.h"
 
 extern char** environ;
@@ -443,12 +444,10 @@ TEST_F(FurrowStudyTest, ALongRangeLoadsWithoutAScenarioLoadPerValue) {
   std::string text = ReadFile(study);
   text.replace(text.find("max: 2.0"), 8, "max: 3.0");
   std::ofstream(study) << text;
-  try {
-    furrow::LoadStudy(study.string());
-    ADD_FAILURE() << "a range beyond the vehicle's top speed loaded";
-  } catch (const furrow::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("max_speed_mps"));
-  }
+  SCOPED_TRACE("a range beyond the vehicle's top speed must not load");
+  EXPECT_THAT(
+      furrow::InputErrorMessage([&] { furrow::LoadStudy(study.string()); }),
+      HasSubstr("max_speed_mps"));
 }
 
 TEST_F(FurrowStudyTest, AFieldReplacedByALaterParameterIsRejected) {

@@ -15,6 +15,7 @@
 #include "furrow/core/error.h"
 #include "furrow/io/scenario_loader.h"
 #include "../file_text.h"
+#include "../input_error_message.h"
 #include "../temp_dir.h"
 
 namespace furrow {
@@ -143,33 +144,21 @@ TEST(MissionLoaderTest, AutoRadiiExistOnlyInTheSimulator) {
       dir, "mink_feeding",
       {{"wheel_radius_m: 0.1984", "wheel_radius_m: auto"}});
   EXPECT_NO_THROW(LoadScenario(p));
-  try {
-    LoadMissionConfig(p);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, p);
-    EXPECT_GT(e.where().line, 0);
-    EXPECT_NE(std::string(e.what()).find("controller.localization.wheel_radius_m"),
-              std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("tyre model"), std::string::npos) << e.what();
-  }
+  const InputError e = CatchInputError([&] { LoadMissionConfig(p); });
+  EXPECT_EQ(e.where().file, p);
+  EXPECT_GT(e.where().line, 0);
+  EXPECT_NE(std::string(e.what()).find("controller.localization.wheel_radius_m"),
+            std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("tyre model"), std::string::npos) << e.what();
 }
 
 TEST(MissionLoaderTest, ErrorsInTheControllerSectionAreTheSimulatorsWordForWord) {
   furrow_test::TempDir dir;
   const std::string p = Variant(dir, "asubot_route",
                                 {{"lookahead_m: [0-9.]+", "lookahead_m: -1"}});
-  std::string sim_error, ctl_error;
-  try {
-    LoadScenario(p);
-  } catch (const InputError& e) {
-    sim_error = e.what();
-  }
-  try {
-    LoadMissionConfig(p);
-  } catch (const InputError& e) {
-    ctl_error = e.what();
-  }
+  const std::string sim_error = InputErrorMessage([&] { LoadScenario(p); });
+  const std::string ctl_error =
+      InputErrorMessage([&] { LoadMissionConfig(p); });
   EXPECT_FALSE(sim_error.empty());
   EXPECT_EQ(ctl_error, sim_error);
 }
@@ -178,14 +167,10 @@ TEST(MissionLoaderTest, AMissingVehicleFileIsLocatedAtTheVehicleKey) {
   furrow_test::TempDir dir;
   const std::string p =
       Variant(dir, "lego_tractor", {{"vehicle: .*", "vehicle: nowhere.yaml"}});
-  try {
-    LoadMissionConfig(p);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, p);
-    EXPECT_GT(e.where().line, 0);
-    EXPECT_NE(std::string(e.what()).find("nowhere.yaml"), std::string::npos);
-  }
+  const InputError e = CatchInputError([&] { LoadMissionConfig(p); });
+  EXPECT_EQ(e.where().file, p);
+  EXPECT_GT(e.where().line, 0);
+  EXPECT_NE(std::string(e.what()).find("nowhere.yaml"), std::string::npos);
 }
 
 }  // namespace

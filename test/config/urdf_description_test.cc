@@ -17,6 +17,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/io/urdf_vehicle.h"
+#include "../input_error_message.h"
 
 namespace furrow {
 namespace {
@@ -85,20 +86,6 @@ void ExpectSameFromBoth(const std::string& path) {
   }
   EXPECT_EQ(read_error, load_error);
   if (read_error.empty() && load_error.empty()) ExpectSameVehicle(read, load);
-}
-
-template <typename Fn>
-InputError CatchInputError(Fn fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError exception: " << e.what();
-    return InputError({}, "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return InputError({}, "", "");
 }
 
 InputError ParseError(const std::string& text) {

@@ -30,6 +30,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/core/random.h"
+#include "../argument_error_message.h"
 
 namespace furrow {
 namespace {
@@ -1229,13 +1230,7 @@ TEST(StudySeedTest, TestSetSeedOverridesTheDerivedOne) {
 // ---- consistency checks -----------------------------------------------------
 
 std::string StudyError(const Study& st) {
-  try {
-    RunStudy(st, GridRun, Jobs(1));
-  } catch (const ArgumentError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
+  return ArgumentErrorMessage([&] { RunStudy(st, GridRun, Jobs(1)); });
 }
 
 TEST(StudyCheckTest, InconsistentStudiesAreRejected) {

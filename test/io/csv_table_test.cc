@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "furrow/core/error.h"
+#include "../input_error_message.h"
 #include "../temp_dir.h"
 
 namespace furrow {
@@ -25,22 +26,6 @@ using ::testing::HasSubstr;
 
 const std::vector<std::string> kRequired = {"speed", "steer"};
 const std::vector<std::string> kOptional = {"brake"};
-
-// Returns the InputError that fn() throws; records a test failure (and
-// returns an empty error) if it throws nothing or another type.
-template <typename Fn>
-InputError CatchInputError(Fn fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError exception: " << e.what();
-    return InputError({}, "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return InputError({}, "", "");
-}
 
 // Checks file, line, column and field of an error and that what() begins
 // with "file:line:col: field 'field': " (parts left out when unknown/empty).

@@ -19,6 +19,7 @@
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 #include "furrow/io/urdf_vehicle.h"
+#include "../input_error_message.h"
 #include "../temp_dir.h"
 
 namespace furrow {
@@ -160,22 +161,6 @@ std::string UrdfText(const UrdfSpec& s) {
        "0\"/><axis xyz=\"0 1 0\"/></joint>\n";
   u += "</robot>\n";
   return u;
-}
-
-// Returns the InputError that fn() throws; records a test failure (and
-// returns an empty error) if it throws nothing or another type.
-template <typename Fn>
-InputError CatchInputError(Fn fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError exception: " << e.what();
-    return InputError({}, "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return InputError({}, "", "");
 }
 
 InputError ScenarioError(const std::string& path) {

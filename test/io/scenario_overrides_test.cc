@@ -27,6 +27,7 @@
 #include "furrow/io/scenario_loader.h"
 #include "furrow/plant/dynamic_bicycle.h"
 #include "../file_text.h"
+#include "../input_error_message.h"
 #include "../temp_dir.h"
 
 namespace furrow {
@@ -58,16 +59,7 @@ ScenarioOverride Ov(const std::string& path, const std::string& yaml,
 // The InputError LoadScenario throws; a test failure if none (or another).
 InputError LoadError(const std::string& path,
                      const std::vector<ScenarioOverride>& ov) {
-  try {
-    LoadScenario(path, ov);
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError exception: " << e.what();
-    return InputError({}, "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return InputError({}, "", "");
+  return CatchInputError([&] { LoadScenario(path, ov); });
 }
 
 using furrow_test::ReadFile;

@@ -11,6 +11,7 @@
 
 #include "furrow/core/error.h"
 #include "furrow/io/scenario_loader.h"
+#include "../input_error_message.h"
 #include "../temp_dir.h"
 
 namespace furrow {
@@ -26,13 +27,8 @@ class SectionsTest : public ::testing::Test {
     return tmp_.Write(name, text);
   }
   InputError Error(const std::string& path) {
-    try {
-      LoadScenario(path);
-    } catch (const InputError& e) {
-      return e;
-    }
-    ADD_FAILURE() << "no InputError for " << path;
-    return InputError({}, "", "");
+    SCOPED_TRACE(path);
+    return CatchInputError([&] { LoadScenario(path); });
   }
   furrow_test::TempDir tmp_;
   std::filesystem::path dir_ = tmp_.path();

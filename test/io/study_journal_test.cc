@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../file_text.h"
+#include "../input_error_message.h"
 #include "../temp_dir.h"
 #include "furrow/core/error.h"
 #include "furrow/io/csv_table.h"
@@ -152,13 +153,11 @@ TEST_F(StudyJournalTest, ATornLastRowIsCutOffAndRunAgain) {
 
 TEST_F(StudyJournalTest, AnExistingStudyIsNotOverwritten) {
   RunJournalled(furrow_test::FakeRun);
-  try {
-    StudyJournal journal(study_, out_, false);
-    ADD_FAILURE() << "opened a directory that holds a study";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, (fs::path(out_) / "runs.csv").string());
-    EXPECT_THAT(e.what(), HasSubstr("pass --resume to continue it"));
-  }
+  SCOPED_TRACE("a directory that holds a study must not open");
+  const InputError e =
+      CatchInputError([&] { StudyJournal journal(study_, out_, false); });
+  EXPECT_EQ(e.where().file, (fs::path(out_) / "runs.csv").string());
+  EXPECT_THAT(e.what(), HasSubstr("pass --resume to continue it"));
 }
 
 TEST_F(StudyJournalTest, AJournalOfAnotherStudyIsRefused) {
@@ -167,16 +166,14 @@ TEST_F(StudyJournalTest, AJournalOfAnotherStudyIsRefused) {
   std::string runs = ReadFile(runs_path);
   runs.replace(runs.find("speed_mps"), 9, "speed_kph");
   std::ofstream(runs_path) << runs;
-  try {
-    StudyJournal journal(study_, out_, true);
-    ADD_FAILURE() << "resumed another study's journal";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, runs_path.string());
-    EXPECT_EQ(e.where().line, 1);
-    EXPECT_THAT(e.what(), HasSubstr("was written by a different study: columns are "
-                                    "'run_id,candidate,instance,evaluation,"
-                                    "cg_shift_back_m,speed_kph,"));
-  }
+  SCOPED_TRACE("another study's journal must not resume");
+  const InputError e =
+      CatchInputError([&] { StudyJournal journal(study_, out_, true); });
+  EXPECT_EQ(e.where().file, runs_path.string());
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_THAT(e.what(), HasSubstr("was written by a different study: columns are "
+                                  "'run_id,candidate,instance,evaluation,"
+                                  "cg_shift_back_m,speed_kph,"));
 }
 
 TEST_F(StudyJournalTest, RowsAreTheColumnsInOrder) {
