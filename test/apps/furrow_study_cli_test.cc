@@ -26,6 +26,8 @@
 #include "furrow/io/study_journal.h"
 #include "furrow/io/study_loader.h"
 #include "../file_text.h"
+#include "../input_error_message.h"
+#include "../temp_dir.h"
 
 extern char** environ;
 
@@ -53,15 +55,6 @@ struct Cli {
 
 class FurrowStudyTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           (std::string("furrow_study_") + info->name() + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A study over the ASuBot route shortened to `duration_s`: CG shift x
   // speed, over two frictions.
   fs::path WriteStudy(const std::string& name, int n_cg, double duration_s,
@@ -101,7 +94,8 @@ class FurrowStudyTest : public ::testing::Test {
     return r;
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 TEST_F(FurrowStudyTest, ResultsDoNotDependOnTheJobCount) {
@@ -450,12 +444,10 @@ TEST_F(FurrowStudyTest, ALongRangeLoadsWithoutAScenarioLoadPerValue) {
   std::string text = ReadFile(study);
   text.replace(text.find("max: 2.0"), 8, "max: 3.0");
   std::ofstream(study) << text;
-  try {
-    furrow::LoadStudy(study.string());
-    ADD_FAILURE() << "a range beyond the vehicle's top speed loaded";
-  } catch (const furrow::InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("max_speed_mps"));
-  }
+  SCOPED_TRACE("a range beyond the vehicle's top speed must not load");
+  EXPECT_THAT(
+      furrow::InputErrorMessage([&] { furrow::LoadStudy(study.string()); }),
+      HasSubstr("max_speed_mps"));
 }
 
 TEST_F(FurrowStudyTest, AFieldReplacedByALaterParameterIsRejected) {

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "furrow/core/error.h"
+#include "../input_error_message.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -24,22 +26,6 @@ using ::testing::HasSubstr;
 
 const std::vector<std::string> kRequired = {"speed", "steer"};
 const std::vector<std::string> kOptional = {"brake"};
-
-// Returns the InputError that fn() throws; records a test failure (and
-// returns an empty error) if it throws nothing or another type.
-template <typename Fn>
-InputError CatchInputError(Fn fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError exception: " << e.what();
-    return InputError({}, "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return InputError({}, "", "");
-}
 
 // Checks file, line, column and field of an error and that what() begins
 // with "file:line:col: field 'field': " (parts left out when unknown/empty).
@@ -69,19 +55,6 @@ void CheckLocated(const InputError& e, const std::string& file, int line,
 
 class CsvTableTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("furrow_csv_table_test_" + std::to_string(::getpid()) + "_" +
-            info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
   // Writes text verbatim (binary) to dir_/name and returns the path.
   std::string Write(const std::string& text,
                     const std::string& name = "cmd.csv") const {
@@ -100,7 +73,8 @@ class CsvTableTest : public ::testing::Test {
         [&] { LoadCsvTable(path_, required, optional); });
   }
 
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
   std::string path_;  // file written by the last Error() call
 };
 

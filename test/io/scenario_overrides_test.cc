@@ -27,6 +27,8 @@
 #include "furrow/io/scenario_loader.h"
 #include "furrow/plant/dynamic_bicycle.h"
 #include "../file_text.h"
+#include "../input_error_message.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -57,16 +59,7 @@ ScenarioOverride Ov(const std::string& path, const std::string& yaml,
 // The InputError LoadScenario throws; a test failure if none (or another).
 InputError LoadError(const std::string& path,
                      const std::vector<ScenarioOverride>& ov) {
-  try {
-    LoadScenario(path, ov);
-  } catch (const InputError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError exception: " << e.what();
-    return InputError({}, "", "");
-  }
-  ADD_FAILURE() << "did not throw";
-  return InputError({}, "", "");
+  return CatchInputError([&] { LoadScenario(path, ov); });
 }
 
 using furrow_test::ReadFile;
@@ -87,25 +80,11 @@ double RearRadiusByHand(const FourWheelParams& p, double mp) {
 
 class ScenarioOverridesTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("furrow_scenario_overrides_test_" + std::to_string(::getpid()) +
-            "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   std::string Write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream f(p, std::ios::binary);
-    f << text;
-    return p.string();
+    return tmp_.Write(name, text);
   }
-  fs::path dir_;
+  furrow_test::TempDir tmp_;
+  fs::path dir_ = tmp_.path();
 };
 
 // ---------------------------------------------------------------------------

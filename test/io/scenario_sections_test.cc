@@ -11,6 +11,8 @@
 
 #include "furrow/core/error.h"
 #include "furrow/io/scenario_loader.h"
+#include "../input_error_message.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -21,28 +23,15 @@ const std::string kVehicles = std::string(FURROW_SOURCE_DIR) + "/config/vehicles
 
 class SectionsTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("furrow_sections_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
+    return tmp_.Write(name, text);
   }
   InputError Error(const std::string& path) {
-    try {
-      LoadScenario(path);
-    } catch (const InputError& e) {
-      return e;
-    }
-    ADD_FAILURE() << "no InputError for " << path;
-    return InputError({}, "", "");
+    SCOPED_TRACE(path);
+    return CatchInputError([&] { LoadScenario(path); });
   }
-  std::filesystem::path dir_;
+  furrow_test::TempDir tmp_;
+  std::filesystem::path dir_ = tmp_.path();
 };
 
 // Lines 1-14 of a feeder scenario steered on its EKF.
