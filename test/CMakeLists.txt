@@ -120,6 +120,8 @@ furrow_add_test(plant_jacobian_test plant/plant_jacobian_test.cc
   LIBS furrow::plant)
 furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
+# One YAML document per file, quotes closed (located errors otherwise).
+furrow_add_test(io_yaml_documents_test io/yaml_documents_test.cc LIBS furrow::io)
 furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)
 # ReadUrdfVehicle (no urdfdom) against LoadUrdfVehicle (urdfdom), field by
 # field and bit for bit, and the reader's own errors.

@@ -337,6 +337,102 @@ bool MapReader::Bool(const std::string& key, bool fallback) {
   return v ? v->AsBool() : fallback;
 }
 
+namespace {
+
+// yaml-cpp reads a quoted scalar that is never closed as one running to the
+// end of the file, which then shows as some other, misleading error (a
+// missing key at 1:1). This finds such a quote: a " or ' that starts a
+// scalar (at a line's start or after ':', '-', '[', '{', ',' or '?') and
+// has no closing quote before the end of the text. Comments and block
+// scalars (| and >) are skipped. Throws InputError at the quote.
+void CheckQuotesClosed(const std::string& text, const std::string& path) {
+  int line = 1, column = 0;
+  char last = '\n';               // last non-blank character on the line
+  int block_indent = -1;          // inside a block scalar deeper than this
+  bool at_line_start = true;
+  int indent = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      last = '\n';
+      at_line_start = true;
+      indent = 0;
+      continue;
+    }
+    ++column;
+    if (at_line_start) {
+      if (c == ' ') {
+        ++indent;
+        continue;
+      }
+      at_line_start = false;
+      if (block_indent >= 0) {
+        if (indent > block_indent) {
+          // Block scalar content: skip the rest of the line.
+          while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+          continue;
+        }
+        block_indent = -1;
+      }
+    }
+    if (c == '#' && (last == '\n' || i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t')) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if ((c == '|' || c == '>') && (last == ':' || last == '-')) {
+      // A block scalar: the lines below, more indented than this one.
+      block_indent = indent;
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    const bool starts_scalar = last == '\n' || last == ':' || last == '-' ||
+                               last == '[' || last == '{' || last == ',' ||
+                               last == '?';
+    if ((c == '"' || c == '\'') && starts_scalar) {
+      const int qline = line, qcolumn = column;
+      bool closed = false;
+      for (std::size_t j = i + 1; j < text.size(); ++j) {
+        const char d = text[j];
+        if (d == '\n') {
+          ++line;
+          column = 0;
+        } else {
+          ++column;
+        }
+        if (c == '"' && d == '\\') {
+          ++j;
+          ++column;
+          continue;
+        }
+        if (d == c) {
+          if (c == '\'' && j + 1 < text.size() && text[j + 1] == '\'') {
+            ++j;
+            ++column;
+            continue;
+          }
+          closed = true;
+          i = j;
+          break;
+        }
+      }
+      if (!closed) {
+        throw InputError(SourceLocation{path, qline, qcolumn}, "",
+                         std::string("unterminated quoted string: the ") +
+                             (c == '"' ? "double" : "single") +
+                             " quote here has no closing quote before the "
+                             "end of the file");
+      }
+      last = 'q';
+      continue;
+    }
+    if (c != ' ' && c != '\t' && c != '\r') last = c;
+  }
+}
+
+}  // namespace
+
 Value LoadYamlFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
@@ -350,8 +446,19 @@ Value LoadYamlFile(const std::string& path) {
   }
   std::stringstream buf;
   buf << in.rdbuf();
+  const std::string text = buf.str();
   try {
-    YAML::Node root = YAML::Load(buf.str());
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      const YAML::Mark m = docs[1].Mark();
+      throw InputError(
+          SourceLocation{path, m.line >= 0 ? m.line + 1 : 0,
+                         m.column >= 0 ? m.column + 1 : 0},
+          "", "a second YAML document (after '---'); expected one document "
+              "per file");
+    }
+    CheckQuotesClosed(text, path);
+    YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
     if (!root.IsDefined() || root.IsNull()) {
       throw InputError(SourceLocation{path, 0, 0}, "",
                        "the file is empty; expected a YAML mapping");
