@@ -122,6 +122,8 @@ furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
 # One YAML document per file, quotes closed (located errors otherwise).
 furrow_add_test(io_yaml_documents_test io/yaml_documents_test.cc LIBS furrow::io)
+# The files a scenario names: located errors at the key and the row.
+furrow_add_test(io_scenario_files_test io/scenario_files_test.cc LIBS furrow::io)
 furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)
 # ReadUrdfVehicle (no urdfdom) against LoadUrdfVehicle (urdfdom), field by
 # field and bit for bit, and the reader's own errors.

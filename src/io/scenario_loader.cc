@@ -53,12 +53,25 @@ void ReadIntegrator(const Value& v, CoSimOptions* sim) {
   }
 }
 
+// A CSV file a scenario key names; a file that cannot be opened (or is a
+// directory) is an error at that key, as a missing vehicle file is.
+CsvTable LoadNamedCsv(const Value& key, const std::string& path,
+                      const std::vector<std::string>& required,
+                      const std::vector<std::string>& optional) {
+  try {
+    return LoadCsvTable(path, required, optional);
+  } catch (const InputError& e) {
+    if (e.where().line == 0) key.Fail(e.what());
+    throw;
+  }
+}
+
 // Recorded commands: t plus any of the command columns.
 CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
                              VehicleModel model, bool* has_sides) {
   const CsvTable t =
-      LoadCsvTable(path, {}, {"speed", "steer", "left_speed", "right_speed",
-                              "dispense_rate", "torque"});
+      LoadNamedCsv(file_v, path, {}, {"speed", "steer", "left_speed", "right_speed",
+                                      "dispense_rate", "torque"});
   if (t.columns.size() < 2) {
     file_v.Fail("command file '" + path +
                 "' has only a t column; expected at least one of speed, "
@@ -90,6 +103,12 @@ CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
         c.dispense_rate_kgps = val;
       }
     }
+    if (!(std::fabs(t.rows[r][0]) <= 9.2e9)) {
+      throw InputError(SourceLocation{path, t.lines[r], 1}, "t",
+                       "value " + Fmt(t.rows[r][0]) +
+                           " s is out of range; expected a time within "
+                           "+/- 9.2e9 s (the nanosecond clock's range)");
+    }
     p.times_ns.push_back(FromSeconds(t.rows[r][0]));
     p.commands.push_back(c);
     if (p.times_ns.size() >= 2 &&
@@ -103,8 +122,8 @@ CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
   return p;
 }
 
-RecordedPath ReadRecordedPath(const std::string& path) {
-  const CsvTable t = LoadCsvTable(path, {"x", "y"}, {"yaw"});
+RecordedPath ReadRecordedPath(const Value& key, const std::string& path) {
+  const CsvTable t = LoadNamedCsv(key, path, {"x", "y"}, {"yaw"});
   RecordedPath r;
   const int cx = t.Column("x"), cy = t.Column("y"), cyaw = t.Column("yaw");
   for (const auto& row : t.rows) {
@@ -282,7 +301,7 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     MapReader vm(*vv, {"recorded_path"});
     const Value f = vm.Required("recorded_path");
     out.recorded_path_file = Resolve(path, f.AsString());
-    out.recorded_path = ReadRecordedPath(out.recorded_path_file);
+    out.recorded_path = ReadRecordedPath(f, out.recorded_path_file);
   }
 
   if (auto lv = m.Optional("lcm")) {
