@@ -33,6 +33,15 @@ World ReadWorld(const Value& v) {
     spec.tag_offset_m = c.Double("tag_offset_m", Range::Positive(), spec.tag_offset_m);
     spec.lane_entry_m = c.Double("lane_entry_m", Range::NonNegative(), spec.lane_entry_m);
     spec.door_pole_gap_m = c.Double("door_pole_gap_m", Range::Positive(), spec.door_pole_gap_m);
+    const double tags = CageRowTagCount(spec);
+    if (!(tags <= kMaxCageRowTags)) {
+      const std::optional<Value> at = c.Optional("tag_spacing_m");
+      (at ? *at : *cr)
+          .Fail(std::to_string(spec.num_cages) + " cages of " + Fmt(spec.cage_length_m) +
+                " m with a tag every " + Fmt(spec.tag_spacing_m) + " m give " + Fmt(tags) +
+                " tags; expected at most " + std::to_string(kMaxCageRowTags) +
+                " (space the tags wider or check the units)");
+    }
     *w = GenerateCageRow(spec);
   }
   if (auto tv = m.Optional("tags")) {

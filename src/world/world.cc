@@ -33,6 +33,11 @@ Vec2 ToRowFrame(const World& w, const Vec2& p) {
   return Vec2(c * q.x() + sn * q.y(), -sn * q.x() + c * q.y());
 }
 
+double CageRowTagCount(const CageRowSpec& s) {
+  const double row_len = s.num_cages * s.cage_length_m;
+  return std::floor(row_len / s.tag_spacing_m + 1e-9) + 1.0;
+}
+
 World GenerateCageRow(const CageRowSpec& s) {
   auto need = [](bool ok, const std::string& what) {
     if (!ok) throw ArgumentError("cage row: " + what);
@@ -46,6 +51,8 @@ World GenerateCageRow(const CageRowSpec& s) {
   need(s.lane_entry_m >= 0, "lane_entry_m must be >= 0");
   need(s.door_pole_gap_m > 0, "door_pole_gap_m must be > 0");
   need(s.portion_kg > 0, "portion_kg must be > 0");
+  need(CageRowTagCount(s) <= kMaxCageRowTags,
+       "more than " + std::to_string(kMaxCageRowTags) + " tags");
   World w;
   w.row_origin = s.origin;
   w.row_angle_rad = s.angle_rad;

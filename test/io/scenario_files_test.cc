@@ -62,5 +62,22 @@ TEST(ScenarioFilesTest, ACommandTimeBeyondTheClockIsAnErrorAtItsRow) {
   EXPECT_NE(std::string(e.what()).find("9.2e9"), std::string::npos) << e.what();
 }
 
+TEST(ScenarioFilesTest, ACageRowOfTooManyTagsIsAnErrorAtTheSpacing) {
+  // 20 cages of 1 m with a tag every 0.1 um would be 2e8 tags (gigabytes of
+  // root functions): refused before anything is allocated.
+  furrow_test::TempDir dir;
+  const std::string src = FURROW_SOURCE_DIR;
+  std::string text = furrow_test::ReadFile(src + "/config/scenarios/mink_feeding.yaml");
+  text = std::regex_replace(text, std::regex("\\.\\./vehicles/"), src + "/config/vehicles/");
+  text = std::regex_replace(text, std::regex("tag_spacing_m: [0-9.]+"), "tag_spacing_m: 1e-7");
+  const std::string p = dir.Write("scenario.yaml", text);
+  const InputError e = CatchInputError([&] { LoadScenario(p); });
+  EXPECT_EQ(e.where().file, p);
+  EXPECT_GT(e.where().line, 0);
+  EXPECT_EQ(e.field(), "world.cage_row.tag_spacing_m");
+  EXPECT_NE(std::string(e.what()).find("expected at most 10000"), std::string::npos)
+      << e.what();
+}
+
 }  // namespace
 }  // namespace furrow

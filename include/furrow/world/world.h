@@ -81,12 +81,23 @@ struct CageRowSpec {
   double wall_extension_m = 2.0; ///< Wall beyond the row's ends.
 };
 
+/// The most tags a generated cage row may hold: every tag is a root
+/// function of every tag reader, evaluated at each integrator step, so a
+/// row beyond this is a mistake of units or spacing, not a barn.
+inline constexpr int kMaxCageRowTags = 10000;
+
+/// The number of tags a cage row spec generates (floor(row length /
+/// tag spacing) + 1), as a double so that an absurd spec does not
+/// overflow an int.
+double CageRowTagCount(const CageRowSpec& spec);
+
 /// The world of a cage row: the wall on the row's right-hand side (the
 /// vehicle drives along +angle with the wall at y = 0 of the row frame and
 /// the lane at y = +tag_offset), tags every d_t along the lane centre line
 /// starting at the first cage, door poles either side of the lane at the
 /// entrance (lane_entry before the first cage) and exit, and the feeding
-/// area spanning the row. Throws ArgumentError for invalid values.
+/// area spanning the row. Throws ArgumentError for invalid values and for
+/// more than kMaxCageRowTags tags.
 World GenerateCageRow(const CageRowSpec& spec);
 
 /// Position of a point given in the row frame (s along the row, d to the
