@@ -31,9 +31,38 @@ std::vector<Vec2> SampleWaypoints(const std::vector<RouteElement>& elements) {
 // A route of elements, each starting where (and heading the way) the
 // previous one stops: {line_m: L} or {arc: {radius_m, sweep_deg, turn}},
 // each with an optional tracker method.
+// Route geometry within 10,000 km of the origin: far beyond any field, and
+// well inside where a double still resolves millimetres.
+constexpr double kMaxRouteCoordinateM = 1e7;
+
+bool WithinRouteRange(const Vec2& q) {
+  return std::fabs(q.x()) <= kMaxRouteCoordinateM &&
+         std::fabs(q.y()) <= kMaxRouteCoordinateM;
+}
+
+// The element just read ends where a route can be followed: a finite point
+// within range, and (a line: must_move) somewhere other than its start.
+void CheckElementEnd(const Value& ev, const Vec2& from, const Vec2& to,
+                     bool must_move) {
+  if (!WithinRouteRange(to)) {
+    ev.Fail("element ends at (" + Fmt(to.x()) + ", " + Fmt(to.y()) +
+            ") m; expected coordinates within +/- " + Fmt(kMaxRouteCoordinateM) +
+            " m (check the units)");
+  }
+  if (must_move && !((to - from).norm() > 0.0)) {
+    ev.Fail("element from (" + Fmt(from.x()) + ", " + Fmt(from.y()) +
+            ") m has zero length at that position; expected one that moves");
+  }
+}
+
 void ReadRouteElements(const Value& start_v, double heading, const Value& list,
                        MissionConfig* mc, bool* any_method) {
   Vec2 p = ReadVec2(start_v);
+  if (!WithinRouteRange(p)) {
+    start_v.Fail("start (" + Fmt(p.x()) + ", " + Fmt(p.y()) +
+                 ") m; expected coordinates within +/- " +
+                 Fmt(kMaxRouteCoordinateM) + " m");
+  }
   double h = heading;
   mc->route_elements.clear();
   mc->element_methods.clear();
@@ -48,6 +77,7 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
     if (line) {
       const double len = line->AsDouble(Range::Positive());
       const Vec2 q = p + len * Vec2(std::cos(h), std::sin(h));
+      CheckElementEnd(ev, p, q, true);
       mc->route_elements.push_back(RouteElement::Line(p, q));
       p = q;
     } else {
@@ -56,7 +86,13 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
       const double sweep = DegToRad(am.Double("sweep_deg", Range::OpenClosed(0.0, 360.0)));
       const bool left = am.Required("turn").AsEnum({"left", "right"}) == "left";
       const Vec2 n = left ? Vec2(-std::sin(h), std::cos(h)) : Vec2(std::sin(h), -std::cos(h));
+      if (!(r <= kMaxRouteCoordinateM)) {
+        am.Required("radius_m")
+            .Fail("value " + Fmt(r) + " m; expected a radius of at most " +
+                  Fmt(kMaxRouteCoordinateM) + " m (check the units)");
+      }
       const RouteElement e = RouteElement::Arc(p, p + r * n, sweep, left);
+      CheckElementEnd(ev, p, e.stop, false);
       mc->route_elements.push_back(e);
       p = e.stop;
       h = WrapToPi(h + (left ? sweep : -sweep));

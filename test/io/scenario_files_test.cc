@@ -79,5 +79,34 @@ TEST(ScenarioFilesTest, ACageRowOfTooManyTagsIsAnErrorAtTheSpacing) {
       << e.what();
 }
 
+// asubot_route.yaml with `from` replaced by `to`.
+std::string AsubotRoute(const furrow_test::TempDir& dir, const std::string& from,
+                        const std::string& to) {
+  const std::string src = FURROW_SOURCE_DIR;
+  std::string text = furrow_test::ReadFile(src + "/config/scenarios/asubot_route.yaml");
+  text = std::regex_replace(text, std::regex("\\.\\./vehicles/"), src + "/config/vehicles/");
+  const std::string before = text;
+  text = std::regex_replace(text, std::regex(from), to);
+  EXPECT_NE(text, before) << from;
+  return dir.Write("scenario.yaml", text);
+}
+
+TEST(ScenarioFilesTest, RouteElementsThatCannotBeFollowedAreLocated) {
+  furrow_test::TempDir dir;
+  // A line too short to move in double precision.
+  InputError e = CatchInputError(
+      [&] { LoadScenario(AsubotRoute(dir, "line_m: 30.0", "line_m: 1e-300")); });
+  EXPECT_GT(e.where().line, 0);
+  EXPECT_EQ(e.field(), "route.elements[0]");
+  EXPECT_NE(std::string(e.what()).find("zero length"), std::string::npos) << e.what();
+  // An arc of astronomical radius.
+  e = CatchInputError(
+      [&] { LoadScenario(AsubotRoute(dir, "radius_m: 8.0", "radius_m: 1e300")); });
+  EXPECT_GT(e.where().line, 0);
+  EXPECT_EQ(e.field(), "route.elements[1].arc.radius_m");
+  // A full circle is a route element (it ends where it starts).
+  EXPECT_NO_THROW(LoadScenario(AsubotRoute(dir, "sweep_deg: 180", "sweep_deg: 360")));
+}
+
 }  // namespace
 }  // namespace furrow
