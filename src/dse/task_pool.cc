@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <exception>
+#include <string>
+#include <system_error>
+#include <utility>
 
 #include "furrow/core/error.h"
 
@@ -15,26 +18,49 @@ struct TaskPool::Batch {
   std::vector<std::exception_ptr> errors;
 };
 
-TaskPool::TaskPool(int threads) : threads_(threads) {
+TaskPool::TaskPool(int threads, ThreadStarter start) : threads_(threads) {
   if (threads < 1) {
     throw ArgumentError("task pool threads = " + std::to_string(threads) +
                         "; expected >= 1");
   }
+  if (threads > kMaxThreads) {
+    throw ArgumentError("task pool threads = " + std::to_string(threads) +
+                        "; expected <= " + std::to_string(kMaxThreads));
+  }
+  if (!start) {
+    start = [](std::function<void()> body) { return std::thread(std::move(body)); };
+  }
   workers_.reserve(static_cast<std::size_t>(threads - 1));
-  for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { WorkerLoop(); });
+  try {
+    for (int i = 1; i < threads; ++i) workers_.push_back(start([this] { WorkerLoop(); }));
+  } catch (const std::system_error& e) {
+    // The destructor does not run for a throwing constructor: join here, or
+    // the joinable threads in workers_ would call std::terminate.
+    const std::size_t started = workers_.size();
+    StopWorkers();
+    throw std::system_error(
+        e.code(), "starting " + std::to_string(threads - 1) + " worker threads (" +
+                      std::to_string(threads) + " jobs): thread " +
+                      std::to_string(started + 1) + " failed");
+  }
 }
 
-TaskPool::~TaskPool() {
+void TaskPool::StopWorkers() {
   {
     std::lock_guard<std::mutex> g(mutex_);
     stop_ = true;
   }
   work_cv_.notify_all();
-  for (auto& t : workers_) t.join();
+  for (auto& t : workers_) {
+    if (t.joinable()) t.join();
+  }
+  workers_.clear();
 }
 
+TaskPool::~TaskPool() { StopWorkers(); }
+
 int TaskPool::DefaultThreads() {
-  return std::max(1u, std::thread::hardware_concurrency());
+  return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, kMaxThreads);
 }
 
 bool TaskPool::RunOne(Batch* b, std::unique_lock<std::mutex>* lock) {

@@ -1,6 +1,7 @@
 // TaskPool: every index runs exactly once, nested ParallelFor from inside
 // tasks completes without deadlock and within the thread budget, and the
-// lowest-index exception is rethrown once the whole batch has finished.
+// lowest-index exception is rethrown once the whole batch has finished;
+// the thread count is bounded and a failing thread start is a clean error.
 #include "furrow/dse/task_pool.h"
 
 #include <gmock/gmock.h>
@@ -9,10 +10,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -62,6 +65,57 @@ TEST(TaskPoolTest, RejectsFewerThanOneThread) {
   }
   EXPECT_GE(TaskPool::DefaultThreads(), 1);
   EXPECT_EQ(TaskPool(3).threads(), 3);
+}
+
+TEST(TaskPoolTest, RejectsMoreThanTheMaximum) {
+  try {
+    TaskPool p(TaskPool::kMaxThreads + 1);
+    FAIL() << "did not throw";
+  } catch (const ArgumentError& e) {
+    EXPECT_THAT(e.what(), ContainsRegex("threads = 257; expected <= 256"));
+  }
+  EXPECT_EQ(TaskPool(TaskPool::kMaxThreads).threads(), TaskPool::kMaxThreads);
+}
+
+// Thread creation that fails part-way (as std::thread does at the process's
+// thread limit) is a std::system_error naming the counts, after the pool has
+// joined the workers it started: no std::terminate for joinable threads.
+TEST(TaskPoolTest, ThreadStartFailureJoinsTheStartedWorkersAndThrows) {
+  std::atomic<int> started{0}, finished{0};
+  auto start = [&](std::function<void()> body) {
+    if (started == 3) {
+      throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again),
+                              "thread");
+    }
+    ++started;
+    return std::thread([&finished, body = std::move(body)] {
+      body();
+      ++finished;
+    });
+  };
+  try {
+    TaskPool p(8, start);
+    FAIL() << "did not throw";
+  } catch (const std::system_error& e) {
+    EXPECT_EQ(e.code(), std::errc::resource_unavailable_try_again);
+    EXPECT_THAT(e.what(), ContainsRegex("starting 7 worker threads \\(8 jobs\\): thread 4 failed"));
+  }
+  EXPECT_EQ(started.load(), 3);
+  EXPECT_EQ(finished.load(), 3) << "the started workers were not joined";
+}
+
+// The default starter is std::thread; an injected one that works gives a
+// pool like any other.
+TEST(TaskPoolTest, InjectedThreadStarterRunsTheWorkers) {
+  std::atomic<int> started{0};
+  TaskPool pool(3, [&](std::function<void()> body) {
+    ++started;
+    return std::thread(std::move(body));
+  });
+  EXPECT_EQ(started.load(), 2);
+  std::vector<int> hits(50, 0);
+  pool.ParallelFor(hits.size(), [&](std::size_t i) { ++hits[i]; });
+  EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), 50);
 }
 
 TEST(TaskPoolTest, EmptyBatchCallsNothing) {

@@ -161,7 +161,7 @@ class RunObserver {
 
 /// Running options (these do not change results).
 struct StudyOptions {
-  int jobs = 0;  ///< Threads; 0 = all hardware threads.
+  int jobs = 0;  ///< Threads, <= TaskPool::kMaxThreads; 0 = all hardware threads.
   /// Outcomes of earlier runs by RunRequest::key (resume); may be null.
   const std::map<std::string, RunOutcome>* cache = nullptr;
   RunObserver* observer = nullptr;  ///< Journal, progress; may be null.

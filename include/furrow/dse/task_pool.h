@@ -9,6 +9,11 @@
 /// more than `threads` threads in all. Exceptions thrown by tasks are kept
 /// and the one of the lowest index is rethrown once the batch is done.
 /// With threads == 1 everything runs on the calling thread, in order.
+///
+/// If a worker thread cannot be started (std::thread throws
+/// std::system_error, e.g. at the process's thread limit), the constructor
+/// stops and joins the workers it did start and rethrows the system_error
+/// with a message naming the thread count: never std::terminate.
 
 #include <condition_variable>
 #include <cstddef>
@@ -23,8 +28,18 @@ namespace furrow {
 
 class TaskPool {
  public:
-  /// threads >= 1: the caller plus threads - 1 workers.
-  explicit TaskPool(int threads);
+  /// The largest thread count: study runs are single-threaded and CPU-bound,
+  /// so more threads than cores only cost memory (a stack each) and risk the
+  /// process's thread limit; 256 covers today's largest two-socket servers.
+  static constexpr int kMaxThreads = 256;
+
+  /// Starts one worker thread running `body`; std::thread by default. Tests
+  /// inject one that fails to check the pool's clean-up.
+  using ThreadStarter = std::function<std::thread(std::function<void()> body)>;
+
+  /// 1 <= threads <= kMaxThreads (else ArgumentError): the caller plus
+  /// threads - 1 workers, each started by `start` (empty: std::thread).
+  explicit TaskPool(int threads, ThreadStarter start = {});
   ~TaskPool();
   TaskPool(const TaskPool&) = delete;
   TaskPool& operator=(const TaskPool&) = delete;
@@ -35,12 +50,15 @@ class TaskPool {
   /// Threads in use, including the caller.
   int threads() const { return threads_; }
 
-  /// The default job count: the hardware's threads (at least 1).
+  /// The default job count: the hardware's threads, in [1, kMaxThreads].
   static int DefaultThreads();
 
  private:
   struct Batch;
   void WorkerLoop();
+  // Tells the workers to stop and joins them (the destructor, and a
+  // constructor whose thread start failed).
+  void StopWorkers();
   // Runs the next unclaimed index of `b`; false if none is left.
   bool RunOne(Batch* b, std::unique_lock<std::mutex>* lock);
 
