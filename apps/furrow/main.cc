@@ -25,12 +25,14 @@
 #include "furrow/core/blas_threads.h"
 #include "furrow/core/error.h"
 #include "furrow/deploy/replay.h"
+#include "furrow/dse/task_pool.h"
 #include "furrow/deploy/software_in_the_loop.h"
 #include "furrow/lcm/event_log.h"
 #include "furrow/io/outputs.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/lcm/lcm_bridge.h"
 #include "furrow/sim/scenario_runner.h"
+#include "integer_option.h"
 #include "spy_command.h"
 #include "study_command.h"
 
@@ -430,7 +432,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--duration", run_args.duration_s,
                   "Override the simulated duration, seconds");
-  run->add_option("--seed", run_args.seed, "Override the random seed");
+  run->add_option("--seed", run_args.seed,
+                  "Override the random seed (0..2^63-1, as simulation.seed)")
+      ->check(furrow_cli::IntegerIn(0, furrow_cli::kMaxSeed));
   std::string lcm_url;
   CLI::Option* lcm_opt =
       run->add_option("--lcm", lcm_url,
@@ -480,7 +484,10 @@ int main(int argc, char** argv) {
                     "Study directory (runs.csv, candidates.csv, summary.json, ...)")
       ->required();
   study->add_option("--jobs,-j", study_args.jobs,
-                    "Parallel runs (default: all cores); results do not depend on it");
+                    "Parallel runs, at most " + std::to_string(furrow::TaskPool::kMaxThreads) +
+                        " (runs are single-threaded: more than the cores only cost "
+                        "memory); 0 or default: all cores; results do not depend on it")
+      ->check(furrow_cli::IntegerIn(0, static_cast<std::uint64_t>(furrow::TaskPool::kMaxThreads)));
   study->add_flag("--resume", study_args.resume,
                   "Continue a study in --out, skipping the runs already in runs.csv");
   study->add_flag("--quiet", study_args.quiet, "No progress and no report");

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "furrow/core/error.h"
@@ -127,6 +128,11 @@ int StudyCommand(const StudyArgs& a) {
     std::fprintf(stderr, "error: --jobs %d: expected >= 1 (or 0 for all cores)\n", a.jobs);
     return kExitBadInput;
   }
+  if (a.jobs > furrow::TaskPool::kMaxThreads) {
+    std::fprintf(stderr, "error: --jobs %d: expected 1..%d (or 0 for all cores)\n", a.jobs,
+                 furrow::TaskPool::kMaxThreads);
+    return kExitBadInput;
+  }
   const int jobs = a.jobs > 0 ? a.jobs : furrow::TaskPool::DefaultThreads();
   std::unique_ptr<furrow::StudyJournal> journal;
   try {
@@ -160,6 +166,11 @@ int StudyCommand(const StudyArgs& a) {
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", a.study.c_str(), e.what());
     return kExitBadInput;
+  } catch (const std::system_error& e) {
+    // The pool could not start its threads (the process's thread limit):
+    // nothing ran; fewer jobs may work.
+    std::fprintf(stderr, "error: %s (try a smaller --jobs)\n", e.what());
+    return kExitSimFailed;
   }
   progress.Finish();
   journal->Close();

@@ -13,7 +13,7 @@ constexpr int kExitBadInput = 2;
 struct StudyArgs {
   std::string study;
   std::string out_dir;
-  int jobs = 0;  ///< 0: all hardware threads.
+  int jobs = 0;  ///< 0: all hardware threads; at most TaskPool::kMaxThreads.
   bool resume = false;
   bool quiet = false;
 };
