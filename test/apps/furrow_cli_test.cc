@@ -479,6 +479,34 @@ TEST_F(FurrowCliTest, BadDurationExitsTwo) {
   }
 }
 
+// Pins that --seed is parsed strictly in simulation.seed's range
+// (0..2^63-1): negative values would wrap, exponents saturate, fractions
+// truncate; all of them, and values past the range, are bad input naming
+// the option and the range, before anything is written.
+TEST_F(FurrowCliTest, BadSeedExitsTwoNamingTheRange) {
+  int k = 0;
+  for (const char* seed : {"-5", "1e23", "1.5", "9223372036854775808",
+                           "18446744073709551616", "+5", "0x10", "abc", ""}) {
+    const std::string out = Path("out_" + std::to_string(k++));
+    const CliResult r = Cli({"run", kDefaultScenario, "--out", out, "--seed", seed});
+    EXPECT_EQ(r.exit_code, 2) << "--seed '" << seed << "'";
+    EXPECT_THAT(r.err, HasSubstr("--seed")) << "--seed '" << seed << "'";
+    EXPECT_THAT(r.err, HasSubstr("0..9223372036854775807")) << "--seed '" << seed << "'";
+    EXPECT_FALSE(fs::exists(out)) << "--seed '" << seed << "'";
+  }
+}
+
+// Pins that the largest seed the scenario file accepts is also accepted on
+// the command line and reaches summary.json unchanged.
+TEST_F(FurrowCliTest, LargestSeedIsAccepted) {
+  const std::string out = Path("out");
+  const CliResult r = Cli({"run", kDefaultScenario, "--out", out, "--seed",
+                           "9223372036854775807", "--duration", "1", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(ReadFile(fs::path(out) / "summary.json"),
+              HasSubstr("\"seed\": 9223372036854775807,"));
+}
+
 // ---------------------------------------------------------------------------
 // --realtime [FACTOR]: real-time pacing.
 

@@ -98,6 +98,38 @@ class FurrowStudyTest : public ::testing::Test {
   fs::path dir_ = tmp_.path();
 };
 
+// Pins that --jobs is a plain integer in 0..256 (0: all cores): a negative,
+// fractional, exponent, overflowing, non-numeric or too large value (which
+// used to abort when the threads could not be started) is bad input naming
+// the option, the value and the range, and no study directory is made.
+TEST_F(FurrowStudyTest, BadJobsExitsTwoNamingTheRange) {
+  const fs::path study = WriteStudy("badjobs", 1, 2.0);
+  int k = 0;
+  for (const char* jobs : {"-1", "257", "100000", "1.5", "1e2", "99999999999999999999",
+                           "abc"}) {
+    const fs::path out = dir_ / ("out_" + std::to_string(k++));
+    const Cli r = Run({"study", study.string(), "--out", out.string(), "--jobs", jobs});
+    EXPECT_EQ(r.exit_code, 2) << "--jobs " << jobs;
+    EXPECT_THAT(r.err, HasSubstr("--jobs: " + std::string(jobs) +
+                                 ": expected an integer in 0..256"));
+    EXPECT_FALSE(fs::exists(out)) << "--jobs " << jobs;
+  }
+  const Cli help = Run({"study", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, HasSubstr("at most 256"));
+}
+
+// Pins that --jobs 0 keeps its meaning, all cores, and the maximum is
+// accepted.
+TEST_F(FurrowStudyTest, JobsZeroAndTheMaximumAreAccepted) {
+  const fs::path study = WriteStudy("zerojobs", 1, 2.0);
+  const Cli r0 = Run({"study", study.string(), "--out", (dir_ / "a").string(), "--jobs", "0"});
+  EXPECT_EQ(r0.exit_code, 0) << r0.err;
+  const Cli r1 = Run({"study", study.string(), "--out", (dir_ / "b").string(), "--jobs", "256"});
+  EXPECT_EQ(r1.exit_code, 0) << r1.err;
+  EXPECT_THAT(r1.err, HasSubstr("on 256 threads"));
+}
+
 TEST_F(FurrowStudyTest, ResultsDoNotDependOnTheJobCount) {
   const fs::path study = WriteStudy("jobs", 3, 20.0);
   const fs::path a = dir_ / "a", b = dir_ / "b";
