@@ -1,9 +1,11 @@
 #include "furrow/config/urdf_description.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -76,6 +78,147 @@ double LinkRadius(const UrdfLink* link) {
   return r;
 }
 
+// An error at a link's or joint's line (0 if the tree does not carry it).
+[[noreturn]] void FailAt(const std::string& path, int line,
+                         const std::string& what) {
+  throw InputError(SourceLocation{path, line, 0}, "", what);
+}
+
+// A number as %g would print it ("nan", "-0.3", "1e+300").
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+bool Finite(const std::array<double, 3>& a) {
+  return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]);
+}
+
+// Throws unless every number of the pose is finite.
+void CheckPose(const UrdfPose& p, const std::string& path, int line,
+               const std::string& owner) {
+  const auto& q = p.quaternion_xyzw;
+  if (!Finite(p.xyz_m) || !Finite(p.rpy_rad) ||
+      !(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) &&
+        std::isfinite(q[3]))) {
+    FailAt(path, line,
+           owner + ": origin xyz (" + Num(p.xyz_m[0]) + " " + Num(p.xyz_m[1]) +
+               " " + Num(p.xyz_m[2]) + ") rpy (" + Num(p.rpy_rad[0]) + " " +
+               Num(p.rpy_rad[1]) + " " + Num(p.rpy_rad[2]) +
+               ") is not finite");
+  }
+}
+
+// Throws unless the shape's dimensions are finite and > 0: a sphere's or
+// cylinder's radius, a cylinder's length, a box's edges.
+void CheckShape(const UrdfShape& s, const std::string& path, int line,
+                const std::string& owner) {
+  CheckPose(s.origin, path, line, owner);
+  const UrdfGeometry& g = s.geometry;
+  auto positive = [&](const char* what, double x) {
+    if (!(x > 0.0) || !std::isfinite(x)) {
+      FailAt(path, line,
+             owner + ": " + what + " " + Num(x) + " m; expected > 0");
+    }
+  };
+  switch (g.type) {
+    case UrdfGeometryType::kSphere:
+      positive("sphere radius", g.radius_m);
+      break;
+    case UrdfGeometryType::kCylinder:
+      positive("cylinder radius", g.radius_m);
+      positive("cylinder length", g.length_m);
+      break;
+    case UrdfGeometryType::kBox:
+      for (double x : g.size_m) positive("box size", x);
+      break;
+    case UrdfGeometryType::kMesh:
+    case UrdfGeometryType::kNone:
+      break;
+  }
+}
+
+// Throws unless the link's inertial is physical: a finite origin; a finite
+// mass >= 0 (0: a massless frame); a finite inertia tensor that is positive
+// definite for a mass > 0 (positive semi-definite for 0), whose diagonal
+// satisfies the triangle inequalities I_xx + I_yy >= I_zz (and cyclic),
+// which hold in any axes since I_xx + I_yy - I_zz = 2 sum m z^2 >= 0.
+void CheckInertial(const UrdfLink& link, const std::string& path) {
+  const UrdfInertial& i = link.inertial;
+  const std::string owner = "link '" + link.name + "'";
+  CheckPose(i.origin, path, link.line, owner + " <inertial>");
+  if (!(i.mass_kg >= 0.0) || !std::isfinite(i.mass_kg)) {
+    FailAt(path, link.line,
+           owner + ": mass " + std::to_string(i.mass_kg) +
+               " is invalid; expected >= 0");
+  }
+  const double e[6] = {i.ixx_kg_m2, i.ixy_kg_m2, i.ixz_kg_m2,
+                       i.iyy_kg_m2, i.iyz_kg_m2, i.izz_kg_m2};
+  const std::string tensor =
+      "inertia (ixx " + Num(e[0]) + ", ixy " + Num(e[1]) + ", ixz " +
+      Num(e[2]) + ", iyy " + Num(e[3]) + ", iyz " + Num(e[4]) + ", izz " +
+      Num(e[5]) + ")";
+  for (double x : e) {
+    if (!std::isfinite(x)) FailAt(path, link.line, owner + ": " + tensor + " is not finite");
+  }
+  Eigen::Matrix3d I;
+  I << e[0], e[1], e[2], e[1], e[3], e[4], e[2], e[4], e[5];
+  const Eigen::Vector3d eig =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  const double scale = std::max({std::fabs(eig[0]), std::fabs(eig[2]), 1e-300});
+  const double tol = 1e-12 * scale;  // rounding of the eigen solver
+  if (i.mass_kg > 0.0 ? !(eig[0] > tol) : !(eig[0] >= -tol)) {
+    FailAt(path, link.line,
+           owner + ": " + tensor + " is not positive " +
+               (i.mass_kg > 0.0 ? "definite" : "semi-definite") +
+               " (smallest eigenvalue " + Num(eig[0]) + ") for mass " +
+               Num(i.mass_kg) + " kg");
+  }
+  const double d[3] = {e[0], e[3], e[5]};
+  const char* names[3] = {"ixx", "iyy", "izz"};
+  for (int k = 0; k < 3; ++k) {
+    const double a = d[(k + 1) % 3], b = d[(k + 2) % 3], c = d[k];
+    if (a + b < c - 1e-12 * (a + b + c)) {
+      FailAt(path, link.line,
+             owner + ": " + tensor + " breaks the triangle inequality " +
+                 names[(k + 1) % 3] + " + " + names[(k + 2) % 3] +
+                 " >= " + names[k]);
+    }
+  }
+}
+
+// Throws unless the joint's numbers are: a finite origin and axis and, for
+// a <limit>, finite lower <= upper, a finite velocity >= 0 and a finite
+// effort.
+void CheckJoint(const UrdfJoint& j, const std::string& path) {
+  const std::string owner = "joint '" + j.name + "'";
+  CheckPose(j.origin, path, j.line, owner);
+  if (!Finite(j.axis)) {
+    FailAt(path, j.line, owner + ": axis (" + Num(j.axis[0]) + " " +
+                             Num(j.axis[1]) + " " + Num(j.axis[2]) +
+                             ") is not finite");
+  }
+  if (!j.has_limit) return;
+  const UrdfJointLimit& l = j.limit;
+  if (!std::isfinite(l.lower) || !std::isfinite(l.upper) ||
+      !(l.lower <= l.upper)) {
+    FailAt(path, j.line,
+           owner + ": limit lower " + Num(l.lower) + ", upper " +
+               Num(l.upper) + "; expected finite with lower <= upper");
+  }
+  if (!(l.velocity >= 0.0) || !std::isfinite(l.velocity)) {
+    FailAt(path, j.line,
+           owner + ": limit velocity " + Num(l.velocity) +
+               "; expected finite and >= 0");
+  }
+  if (!std::isfinite(l.effort)) {
+    FailAt(path, j.line,
+           owner + ": limit effort " + Num(l.effort) + " is not finite");
+  }
+}
+
 }  // namespace
 
 UrdfVehicle DescribeUrdfVehicle(const UrdfTree& tree, const std::string& path) {
@@ -105,6 +248,17 @@ UrdfVehicle DescribeUrdfVehicle(const UrdfTree& tree, const std::string& path) {
     root = l;
   }
   if (root == nullptr) Fail(path, "the URDF has no root link");
+  // The numbers of every link and joint, in name order.
+  for (const auto& [name, l] : links) {
+    if (l->has_inertial) CheckInertial(*l, path);
+    for (const UrdfShape& c : l->collisions) {
+      CheckShape(c, path, l->line, "link '" + name + "' <collision>");
+    }
+    for (const UrdfShape& vis : l->visuals) {
+      CheckShape(vis, path, l->line, "link '" + name + "' <visual>");
+    }
+  }
+  for (const auto& [name, j] : joints_by_name) CheckJoint(*j, path);
 
   UrdfVehicle v;
   v.name = tree.name;
@@ -131,10 +285,6 @@ UrdfVehicle DescribeUrdfVehicle(const UrdfTree& tree, const std::string& path) {
     stack.pop_back();
     if (link->has_inertial) {
       const UrdfInertial& inertial = link->inertial;
-      if (!(inertial.mass_kg >= 0.0) || !std::isfinite(inertial.mass_kg))
-        Fail(path, "link '" + link->name + "': mass " +
-                       std::to_string(inertial.mass_kg) +
-                       " is invalid; expected >= 0");
       v.mass_kg += inertial.mass_kg;
       const Eigen::Isometry3d it = link_tf[link->name] * ToIso(inertial.origin);
       Eigen::Matrix3d I;

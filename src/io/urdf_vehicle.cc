@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <utility>
@@ -26,11 +27,19 @@ class CaptureHandler final : public console_bridge::OutputHandler {
       if (!text_.empty()) text_ += "; ";
       text_ += text;
     }
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!errors_.empty()) errors_ += "; ";
+      errors_ += text;
+    }
   }
+  /// Every warning and error, "; "-separated.
   const std::string& text() const { return text_; }
+  /// The errors only: a parse failure, even if urdfdom went on.
+  const std::string& errors() const { return errors_; }
 
  private:
   std::string text_;
+  std::string errors_;
 };
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
@@ -147,13 +156,14 @@ UrdfTree ToTree(const urdf::ModelInterface& model) {
   return tree;
 }
 
-// Parses with urdfdom (its messages go into the error) and describes the
-// model.
+// Parses with urdfdom (its messages go into the error), checks the text
+// with ParseUrdfXml and describes the model.
 UrdfVehicle ParseUrdfVehicle(const std::string& path) {
   std::ifstream in(path);
   if (!in) Fail(path, "cannot open the URDF file for reading");
   std::stringstream buf;
   buf << in.rdbuf();
+  const std::string text = buf.str();
 
   urdf::ModelInterfaceSharedPtr model;
   CaptureHandler capture;
@@ -162,16 +172,46 @@ UrdfVehicle ParseUrdfVehicle(const std::string& path) {
     std::lock_guard<std::mutex> lock(m);
     console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
     console_bridge::useOutputHandler(&capture);
-    model = urdf::parseURDF(buf.str());
+    model = urdf::parseURDF(text);
     console_bridge::useOutputHandler(previous);
   }
   if (!model) {
+    // A value our strict reader rejects (an attribute error, which names
+    // the element, the attribute and its line) says more than urdfdom's
+    // message; any other fault it finds is added to urdfdom's for its line.
+    std::string located;
+    try {
+      ParseUrdfXml(text, path);
+    } catch (const InputError& e) {
+      if (!e.field().empty()) throw;
+      located = e.what();
+    }
+    std::string why = capture.text();
+    if (!located.empty()) why += (why.empty() ? "" : "; ") + located;
     Fail(path, "not a valid URDF model" +
-                   (capture.text().empty() ? std::string()
-                                           : ": " + capture.text()));
+                   (why.empty() ? std::string() : ": " + why));
   }
-
-  return DescribeUrdfVehicle(ToTree(*model), path);
+  if (!capture.errors().empty()) {
+    Fail(path, "urdfdom could not parse the URDF: " + capture.errors());
+  }
+  // urdfdom reads numbers leniently (a decimal comma, a trailing word);
+  // ParseUrdfXml reads the same file strictly and throws at the value's
+  // line. Its tree gives the lines of links and joints for the range
+  // checks of DescribeUrdfVehicle; the numbers stay urdfdom's.
+  const UrdfTree strict = ParseUrdfXml(text, path);
+  std::map<std::string, int> link_lines, joint_lines;
+  for (const UrdfLink& l : strict.links) link_lines.emplace(l.name, l.line);
+  for (const UrdfJoint& j : strict.joints) joint_lines.emplace(j.name, j.line);
+  UrdfTree tree = ToTree(*model);
+  for (UrdfLink& l : tree.links) {
+    const auto it = link_lines.find(l.name);
+    if (it != link_lines.end()) l.line = it->second;
+  }
+  for (UrdfJoint& j : tree.joints) {
+    const auto it = joint_lines.find(j.name);
+    if (it != joint_lines.end()) j.line = it->second;
+  }
+  return DescribeUrdfVehicle(tree, path);
 }
 
 }  // namespace

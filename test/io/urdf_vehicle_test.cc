@@ -3,13 +3,17 @@
 // theorem), plus the wheel geometry, with and without steering joints.
 #include "furrow/io/urdf_vehicle.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "furrow/core/error.h"
+#include "../input_error_message.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -97,6 +101,167 @@ TEST(UrdfVehicleTest, UnsteeredVehicleHasAllWheelsRear) {
   int left = 0;
   for (const UrdfWheel& w : v.wheels) left += w.y_m > 0 ? 1 : 0;
   EXPECT_EQ(left, 2);
+}
+
+// A skid-steer vehicle, one element per line so that errors can be pinned
+// to a line: the base link (line 3) with `mass` and an inertia whose ixx
+// and ixy are given, the rear-left wheel link (line 4) with `radius`.
+std::string Skid(const std::string& mass, const std::string& ixx = "1",
+                 const std::string& ixy = "0", const std::string& radius = "0.3",
+                 const std::string& inertial = "") {
+  const std::string base_inertial =
+      inertial.empty()
+          ? "<inertial><mass value='" + mass + "'/><inertia ixx='" + ixx +
+                "' ixy='" + ixy + "' ixz='0' iyy='1' iyz='0' izz='1'/></inertial>"
+          : inertial;
+  auto wheel = [](const std::string& name, const std::string& r) {
+    return "<link name='" + name + "'><inertial><mass value='1'/><inertia "
+           "ixx='0.02' ixy='0' ixz='0' iyy='0.03' iyz='0' izz='0.02'/>"
+           "</inertial><collision><geometry><cylinder radius='" + r +
+           "' length='0.1'/></geometry></collision></link>\n";
+  };
+  auto joint = [](const std::string& name, const std::string& y) {
+    return "<joint name='" + name + "_joint' type='continuous'><parent "
+           "link='base_link'/><child link='" + name + "'/><origin xyz='0 " +
+           y + " 0'/><axis xyz='0 1 0'/></joint>\n";
+  };
+  return "<?xml version='1.0'?>\n<robot name='skid'>\n<link name='base_link'>" +
+         base_inertial + "</link>\n" + wheel("rl", radius) +
+         wheel("rr", "0.3") + joint("rl", "0.4") + joint("rr", "-0.4") +
+         "</robot>\n";
+}
+
+// The error LoadUrdfVehicle throws for `text`, from a file of its own.
+struct LoadFailure {
+  std::string path;
+  InputError error;
+};
+LoadFailure LoadError(const furrow_test::TempDir& dir, const std::string& name,
+                      const std::string& text) {
+  const std::string path = dir.Write(name, text);
+  return {path, CatchInputError([&] { LoadUrdfVehicle(path); })};
+}
+
+TEST(UrdfVehicleTest, TheSkidTextLoads) {
+  const furrow_test::TempDir dir;
+  const UrdfVehicle v = LoadUrdfVehicle(dir.Write("ok.urdf", Skid("165")));
+  EXPECT_DOUBLE_EQ(v.mass_kg, 167.0);
+}
+
+// Values urdfdom would read leniently (a decimal comma, a word, NaN) are
+// rejected by the strict reader at their line, naming the link.
+TEST(UrdfVehicleTest, NonNumbersAreErrorsAtTheirLine) {
+  const furrow_test::TempDir dir;
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* value;
+  };
+  const Case cases[] = {
+      {"comma.urdf", Skid("165,0"), "'165,0'"},
+      {"word.urdf", Skid("165", "1 kg"), "'1 kg'"},
+      {"nan.urdf", Skid("nan"), "'nan'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const LoadFailure f = LoadError(dir, c.name, c.text);
+    EXPECT_EQ(f.error.where().file, f.path);
+    EXPECT_EQ(f.error.where().line, 3);
+    EXPECT_THAT(f.error.what(), ::testing::HasSubstr(f.path + ":3:"));
+    EXPECT_THAT(f.error.what(), ::testing::HasSubstr("link 'base_link'"));
+    EXPECT_THAT(f.error.what(), ::testing::HasSubstr(c.value));
+  }
+}
+
+// Numbers that are numbers but not physical: the range checks of
+// DescribeUrdfVehicle, at the link's line.
+TEST(UrdfVehicleTest, UnphysicalValuesAreErrorsAtTheLinkLine) {
+  const furrow_test::TempDir dir;
+  {
+    const LoadFailure f = LoadError(dir, "radius.urdf", Skid("165", "1", "0", "-0.3"));
+    EXPECT_EQ(f.error.where().file, f.path);
+    EXPECT_EQ(f.error.where().line, 4);
+    EXPECT_THAT(f.error.what(),
+                ::testing::HasSubstr(f.path + ":4: link 'rl' <collision>: "
+                                     "cylinder radius -0.3 m; expected > 0"));
+  }
+  {
+    // Eigenvalues of [[1 2 0] [2 1 0] [0 0 1]]: -1, 1, 3.
+    const LoadFailure f = LoadError(dir, "notpd.urdf", Skid("165", "1", "2"));
+    EXPECT_EQ(f.error.where().line, 3);
+    EXPECT_THAT(f.error.what(),
+                ::testing::HasSubstr(f.path + ":3: link 'base_link': inertia "
+                                     "(ixx 1, ixy 2, ixz 0, iyy 1, iyz 0, izz "
+                                     "1) is not positive definite"));
+  }
+  {
+    // Positive definite, but iyy + izz = 2 < ixx = 3: no body has it.
+    const LoadFailure f = LoadError(dir, "triangle.urdf", Skid("165", "3"));
+    EXPECT_EQ(f.error.where().line, 3);
+    EXPECT_THAT(f.error.what(),
+                ::testing::HasSubstr("link 'base_link': inertia (ixx 3, ixy 0, "
+                                     "ixz 0, iyy 1, iyz 0, izz 1) breaks the "
+                                     "triangle inequality iyy + izz >= ixx"));
+  }
+  {
+    const LoadFailure f = LoadError(dir, "negmass.urdf", Skid("-165"));
+    EXPECT_EQ(f.error.where().line, 3);
+    EXPECT_THAT(f.error.what(),
+                ::testing::HasSubstr("link 'base_link': mass -165.000000 is "
+                                     "invalid; expected >= 0"));
+  }
+}
+
+// An <inertial> urdfdom cannot parse (no <inertia>) is an error naming the
+// file, with urdfdom's message naming the link and our reader's line.
+TEST(UrdfVehicleTest, AnInertialUrdfdomCannotParseIsAnError) {
+  const furrow_test::TempDir dir;
+  const LoadFailure f = LoadError(
+      dir, "noinertia.urdf",
+      Skid("", "", "", "0.3", "<inertial><mass value='165'/></inertial>"));
+  EXPECT_EQ(f.error.where().file, f.path);
+  EXPECT_THAT(f.error.what(), ::testing::HasSubstr("not a valid URDF model"));
+  EXPECT_THAT(f.error.what(), ::testing::HasSubstr("base_link"));
+  EXPECT_THAT(f.error.what(), ::testing::HasSubstr(f.path + ":3:"));
+}
+
+// The range checks on a tree built by hand (as from urdfdom's model): a NaN
+// mass and joint limits the other way round, named with the tree's lines.
+TEST(UrdfVehicleTest, DescribeChecksTheTreesNumbers) {
+  UrdfTree tree;
+  UrdfLink base;
+  base.name = "base_link";
+  base.line = 7;
+  base.has_inertial = true;
+  base.inertial.mass_kg = std::numeric_limits<double>::quiet_NaN();
+  base.inertial.ixx_kg_m2 = base.inertial.iyy_kg_m2 = base.inertial.izz_kg_m2 = 1;
+  tree.links.push_back(base);
+  const std::string nan =
+      InputErrorMessage([&] { DescribeUrdfVehicle(tree, "t.urdf"); });
+  EXPECT_THAT(nan, ::testing::HasSubstr("t.urdf:7: link 'base_link': mass nan "
+                                        "is invalid; expected >= 0"));
+  tree.links[0].inertial.mass_kg = 2.0;
+  UrdfLink knuckle;
+  knuckle.name = "knuckle";
+  tree.links.push_back(knuckle);
+  UrdfJoint steer;
+  steer.name = "steer";
+  steer.line = 12;
+  steer.type = UrdfJointType::kRevolute;
+  steer.parent = "base_link";
+  steer.child = "knuckle";
+  steer.has_limit = true;
+  steer.limit.lower = 0.5;
+  steer.limit.upper = -0.5;
+  tree.joints.push_back(steer);
+  EXPECT_THAT(InputErrorMessage([&] { DescribeUrdfVehicle(tree, "t.urdf"); }),
+              ::testing::HasSubstr("t.urdf:12: joint 'steer': limit lower 0.5, "
+                                   "upper -0.5; expected finite with lower <= "
+                                   "upper"));
+  tree.joints[0].limit = {-0.5, 0.5, -1.0, 1.0};
+  EXPECT_THAT(InputErrorMessage([&] { DescribeUrdfVehicle(tree, "t.urdf"); }),
+              ::testing::HasSubstr("joint 'steer': limit velocity -1; expected "
+                                   "finite and >= 0"));
 }
 
 }  // namespace

@@ -179,11 +179,18 @@ struct UrdfTree {
 /// The vehicle facts of a kinematic tree (see the file comment for the
 /// conventions). Frames are composed at zero joint positions from the root
 /// link (the one link that is no joint's child), depth first, each link's
-/// child joints in name order. Throws InputError naming `file` (no line)
-/// if the tree lacks what is needed: no unsteered wheel, steering joints
-/// without a wheel below them or without <limit>, a wheelbase <= 0, a rear
-/// wheel without a cylinder or sphere, a negative or non-finite link mass,
-/// a total mass <= 0, or a steer limit <= 0.
+/// child joints in name order. Throws InputError naming `file` and the
+/// line of the link or joint (UrdfLink::line, UrdfJoint::line; none if 0)
+/// for a number out of range: a non-finite origin or axis; a link mass
+/// that is negative or not finite; an inertia tensor that is not finite,
+/// not positive definite (semi-definite for a zero mass) or breaks the
+/// triangle inequalities (I_xx + I_yy >= I_zz and cyclic); a sphere or
+/// cylinder radius, cylinder length or box edge that is not > 0; joint
+/// limits with lower > upper, a velocity < 0 or a non-finite value. Throws
+/// InputError naming `file` (no line) if the tree lacks what is needed: no
+/// unsteered wheel, steering joints without a wheel below them or without
+/// <limit>, a wheelbase <= 0, a rear wheel without a cylinder or sphere, a
+/// total mass <= 0, or a steer limit <= 0.
 UrdfVehicle DescribeUrdfVehicle(const UrdfTree& tree, const std::string& file);
 
 /// Reads URDF XML text into a UrdfTree, without urdfdom. Understands the

@@ -14,6 +14,11 @@ namespace furrow {
 
 /// Loads a URDF file. Throws InputError naming the file (and the joint or
 /// link at fault) if it cannot be read or parsed or lacks what is needed.
+/// The text is also read by ParseUrdfXml, whose strict numbers catch what
+/// urdfdom would misread (a decimal comma, a word, NaN): such a value is an
+/// error at its line, as is any error urdfdom logs, even if it goes on.
+/// The tree's links and joints carry their lines from that reading, for
+/// DescribeUrdfVehicle's range checks.
 /// A file parsed before is not parsed again while its size and
 /// modification time are unchanged (a study runs one vehicle thousands of
 /// times); thread-safe.
