@@ -361,7 +361,8 @@ struct ReplayArgs {
 };
 
 // Exit 0 when every command agrees, 1 when some differ, 2 for bad input
-// (including a log with nothing to compare).
+// (including a log with nothing to compare, and a damaged log whose part
+// before the damage agrees).
 int Replay(const ReplayArgs& a) {
   furrow::LoadedScenario loaded;
   try {
@@ -404,6 +405,16 @@ int Replay(const ReplayArgs& a) {
   }
   if (!r.log_complete) {
     std::fprintf(stderr, "error: %s\n", r.log_error.c_str());
+  }
+  if (r.damaged_without_difference()) {
+    // Not "commands differ": what could be read agrees, the rest is unread.
+    std::fprintf(stderr,
+                 "error: %s: damaged log: the %ld commands compared in the "
+                 "%ld events before byte %lld agree; the rest was not "
+                 "compared\n",
+                 a.log.c_str(), r.compared, r.records,
+                 static_cast<long long>(r.damage_offset_bytes));
+    return kExitBadInput;
   }
   if (r.same()) {
     std::printf("same decisions: all %ld commands agree\n", r.compared);

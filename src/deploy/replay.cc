@@ -75,6 +75,14 @@ bool ApplyRecord(const ContractChannels& ch, const LogRecord& rec,
   return applied;
 }
 
+// Records where the reader stopped if the log is damaged.
+void NoteDamage(const LcmLogReader& reader, ReplayReport* r) {
+  if (!reader.failed()) return;
+  r->log_complete = false;
+  r->log_error = reader.error();
+  r->damage_offset_bytes = reader.byte_offset();
+}
+
 // Whether the log has control ticks (scans it once).
 bool HasTicks(const std::string& path, const ContractChannels& ch) {
   LcmLogReader reader(path);
@@ -142,10 +150,7 @@ void ReplayTicks(const std::string& path, const MissionConfig& mission,
   }
   bridge.HandlePending();
   r->undecodable += node.stats().decode_failures;
-  if (reader.failed()) {
-    r->log_complete = false;
-    r->log_error = reader.error();
-  }
+  NoteDamage(reader, r);
   for (const auto& [tick, t_ns] : tick_times) {
     const auto lg = logged.find(tick);
     const auto rp = replayed.find(tick);
@@ -212,10 +217,7 @@ void ReplayFreeRunning(const std::string& path, const MissionConfig& mission,
               o.tolerance, o.max_differences, r);
     }
   }
-  if (reader.failed()) {
-    r->log_complete = false;
-    r->log_error = reader.error();
-  }
+  NoteDamage(reader, r);
 }
 
 }  // namespace
@@ -259,7 +261,15 @@ std::string ReplayReport::BriefReport() const {
     s += "  ... (" + std::to_string(differing) +
          " commands differ in all; the first are listed)\n";
   }
-  if (!log_complete) s += "  log damaged: " + log_error + "\n";
+  if (!log_complete) {
+    s += "  log damaged: " + log_error + "\n";
+    std::snprintf(buf, sizeof buf,
+                  "  compared only the part before the damage: %ld events "
+                  "(%ld ticks, %ld commands compared) before byte %lld\n",
+                  records, ticks, compared,
+                  static_cast<long long>(damage_offset_bytes));
+    s += buf;
+  }
   return s;
 }
 

@@ -661,6 +661,42 @@ TEST_F(DeployCliTest, ReplayOfALogComparesTheDecisionsOfAConfiguration) {
   EXPECT_THAT(other.out, Not(HasSubstr("same decisions")));
 }
 
+// Pins `furrow replay` on a damaged log: cut short, or with a garbage
+// tail, the part before the damage agrees, so the replay is incomplete
+// (exit 2, bad input), not "commands differ" (exit 1); the message says how
+// much was compared and at which byte the damage is. With another
+// configuration the part read differs: exit 1.
+TEST_F(DeployCliTest, ReplayOfADamagedLogIsBadInputUnlessThePartReadDiffers) {
+  const std::string log = Path("run.lcmlog");
+  const CliResult run =
+      Furrow({"run", Scenario("mink_feeding.yaml"), "--duration", "40",
+              "--lcm-log", log, "--out", Path("run"), "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string cut = Path("cut.lcmlog");
+  fs::copy_file(log, cut);
+  fs::resize_file(cut, fs::file_size(log) * 3 / 4 + 5);
+  const std::string tail = Path("tail.lcmlog");
+  fs::copy_file(log, tail);
+  std::ofstream(tail, std::ios::app | std::ios::binary) << "garbage tail bytes";
+  for (const std::string& damaged : {cut, tail}) {
+    SCOPED_TRACE(damaged);
+    const CliResult r =
+        Furrow({"replay", damaged, Scenario("mink_feeding.yaml")});
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_THAT(r.err, ContainsRegex(damaged + ": damaged log: the [1-9][0-9]* "
+                                     "commands compared in the [1-9][0-9]* "
+                                     "events before byte [1-9][0-9]* agree"));
+    EXPECT_THAT(r.out, HasSubstr("compared only the part before the damage"));
+    EXPECT_THAT(r.out, Not(HasSubstr("same decisions")));
+  }
+  // The garbage-tailed log holds the whole run, past the dual-tag
+  // configuration's first difference (~32 s).
+  const CliResult other =
+      Furrow({"replay", tail, Scenario("mink_dual_tag.yaml")});
+  EXPECT_EQ(other.exit_code, 1) << other.out << other.err;
+  EXPECT_THAT(other.out, HasSubstr("log damaged: "));
+}
+
 // Pins `furrow replay`'s bad input (exit 2): a log that does not exist
 // (named), and a log without any command (a playback scenario's run has
 // no controller, so its log holds the vehicle state only).

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -104,6 +105,36 @@ TEST_F(ReplayTest, ADamagedLogIsUsedUpToTheDamageAndReported) {
   EXPECT_FALSE(r.same());
   EXPECT_GT(r.compared, 100);
   EXPECT_EQ(r.differing, 0);
+  // Damaged, nothing differs: incomplete rather than different, and the
+  // report says how much was read and where the damage is.
+  EXPECT_TRUE(r.damaged_without_difference());
+  EXPECT_GT(r.damage_offset_bytes, 0);
+  EXPECT_LE(r.damage_offset_bytes,
+            static_cast<std::int64_t>(std::filesystem::file_size(cut)));
+  EXPECT_NE(r.BriefReport().find(
+                "compared only the part before the damage: " +
+                std::to_string(r.records) + " events (" +
+                std::to_string(r.ticks) + " ticks, " +
+                std::to_string(r.compared) + " commands compared) before byte " +
+                std::to_string(r.damage_offset_bytes)),
+            std::string::npos)
+      << r.BriefReport();
+}
+
+TEST_F(ReplayTest, AGarbageTailIsDamageAfterTheWholeLog) {
+  const std::string tail = Path("tail.lcmlog");
+  std::filesystem::copy_file(log_, tail);
+  std::ofstream(tail, std::ios::app | std::ios::binary) << "not an event";
+  const ReplayReport whole = ReplayLog(log_, sc_.mission);
+  const ReplayReport r = ReplayLog(tail, sc_.mission);
+  EXPECT_FALSE(r.log_complete);
+  EXPECT_TRUE(r.damaged_without_difference());
+  EXPECT_EQ(r.records, whole.records);
+  EXPECT_EQ(r.compared, whole.compared);
+  EXPECT_EQ(r.damage_offset_bytes,
+            static_cast<std::int64_t>(std::filesystem::file_size(log_)));
+  EXPECT_EQ(whole.damage_offset_bytes, -1);
+  EXPECT_FALSE(whole.damaged_without_difference());
 }
 
 TEST_F(ReplayTest, AMissingLogThrowsNamingIt) {

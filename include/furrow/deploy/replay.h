@@ -64,11 +64,20 @@ struct ReplayReport {
   std::vector<CommandDifference> differences;  ///< The first ones.
   bool log_complete = true;     ///< False when the log is damaged; the
   std::string log_error;        ///< records before the damage were used.
+  /// Byte offset of the damaged event (where reading stopped), -1 when the
+  /// log is complete. `records` counts the events read before it.
+  std::int64_t damage_offset_bytes = -1;
 
   /// Every compared command agrees, at least one was compared, and the log
   /// is complete.
   bool same() const {
     return compared > 0 && differing == 0 && log_complete;
+  }
+  /// The log is damaged and the part before the damage shows no
+  /// difference: the comparison is incomplete, not failed (the CLI exits
+  /// 2, bad input, rather than 1, "commands differ").
+  bool damaged_without_difference() const {
+    return !log_complete && differing == 0;
   }
   /// A few lines: what was compared, and the first differences.
   std::string BriefReport() const;
