@@ -427,6 +427,38 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(param_info.param.name);
     });
 
+// Pins that a URDF value urdfdom would misread (the ASuBot chassis mass
+// with a decimal comma, which urdfdom took as 0 kg) makes `validate` exit 2,
+// the message at the vehicle file's `urdf` key and naming the URDF's line.
+TEST_F(FurrowCliTest, ValidateRejectsADecimalCommaInTheUrdf) {
+  fs::create_directories(Path("scenarios"));
+  fs::create_directories(Path("vehicles"));
+  const std::string scenario = Path("scenarios/asubot_route.yaml");
+  const std::string vehicle = Path("vehicles/asubot.yaml");
+  const std::string urdf = Path("vehicles/asubot.urdf");
+  fs::copy_file(kSourceDir + "/config/scenarios/asubot_route.yaml", scenario);
+  fs::copy_file(kSourceDir + "/config/vehicles/asubot.yaml", vehicle);
+  std::ifstream in(kSourceDir + "/config/vehicles/asubot.urdf");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string u = text.str();
+  const std::string good = "<mass value=\"165\"/>";
+  ASSERT_NE(u.find(good), std::string::npos);
+  u.replace(u.find(good), good.size(), "<mass value=\"165,0\"/>");
+  std::ofstream(urdf) << u;
+  EXPECT_EQ(Cli({"validate", kSourceDir + "/config/scenarios/asubot_route.yaml"})
+                .exit_code,
+            0);
+  const CliResult r = Cli({"validate", scenario});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr(vehicle + ":9:7: "));
+  EXPECT_THAT(r.err, HasSubstr("urdf"));
+  EXPECT_THAT(r.err, HasSubstr("the URDF it names is not usable: " + urdf +
+                               ":21:"));
+  EXPECT_THAT(r.err, HasSubstr("'165,0' in link 'base_link'"));
+  EXPECT_EQ(r.out, "");
+}
+
 // Pins that a scenario path that does not exist is bad input (exit 2).
 TEST_F(FurrowCliTest, NonexistentScenarioExitsTwo) {
   const std::string path = Path("no/such/scenario.yaml");
