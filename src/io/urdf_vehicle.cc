@@ -175,7 +175,7 @@ UrdfVehicle ParseUrdfVehicle(const std::string& path) {
     model = urdf::parseURDF(text);
     console_bridge::useOutputHandler(previous);
   }
-  if (!model) {
+  if (!model || !capture.errors().empty()) {
     // A value our strict reader rejects (an attribute error, which names
     // the element, the attribute and its line) says more than urdfdom's
     // message; any other fault it finds is added to urdfdom's for its line.
@@ -186,13 +186,13 @@ UrdfVehicle ParseUrdfVehicle(const std::string& path) {
       if (!e.field().empty()) throw;
       located = e.what();
     }
-    std::string why = capture.text();
+    // Without a model: urdfdom's warnings too; with one (urdfdom logged an
+    // error and went on, e.g. dropping an inertial): its errors.
+    std::string why = model ? capture.errors() : capture.text();
     if (!located.empty()) why += (why.empty() ? "" : "; ") + located;
-    Fail(path, "not a valid URDF model" +
+    Fail(path, std::string(model ? "urdfdom could not parse the URDF"
+                                 : "not a valid URDF model") +
                    (why.empty() ? std::string() : ": " + why));
-  }
-  if (!capture.errors().empty()) {
-    Fail(path, "urdfdom could not parse the URDF: " + capture.errors());
   }
   // urdfdom reads numbers leniently (a decimal comma, a trailing word);
   // ParseUrdfXml reads the same file strictly and throws at the value's

@@ -220,7 +220,8 @@ TEST(UrdfVehicleTest, AnInertialUrdfdomCannotParseIsAnError) {
       dir, "noinertia.urdf",
       Skid("", "", "", "0.3", "<inertial><mass value='165'/></inertial>"));
   EXPECT_EQ(f.error.where().file, f.path);
-  EXPECT_THAT(f.error.what(), ::testing::HasSubstr("not a valid URDF model"));
+  EXPECT_THAT(f.error.what(),
+              ::testing::HasSubstr("urdfdom could not parse the URDF: "));
   EXPECT_THAT(f.error.what(), ::testing::HasSubstr("base_link"));
   EXPECT_THAT(f.error.what(), ::testing::HasSubstr(f.path + ":3:"));
 }
