@@ -22,6 +22,8 @@
 #include "../input_error_message.h"
 #include "../temp_dir.h"
 
+#include "../urdf_test_texts.h"
+
 namespace furrow {
 namespace {
 
@@ -115,53 +117,8 @@ class Lines {
 //   knuckle, axis y.
 // So: mass 3.25 kg, wheelbase 0.6 - 0.1 = 0.5 m, track 0.4 m, rear radius
 // 0.15 m, steer limit min(|-0.6|, |0.4|) = 0.4 rad, steer rate 1.5 rad/s.
-struct UrdfSpec {
-  std::string steer_origin = "0.6 0 0";
-  std::string steer_axis = "0 0 1";
-  std::string steer_limit =
-      R"(<limit lower="-0.6" upper="0.4" effort="1" velocity="1.5"/>)";
-  std::string rear_shape_tag = "collision";  // or "visual"
-  std::string rear_geometry = R"(<cylinder radius="0.15" length="0.1"/>)";
-  std::string base_mass = "2.5";
-};
-
-std::string UrdfText(const UrdfSpec& s) {
-  auto inertial = [](const std::string& mass) {
-    return "<inertial><mass value=\"" + mass +
-           "\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" "
-           "iyz=\"0\" izz=\"0.01\"/></inertial>";
-  };
-  auto rear_wheel = [&](const std::string& name) {
-    return "  <link name=\"" + name + "\">" + inertial("0.25") + "<" +
-           s.rear_shape_tag + "><geometry>" + s.rear_geometry +
-           "</geometry></" + s.rear_shape_tag + "></link>\n";
-  };
-  std::string u;
-  u += "<?xml version=\"1.0\"?>\n";
-  u += "<robot name=\"test_tractor\">\n";
-  u += "  <link name=\"base_link\">" + inertial(s.base_mass) + "</link>\n";
-  u += rear_wheel("rear_left_wheel");
-  u += rear_wheel("rear_right_wheel");
-  u += "  <joint name=\"rear_left_joint\" type=\"continuous\"><parent "
-       "link=\"base_link\"/><child link=\"rear_left_wheel\"/><origin "
-       "xyz=\"0.1 0.2 0\"/><axis xyz=\"0 1 0\"/></joint>\n";
-  u += "  <joint name=\"rear_right_joint\" type=\"continuous\"><parent "
-       "link=\"base_link\"/><child link=\"rear_right_wheel\"/><origin "
-       "xyz=\"0.1 -0.2 0\"/><axis xyz=\"0 1 0\"/></joint>\n";
-  u += "  <link name=\"knuckle\">" + inertial("0.1") + "</link>\n";
-  u += "  <joint name=\"steer_joint\" type=\"revolute\"><parent "
-       "link=\"base_link\"/><child link=\"knuckle\"/><origin xyz=\"" +
-       s.steer_origin + "\"/><axis xyz=\"" + s.steer_axis + "\"/>" +
-       s.steer_limit + "</joint>\n";
-  u += "  <link name=\"front_wheel\">" + inertial("0.15") +
-       "<collision><geometry><cylinder radius=\"0.1\" "
-       "length=\"0.05\"/></geometry></collision></link>\n";
-  u += "  <joint name=\"front_wheel_joint\" type=\"continuous\"><parent "
-       "link=\"knuckle\"/><child link=\"front_wheel\"/><origin xyz=\"0 0 "
-       "0\"/><axis xyz=\"0 1 0\"/></joint>\n";
-  u += "</robot>\n";
-  return u;
-}
+using furrow_test::UrdfSpec;
+using furrow_test::UrdfText;
 
 InputError ScenarioError(const std::string& path) {
   return CatchInputError([&] { LoadScenario(path); });

@@ -15,6 +15,8 @@
 #include "../input_error_message.h"
 #include "../temp_dir.h"
 
+#include "../urdf_test_texts.h"
+
 namespace furrow {
 namespace {
 
@@ -26,41 +28,7 @@ std::string WriteUrdf(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string Wheel(const std::string& name, const std::string& parent,
-                  const std::string& xyz) {
-  return "<link name='" + name + "'><inertial><mass value='1'/>"
-         "<inertia ixx='0.02' ixy='0' ixz='0' iyy='0.03' iyz='0' izz='0.01'/>"
-         "</inertial><collision><geometry><cylinder radius='0.3' length='0.2'/>"
-         "</geometry></collision></link>"
-         "<joint name='" + name + "_joint' type='continuous'><parent link='" +
-         parent + "'/><child link='" + name + "'/><origin xyz='" + xyz +
-         "'/><axis xyz='0 1 0'/></joint>";
-}
-
-// A chassis of 8 kg at (0.6, 0, 0.4) with I = diag(0.5, 1.0, 1.2), and four
-// 1 kg wheels (own I = diag(0.02, 0.03, 0.01)) at x = 0 and 1.2, y = +-0.4,
-// z = 0; the front ones under massless steering knuckles.
-std::string FourWheeler(bool steered) {
-  std::string s = "<robot name='box'><link name='base_link'><inertial>"
-                  "<origin xyz='0.6 0 0.4'/><mass value='8'/>"
-                  "<inertia ixx='0.5' ixy='0' ixz='0' iyy='1.0' iyz='0' "
-                  "izz='1.2'/></inertial></link>";
-  s += Wheel("rl", "base_link", "0 0.4 0") + Wheel("rr", "base_link", "0 -0.4 0");
-  if (steered) {
-    for (const char* side : {"l", "r"}) {
-      const std::string y = std::string(side) == "l" ? "0.4" : "-0.4";
-      s += std::string("<link name='k") + side + "'/>" + "<joint name='steer_" +
-           side + "' type='revolute'><parent link='base_link'/><child link='k" +
-           side + "'/><origin xyz='1.2 " + y + " 0'/><axis xyz='0 0 1'/>"
-           "<limit lower='-0.6' upper='0.6' effort='10' velocity='0.8'/></joint>";
-      s += Wheel(std::string("f") + side, std::string("k") + side, "0 0 0");
-    }
-  } else {
-    s += Wheel("fl", "base_link", "1.2 0.4 0") +
-         Wheel("fr", "base_link", "1.2 -0.4 0");
-  }
-  return s + "</robot>";
-}
+using furrow_test::FourWheeler;
 
 TEST(UrdfVehicleTest, MassPropertiesAboutTheCombinedCg) {
   const UrdfVehicle v = LoadUrdfVehicle(WriteUrdf("four.urdf", FourWheeler(true)));
