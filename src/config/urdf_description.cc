@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "furrow/core/error.h"
+#include "furrow/core/utf8.h"
 
 namespace furrow {
 
@@ -1024,6 +1025,7 @@ class UrdfBuilder {
 }  // namespace
 
 UrdfTree ParseUrdfXml(const std::string& xml_text, const std::string& file) {
+  RequireUtf8(xml_text, file);
   const XmlElement root = XmlReader(xml_text, file).ReadDocument();
   return UrdfBuilder(file).Build(root);
 }

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "furrow/core/utf8.h"
+
 namespace furrow::io {
 namespace {
 
@@ -447,6 +449,7 @@ Value LoadYamlFile(const std::string& path) {
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
+  RequireUtf8(text, path);
   try {
     const std::vector<YAML::Node> docs = YAML::LoadAll(text);
     if (docs.size() > 1) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "furrow/core/error.h"
+#include "furrow/core/utf8.h"
 
 namespace furrow {
 namespace {
@@ -164,6 +165,7 @@ UrdfVehicle ParseUrdfVehicle(const std::string& path) {
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
+  RequireUtf8(text, path);
 
   urdf::ModelInterfaceSharedPtr model;
   CaptureHandler capture;
