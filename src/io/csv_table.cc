@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "furrow/core/error.h"
+#include "furrow/core/utf8.h"
 
 namespace furrow {
 namespace {
@@ -120,6 +121,10 @@ int CsvTable::Column(const std::string& name) const {
   return -1;
 }
 
+SourceLocation CsvTable::CellLocation(std::size_t row, std::size_t column) const {
+  return SourceLocation{path, lines.at(row), cell_columns.at(row).at(column)};
+}
+
 CsvTable LoadCsvTable(const std::string& path,
                       const std::vector<std::string>& required,
                       const std::vector<std::string>& optional) {
@@ -153,6 +158,10 @@ CsvTable LoadCsvTable(const std::string& path,
   while (std::getline(in, raw)) {
     ++line_no;
     if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+    if (const std::size_t bad = FirstInvalidUtf8(raw); bad != std::string::npos) {
+      Fail(path, line_no, PositionOfByte(raw, bad).column, "",
+           InvalidUtf8Problem(static_cast<unsigned char>(raw[bad])));
+    }
     std::string_view line = raw;
     if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") {
       line.remove_prefix(3);
@@ -236,6 +245,9 @@ CsvTable LoadCsvTable(const std::string& path,
     previous_t_line = line_no;
     table.rows.push_back(std::move(row));
     table.lines.push_back(line_no);
+    std::vector<int> at(n);
+    for (std::size_t j = 0; j < n; ++j) at[j] = cells[j].column;
+    table.cell_columns.push_back(std::move(at));
   }
   if (in.bad()) Fail(path, 0, 0, "", "read error");
 

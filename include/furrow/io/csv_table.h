@@ -11,19 +11,27 @@
 #include <string_view>
 #include <vector>
 
+#include "furrow/core/error.h"
+
 namespace furrow {
 
 /// A numeric CSV table with a header row. Invariants after LoadCsvTable:
 /// columns[0] == "t"; rows.size() == lines.size() >= 1; every row has
-/// columns.size() finite values; rows[i][0] >= 0 and strictly increasing.
+/// columns.size() finite values; rows[i][0] >= 0 and strictly increasing;
+/// cell_columns has the shape of rows.
 struct CsvTable {
   std::string path;                       ///< Path as given to LoadCsvTable.
   std::vector<std::string> columns;       ///< Column names, in file order.
   std::vector<std::vector<double>> rows;  ///< rows[i][j] = value of columns[j].
   std::vector<int> lines;                 ///< 1-based file line of each row.
+  /// 1-based character position of each cell (as in the messages of
+  /// LoadCsvTable): cell_columns[i][j] for rows[i][j].
+  std::vector<std::vector<int>> cell_columns;
 
   /// Index of the column called `name` in `columns`, or -1 if absent.
   int Column(const std::string& name) const;
+  /// Where rows[row][column] is in the file: path, line, character.
+  SourceLocation CellLocation(std::size_t row, std::size_t column) const;
 };
 
 /// Reads a numeric CSV file.
