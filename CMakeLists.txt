@@ -42,6 +42,7 @@ if(NOT FURROW_CONTROL_ONLY)
   endif()
   find_package(urdfdom REQUIRED)
   find_package(yaml-cpp REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
   find_package(LCM REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(Threads REQUIRED)
@@ -121,7 +122,7 @@ if(NOT FURROW_CONTROL_ONLY)
     PUBLIC_LINKS furrow::sim Threads::Threads
     PRIVATE_LINKS NLopt::nlopt_cxx)
 
-  # ---- layer: io (sim, dse, yaml-cpp, urdfdom) -----------------------------
+  # ---- layer: io (sim, dse, yaml-cpp, urdfdom, nlohmann-json) --------------
   furrow_add_library(io
     SOURCES src/io/scenario_loader.cc src/io/vehicle_reader.cc
             src/io/sensors_reader.cc
@@ -129,7 +130,7 @@ if(NOT FURROW_CONTROL_ONLY)
             src/io/csv_table.cc src/io/study_loader.cc src/io/study_runner.cc
             src/io/study_journal.cc src/io/study_outputs.cc
     PUBLIC_LINKS furrow::sim furrow::dse furrow::config
-    PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model)
+    PRIVATE_LINKS yaml-cpp urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
   target_include_directories(furrow_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
   # ---- LCM message types and layer: lcm (core, LCM) ------------------------

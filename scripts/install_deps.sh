@@ -12,6 +12,7 @@ PACKAGES=(
   libnlopt-cxx-dev
   liburdfdom-dev
   libyaml-cpp-dev
+  nlohmann-json3-dev  # summary.json is written with nlohmann-json
   liblcm-dev liblcm-bin liblcm-java
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
   libjchart2d-java default-jre-headless

@@ -240,8 +240,20 @@ CoverageMeter::CoverageMeter(const std::vector<Vec2>& field, double w,
     y1 = std::max(y1, v.y());
   }
   origin_ = Vec2(x0, y0);
-  nx_ = static_cast<int>(std::ceil((x1 - x0) / cell));
-  ny_ = static_cast<int>(std::ceil((y1 - y0) / cell));
+  const double dx = x1 - x0, dy = y1 - y0;
+  if (!std::isfinite(dx) || !std::isfinite(dy)) {
+    throw ArgumentError("coverage meter: the field's extent is not finite");
+  }
+  const auto count = [dx, dy](double c) {
+    return std::max(1.0, std::ceil(dx / c)) * std::max(1.0, std::ceil(dy / c));
+  };
+  if (count(cell) > kMaxCells) {
+    cell = std::max(cell, std::sqrt(dx * dy / kMaxCells));
+    while (count(cell) > kMaxCells) cell *= 1.001;
+    cell_ = cell;
+  }
+  nx_ = static_cast<int>(std::ceil(dx / cell));
+  ny_ = static_cast<int>(std::ceil(dy / cell));
   const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   first_pass_.assign(n, -1);
   overlapped_.assign(n, 0);
@@ -306,6 +318,7 @@ void CoverageMeter::Add(double t, const Vec2& p, int element, bool working) {
 
 CoverageMetrics CoverageMeter::metrics() const {
   CoverageMetrics m;
+  m.cell_m = cell_;
   const double a = cell_ * cell_;
   for (std::size_t k = 0; k < inside_.size(); ++k) {
     if (!inside_[k]) continue;

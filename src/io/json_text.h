@@ -1,33 +1,24 @@
 #pragma once
-// JSON text helpers shared by the io writers (private to furrow_io).
+// JSON output shared by the io writers (private to furrow_io): documents
+// are built with nlohmann-json, so that every string is escaped and every
+// number written in a form JSON readers accept.
 
-#include <cstdio>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace furrow::io {
 
-/// A JSON string literal: quotes, backslashes and control characters
-/// escaped (\uXXXX for those without a short form).
-inline std::string JsonQuote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-          o += buf;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o + "\"";
+/// A JSON document whose objects keep their keys in insertion order.
+using Json = nlohmann::ordered_json;
+
+/// The document as text: two-space indentation, UTF-8 kept as is, ended by
+/// a newline. A string that is not valid UTF-8 (a file name given on the
+/// command line in another encoding; file contents are checked at load)
+/// gets U+FFFD in place of each invalid byte, so the text is always valid
+/// JSON.
+inline std::string DumpJson(const Json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace furrow::io

@@ -13,14 +13,10 @@
 namespace furrow {
 namespace {
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
+using io::Json;
 
-std::string Quote(const std::string& s) { return io::JsonQuote(s); }
+// A number, or null for NaN and infinities (which JSON cannot hold).
+Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
@@ -74,195 +70,183 @@ void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
 void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
                       const ScenarioResult& r, const PathComparison* val) {
   const RunSummary& s = r.run;
-  std::ostringstream j;
-  j << "{\n";
-  j << "  \"status\": " << Quote(s.ok() ? "ok" : "failed") << ",\n";
-  j << "  \"end_reason\": " << Quote(RunStatusName(s.status)) << ",\n";
-  j << "  \"message\": " << Quote(s.message) << ",\n";
-  j << "  \"scenario\": " << Quote(loaded.scenario.name) << ",\n";
-  j << "  \"scenario_file\": " << Quote(loaded.scenario_path) << ",\n";
-  j << "  \"seed\": " << loaded.scenario.seed << ",\n";
-  j << "  \"vehicle\": " << Quote(loaded.scenario.vehicle.name) << ",\n";
-  j << "  \"model\": "
-    << Quote(VehicleModelName(loaded.scenario.vehicle.model)) << ",\n";
-  j << "  \"reference_point\": "
-    << Quote(loaded.scenario.vehicle.reference_point()) << ",\n";
-  j << "  \"controller\": "
-    << Quote(loaded.scenario.mission.kind == ControllerKind::kHeadingError
-                 ? "heading_error"
-                 : loaded.scenario.mission.kind == ControllerKind::kPlayback
-                       ? "playback"
-                       : loaded.scenario.mission.kind == ControllerKind::kPathTracker
-                             ? "path_tracker"
-                             : "ekf_heading_error")
-    << ",\n";
-  j << "  \"sim_time_s\": " << Num(ToSeconds(s.end_time_ns)) << ",\n";
-  j << "  \"wall_time_s\": " << Num(s.wall_time_s) << ",\n";
-  j << "  \"realtime_factor\": " << Num(s.realtime_factor()) << ",\n";
-  j << "  \"distance_m\": " << Num(r.distance_m) << ",\n";
-  j << "  \"route_length_m\": " << Num(r.route_length_m) << ",\n";
-  j << "  \"route_complete\": " << (r.route_complete ? "true" : "false")
-    << ",\n";
-  j << "  \"has_route\": " << (r.has_route ? "true" : "false") << ",\n";
-  j << "  \"xte_samples\": " << r.xte.samples << ",\n";
+  const Scenario& sc = loaded.scenario;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  j << "  \"xte_mean_m\": " << Num(r.has_route ? r.xte.mean_m() : nan) << ",\n";
-  j << "  \"xte_rms_m\": " << Num(r.has_route ? r.xte.rms_m() : nan) << ",\n";
-  j << "  \"xte_max_m\": " << Num(r.has_route ? r.xte.max_abs_m : nan) << ",\n";
+  Json j = Json::object();
+  j["status"] = s.ok() ? "ok" : "failed";
+  j["end_reason"] = RunStatusName(s.status);
+  j["message"] = s.message;
+  j["scenario"] = sc.name;
+  j["scenario_file"] = loaded.scenario_path;
+  j["seed"] = sc.seed;
+  j["vehicle"] = sc.vehicle.name;
+  j["model"] = VehicleModelName(sc.vehicle.model);
+  j["reference_point"] = sc.vehicle.reference_point();
+  j["controller"] = sc.mission.kind == ControllerKind::kHeadingError ? "heading_error"
+                    : sc.mission.kind == ControllerKind::kPlayback   ? "playback"
+                    : sc.mission.kind == ControllerKind::kPathTracker ? "path_tracker"
+                                                                      : "ekf_heading_error";
+  j["sim_time_s"] = Num(DurationSeconds(s.end_time_ns));
+  j["wall_time_s"] = Num(s.wall_time_s);
+  j["realtime_factor"] = Num(s.realtime_factor());
+  j["distance_m"] = Num(r.distance_m);
+  j["route_length_m"] = Num(r.route_length_m);
+  j["route_complete"] = r.route_complete;
+  j["has_route"] = r.has_route;
+  j["xte_samples"] = r.xte.samples;
+  j["xte_mean_m"] = Num(r.has_route ? r.xte.mean_m() : nan);
+  j["xte_rms_m"] = Num(r.has_route ? r.xte.rms_m() : nan);
+  j["xte_max_m"] = Num(r.has_route ? r.xte.max_abs_m : nan);
   if (r.has_route) {
-    j << "  \"xte_per_segment\": [";
+    Json segments = Json::array();
     for (std::size_t i = 0; i < r.xte_per_element.size(); ++i) {
       const XteStats& x = r.xte_per_element[i];
-      j << (i == 0 ? "\n" : ",\n") << "    {\"segment\": " << i
-        << ", \"samples\": " << x.samples << ", \"xte_mean_m\": "
-        << Num(x.samples > 0 ? x.mean_m() : nan) << ", \"xte_max_m\": "
-        << Num(x.samples > 0 ? x.max_abs_m : nan) << "}";
+      Json e = Json::object();
+      e["segment"] = i;
+      e["samples"] = x.samples;
+      e["xte_mean_m"] = Num(x.samples > 0 ? x.mean_m() : nan);
+      e["xte_max_m"] = Num(x.samples > 0 ? x.max_abs_m : nan);
+      segments.push_back(std::move(e));
     }
-    j << "\n  ],\n";
+    j["xte_per_segment"] = std::move(segments);
   }
   if (!r.trace.empty()) {
     const TraceRow& last = r.trace.back();
-    j << "  \"final_pose\": {\"x_m\": " << Num(last.x_m) << ", \"y_m\": "
-      << Num(last.y_m) << ", \"yaw_rad\": " << Num(last.yaw_rad) << "},\n";
-    j << "  \"final_payload_kg\": " << Num(last.payload_kg) << ",\n";
+    Json pose = Json::object();
+    pose["x_m"] = Num(last.x_m);
+    pose["y_m"] = Num(last.y_m);
+    pose["yaw_rad"] = Num(last.yaw_rad);
+    j["final_pose"] = std::move(pose);
+    j["final_payload_kg"] = Num(last.payload_kg);
   }
-  j << "  \"warnings\": [";
-  for (std::size_t i = 0; i < r.warnings.size(); ++i) {
-    const HealthWarning& w = r.warnings[i];
-    const char* kind = w.kind == HealthWarning::Kind::kReaderMissing ? "reader_missing"
-                       : w.kind == HealthWarning::Kind::kTagMisplaced ? "tag_misplaced"
-                                                                       : "tag_unread";
-    j << (i == 0 ? "\n" : ",\n") << "    {\"t_s\": " << Num(ToSeconds(w.t_ns))
-      << ", \"kind\": " << Quote(kind) << ", \"reader\": " << w.reader
-      << ", \"tag\": " << w.tag_id << ", \"value\": " << Num(w.value)
-      << ", \"message\": " << Quote(w.message) << "}";
+  Json warnings = Json::array();
+  for (const HealthWarning& w : r.warnings) {
+    Json e = Json::object();
+    e["t_s"] = Num(DurationSeconds(w.t_ns));
+    e["kind"] = w.kind == HealthWarning::Kind::kReaderMissing  ? "reader_missing"
+                : w.kind == HealthWarning::Kind::kTagMisplaced ? "tag_misplaced"
+                                                               : "tag_unread";
+    e["reader"] = w.reader;
+    e["tag"] = w.tag_id;
+    e["value"] = Num(w.value);
+    e["message"] = w.message;
+    warnings.push_back(std::move(e));
   }
-  j << (r.warnings.empty() ? "],\n" : "\n  ],\n");
+  j["warnings"] = std::move(warnings);
   if (r.has_wheel_radius) {
     const WheelRadiusStats& w = r.wheel_radius;
-    const RadiusMode mode = loaded.scenario.mission.localization.radius_mode;
-    j << "  \"wheel_radius\": {\n";
-    j << "    \"mode\": "
-      << Quote(mode == RadiusMode::kStatic ? "static"
-               : mode == RadiusMode::kPreCalibration ? "precalibration"
-               : mode == RadiusMode::kEstimator ? "estimator"
-                                                : "dual_tag")
-      << ",\n";
-    j << "    \"rms_error_m\": " << Num(w.rms_error_m) << ",\n";
-    j << "    \"rms_error_after_3_tags_m\": " << Num(w.rms_error_after_3_tags_m) << ",\n";
-    j << "    \"initial_true_m\": " << Num(w.initial_true_m) << ",\n";
-    j << "    \"final_true_m\": " << Num(w.final_true_m) << ",\n";
-    j << "    \"final_used_m\": " << Num(w.final_used_m) << ",\n";
-    j << "    \"final_sigma_m\": " << Num(w.final_sigma_m) << ",\n";
-    j << "    \"passes_in_window\": " << w.passes << "\n";
-    j << "  },\n";
+    const RadiusMode mode = sc.mission.localization.radius_mode;
+    Json e = Json::object();
+    e["mode"] = mode == RadiusMode::kStatic           ? "static"
+                : mode == RadiusMode::kPreCalibration ? "precalibration"
+                : mode == RadiusMode::kEstimator      ? "estimator"
+                                                      : "dual_tag";
+    e["rms_error_m"] = Num(w.rms_error_m);
+    e["rms_error_after_3_tags_m"] = Num(w.rms_error_after_3_tags_m);
+    e["initial_true_m"] = Num(w.initial_true_m);
+    e["final_true_m"] = Num(w.final_true_m);
+    e["final_used_m"] = Num(w.final_used_m);
+    e["final_sigma_m"] = Num(w.final_sigma_m);
+    e["passes_in_window"] = w.passes;
+    j["wheel_radius"] = std::move(e);
   }
   if (r.has_feeding) {
     const FeedingMetrics& f = r.feeding;
-    j << "  \"feeding\": {\n";
-    j << "    \"b_tot\": " << f.b_tot << ",\n";
-    j << "    \"b_suc\": " << f.b_suc << ",\n";
-    j << "    \"cost\": " << Num(f.cost) << ",\n";
-    j << "    \"landed_kg\": " << Num(f.landed_kg) << ",\n";
-    j << "    \"max_placement_error_m\": " << Num(f.max_placement_error_m) << ",\n";
-    j << "    \"collisions\": " << f.collisions << ",\n";
-    j << "    \"placement_error_m\": [";
-    for (std::size_t i = 0; i < f.landing_error_m.size(); ++i) {
-      j << (i == 0 ? "" : ", ") << Num(f.landing_error_m[i]);
-    }
-    j << "]\n  },\n";
+    Json e = Json::object();
+    e["b_tot"] = f.b_tot;
+    e["b_suc"] = f.b_suc;
+    e["cost"] = Num(f.cost);
+    e["landed_kg"] = Num(f.landed_kg);
+    e["max_placement_error_m"] = Num(f.max_placement_error_m);
+    e["collisions"] = f.collisions;
+    Json errors = Json::array();
+    for (double x : f.landing_error_m) errors.push_back(Num(x));
+    e["placement_error_m"] = std::move(errors);
+    j["feeding"] = std::move(e);
   }
   if (r.has_coverage) {
     const CoverageMetrics& c = r.coverage;
-    j << "  \"coverage\": {\n";
-    j << "    \"field_area_m2\": " << Num(c.field_area_m2) << ",\n";
-    j << "    \"worked_area_m2\": " << Num(c.worked_area_m2) << ",\n";
-    j << "    \"overlapped_area_m2\": " << Num(c.overlapped_area_m2) << ",\n";
-    j << "    \"missed_area_m2\": " << Num(c.missed_area_m2) << ",\n";
-    j << "    \"working_distance_m\": " << Num(c.working_distance_m) << ",\n";
-    j << "    \"non_working_distance_m\": " << Num(c.non_working_distance_m) << ",\n";
-    j << "    \"operational_time_s\": " << Num(c.operational_time_s) << "\n";
-    j << "  },\n";
+    Json e = Json::object();
+    e["field_area_m2"] = Num(c.field_area_m2);
+    e["worked_area_m2"] = Num(c.worked_area_m2);
+    e["overlapped_area_m2"] = Num(c.overlapped_area_m2);
+    e["missed_area_m2"] = Num(c.missed_area_m2);
+    e["working_distance_m"] = Num(c.working_distance_m);
+    e["non_working_distance_m"] = Num(c.non_working_distance_m);
+    e["operational_time_s"] = Num(c.operational_time_s);
+    e["cell_m"] = Num(c.cell_m);
+    j["coverage"] = std::move(e);
   }
   if (r.has_localization) {
     const LocalizationStats& l = r.localization;
-    j << "  \"localization\": {\n";
-    j << "    \"samples\": " << l.samples << ",\n";
-    j << "    \"error_mean_m\": " << Num(l.mean_m) << ",\n";
-    j << "    \"error_rms_m\": " << Num(l.rms_m) << ",\n";
-    j << "    \"error_max_m\": " << Num(l.max_m) << ",\n";
-    j << "    \"yaw_error_max_rad\": " << Num(l.yaw_max_rad) << ",\n";
-    j << "    \"predictions\": " << l.ekf.predictions << ",\n";
-    j << "    \"landmark_updates\": " << l.ekf.landmark_updates << ",\n";
-    j << "    \"wall_updates\": " << l.ekf.wall_updates << ",\n";
-    j << "    \"tag_updates\": " << l.ekf.tag_updates << ",\n";
-    j << "    \"gnss_updates\": " << l.ekf.gnss_updates << ",\n";
-    j << "    \"rejected\": " << l.ekf.rejected << "\n";
-    j << "  },\n";
+    Json e = Json::object();
+    e["samples"] = l.samples;
+    e["error_mean_m"] = Num(l.mean_m);
+    e["error_rms_m"] = Num(l.rms_m);
+    e["error_max_m"] = Num(l.max_m);
+    e["yaw_error_max_rad"] = Num(l.yaw_max_rad);
+    e["predictions"] = l.ekf.predictions;
+    e["landmark_updates"] = l.ekf.landmark_updates;
+    e["wall_updates"] = l.ekf.wall_updates;
+    e["tag_updates"] = l.ekf.tag_updates;
+    e["gnss_updates"] = l.ekf.gnss_updates;
+    e["rejected"] = l.ekf.rejected;
+    j["localization"] = std::move(e);
   }
   if (val != nullptr) {
-    j << "  \"validation\": {\n";
-    j << "    \"recorded_path\": " << Quote(loaded.recorded_path_file) << ",\n";
-    j << "    \"samples\": " << val->samples << ",\n";
-    j << "    \"skipped\": " << val->skipped << ",\n";
-    j << "    \"position_error_mean_m\": " << Num(val->mean_position_error_m) << ",\n";
-    j << "    \"position_error_rms_m\": " << Num(val->rms_position_error_m) << ",\n";
-    j << "    \"position_error_max_m\": " << Num(val->max_position_error_m) << ",\n";
-    j << "    \"max_error_time_s\": " << Num(val->max_error_time_s) << ",\n";
-    j << "    \"final_heading_error_rad\": "
-      << Num(val->has_heading ? val->final_heading_error_rad : nan) << "\n";
-    j << "  },\n";
+    Json e = Json::object();
+    e["recorded_path"] = loaded.recorded_path_file;
+    e["samples"] = val->samples;
+    e["skipped"] = val->skipped;
+    e["position_error_mean_m"] = Num(val->mean_position_error_m);
+    e["position_error_rms_m"] = Num(val->rms_position_error_m);
+    e["position_error_max_m"] = Num(val->max_position_error_m);
+    e["max_error_time_s"] = Num(val->max_error_time_s);
+    e["final_heading_error_rad"] = Num(val->has_heading ? val->final_heading_error_rad : nan);
+    j["validation"] = std::move(e);
   }
   if (s.pacing) {
     const PacingStats& p = *s.pacing;
-    j << "  \"pacing\": {\n";
-    j << "    \"target_factor\": " << Num(p.target_factor) << ",\n";
-    j << "    \"deadline_tolerance_s\": " << Num(p.deadline_tolerance_s) << ",\n";
-    j << "    \"instants\": " << p.instants << ",\n";
-    j << "    \"missed_deadlines\": " << p.missed_deadlines << ",\n";
-    j << "    \"lateness_mean_s\": " << Num(p.lateness_mean_s) << ",\n";
-    j << "    \"lateness_p50_s\": " << Num(p.lateness_p50_s) << ",\n";
-    j << "    \"lateness_p99_s\": " << Num(p.lateness_p99_s) << ",\n";
-    j << "    \"lateness_max_s\": " << Num(p.lateness_max_s) << ",\n";
-    j << "    \"achieved_factor\": " << Num(p.achieved_factor) << ",\n";
-    j << "    \"window_s\": " << Num(p.window_s) << ",\n";
-    j << "    \"window_factor\": " << Num(p.window_factor) << ",\n";
-    j << "    \"window_factor_min\": " << Num(p.window_factor_min) << ",\n";
-    j << "    \"paced_wall_s\": " << Num(p.paced_wall_s) << "\n";
-    j << "  },\n";
+    Json e = Json::object();
+    e["target_factor"] = Num(p.target_factor);
+    e["deadline_tolerance_s"] = Num(p.deadline_tolerance_s);
+    e["instants"] = p.instants;
+    e["missed_deadlines"] = p.missed_deadlines;
+    e["lateness_mean_s"] = Num(p.lateness_mean_s);
+    e["lateness_p50_s"] = Num(p.lateness_p50_s);
+    e["lateness_p99_s"] = Num(p.lateness_p99_s);
+    e["lateness_max_s"] = Num(p.lateness_max_s);
+    e["achieved_factor"] = Num(p.achieved_factor);
+    e["window_s"] = Num(p.window_s);
+    e["window_factor"] = Num(p.window_factor);
+    e["window_factor_min"] = Num(p.window_factor_min);
+    e["paced_wall_s"] = Num(p.paced_wall_s);
+    j["pacing"] = std::move(e);
   }
-  j << "  \"instants\": " << s.instants << ",\n";
-  j << "  \"task_firings\": " << s.firings << ",\n";
-  j << "  \"control_firings\": " << s.control_firings << ",\n";
-  j << "  \"input_changes\": " << s.input_changes << ",\n";
-  j << "  \"state_events\": " << s.state_events << ",\n";
+  j["instants"] = s.instants;
+  j["task_firings"] = s.firings;
+  j["control_firings"] = s.control_firings;
+  j["input_changes"] = s.input_changes;
+  j["state_events"] = s.state_events;
   const IntegratorStats& st = s.integrator;
-  j << "  \"integrator\": {\n";
-  j << "    \"method\": "
-    << Quote(IntegratorMethodName(loaded.scenario.sim.integrator.method))
-    << ",\n";
-  j << "    \"steps\": " << st.steps << ",\n";
-  j << "    \"rhs_evals\": " << st.rhs_evals << ",\n";
-  j << "    \"jac_evals\": " << st.jac_evals << ",\n";
-  j << "    \"error_test_failures\": " << st.error_test_failures << ",\n";
-  j << "    \"nonlinear_conv_failures\": " << st.nonlinear_conv_failures
-    << ",\n";
-  j << "    \"root_evals\": " << st.root_evals << ",\n";
-  j << "    \"roots_found\": " << st.roots_found << ",\n";
-  j << "    \"reinits\": " << st.reinits << ",\n";
-  j << "    \"stops\": " << st.stops << ",\n";
-  j << "    \"interpolations\": " << st.interpolations << "\n";
-  j << "  },\n";
-  j << "  \"design_parameters\": {";
-  bool first = true;
-  const DesignParameters params = loaded.scenario.design_parameters();
-  for (const auto& [k, v] : params.values()) {
-    j << (first ? "\n" : ",\n") << "    " << Quote(k) << ": " << Num(v);
-    first = false;
-  }
-  j << "\n  }\n";
-  j << "}\n";
-  WriteFile(path, j.str());
+  Json integ = Json::object();
+  integ["method"] = IntegratorMethodName(sc.sim.integrator.method);
+  integ["steps"] = st.steps;
+  integ["rhs_evals"] = st.rhs_evals;
+  integ["jac_evals"] = st.jac_evals;
+  integ["error_test_failures"] = st.error_test_failures;
+  integ["nonlinear_conv_failures"] = st.nonlinear_conv_failures;
+  integ["root_evals"] = st.root_evals;
+  integ["roots_found"] = st.roots_found;
+  integ["reinits"] = st.reinits;
+  integ["stops"] = st.stops;
+  integ["interpolations"] = st.interpolations;
+  j["integrator"] = std::move(integ);
+  Json design = Json::object();
+  const DesignParameters params = sc.design_parameters();
+  for (const auto& [k, v] : params.values()) design[k] = Num(v);
+  j["design_parameters"] = std::move(design);
+  WriteFile(path, io::DumpJson(j));
 }
 
 std::string HumanSummary(const LoadedScenario& loaded,

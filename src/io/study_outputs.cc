@@ -25,9 +25,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Num(double v) { return io::StudyNumber(v); }
 
-std::string JsonNum(double v) { return std::isfinite(v) ? FormatExact(v) : "null"; }
+// A number, or null for NaN and infinities (which JSON cannot hold).
+io::Json JsonNum(double v) { return std::isfinite(v) ? io::Json(v) : io::Json(nullptr); }
 
-std::string JsonStr(const std::string& s) { return io::JsonQuote(s); }
 
 std::string StatsCells(const Stats& s) {
   return Num(s.min) + ',' + Num(s.mean) + ',' + Num(s.max);
@@ -202,54 +202,60 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
 
   // summary.json
   {
-    std::ostringstream j;
-    j << "{\n";
-    j << "  \"study\": " << JsonStr(st.name) << ",\n";
-    j << "  \"study_file\": " << JsonStr(study.study_path) << ",\n";
-    j << "  \"scenario\": " << JsonStr(st.scenario_path) << ",\n";
-    j << "  \"seed\": " << st.seed << ",\n";
-    j << "  \"method\": " << JsonStr(SearchMethodName(st.search.method)) << ",\n";
-    j << "  \"design_parameters\": [";
-    for (std::size_t i = 0; i < st.design.size(); ++i) {
-      const auto& p = st.design[i];
-      const char* kind = p.kind == ParameterKind::kRange    ? "range"
-                         : p.kind == ParameterKind::kValues ? "values"
-                                                            : "alternatives";
-      j << (i ? ", " : "") << "{\"name\": " << JsonStr(p.name) << ", \"kind\": \"" << kind
-        << "\", \"numeric\": " << (p.IsNumeric() ? "true" : "false") << "}";
+    io::Json j = io::Json::object();
+    j["study"] = st.name;
+    j["study_file"] = study.study_path;
+    j["scenario"] = st.scenario_path;
+    j["seed"] = st.seed;
+    j["method"] = SearchMethodName(st.search.method);
+    io::Json design = io::Json::array();
+    for (const auto& p : st.design) {
+      io::Json e = io::Json::object();
+      e["name"] = p.name;
+      e["kind"] = p.kind == ParameterKind::kRange    ? "range"
+                  : p.kind == ParameterKind::kValues ? "values"
+                                                     : "alternatives";
+      e["numeric"] = p.IsNumeric();
+      design.push_back(std::move(e));
     }
-    j << "],\n  \"test_parameters\": [";
-    for (std::size_t i = 0; i < st.test_set.parameters.size(); ++i) {
-      j << (i ? ", " : "") << JsonStr(st.test_set.parameters[i].name);
-    }
-    j << "],\n  \"test_instances\": " << st.test_set.size() << ",\n";
-    j << "  \"metrics\": [";
-    for (std::size_t i = 0; i < st.metrics.size(); ++i) j << (i ? ", " : "") << JsonStr(st.metrics[i]);
-    j << "],\n  \"criterion\": {\"cost\": " << JsonStr(st.criterion.cost->Describe())
-      << ", \"over_test_set\": " << JsonStr(AggregateName(st.criterion.over_test_set))
-      << ", \"constraints\": [";
-    for (std::size_t i = 0; i < st.criterion.constraints.size(); ++i) {
-      j << (i ? ", " : "") << JsonStr(st.criterion.constraints[i].Describe());
-    }
-    j << "]},\n";
-    j << "  \"runs\": " << res.runs.size() << ",\n";
-    j << "  \"failed\": " << res.failed << ",\n";
-    j << "  \"candidates\": " << res.candidates.size() << ",\n";
-    j << "  \"viable\": " << res.viable << ",\n";
-    j << "  \"best_candidate\": " << (res.best ? std::to_string(*res.best) : "null") << ",\n";
+    j["design_parameters"] = std::move(design);
+    io::Json tests = io::Json::array();
+    for (const auto& p : st.test_set.parameters) tests.push_back(p.name);
+    j["test_parameters"] = std::move(tests);
+    j["test_instances"] = st.test_set.size();
+    j["metrics"] = st.metrics;
+    io::Json criterion = io::Json::object();
+    criterion["cost"] = st.criterion.cost->Describe();
+    criterion["over_test_set"] = AggregateName(st.criterion.over_test_set);
+    io::Json constraints = io::Json::array();
+    for (const auto& c : st.criterion.constraints) constraints.push_back(c.Describe());
+    criterion["constraints"] = std::move(constraints);
+    j["criterion"] = std::move(criterion);
+    j["runs"] = res.runs.size();
+    j["failed"] = res.failed;
+    j["candidates"] = res.candidates.size();
+    j["viable"] = res.viable;
+    j["best_candidate"] = res.best ? io::Json(*res.best) : io::Json(nullptr);
     if (res.best) {
       const auto& c = res.candidates.at(*res.best);
-      j << "  \"best\": {\"cost\": " << JsonNum(c.cost) << ", \"design\": {";
+      io::Json best = io::Json::object();
+      best["cost"] = JsonNum(c.cost);
+      // A numeric design value is a number; a word or an alternative, its
+      // label.
+      io::Json values = io::Json::object();
       for (std::size_t k = 0; k < st.design.size(); ++k) {
-        j << (k ? ", " : "") << JsonStr(st.design[k].name) << ": " << JsonStr(c.design[k].label);
+        const ParameterValue& v = c.design[k];
+        values[st.design[k].name] = v.numeric ? JsonNum(v.number) : io::Json(v.label);
       }
-      j << "}},\n";
+      best["design"] = std::move(values);
+      j["best"] = std::move(best);
     }
-    j << "  \"search_parameter\": "
-      << (search ? JsonStr(st.search.parameters[0]) : std::string("null")) << ",\n";
+    j["search_parameter"] = search ? io::Json(st.search.parameters[0]) : io::Json(nullptr);
     if (search) {
-      j << "  \"search\": {\"per\": \"" << (st.search.per_instance ? "instance" : "candidate")
-        << "\", \"searches\": " << res.searches.size() << "},\n";
+      io::Json e = io::Json::object();
+      e["per"] = st.search.per_instance ? "instance" : "candidate";
+      e["searches"] = res.searches.size();
+      j["search"] = std::move(e);
     }
     std::vector<std::string> map = study.map_parameters;
     if (map.empty()) {
@@ -258,17 +264,10 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
       }
       if (map.size() < 2) map.clear();
     }
-    if (!map.empty()) {
-      j << "  \"map_parameters\": [" << JsonStr(map[0]) << ", " << JsonStr(map[1]) << "],\n";
-    }
-    j << "  \"plot_metrics\": [";
-    for (std::size_t i = 0; i < study.plot_metrics.size(); ++i) {
-      j << (i ? ", " : "") << JsonStr(study.plot_metrics[i]);
-    }
-    j << "],\n  \"tables\": [";
-    for (std::size_t i = 0; i < table_files.size(); ++i) j << (i ? ", " : "") << JsonStr(table_files[i]);
-    j << "]\n}\n";
-    io::WriteFileText(path_of("summary.json"), j.str());
+    if (!map.empty()) j["map_parameters"] = io::Json::array({map[0], map[1]});
+    j["plot_metrics"] = study.plot_metrics;
+    j["tables"] = table_files;
+    io::WriteFileText(path_of("summary.json"), io::DumpJson(j));
     written.push_back(path_of("summary.json"));
   }
   return written;

@@ -7,6 +7,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <algorithm>
@@ -129,19 +131,34 @@ TEST_F(StudyOutputsTest, RunsAndPathsAreRewrittenInRunIdOrder) {
 
 TEST_F(StudyOutputsTest, TheSummaryDescribesTheStudyAndItsOutcome) {
   WriteStudyOutputs(study_, result_, (dir_ / "out").string());
-  const std::string s = ReadFile(Out("summary.json"));
-  for (const char* field :
-       {"\"study\": \"small\",\n", "\"method\": \"grid\",\n", "\"test_instances\": 2,\n",
-        "\"criterion\": {\"cost\": \"xte_max_m\", \"over_test_set\": \"max\", "
-        "\"constraints\": [\"xte_max_m <= 0.2\"]},\n",
-        "\"runs\": 8,\n  \"failed\": 0,\n  \"candidates\": 4,\n  \"viable\": 3,\n"
-        "  \"best_candidate\": 0,\n",
-        "\"design\": {\"cg_shift_back_m\": \"0\", \"speed_mps\": \"1\"}},\n",
-        "\"search_parameter\": null,\n",
-        "\"map_parameters\": [\"cg_shift_back_m\", \"speed_mps\"],\n",
-        "\"tables\": [\"speed_schedule.yaml\"]\n}\n"}) {
-    EXPECT_THAT(s, HasSubstr(field));
-  }
+  const nlohmann::json s = nlohmann::json::parse(ReadFile(Out("summary.json")));
+  EXPECT_EQ(s["study"], "small");
+  EXPECT_EQ(s["method"], "grid");
+  EXPECT_EQ(s["test_instances"], 2);
+  EXPECT_EQ(s["criterion"],
+            nlohmann::json::parse(R"({"cost": "xte_max_m", "over_test_set": "max",
+                                      "constraints": ["xte_max_m <= 0.2"]})"));
+  EXPECT_EQ(s["runs"], 8);
+  EXPECT_EQ(s["failed"], 0);
+  EXPECT_EQ(s["candidates"], 4);
+  EXPECT_EQ(s["viable"], 3);
+  EXPECT_EQ(s["best_candidate"], 0);
+  // Numeric design values are numbers, exactly the candidate's.
+  EXPECT_EQ(s["best"]["design"], nlohmann::json::parse(R"({"cg_shift_back_m": 0, "speed_mps": 1})"));
+  EXPECT_TRUE(s["best"]["design"]["speed_mps"].is_number());
+  EXPECT_EQ(s["best"]["cost"].get<double>(), result_.candidates[0].cost);
+  EXPECT_TRUE(s["search_parameter"].is_null());
+  EXPECT_EQ(s["map_parameters"], nlohmann::json::parse(R"(["cg_shift_back_m", "speed_mps"])"));
+  EXPECT_EQ(s["tables"], nlohmann::json::parse(R"(["speed_schedule.yaml"])"));
+}
+
+// A name that is not valid UTF-8 (here a study file path given in Latin-1)
+// is written with U+FFFD, so summary.json is always valid JSON.
+TEST_F(StudyOutputsTest, TheSummaryIsValidJsonWhateverTheBytesOfItsNames) {
+  study_.study_path = "caf\xE9.yaml";
+  WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+  const nlohmann::json s = nlohmann::json::parse(ReadFile(Out("summary.json")));
+  EXPECT_EQ(s["study_file"], "caf\xEF\xBF\xBD.yaml");
 }
 
 TEST_F(StudyOutputsTest, TheBriefReportNamesTheBestCandidateAndTheTable) {

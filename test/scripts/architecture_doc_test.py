@@ -29,6 +29,7 @@ EXTERNAL = {
     "Eigen3::Eigen": "Eigen", "Ceres::ceres": "Ceres", "yaml-cpp": "yaml-cpp",
     "NLopt::nlopt_cxx": "NLopt", "Threads::Threads": "Threads",
     "urdfdom::urdfdom_model": "urdfdom", "LCM::lcm": "LCM",
+    "nlohmann_json::nlohmann_json": "nlohmann-json",
 }
 
 

@@ -52,6 +52,7 @@ struct CoverageMetrics {
   double missed_area_m2 = 0.0;      ///< Field cells never covered.
   double working_distance_m = 0.0;
   double non_working_distance_m = 0.0;
+  double cell_m = 0.0;              ///< Side of the grid's cells.
   double operational_time_s = 0.0;
 };
 
@@ -59,9 +60,15 @@ struct CoverageMetrics {
 /// the swath of width w centred on the path between two positions covers
 /// the cells whose centres it contains. Cells of `cell_m` side over the
 /// field's bounding box; a cell counts as overlapped when two different
-/// working elements (passes) covered it.
+/// working elements (passes) covered it. The grid has at most kMaxCells
+/// cells (about 100 MB): over a larger bounding box the cell side grows
+/// to the smallest that keeps it within that bound (metrics().cell_m says
+/// which was used).
 class CoverageMeter {
  public:
+  /// The most cells a grid may have.
+  static constexpr double kMaxCells = 16e6;
+
   CoverageMeter(const std::vector<Vec2>& field, double working_width_m,
                 double cell_m);
   /// The implement at p at time t, on route element `element`, working or
