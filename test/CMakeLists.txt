@@ -21,6 +21,7 @@ furrow_add_test(core_geometry_test core/geometry_test.cc LIBS furrow::core)
 furrow_add_test(core_time_test core/time_test.cc LIBS furrow::core)
 furrow_add_test(core_contract_test core/contract_test.cc LIBS furrow::core)
 furrow_add_test(core_validity_test core/validity_test.cc LIBS furrow::core)
+furrow_add_test(core_utf8_test core/utf8_test.cc LIBS furrow::core)
 furrow_add_test(control_heading_error_tracker_test
   control/heading_error_tracker_test.cc LIBS furrow::control)
 furrow_add_test(plant_kinematic_bicycle_test plant/kinematic_bicycle_test.cc
@@ -79,6 +80,8 @@ set_tests_properties(lcm_spy_script_missing_jar PROPERTIES
   PASS_REGULAR_EXPRESSION "no Furrow types jar at /nonexistent/x.jar")
 furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_cli_test furrow)
+furrow_add_test(apps_validate_run_agreement_test apps/validate_run_agreement_test.cc LIBS furrow::io)
+add_dependencies(apps_validate_run_agreement_test furrow)
 
 # The installed package: outside projects find furrow and link
 # furrow::control (test/cmake/consumer), furrow::deploy
@@ -185,7 +188,7 @@ target_compile_definitions(apps_furrow_deploy_cli_test PRIVATE
 # The study journal (resume) and the study directory's outputs, on a small
 # study whose runs are stood in for (io/study_fixture.h).
 furrow_add_test(io_study_journal_test io/study_journal_test.cc LIBS furrow::io)
-furrow_add_test(io_study_outputs_test io/study_outputs_test.cc LIBS furrow::io)
+furrow_add_test(io_study_outputs_test io/study_outputs_test.cc LIBS furrow::io nlohmann_json::nlohmann_json)
 
 # Unit tests of their own for what the whole-scenario tests exercise only
 # through runs: the mission controller, the EKF tracking controller, reader

@@ -76,9 +76,8 @@ class LcmStateObserver final : public furrow::ObserverTask {
 
 int Validate(const std::string& path) {
   try {
+    // LoadScenario makes every check `run` makes before its first step.
     const furrow::LoadedScenario s = furrow::LoadScenario(path);
-    // Build the route and every model once so that their checks run too.
-    furrow::CheckScenario(s.scenario);
     const double length =
         s.scenario.mission.waypoints.size() >= 2
             ? furrow::Polyline(s.scenario.mission.waypoints).length_m()
@@ -549,9 +548,17 @@ int main(int argc, char** argv) {
     if (*plot) return furrow_cli::PlotCommand(plot_args);
     if (*spy) return furrow_cli::SpyCommand(spy_args);
     if (*replay) return Replay(replay_args);
-  } catch (const std::exception& e) {
+  } catch (const furrow::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitSimFailed;
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Every input error is an InputError (or is reported where it is
+    // caught above): anything else is a defect, not the user's input.
+    std::fprintf(stderr,
+                 "internal error: %s\n(this is a defect in furrow; please "
+                 "report it with the command and its input files)\n",
+                 e.what());
+    return furrow_cli::kExitInternal;
   }
   return kExitBadInput;
 }

@@ -9,6 +9,8 @@ namespace furrow_cli {
 constexpr int kExitOk = 0;
 constexpr int kExitSimFailed = 1;
 constexpr int kExitBadInput = 2;
+/// An exception no input check explains: a defect in Furrow itself.
+constexpr int kExitInternal = 3;
 
 struct StudyArgs {
   std::string study;

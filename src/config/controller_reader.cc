@@ -311,6 +311,21 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
         }
         std::optional<Value> lv = cm.Optional("localization");
         ReadLocalization(lv ? &*lv : nullptr, ctx, &sc.mission.localization);
+        // Readers 0 and 1 are the pair of the dual-tag radius estimate,
+        // whatever the radius mode: their zones must not overlap along x.
+        const auto& rd = sc.mission.localization.readers;
+        if (rd.size() >= 2 &&
+            !(rd[0].offset_m.x() - rd[1].offset_m.x() >
+              rd[0].half_length_m + rd[1].half_length_m)) {
+          cv.Fail("controller type ekf_heading_error pairs sensors.tag_readers 0 "
+                  "and 1 for its dual-tag radius estimate: reader 0 (mount x " +
+                  Fmt(rd[0].offset_m.x()) + " m, half length " +
+                  Fmt(rd[0].half_length_m) + " m) must be ahead of reader 1 (mount x " +
+                  Fmt(rd[1].offset_m.x()) + " m, half length " +
+                  Fmt(rd[1].half_length_m) + " m) by more than the sum of the half "
+                  "lengths, " + Fmt(rd[0].half_length_m + rd[1].half_length_m) +
+                  " m; the zones overlap or are in the wrong order");
+        }
         if (auto fv = cm.Optional("feeding")) {
           if (ctx.world.cages.empty()) {
             fv->Fail("feeding needs cages: give world.cage_row");

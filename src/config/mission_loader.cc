@@ -11,6 +11,7 @@
 
 #include "config/section_readers.h"
 #include "furrow/config/urdf_description.h"
+#include "furrow/control/mission_controller.h"
 #include "furrow/core/angles.h"
 #include "furrow/core/error.h"
 
@@ -237,6 +238,16 @@ LoadedMission LoadMissionConfig(const std::string& path) {
   out.mission = std::move(cs.mission);
   io::RouteCoverage coverage;
   io::ReadRoute(m.Optional("route"), root, &out.mission, &coverage);
+  // The controller the process will run, built once so that every check
+  // of its parts (route manager, feeding sequence, wheel-radius estimator)
+  // is reported here, at the controller key, not when it starts.
+  if (out.mission.kind != ControllerKind::kPlayback) {
+    try {
+      const MissionController check(out.mission);
+    } catch (const ArgumentError& e) {
+      m.Required("controller").Fail(e.what());
+    }
+  }
   return out;
 }
 

@@ -97,14 +97,14 @@ CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
       if (col == "torque") c.drive_torque_cmd_nm = val;
       if (col == "dispense_rate") {
         if (val < 0.0) {
-          throw InputError(SourceLocation{path, t.lines[r], 0}, "dispense_rate",
+          throw InputError(t.CellLocation(r, k), "dispense_rate",
                            "value " + Fmt(val) + " is out of range; expected >= 0");
         }
         c.dispense_rate_kgps = val;
       }
     }
     if (!(std::fabs(t.rows[r][0]) <= 9.2e9)) {
-      throw InputError(SourceLocation{path, t.lines[r], 1}, "t",
+      throw InputError(t.CellLocation(r, 0), "t",
                        "value " + Fmt(t.rows[r][0]) +
                            " s is out of range; expected a time within "
                            "+/- 9.2e9 s (the nanosecond clock's range)");
@@ -113,7 +113,7 @@ CommandPlayback ReadPlayback(const Value& file_v, const std::string& path,
     p.commands.push_back(c);
     if (p.times_ns.size() >= 2 &&
         p.times_ns.back() <= p.times_ns[p.times_ns.size() - 2]) {
-      throw InputError(SourceLocation{path, t.lines[r], 1}, "t",
+      throw InputError(t.CellLocation(r, 0), "t",
                        "value " + Fmt(t.rows[r][0]) +
                            " is within 1 ns of the previous row; expected "
                            "strictly increasing times");
@@ -239,8 +239,9 @@ LoadedScenario LoadScenarioTree(const std::string& path,
 
   // The controller, read as the controller process reads it, against the
   // facts the plant's models give.
+  const Value cv = m.Required("controller");
+  std::optional<Value> commands_v;
   {
-    const Value cv = m.Required("controller");
     const VehicleFacts vehicle_facts =
         io::SimVehicleFacts(vs, out.wheel_radius_m, sc.sensors.pose);
     const SensorFacts sensor_facts = io::SimSensorFacts(sc.sensors);
@@ -251,6 +252,7 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     if (sc.mission.has_feeding && vs.model == VehicleModel::kFourWheel) {
       sc.feeding_check.footprint = FeedingFootprint(vs);
     }
+    commands_v = cs.commands;
     if (cs.commands) {
       const Value& f = *cs.commands;
       const std::string cmd_path = Resolve(path, f.AsString());
@@ -315,6 +317,38 @@ LoadedScenario LoadScenarioTree(const std::string& path,
   // less context.
   std::string why;
   if (!vs.IsValid(&why)) veh.Fail("vehicle: " + why);
+
+  // Every other check RunScenario makes before its first step (it builds
+  // every model, sensor and the controller), at the key of the part it is
+  // about: what `run` would refuse, `validate` refuses at the same place.
+  try {
+    CheckScenario(sc);
+  } catch (const ScenarioCheckError& e) {
+    const auto key = [&](const char* section, const char* name) {
+      if (const auto sv = MapReader(root, MapReader::AnyKeys{}).Optional(section)) {
+        if (name == nullptr) return *sv;
+        if (const auto nv = MapReader(*sv, MapReader::AnyKeys{}).Optional(name)) return *nv;
+        return *sv;
+      }
+      return cv;
+    };
+    switch (e.part()) {
+      case ScenarioPart::kVehicle: veh.Fail(e.what());
+      case ScenarioPart::kController: cv.Fail(e.what());
+      case ScenarioPart::kRoute: key("route", nullptr).Fail(e.what());
+      case ScenarioPart::kPlayback: (commands_v ? *commands_v : cv).Fail(e.what());
+      case ScenarioPart::kSimulation: key("simulation", nullptr).Fail(e.what());
+      case ScenarioPart::kPoseSensor: key("pose_sensor", nullptr).Fail(e.what());
+      case ScenarioPart::kGnss: key("sensors", "gnss").Fail(e.what());
+      case ScenarioPart::kImu: key("sensors", "imu").Fail(e.what());
+      case ScenarioPart::kEncoders: key("sensors", "encoders").Fail(e.what());
+      case ScenarioPart::kTagReaders: key("sensors", "tag_readers").Fail(e.what());
+      case ScenarioPart::kVision: key("sensors", "vision").Fail(e.what());
+      case ScenarioPart::kRadiusEstimator:
+        key("sensors", "radius_estimator").Fail(e.what());
+    }
+    cv.Fail(e.what());
+  }
   return out;
 }
 

@@ -318,43 +318,90 @@ Route ScenarioRoute(const Scenario& sc) {
   return Route::FromWaypoints(sc.mission.waypoints);
 }
 
-void CheckScenario(const Scenario& sc) {
-  CheckedPeriod(sc.mission.control_period_ns, "control_period_s");
-  CheckedPeriod(sc.log_period_ns, "log_period_s");
-  CheckedPeriod(sc.sensors.pose.period_ns, "pose period_s");
-  std::string why;
-  if (!sc.vehicle.IsValid(&why)) throw ArgumentError("vehicle: " + why);
-  MakePlant(sc.vehicle);
-  const PoseSensor sensor(sc.sensors.pose, 0);
-  if (sc.mission.kind == ControllerKind::kPathTracker) {
-    const Route route = ScenarioRoute(sc);
-    std::string tw;
-    if (!sc.mission.tracker_params.IsValid(&tw)) throw ArgumentError("tracker: " + tw);
-    if (!sc.mission.element_methods.empty() &&
-        sc.mission.element_methods.size() != route.elements().size()) {
-      throw ArgumentError("tracker methods given for " +
-                          std::to_string(sc.mission.element_methods.size()) + " of " +
-                          std::to_string(route.elements().size()) + " elements");
-    }
-  } else if (sc.mission.kind != ControllerKind::kPlayback) {
-    const Route route = ScenarioRoute(sc);
-    const HeadingErrorTracker tracker(sc.mission.tracker, sc.mission.waypoints);
-  } else {
-    CheckPlayback(sc.playback);
-    if (!sc.mission.waypoints.empty() || !sc.mission.route_elements.empty()) ScenarioRoute(sc);
+namespace {
+
+// Runs `check`; an ArgumentError it throws becomes a ScenarioCheckError of
+// `part`.
+template <class Check>
+void InPart(ScenarioPart part, Check&& check) {
+  try {
+    check();
+  } catch (const ScenarioCheckError&) {
+    throw;
+  } catch (const ArgumentError& e) {
+    throw ScenarioCheckError(part, e.what());
   }
-  if (!SimOptions(sc).IsValid(&why)) throw ArgumentError("simulation: " + why);
-  const SensorSuite& ss = sc.sensors;
-  if (ss.has_gnss) GnssSensor(ss.gnss, 0);
-  if (ss.has_imu) ImuSensor(ss.imu, 0);
-  if (ss.has_encoders) WheelEncoders{ss.encoders};
-  if (!ss.tag_readers.empty()) TagReaders(ss.tag_readers, sc.world.tags, 0);
-  if (ss.has_vision) VisionSensor(ss.vision, sc.world, 0);
-  if (sc.mission.kind == ControllerKind::kEkfHeadingError) {
-    if (!ss.has_encoders || !ss.has_imu) {
-      throw ArgumentError("the EKF controller needs wheel encoders and an IMU");
+}
+
+}  // namespace
+
+void CheckScenario(const Scenario& sc) {
+  using P = ScenarioPart;
+  InPart(P::kController, [&] { CheckedPeriod(sc.mission.control_period_ns, "control_period_s"); });
+  InPart(P::kSimulation, [&] { CheckedPeriod(sc.log_period_ns, "log_period_s"); });
+  InPart(P::kPoseSensor, [&] {
+    CheckedPeriod(sc.sensors.pose.period_ns, "pose period_s");
+    const PoseSensor sensor(sc.sensors.pose, 0);
+  });
+  InPart(P::kVehicle, [&] {
+    std::string why;
+    if (!sc.vehicle.IsValid(&why)) throw ArgumentError("vehicle: " + why);
+    MakePlant(sc.vehicle);
+  });
+  if (sc.mission.kind == ControllerKind::kPlayback) {
+    InPart(P::kPlayback, [&] { CheckPlayback(sc.playback); });
+    if (!sc.mission.waypoints.empty() || !sc.mission.route_elements.empty()) {
+      InPart(P::kRoute, [&] { ScenarioRoute(sc); });
     }
-    EkfLocalizer check(sc.mission.localization.ekf);
+  } else {
+    InPart(P::kRoute, [&] {
+      const Route route = ScenarioRoute(sc);
+      if (!sc.coverage.field.empty() &&
+          (sc.coverage.field.size() < 3 || !(sc.coverage.working_width_m > 0.0))) {
+        throw ArgumentError("coverage: needs a field of 3 or more corners and a working width > 0");
+      }
+      if (sc.mission.kind == ControllerKind::kPathTracker &&
+          !sc.mission.element_methods.empty() &&
+          sc.mission.element_methods.size() != route.elements().size()) {
+        throw ArgumentError("tracker methods given for " +
+                            std::to_string(sc.mission.element_methods.size()) + " of " +
+                            std::to_string(route.elements().size()) + " elements");
+      }
+    });
+    InPart(P::kController, [&] {
+      if (sc.mission.kind == ControllerKind::kPathTracker) {
+        std::string tw;
+        if (!sc.mission.tracker_params.IsValid(&tw)) throw ArgumentError("tracker: " + tw);
+      } else {
+        const HeadingErrorTracker tracker(sc.mission.tracker, sc.mission.waypoints);
+      }
+      if (sc.mission.kind == ControllerKind::kEkfHeadingError) {
+        if (!sc.sensors.has_encoders || !sc.sensors.has_imu) {
+          throw ArgumentError("the EKF controller needs wheel encoders and an IMU");
+        }
+        const EkfLocalizer check(sc.mission.localization.ekf);
+      }
+      // The controller RunScenario runs, with every check of its parts
+      // (route manager, feeding sequence, wheel-radius estimator).
+      MakeInProcessMission(sc);
+    });
+  }
+  InPart(P::kSimulation, [&] {
+    std::string why;
+    if (!SimOptions(sc).IsValid(&why)) throw ArgumentError("simulation: " + why);
+  });
+  const SensorSuite& ss = sc.sensors;
+  if (ss.has_gnss) InPart(P::kGnss, [&] { GnssSensor(ss.gnss, 0); });
+  if (ss.has_imu) InPart(P::kImu, [&] { ImuSensor(ss.imu, 0); });
+  if (ss.has_encoders) InPart(P::kEncoders, [&] { WheelEncoders{ss.encoders}; });
+  if (!ss.tag_readers.empty()) {
+    InPart(P::kTagReaders, [&] { TagReaders(ss.tag_readers, sc.world.tags, 0); });
+  }
+  if (ss.has_vision) InPart(P::kVision, [&] { VisionSensor(ss.vision, sc.world, 0); });
+  if (ss.has_radius_estimator) {
+    InPart(P::kRadiusEstimator, [&] {
+      VisionRadiusEstimator(ss.radius_estimator, sc.world, ss.vision.mount_offset_m, 0);
+    });
   }
 }
 

@@ -67,5 +67,57 @@ TEST(LegoTractorTest, ActuatorLimitsHold) {
   }
 }
 
+
+// CheckScenario names the part a failed check is about, so that the loader
+// can report it at that part's key (and `validate` refuses what `run`
+// would).
+ScenarioPart FailedPart(const Scenario& sc) {
+  try {
+    CheckScenario(sc);
+  } catch (const ScenarioCheckError& e) {
+    return e.part();
+  }
+  ADD_FAILURE() << "CheckScenario accepted the scenario";
+  return ScenarioPart::kVehicle;
+}
+
+TEST(CheckScenarioTest, NamesThePartOfEachFailedCheck) {
+  const Scenario mink =
+      LoadScenario(FURROW_SOURCE_DIR "/config/scenarios/mink_feeding.yaml").scenario;
+  EXPECT_NO_THROW(CheckScenario(mink));
+  {
+    Scenario sc = mink;
+    sc.sensors.gnss.noise_m = -1.0;
+    sc.sensors.has_gnss = true;
+    EXPECT_EQ(FailedPart(sc), ScenarioPart::kGnss);
+  }
+  {
+    // The dual-tag pair's zones overlap: the controller's estimator
+    // refuses them.
+    Scenario sc = mink;
+    ASSERT_GE(sc.mission.localization.readers.size(), 2u);
+    sc.mission.localization.readers[1].offset_m =
+        sc.mission.localization.readers[0].offset_m;
+    EXPECT_EQ(FailedPart(sc), ScenarioPart::kController);
+  }
+  {
+    Scenario sc = mink;
+    ASSERT_FALSE(sc.sensors.tag_readers.empty());
+    sc.sensors.tag_readers[0].miss_probability = 1.0;
+    EXPECT_EQ(FailedPart(sc), ScenarioPart::kTagReaders);
+  }
+  {
+    Scenario sc = mink;
+    sc.sensors.pose.period_ns = 0;
+    EXPECT_EQ(FailedPart(sc), ScenarioPart::kPoseSensor);
+  }
+  {
+    Scenario sc = mink;
+    sc.mission.waypoints.clear();
+    sc.mission.route_elements.clear();
+    EXPECT_EQ(FailedPart(sc), ScenarioPart::kRoute);
+  }
+}
+
 }  // namespace
 }  // namespace furrow

@@ -27,6 +27,7 @@
 #include "furrow/sensors/wheel_encoders.h"
 #include "furrow/world/world.h"
 #include "furrow/core/contract.h"
+#include "furrow/core/error.h"
 #include "furrow/plant/vehicle.h"
 #include "furrow/sensors/pose_sensor.h"
 #include "furrow/sim/cosimulator.h"
@@ -193,8 +194,39 @@ std::unique_ptr<MissionTask> MakeInProcessMission(const Scenario& scenario);
 /// throws ArgumentError if it has neither.
 Route ScenarioRoute(const Scenario& scenario);
 
-/// Builds every model of the scenario without running it, so that their
-/// checks run; throws ArgumentError naming what is invalid.
+/// The part of a scenario a check of CheckScenario is about, so that a
+/// loader can report the error at the part's key in the file.
+enum class ScenarioPart {
+  kVehicle,          ///< The vehicle's models.
+  kController,       ///< The mission controller (tracker, feeding, EKF).
+  kRoute,            ///< The route and the coverage field.
+  kPlayback,         ///< Recorded commands.
+  kSimulation,       ///< Duration, integrator, logging.
+  kPoseSensor,       ///< The pose sensor.
+  kGnss,             ///< sensors.gnss
+  kImu,              ///< sensors.imu
+  kEncoders,         ///< sensors.wheel_encoders
+  kTagReaders,       ///< sensors.tag_readers
+  kVision,           ///< sensors.vision
+  kRadiusEstimator,  ///< sensors.radius_estimator
+};
+
+/// An ArgumentError of CheckScenario, with the part it is about.
+class ScenarioCheckError : public ArgumentError {
+ public:
+  ScenarioCheckError(ScenarioPart part, const std::string& what)
+      : ArgumentError(what), part_(part) {}
+  /// The part whose check failed.
+  ScenarioPart part() const { return part_; }
+
+ private:
+  ScenarioPart part_;
+};
+
+/// Builds every model, sensor, controller and recorder of the scenario
+/// without running it, so that every check RunScenario makes before its
+/// first step runs here too; throws ScenarioCheckError naming what is
+/// invalid and the part it is in.
 void CheckScenario(const Scenario& scenario);
 
 /// Builds and runs the co-model. Throws ArgumentError for an invalid

@@ -1,0 +1,203 @@
+// `furrow validate` and `furrow run` give the same verdict on the same
+// scenario: every shipped scenario passes both, and every broken variant
+// of one (made here by editing a copy of config/) fails both with exit 2
+// and the same message, located at a file, line and column. A variant that
+// `run` refused but `validate` passed would be an input error found only
+// after the user had started a long run.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "../file_text.h"
+#include "../temp_dir.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+const fs::path kConfig = fs::path(FURROW_SOURCE_DIR) / "config";
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+CliResult Cli(const fs::path& dir, const std::vector<std::string>& args) {
+  std::string cmd = "exec ";
+  cmd += ShellQuote(FURROW_CLI);
+  for (const auto& a : args) {
+    cmd += ' ';
+    cmd += ShellQuote(a);
+  }
+  cmd += " </dev/null >";
+  cmd += ShellQuote((dir / "stdout.txt").string());
+  cmd += " 2>";
+  cmd += ShellQuote((dir / "stderr.txt").string());
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.out = furrow_test::ReadFile(dir / "stdout.txt");
+  r.err = furrow_test::ReadFile(dir / "stderr.txt");
+  if (status == -1 || !WIFEXITED(status)) {
+    ADD_FAILURE() << "furrow did not exit normally: " << cmd << "\n" << r.err;
+  } else {
+    r.exit_code = WEXITSTATUS(status);
+  }
+  return r;
+}
+
+std::vector<fs::path> ShippedScenarios() {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(kConfig / "scenarios")) {
+    if (e.path().extension() == ".yaml") out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(ValidateRunAgreementTest, EveryShippedScenarioPassesBoth) {
+  const std::vector<fs::path> scenarios = ShippedScenarios();
+  ASSERT_GE(scenarios.size(), 9u);
+  for (const fs::path& s : scenarios) {
+    SCOPED_TRACE(s.string());
+    const furrow_test::TempDir dir;
+    const CliResult v = Cli(dir.path(), {"validate", s.string()});
+    EXPECT_EQ(v.exit_code, 0) << v.err;
+    EXPECT_THAT(v.out, HasSubstr(": ok (scenario '"));
+    // A short run builds everything a full one does.
+    const CliResult r = Cli(dir.path(), {"run", s.string(), "--duration", "0.5", "--quiet",
+                                         "--out", (dir.path() / "out").string()});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.json"));
+  }
+}
+
+// One edit of one file of a copy of config/: `from` (which must occur in
+// the file) becomes `to`; an empty `from` appends `to`.
+struct Edit {
+  std::string file;  // relative to config/
+  std::string from;
+  std::string to;
+};
+
+struct BrokenCase {
+  const char* name;
+  const char* scenario;       // relative to config/scenarios/
+  std::vector<Edit> edits;
+  const char* field;          // expected "field '...'" ("" for none)
+  const char* problem;        // a piece of the expected problem text
+};
+
+// The cases: one per class of input error that `run` could meet before
+// its first step.
+std::vector<BrokenCase> Cases() {
+  return {
+      {"ReaderZonesOverlap", "mink_feeding.yaml",
+       {{"scenarios/mink_feeding.yaml", "mount_offset: [-0.3, 0.0]",
+         "mount_offset: [0.58, 0.0]"}},
+       "controller", "the zones overlap"},
+      {"ReadersInTheWrongOrder", "mink_dual_tag.yaml",
+       {{"scenarios/mink_dual_tag.yaml", "mount_offset: [-0.3, 0.0]",
+         "mount_offset: [0.9, 0.0]"}},
+       "", "reader 0"},
+      {"UnknownKey", "lego_tractor.yaml",
+       {{"scenarios/lego_tractor.yaml", "simulation:\n", "simulation:\n  durations_s: 3\n"}},
+       "simulation.durations_s", "unknown key"},
+      {"Latin1Name", "asubot_route.yaml",
+       {{"scenarios/asubot_route.yaml", "name: asubot_route", "name: asubot_r\xE9seau"}},
+       "", "invalid UTF-8 byte 0xE9"},
+      {"SecondDocument", "lego_tractor.yaml",
+       {{"scenarios/lego_tractor.yaml", "simulation:\n", "---\nsimulation:\n"}},
+       "", "a second YAML document"},
+      {"MissingCommandsFile", "lego_open_loop.yaml",
+       {{"scenarios/lego_open_loop.yaml", "data/lego_commands.csv", "data/nothing.csv"}},
+       "controller.commands", "cannot open"},
+      {"CommandTimeTooLarge", "lego_open_loop.yaml",
+       {{"scenarios/data/lego_commands.csv", "", "1e10,0.0,0.0\n"}},
+       "t", "the nanosecond clock's range"},
+      {"InvalidUtf8InCommands", "asubot_open_loop.yaml",
+       {{"scenarios/data/asubot_commands.csv", "t,", "t\xFF,"}},
+       "", "invalid UTF-8 byte 0xFF"},
+      {"NegativeDispenseRate", "mink_feeder_open_loop.yaml",
+       {{"scenarios/data/mink_feeder_commands.csv", "\n10.0,0.25,0.0,2.0", "\n10.0,0.25,0.0,-2.0"}},
+       "dispense_rate", "expected >= 0"},
+      {"TinyTagSpacing", "mink_feeding.yaml",
+       {{"scenarios/mink_feeding.yaml", "tag_spacing_m: 2.0", "tag_spacing_m: 1.0e-7"}},
+       "world.cage_row.tag_spacing_m", ""},
+      {"TooManyTraceRows", "lego_tractor.yaml",
+       {{"scenarios/lego_tractor.yaml", "log_period_s: 0.05", "log_period_s: 1.0e-6"}},
+       "simulation.log_period_s", "trace rows"},
+      {"DecimalCommaInUrdf", "asubot_route.yaml",
+       {{"vehicles/asubot.urdf", "<mass value=\"", "<mass value=\"1,"}},
+       "", ""},
+      {"NegativeUrdfRadius", "asubot_route.yaml",
+       {{"vehicles/asubot.urdf", "radius=\"", "radius=\"-"}},
+       "", ""},
+  };
+}
+
+class ValidateRunBrokenTest : public ::testing::TestWithParam<BrokenCase> {};
+
+TEST_P(ValidateRunBrokenTest, BothExitTwoWithTheSameLocatedMessage) {
+  const BrokenCase& c = GetParam();
+  const furrow_test::TempDir dir;
+  const fs::path config = dir.path() / "config";
+  fs::copy(kConfig, config, fs::copy_options::recursive);
+  for (const Edit& e : c.edits) {
+    const fs::path f = config / e.file;
+    std::string text = furrow_test::ReadFile(f);
+    const std::size_t at = e.from.empty() ? text.size() : text.find(e.from);
+    ASSERT_NE(at, std::string::npos) << e.file << " has no '" << e.from << "'";
+    text.replace(at, e.from.size(), e.to);
+    std::ofstream(f, std::ios::binary | std::ios::trunc) << text;
+  }
+  const std::string scenario = (config / "scenarios" / c.scenario).string();
+  const CliResult v = Cli(dir.path(), {"validate", scenario});
+  const fs::path out = dir.path() / "out";
+  const CliResult r = Cli(dir.path(), {"run", scenario, "--out", out.string()});
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(v.err, r.err);
+  EXPECT_EQ(v.out, "");
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // Located: "error: <a file under the copy>:<line>:<column>: ".
+  EXPECT_TRUE(std::regex_search(
+      v.err, std::regex("^error: " + std::regex_replace(config.string(), std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+                        R"([^:]+:[0-9]+:[0-9]+: )")))
+      << v.err;
+  if (*c.field != '\0') {
+    EXPECT_THAT(v.err, HasSubstr(std::string("field '") + c.field + "'"));
+  }
+  EXPECT_THAT(v.err, HasSubstr(c.problem));
+  EXPECT_THAT(v.err, Not(HasSubstr("internal error")));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ValidateRunBrokenTest, ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<BrokenCase>& p) {
+                           return std::string(p.param.name);
+                         });
+
+}  // namespace
