@@ -127,6 +127,25 @@ TEST(CoverageMeterTest, KnownSwaths) {
   EXPECT_NEAR(m.non_working_distance_m, 0.25, 1e-12);
 }
 
+// A field whose grid at the requested cell would need more than
+// kMaxCells cells gets the smallest larger cell that fits: a 10 km square
+// at 0.005 m would be 4e12 cells (tens of terabytes).
+TEST(CoverageMeterTest, LargeFieldsGetACoarserGridWithinTheBound) {
+  const double side = 10000.0;
+  CoverageMeter big(Rect(side, side), 3.0, 0.005);
+  const CoverageMetrics m0 = big.metrics();
+  const double cells = std::ceil(side / m0.cell_m) * std::ceil(side / m0.cell_m);
+  EXPECT_LE(cells, CoverageMeter::kMaxCells);
+  EXPECT_GT(cells, 0.99 * CoverageMeter::kMaxCells);  // no coarser than needed
+  EXPECT_NEAR(m0.field_area_m2, side * side, 1e-6 * side * side);
+  // One 3 m pass along the whole field still measures 3 m x 10 km.
+  big.Add(0.0, Vec2(0.0, 1.5), 0, true);
+  big.Add(1.0, Vec2(side, 1.5), 0, true);
+  EXPECT_NEAR(big.metrics().worked_area_m2, 3.0 * side, 2.0 * m0.cell_m * side);
+  // A small field keeps the cell it was given.
+  EXPECT_EQ(CoverageMeter(Rect(4, 0.5), 0.5, 0.01).metrics().cell_m, 0.01);
+}
+
 TEST(CoverageTest, RejectsBadFields) {
   CoverageParams p;
   p.field = {Vec2(0, 0), Vec2(4, 0), Vec2(2, 1), Vec2(4, 2), Vec2(0, 2)};  // notch

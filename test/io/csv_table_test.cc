@@ -106,6 +106,17 @@ TEST_F(CsvTableTest, ReadsCommentsBlankLinesCrlfSpacesAndOptionalColumns) {
   EXPECT_EQ(t.Column("steer"), 2);
   EXPECT_EQ(t.Column("brake"), 3);
   EXPECT_EQ(t.Column("missing"), -1);
+  // Each cell's character position, for the errors its users raise.
+  EXPECT_EQ(t.cell_columns[1], (std::vector<int>{3, 11, 18, 25}));
+  const SourceLocation at = t.CellLocation(1, 2);
+  EXPECT_EQ(at.ToString(), path + ":7:18");
+}
+
+TEST_F(CsvTableTest, AnInvalidUtf8ByteIsLocated) {
+  const InputError e = Error("t,speed,steer\n0,0.5,0.1 # caf\xE9\n");
+  EXPECT_EQ(e.where().line, 2);
+  EXPECT_EQ(e.where().column, 16);
+  EXPECT_THAT(e.problem(), HasSubstr("invalid UTF-8 byte 0xE9"));
 }
 
 TEST_F(CsvTableTest, OptionalColumnsMayBeAbsentAndOrderIsFree) {
