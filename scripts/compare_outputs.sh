@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Compares what two builds of Furrow write for every shipped scenario and for
-# a small study: trace.csv byte for byte, and summary.json byte for byte once
-# the fields that measure wall-clock time are removed. A refactoring that must
-# not change behaviour passes this with 0 differences.
+# a small study: trace.csv byte for byte, and summary.json value for value
+# (as JSON, layout aside) once the fields that measure wall-clock time are
+# removed. A refactoring that must not change behaviour passes this with 0
+# differences.
 #
 #   scripts/compare_outputs.sh REF [NEW_FURROW]
 #
@@ -32,31 +33,45 @@ else
   old="$work/build/apps/furrow"
 fi
 
-# The summary without the fields that measure the wall clock.
+# The summary as canonical JSON (sorted keys, one value per line), without
+# the fields that measure the wall clock: two summaries compare equal when
+# they hold the same values, however they are laid out.
 strip_timing() {
-  grep -v -E '"(wall_time_s|realtime_factor|achieved_factor|lateness_[a-z_]+|busy_[a-z_]+|elapsed_[a-z_]+|runs_per_s)"' "$1"
+  python3 - "$1" <<'PY'
+import json, re, sys
+timing = re.compile(r"^(wall_time_s|realtime_factor|achieved_factor|lateness_[a-z_]+|busy_[a-z_]+|elapsed_[a-z_]+|runs_per_s)$")
+def strip(v):
+    if isinstance(v, dict):
+        return {k: strip(x) for k, x in v.items() if not timing.match(k)}
+    if isinstance(v, list):
+        return [strip(x) for x in v]
+    if isinstance(v, int) and not isinstance(v, bool):
+        return float(v)  # 2 and 2.0 are the same number
+    return v
+print(json.dumps(strip(json.load(open(sys.argv[1], encoding="utf-8"))), indent=1, sort_keys=True))
+PY
 }
 
 fail=0
 compare_dir() {  # name old_dir new_dir
-  local name=$1 a=$2 b=$3 f
+  local name=$1 a=$2 b=$3 f differs=0
   for f in $(cd "$a" && find . -type f | sort); do
     if [[ ! -f "$b/$f" ]]; then
-      echo "DIFF $name: $f missing from the new output"; fail=1; continue
+      echo "DIFF $name: $f missing from the new output"; differs=1; continue
     fi
     case "$f" in
       *summary.json)
         if ! diff -q <(strip_timing "$a/$f") <(strip_timing "$b/$f") >/dev/null; then
-          echo "DIFF $name: $f"; diff <(strip_timing "$a/$f") <(strip_timing "$b/$f") | head -10; fail=1
+          echo "DIFF $name: $f"; diff <(strip_timing "$a/$f") <(strip_timing "$b/$f") | head -10 || true; differs=1
         fi ;;
       *runs.csv) ;;  # holds wall times per run; candidates and summary say the rest
       *)
         if ! cmp -s "$a/$f" "$b/$f"; then
-          echo "DIFF $name: $f"; fail=1
+          echo "DIFF $name: $f"; differs=1
         fi ;;
     esac
   done
-  [[ $fail -eq 0 ]] && echo "same $name"
+  if [[ $differs -eq 0 ]]; then echo "same $name"; else fail=1; fi
   return 0
 }
 
