@@ -62,6 +62,7 @@ furrow_add_library(control
           src/control/coverage.cc src/control/speed_control.cc
           src/control/feeding.cc src/estimation/wheel_radius_estimator.cc
           src/estimation/reader_health.cc src/control/mission_controller.cc
+          src/control/arm_ik.cc
   PUBLIC_LINKS furrow::core
   PRIVATE_LINKS Ceres::ceres)
 
