@@ -41,6 +41,7 @@ if(NOT FURROW_CONTROL_ONLY)
       "NLopt_DIR at its cmake/nlopt_cxx folder")
   endif()
   find_package(urdfdom REQUIRED)
+  find_package(fcl 0.7 REQUIRED)
   find_package(yaml-cpp REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(LCM REQUIRED)
@@ -103,7 +104,9 @@ if(NOT FURROW_CONTROL_ONLY)
             src/plant/four_wheel_vehicle.cc src/plant/differential_drive.cc
             src/plant/actuators.cc src/plant/terrain.cc src/plant/vehicle.cc
             src/sensors/pose_sensor.cc src/sensors/sensors.cc
-    PUBLIC_LINKS furrow::core furrow::world)
+            src/plant/collision.cc
+    PUBLIC_LINKS furrow::core furrow::world
+    PRIVATE_LINKS fcl)
 
   # ---- layer: sim (the above, SUNDIALS) ------------------------------------
   furrow_add_library(sim

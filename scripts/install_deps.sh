@@ -11,6 +11,7 @@ PACKAGES=(
   libceres-dev
   libnlopt-cxx-dev
   liburdfdom-dev
+  libfcl-dev  # collision checking of the body and arm links (plant)
   libyaml-cpp-dev
   nlohmann-json3-dev  # summary.json is written with nlohmann-json
   liblcm-dev liblcm-bin liblcm-java

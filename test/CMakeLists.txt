@@ -108,6 +108,7 @@ furrow_add_test(plant_four_wheel_vehicle_test plant/four_wheel_vehicle_test.cc
   LIBS furrow::sim)
 furrow_add_test(plant_tyre_test plant/tyre_test.cc LIBS furrow::sim)
 furrow_add_test(plant_joint_motion_test plant/joint_motion_test.cc LIBS furrow::plant)
+furrow_add_test(plant_collision_test plant/collision_test.cc LIBS furrow::plant)
 furrow_add_test(plant_terrain_test plant/terrain_test.cc LIBS furrow::sim)
 furrow_add_test(plant_differential_drive_test plant/differential_drive_test.cc
   LIBS furrow::sim)

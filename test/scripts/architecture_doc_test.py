@@ -28,7 +28,7 @@ def read(rel):
 EXTERNAL = {
     "Eigen3::Eigen": "Eigen", "Ceres::ceres": "Ceres", "yaml-cpp": "yaml-cpp",
     "NLopt::nlopt_cxx": "NLopt", "Threads::Threads": "Threads",
-    "urdfdom::urdfdom_model": "urdfdom", "LCM::lcm": "LCM",
+    "urdfdom::urdfdom_model": "urdfdom", "LCM::lcm": "LCM", "fcl": "FCL",
     "nlohmann_json::nlohmann_json": "nlohmann-json",
 }
 

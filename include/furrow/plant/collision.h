@@ -1,0 +1,102 @@
+#pragma once
+/// @file
+/// Collision checking of the vehicle's body and arm links against the
+/// world's objects (cages, walls, door poles) in 3-D, with FCL.
+///
+/// Shapes are boxes (full edge lengths along their frame's x, y, z, centred
+/// on the frame) and cylinders (radius, length along the frame's z, centred
+/// on the frame). The world's objects are fixed; the robot's shapes are
+/// given in the world frame at each check. A check reports, over every pair
+/// (robot shape, world object):
+///   - the pairs in contact and, for each, the penetration depth (FCL's
+///     contact depth, >= 0);
+///   - the clearance: the least distance between a robot shape and any
+///     object it does not touch (infinite with no objects).
+/// A sweep checks the motion of the robot's shapes between two instants,
+/// each moving linearly (translation and rotation interpolated) from its
+/// first pose to its second: it finds the first time of contact even when
+/// a shape passes through an object and is clear at both ends.
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace furrow {
+
+/// A box or a cylinder in a named frame.
+struct CollisionShape {
+  enum class Kind { kBox, kCylinder };
+  std::string name;    ///< Link or object name, for reports.
+  Kind kind = Kind::kBox;
+  /// Box: edge lengths (x, y, z), all > 0. Cylinder: (radius, radius,
+  /// length), radius and length > 0.
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< In the world.
+
+  /// A box of edges (x, y, z) centred at `pose`.
+  static CollisionShape Box(std::string name, const Eigen::Vector3d& edges,
+                            const Eigen::Isometry3d& pose);
+  /// A cylinder (axis along the frame's z) centred at `pose`.
+  static CollisionShape Cylinder(std::string name, double radius, double length,
+                                 const Eigen::Isometry3d& pose);
+};
+
+/// One contact between a robot shape and a world object.
+struct CollisionContact {
+  std::size_t robot = 0;     ///< Index into the robot's shapes.
+  std::size_t object = 0;    ///< Index into the world's objects.
+  double depth_m = 0.0;      ///< Penetration depth.
+};
+
+/// The result of a check at one instant.
+struct CollisionCheck {
+  std::vector<CollisionContact> contacts;  ///< Every pair in contact.
+  /// Least distance from a robot shape to an object it does not touch.
+  double clearance_m = std::numeric_limits<double>::infinity();
+  std::size_t clearance_robot = 0;   ///< The robot shape of clearance_m.
+  std::size_t clearance_object = 0;  ///< The object of clearance_m.
+  /// The largest penetration depth among the contacts (0 without any).
+  double max_depth_m() const;
+};
+
+/// The result of a sweep between two instants.
+struct CollisionSweep {
+  bool contact = false;      ///< Some shape touches some object on the way.
+  double time_fraction = 1.0;  ///< First contact, in [0, 1] of the motion.
+  std::size_t robot = 0;     ///< The shape of the first contact.
+  std::size_t object = 0;    ///< The object of the first contact.
+};
+
+/// The world's fixed objects, ready for checks. Throws ArgumentError for a
+/// shape with a size that is not finite and > 0.
+class CollisionWorld {
+ public:
+  explicit CollisionWorld(std::vector<CollisionShape> objects);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  /// The objects, as given.
+  const std::vector<CollisionShape>& objects() const { return objects_; }
+
+  /// Contacts and clearance of `robot` (shapes in the world frame).
+  CollisionCheck Check(const std::vector<CollisionShape>& robot) const;
+
+  /// The first contact while each shape moves from its pose in `from` to
+  /// its pose in `to` (same shapes, same order). `steps` is how many
+  /// instants along the motion FCL examines per pair (>= 2): choose it so
+  /// that no shape moves more than half the thinnest object's thickness
+  /// between two of them.
+  CollisionSweep Sweep(const std::vector<CollisionShape>& from,
+                       const std::vector<CollisionShape>& to, int steps) const;
+
+ private:
+  struct Impl;
+  std::vector<CollisionShape> objects_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace furrow

@@ -1,0 +1,144 @@
+// Collision checking with FCL (fcl 0.7, double precision, libccd GJK).
+
+#include "furrow/plant/collision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include <fcl/fcl.h>
+
+#include "furrow/core/error.h"
+
+namespace furrow {
+namespace {
+
+using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
+
+void CheckSize(const CollisionShape& s) {
+  const bool ok = s.size.allFinite() && s.size.minCoeff() > 0.0;
+  if (!ok) {
+    throw ArgumentError("collision shape '" + s.name + "': sizes must be finite and > 0");
+  }
+}
+
+Geometry MakeGeometry(const CollisionShape& s) {
+  CheckSize(s);
+  if (s.kind == CollisionShape::Kind::kBox) {
+    return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+  }
+  return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.z());
+}
+
+fcl::Transform3d ToFcl(const Eigen::Isometry3d& p) {
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.linear() = p.linear();
+  t.translation() = p.translation();
+  return t;
+}
+
+}  // namespace
+
+CollisionShape CollisionShape::Box(std::string name, const Eigen::Vector3d& edges,
+                                   const Eigen::Isometry3d& pose) {
+  CollisionShape s;
+  s.name = std::move(name);
+  s.kind = Kind::kBox;
+  s.size = edges;
+  s.pose = pose;
+  return s;
+}
+
+CollisionShape CollisionShape::Cylinder(std::string name, double radius, double length,
+                                        const Eigen::Isometry3d& pose) {
+  CollisionShape s;
+  s.name = std::move(name);
+  s.kind = Kind::kCylinder;
+  s.size = Eigen::Vector3d(radius, radius, length);
+  s.pose = pose;
+  return s;
+}
+
+double CollisionCheck::max_depth_m() const {
+  double d = 0.0;
+  for (const CollisionContact& c : contacts) d = std::max(d, c.depth_m);
+  return d;
+}
+
+struct CollisionWorld::Impl {
+  std::vector<fcl::CollisionObjectd> objects;
+};
+
+CollisionWorld::CollisionWorld(std::vector<CollisionShape> objects)
+    : objects_(std::move(objects)), impl_(std::make_unique<Impl>()) {
+  impl_->objects.reserve(objects_.size());
+  for (const CollisionShape& s : objects_) {
+    impl_->objects.emplace_back(MakeGeometry(s), ToFcl(s.pose));
+    impl_->objects.back().computeAABB();
+  }
+}
+
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+CollisionCheck CollisionWorld::Check(const std::vector<CollisionShape>& robot) const {
+  CollisionCheck out;
+  fcl::CollisionRequestd creq(1, true);  // one contact per pair, with its depth
+  fcl::DistanceRequestd dreq;
+  for (std::size_t i = 0; i < robot.size(); ++i) {
+    const fcl::CollisionObjectd r(MakeGeometry(robot[i]), ToFcl(robot[i].pose));
+    for (std::size_t k = 0; k < impl_->objects.size(); ++k) {
+      fcl::CollisionResultd cres;
+      fcl::collide(&r, &impl_->objects[k], creq, cres);
+      if (cres.isCollision()) {
+        double depth = 0.0;
+        for (std::size_t c = 0; c < cres.numContacts(); ++c) {
+          depth = std::max(depth, cres.getContact(c).penetration_depth);
+        }
+        out.contacts.push_back({i, k, depth});
+        continue;
+      }
+      fcl::DistanceResultd dres;
+      fcl::distance(&r, &impl_->objects[k], dreq, dres);
+      if (dres.min_distance < out.clearance_m) {
+        out.clearance_m = dres.min_distance;
+        out.clearance_robot = i;
+        out.clearance_object = k;
+      }
+    }
+  }
+  return out;
+}
+
+CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
+                                     const std::vector<CollisionShape>& to,
+                                     int steps) const {
+  if (from.size() != to.size()) {
+    throw ArgumentError("collision sweep: the two instants have different shapes");
+  }
+  if (steps < 2) throw ArgumentError("collision sweep: steps must be >= 2");
+  CollisionSweep out;
+  fcl::ContinuousCollisionRequestd req(static_cast<std::size_t>(steps), 1e-6,
+                                       fcl::CCDM_LINEAR, fcl::GST_LIBCCD,
+                                       fcl::CCDC_NAIVE);
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const Geometry g = MakeGeometry(from[i]);
+    for (std::size_t k = 0; k < impl_->objects.size(); ++k) {
+      const fcl::CollisionObjectd& o = impl_->objects[k];
+      fcl::ContinuousCollisionResultd res;
+      fcl::continuousCollide(g.get(), ToFcl(from[i].pose), ToFcl(to[i].pose),
+                             o.collisionGeometry().get(), o.getTransform(),
+                             o.getTransform(), req, res);
+      if (res.is_collide && (!out.contact || res.time_of_contact < out.time_fraction)) {
+        out.contact = true;
+        out.time_fraction = res.time_of_contact;
+        out.robot = i;
+        out.object = k;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace furrow
