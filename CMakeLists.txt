@@ -94,6 +94,7 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/config/yaml_reader.cc src/config/urdf_description.cc
             src/config/controller_reader.cc src/config/world_reader.cc
             src/config/route_reader.cc src/config/mission_loader.cc
+            src/config/urdf_arms.cc
     PUBLIC_LINKS furrow::control furrow::world
     PRIVATE_LINKS yaml-cpp)
   target_include_directories(furrow_config PRIVATE ${PROJECT_SOURCE_DIR}/src)

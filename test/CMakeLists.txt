@@ -135,6 +135,7 @@ furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)
 # The controller process's scenario reading against the simulator's.
 furrow_add_test(config_mission_loader_test config/mission_loader_test.cc
   LIBS furrow::config furrow::io)
+furrow_add_test(config_urdf_arms_test config/urdf_arms_test.cc LIBS furrow::config)
 furrow_add_test(config_urdf_description_test config/urdf_description_test.cc
   LIBS furrow::config furrow::io)
 furrow_add_test(estimation_ekf_localizer_test estimation/ekf_localizer_test.cc

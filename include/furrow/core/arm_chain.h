@@ -17,7 +17,9 @@
 /// the body frame of the vehicle's URDF (the root link).
 
 #include <array>
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -59,11 +61,23 @@ struct ArmJoint {
 /// Joint positions of a two-joint arm (joint 1, joint 2).
 using ArmPositions = Eigen::Vector2d;
 
+/// A collision shape carried by an arm link: a box (edges along its frame's
+/// x, y, z) or a cylinder (radius, radius, length along its frame's z),
+/// centred on `pose`, given in the frame of arm link 1 or 2.
+struct ArmLinkShape {
+  std::string link;      ///< The URDF link it was read from.
+  int arm_link = 1;      ///< 1: moves with joint 1's child; 2: with joint 2's.
+  bool box = true;       ///< Box, else cylinder.
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();  ///< See above.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< In the arm link.
+};
+
 /// A two-joint arm and the outlet's frame on its last link.
 struct ArmChain {
   std::string name;              ///< Outlet link name (or the arm's name).
   std::array<ArmJoint, 2> joints;  ///< Joint 1 (on the body), joint 2.
   Eigen::Isometry3d outlet = Eigen::Isometry3d::Identity();  ///< In link 2.
+  std::vector<ArmLinkShape> shapes;  ///< Collision shapes of links 1 and 2.
 
   /// The frame of link k (1 or 2) in the body frame at positions q.
   Eigen::Isometry3d LinkPose(int k, const ArmPositions& q) const {
@@ -79,6 +93,10 @@ struct ArmChain {
   /// kinematics).
   Eigen::Vector3d Outlet(const ArmPositions& q) const {
     return OutletPose(q).translation();
+  }
+  /// The pose of shape `i` in the body frame at positions q.
+  Eigen::Isometry3d ShapePose(std::size_t i, const ArmPositions& q) const {
+    return LinkPose(shapes[i].arm_link, q) * shapes[i].pose;
   }
   /// True when both positions are within their joints' limits.
   bool Within(const ArmPositions& q) const {
