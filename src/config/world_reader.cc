@@ -16,7 +16,9 @@ World ReadWorld(const Value& v) {
   if (auto cr = m.Optional("cage_row")) {
     MapReader c(*cr, {"origin", "angle_deg", "num_cages", "cage_length_m",
                       "placement_length_m", "portion_kg", "tag_spacing_m",
-                      "tag_offset_m", "lane_entry_m", "door_pole_gap_m"});
+                      "tag_offset_m", "lane_entry_m", "door_pole_gap_m",
+                      "cage_height_m", "cage_depth_m", "wall_height_m",
+                      "pole_radius_m", "pole_height_m"});
     CageRowSpec spec;
     if (auto o = c.Optional("origin")) spec.origin = ReadVec2(*o);
     spec.angle_rad = DegToRad(c.Double("angle_deg", Range::Closed(-360, 360), 0.0));
@@ -33,6 +35,11 @@ World ReadWorld(const Value& v) {
     spec.tag_offset_m = c.Double("tag_offset_m", Range::Positive(), spec.tag_offset_m);
     spec.lane_entry_m = c.Double("lane_entry_m", Range::NonNegative(), spec.lane_entry_m);
     spec.door_pole_gap_m = c.Double("door_pole_gap_m", Range::Positive(), spec.door_pole_gap_m);
+    spec.cage_height_m = c.Double("cage_height_m", Range::OpenClosed(0.0, 10.0), spec.cage_height_m);
+    spec.cage_depth_m = c.Double("cage_depth_m", Range::OpenClosed(0.0, 10.0), spec.cage_depth_m);
+    spec.wall_height_m = c.Double("wall_height_m", Range::OpenClosed(0.0, 20.0), spec.wall_height_m);
+    spec.pole_radius_m = c.Double("pole_radius_m", Range::OpenClosed(0.0, 1.0), spec.pole_radius_m);
+    spec.pole_height_m = c.Double("pole_height_m", Range::OpenClosed(0.0, 20.0), spec.pole_height_m);
     const double tags = CageRowTagCount(spec);
     if (!(tags <= kMaxCageRowTags)) {
       const std::optional<Value> at = c.Optional("tag_spacing_m");

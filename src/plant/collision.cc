@@ -141,4 +141,36 @@ CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
   return out;
 }
 
+std::vector<CollisionShape> WorldObstacles(const World& w) {
+  std::vector<CollisionShape> out;
+  const auto yawed = [](const Vec2& centre, double z, double yaw) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translate(Eigen::Vector3d(centre.x(), centre.y(), z));
+    t.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    return t;
+  };
+  for (const Cage& c : w.cages) {
+    // Row frame: s along the row, d to the left of the wall line; the cages
+    // lie to its right (d < 0).
+    const double s_mid = 0.5 * (c.start_m + c.end_m);
+    const Vec2 centre = RowPoint(w, s_mid, -0.5 * c.depth_m);
+    out.push_back(CollisionShape::Box("cage " + std::to_string(c.id),
+                                      {c.end_m - c.start_m, c.depth_m, c.height_m},
+                                      yawed(centre, 0.5 * c.height_m, w.row_angle_rad)));
+  }
+  for (std::size_t i = 0; i < w.walls.size(); ++i) {
+    const Wall& wall = w.walls[i];
+    const Vec2 centre = 0.5 * (wall.a + wall.b);
+    out.push_back(CollisionShape::Box("wall " + std::to_string(i),
+                                      {(wall.b - wall.a).norm(), wall.thickness_m, wall.height_m},
+                                      yawed(centre, 0.5 * wall.height_m, wall.angle_rad())));
+  }
+  for (const Landmark& l : w.landmarks) {
+    out.push_back(CollisionShape::Cylinder(
+        "pole " + std::to_string(l.id), l.radius_m, l.height_m,
+        yawed(l.position, 0.5 * l.height_m, 0.0)));
+  }
+  return out;
+}
+
 }  // namespace furrow

@@ -51,6 +51,9 @@ World GenerateCageRow(const CageRowSpec& s) {
   need(s.lane_entry_m >= 0, "lane_entry_m must be >= 0");
   need(s.door_pole_gap_m > 0, "door_pole_gap_m must be > 0");
   need(s.portion_kg > 0, "portion_kg must be > 0");
+  need(s.cage_height_m > 0 && s.cage_depth_m > 0, "cage_height_m and cage_depth_m must be > 0");
+  need(s.wall_height_m > 0, "wall_height_m must be > 0");
+  need(s.pole_radius_m > 0 && s.pole_height_m > 0, "pole_radius_m and pole_height_m must be > 0");
   need(CageRowTagCount(s) <= kMaxCageRowTags,
        "more than " + std::to_string(kMaxCageRowTags) + " tags");
   World w;
@@ -60,6 +63,7 @@ World GenerateCageRow(const CageRowSpec& s) {
   const double row_len = s.num_cages * s.cage_length_m;
   w.walls.push_back({RowPoint(w, -s.lane_entry_m - s.wall_extension_m, 0.0),
                      RowPoint(w, row_len + s.wall_extension_m, 0.0)});
+  w.walls.back().height_m = s.wall_height_m;
   w.feeding_wall = 0;
   for (int i = 0; i < s.num_cages; ++i) {
     Cage c;
@@ -70,6 +74,8 @@ World GenerateCageRow(const CageRowSpec& s) {
     c.placement_start_m = mid - 0.5 * s.placement_length_m;
     c.placement_end_m = mid + 0.5 * s.placement_length_m;
     c.portion_kg = s.portion_kg;
+    c.height_m = s.cage_height_m;
+    c.depth_m = s.cage_depth_m;
     w.cages.push_back(c);
   }
   // Tags along the lane centre line, from the first cage to the last.
@@ -84,6 +90,10 @@ World GenerateCageRow(const CageRowSpec& s) {
   w.landmarks.push_back({2, RowPoint(w, entry, s.tag_offset_m + half)});
   w.landmarks.push_back({3, RowPoint(w, row_len, s.tag_offset_m - half)});
   w.landmarks.push_back({4, RowPoint(w, row_len, s.tag_offset_m + half)});
+  for (Landmark& l : w.landmarks) {
+    l.radius_m = s.pole_radius_m;
+    l.height_m = s.pole_height_m;
+  }
   // Feeding area: the row's length, from the wall to twice the lane offset.
   w.feeding_area = {RowPoint(w, entry, 0.0), RowPoint(w, row_len, 0.0),
                     RowPoint(w, row_len, 2 * s.tag_offset_m),

@@ -96,5 +96,39 @@ TEST(CollisionTest, ShapesOfNoSizeAreRejected) {
             std::numeric_limits<double>::infinity());
 }
 
+
+// The cage row in 3-D: a 2-cage row along +x with the wall at y = 0 and
+// the cages to its right (y < 0), 0.9 m high and 0.8 m deep.
+TEST(WorldObstaclesTest, CagesWallsAndPolesWhereTheRowPutsThem) {
+  CageRowSpec spec;
+  spec.num_cages = 2;
+  spec.cage_length_m = 1.0;
+  spec.cage_height_m = 0.9;
+  spec.cage_depth_m = 0.8;
+  const World w = GenerateCageRow(spec);
+  const std::vector<CollisionShape> obstacles = WorldObstacles(w);
+  ASSERT_EQ(obstacles.size(), 2u + 1u + 4u);  // cages, the wall, four poles
+  EXPECT_EQ(obstacles[0].name, "cage 1");
+  EXPECT_LT((obstacles[1].pose.translation() - Eigen::Vector3d(1.5, -0.4, 0.45)).norm(), 1e-12);
+  EXPECT_EQ(obstacles[1].size, Eigen::Vector3d(1.0, 0.8, 0.9));
+  EXPECT_EQ(obstacles[2].name, "wall 0");
+  EXPECT_EQ(obstacles[3].kind, CollisionShape::Kind::kCylinder);
+
+  const CollisionWorld world(obstacles);
+  // An outlet 5 cm above cage 2's top, over its middle: clear by 0.05 m
+  // (the wall's top, 1.2 m, is off to the side).
+  const CollisionCheck over = world.Check(
+      {CollisionShape::Box("outlet", {0.05, 0.05, 0.05}, At(1.5, -0.3, 0.9 + 0.05 + 0.025))});
+  EXPECT_TRUE(over.contacts.empty());
+  EXPECT_NEAR(over.clearance_m, 0.05, 1e-6);
+  EXPECT_EQ(obstacles[over.clearance_object].name, "cage 2");
+  // The same outlet 10 cm lower is 5 cm into the cage top.
+  const CollisionCheck into = world.Check(
+      {CollisionShape::Box("outlet", {0.05, 0.05, 0.05}, At(1.5, -0.3, 0.9 - 0.05 + 0.025))});
+  ASSERT_EQ(into.contacts.size(), 1u);
+  EXPECT_EQ(obstacles[into.contacts[0].object].name, "cage 2");
+  EXPECT_NEAR(into.contacts[0].depth_m, 0.05, 1e-3);
+}
+
 }  // namespace
 }  // namespace furrow

@@ -24,6 +24,8 @@
 
 #include <Eigen/Geometry>
 
+#include "furrow/world/world.h"
+
 namespace furrow {
 
 /// A box or a cylinder in a named frame.
@@ -98,5 +100,13 @@ class CollisionWorld {
   std::vector<CollisionShape> objects_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The world's solid objects in 3-D: each cage a box (along the row from
+/// its start to its end, from the wall line cage.depth_m away from the
+/// lane, from the floor to cage.height_m), each wall a box along its line
+/// (wall.thickness_m wide, wall.height_m tall) and each landmark a door
+/// pole (a cylinder of landmark.radius_m, landmark.height_m tall). Names:
+/// "cage <id>", "wall <index>", "pole <id>".
+std::vector<CollisionShape> WorldObstacles(const World& world);
 
 }  // namespace furrow

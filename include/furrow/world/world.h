@@ -23,11 +23,16 @@ struct Tag {
 struct Landmark {
   int id = 0;
   Vec2 position;
+  double radius_m = 0.05;  ///< A pole's radius, for collision checks.
+  double height_m = 2.0;   ///< A pole's height above the floor.
 };
 
 /// A wall, as a line segment from a to b.
 struct Wall {
   Vec2 a, b;
+  double height_m = 1.2;     ///< Height above the floor.
+  double thickness_m = 0.05; ///< Centred on the line a-b.
+
   /// Direction angle of a -> b.
   double angle_rad() const;
 };
@@ -41,6 +46,11 @@ struct Cage {
   double placement_start_m = 0.0;  ///< Placement area along the row.
   double placement_end_m = 0.0;
   double portion_kg = 0.15;        ///< Portion for this cage (80-300 g).
+  /// The cage as a box: from the wall line `depth_m` away from the lane
+  /// (to the right of the row), from the floor up to `height_m`, where the
+  /// fodder is placed on its top.
+  double height_m = 0.9;
+  double depth_m = 0.8;
 };
 
 /// Everything static around the vehicle.
@@ -79,6 +89,11 @@ struct CageRowSpec {
   double lane_entry_m = 3.0;   ///< Length of lane before the first cage.
   double door_pole_gap_m = 1.2;  ///< Door poles: width of the doorway.
   double wall_extension_m = 2.0; ///< Wall beyond the row's ends.
+  double cage_height_m = 0.9;    ///< Cage tops above the floor, > 0.
+  double cage_depth_m = 0.8;     ///< Cages' extent beyond the wall line, > 0.
+  double wall_height_m = 1.2;    ///< > 0.
+  double pole_radius_m = 0.05;   ///< Door poles, > 0.
+  double pole_height_m = 2.0;    ///< Door poles, > 0.
 };
 
 /// The most tags a generated cage row may hold: every tag is a root
