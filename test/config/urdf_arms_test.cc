@@ -6,7 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include "furrow/control/arm_ik.h"
 
 #include "../input_error_message.h"
 
@@ -106,6 +110,58 @@ TEST(UrdfArmsTest, MalformedArmsAreLocatedErrors) {
   EXPECT_THAT(Error(parallel), HasSubstr("f.urdf:6: field 'joint 'reach'': the arm of outlet "
                                          "'outlet': the axes of joints 'reach' and 'lower' do "
                                          "not span"));
+}
+
+
+// The four shipped candidates: each is the mink feeder of mink_feeder.urdf
+// (same mass, wheels and steering), with one or two arms that reach over a
+// cage row of every shipped height from the lane's centre line (0.8 m from
+// the cage fronts; the outlet 0.15 m beyond them, 0.1 m above the tops).
+TEST(UrdfArmsTest, TheShippedCandidatesReachEveryCageHeight) {
+  const std::string dir = FURROW_SOURCE_DIR "/config/vehicles/";
+  const UrdfVehicle base = ReadUrdfVehicle(dir + "mink_feeder.urdf");
+  const double axle_height_m = 0.2032;
+  struct Candidate {
+    const char* file;
+    std::size_t arms;
+    ArmJointType type;
+  };
+  for (const Candidate& c : {Candidate{"mink_feeder_arm_single_prismatic.urdf", 1, ArmJointType::kPrismatic},
+                             Candidate{"mink_feeder_arm_single_revolute.urdf", 1, ArmJointType::kRevolute},
+                             Candidate{"mink_feeder_arm_double_prismatic.urdf", 2, ArmJointType::kPrismatic},
+                             Candidate{"mink_feeder_arm_double_revolute.urdf", 2, ArmJointType::kRevolute}}) {
+    SCOPED_TRACE(c.file);
+    const UrdfVehicle v = ReadUrdfVehicle(dir + c.file);
+    EXPECT_NEAR(v.mass_kg, base.mass_kg, 1e-9);
+    EXPECT_EQ(v.wheelbase_m, base.wheelbase_m);
+    EXPECT_EQ(v.num_steer_joints, base.num_steer_joints);
+    EXPECT_EQ(v.wheels.size(), base.wheels.size());
+    EXPECT_NEAR(v.cg_x_m, base.cg_x_m, 0.01);
+    const std::string text = [&] {
+      std::ifstream in(dir + c.file);
+      std::stringstream b;
+      b << in.rdbuf();
+      return b.str();
+    }();
+    const std::vector<ArmChain> arms = DescribeUrdfArms(ParseUrdfXml(text, c.file), c.file);
+    ASSERT_EQ(arms.size(), c.arms);
+    for (const ArmChain& a : arms) {
+      SCOPED_TRACE(a.name);
+      EXPECT_EQ(a.joints[0].type, c.type);
+      const double side = a.name == "outlet_left" ? 1.0 : -1.0;
+      for (double cage_top_m : {0.7, 0.9, 1.05}) {
+        const Eigen::Vector2d target(side * (0.8 + 0.15), cage_top_m + 0.1 - axle_height_m);
+        const ArmIkSolution s = SolveArmIk(a, target, ArmElbow::kUp);
+        EXPECT_TRUE(s.reachable) << cage_top_m << ": " << s.problem;
+        EXPECT_NEAR(s.outlet.y(), target.x(), 1e-9);
+        EXPECT_NEAR(s.outlet.z(), target.y(), 1e-9);
+      }
+    }
+    if (c.arms == 2) {
+      // Half a 1.0 m cage length apart along the vehicle.
+      EXPECT_NEAR(arms[0].Outlet({0, 0}).x() - arms[1].Outlet({0, 0}).x(), 0.5, 1e-12);
+    }
+  }
 }
 
 }  // namespace
