@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <set>
 
 #include "furrow/core/error.h"
@@ -50,6 +51,19 @@ ParameterValue DesignParameter::Numeric(double x) const {
   return v;
 }
 
+std::size_t DesignParameter::GridSize() const {
+  return kind == ParameterKind::kRange ? range.size() : values.size();
+}
+
+ParameterValue DesignParameter::GridValue(std::size_t i) const {
+  if (kind == ParameterKind::kRange) return Numeric(range.Value(i));
+  if (i >= values.size()) {
+    throw ArgumentError("design parameter '" + name + "': value index " + std::to_string(i) +
+                        " beyond its " + std::to_string(values.size()) + " values");
+  }
+  return values[i];
+}
+
 bool DesignParameter::IsNumeric() const {
   if (kind == ParameterKind::kRange) return true;
   if (kind == ParameterKind::kAlternatives || values.empty()) return false;
@@ -73,7 +87,6 @@ DesignParameter MakeRangeParameter(std::string name,
   p.paths = std::move(paths);
   p.range = range;
   p.origin = std::move(origin);
-  for (double x : range.Values()) p.values.push_back(p.Numeric(x));
   return p;
 }
 
@@ -111,6 +124,18 @@ DesignParameter MakeValuesParameter(std::string name,
     p.values.push_back(std::move(v));
   }
   return p;
+}
+
+std::uint64_t TestSet::ProductSize(const std::vector<TestParameter>& parameters) {
+  std::uint64_t n = 1;
+  for (const auto& p : parameters) {
+    const std::uint64_t k = p.values.size();
+    if (k != 0 && n > std::numeric_limits<std::uint64_t>::max() / k) {
+      return std::numeric_limits<std::uint64_t>::max();
+    }
+    n *= k;
+  }
+  return n;
 }
 
 TestSet TestSet::Product(std::vector<TestParameter> parameters) {

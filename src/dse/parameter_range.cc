@@ -17,9 +17,9 @@ bool ParameterRange::IsValid(std::string* error) const {
   if (max < min) {
     return InvalidField(error, "max", max, ">= min = " + std::to_string(min));
   }
-  if ((max - min) / step > 1e7) {
+  if (!((max - min) / step < kMaxGridValues)) {
     return InvalidField(error, "(max - min) / step", (max - min) / step,
-                        "at most 1e7 values");
+                        "below 1e15 grid values");
   }
   return true;
 }
@@ -28,6 +28,16 @@ std::size_t ParameterRange::size() const {
   std::string why;
   if (!IsValid(&why)) throw ArgumentError("parameter range: " + why);
   return static_cast<std::size_t>(std::floor((max - min) / step + 1e-9)) + 1;
+}
+
+double ParameterRange::Value(std::size_t i) const {
+  const std::size_t n = size();
+  if (i >= n) {
+    throw ArgumentError("parameter range: grid index " + std::to_string(i) +
+                        " beyond its " + std::to_string(n) + " values");
+  }
+  const double v = min + static_cast<double>(i) * step;
+  return i + 1 == n && std::fabs(v - max) <= 1e-9 * step ? max : v;
 }
 
 std::vector<double> ParameterRange::Values() const {

@@ -1,6 +1,8 @@
 #include "furrow/dse/study.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -37,7 +39,7 @@ void Study::Check() const {
     if (!names.insert(p.name).second) {
       throw ArgumentError("design parameter '" + p.name + "' is defined twice");
     }
-    if (p.values.empty()) {
+    if (p.GridSize() == 0) {
       throw ArgumentError("design parameter '" + p.name + "' has no values");
     }
   }
@@ -137,26 +139,57 @@ long EvaluationsPerSearch(const Study& st) {
 }
 
 // The candidates of the design parameters other than `skip` (searched
-// ones get a placeholder), last parameter fastest.
-std::vector<std::vector<ParameterValue>> Combinations(
-    const Study& st, const std::set<std::size_t>& skip) {
-  std::vector<std::vector<ParameterValue>> out(1);
-  for (std::size_t k = 0; k < st.design.size(); ++k) {
-    std::vector<std::vector<ParameterValue>> next;
-    if (skip.count(k)) {
-      for (auto& c : out) c.push_back(ParameterValue{});
-      continue;
+// ones get a placeholder), last parameter fastest, made one at a time from
+// their index: a grid is never a list of all its candidates.
+class CandidateGrid {
+ public:
+  CandidateGrid(const Study& st, const std::set<std::size_t>& skip) : st_(st) {
+    for (std::size_t k = 0; k < st.design.size(); ++k) {
+      sizes_.push_back(skip.count(k) ? 1 : st.design[k].GridSize());
+      skip_.push_back(skip.count(k) != 0);
+      count_ *= sizes_.back();
     }
-    for (const auto& c : out) {
-      for (const auto& v : st.design[k].values) {
-        auto n = c;
-        n.push_back(v);
-        next.push_back(std::move(n));
-      }
-    }
-    out = std::move(next);
   }
-  return out;
+  // The number of candidates (bounded by CountRuns before a grid is made).
+  std::size_t size() const { return count_; }
+  // Candidate c; `digits` (if not null) receives its index along each axis.
+  std::vector<ParameterValue> At(std::size_t c, std::vector<std::size_t>* digits = nullptr) const {
+    std::vector<std::size_t> d(sizes_.size());
+    for (std::size_t k = sizes_.size(); k-- > 0;) {
+      d[k] = c % sizes_[k];
+      c /= sizes_[k];
+    }
+    std::vector<ParameterValue> out;
+    out.reserve(d.size());
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      out.push_back(skip_[k] ? ParameterValue{} : st_.design[k].GridValue(d[k]));
+    }
+    if (digits != nullptr) *digits = std::move(d);
+    return out;
+  }
+
+ private:
+  const Study& st_;
+  std::vector<std::size_t> sizes_;
+  std::vector<bool> skip_;
+  std::size_t count_ = 1;
+};
+
+// Thrown by a run started after the study was stopped (an observer threw);
+// RunStudy replaces it by the observer's exception.
+struct StudyStopped {};
+
+// Saturating 64-bit arithmetic for run counts.
+constexpr std::uint64_t kMaxU64 = std::numeric_limits<std::uint64_t>::max();
+std::uint64_t SatMul(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > kMaxU64 / a) return kMaxU64;
+  return a * b;
+}
+std::uint64_t SatAdd(std::uint64_t a, std::uint64_t b) {
+  return b > kMaxU64 - a ? kMaxU64 : a + b;
+}
+std::string Count(std::uint64_t n) {
+  return n == kMaxU64 ? "more than 18446744073709551614" : std::to_string(n);
 }
 
 class Engine {
@@ -200,8 +233,17 @@ class Engine {
     }
   }
 
-  TaskPool& pool() { return pool_; }
   std::size_t instances() const { return instances_; }
+
+  // pool.ParallelFor, stopped when an observer throws; then rethrows the
+  // observer's exception (never returns with runs missing).
+  void For(std::size_t n, const std::function<void(std::size_t)>& fn) {
+    try {
+      pool_.ParallelFor(n, fn, &stop_);
+    } catch (const StudyStopped&) {
+    }
+    if (stop_.load()) std::rethrow_exception(observer_error_);
+  }
 
   RunRequest Request(std::size_t cand, std::size_t inst, int eval,
                      const std::vector<ParameterValue>& design) const {
@@ -225,6 +267,7 @@ class Engine {
   }
 
   RunRecord Execute(const RunRequest& r) {
+    if (stop_.load()) throw StudyStopped{};
     RunRecord rec;
     rec.request = r;
     bool have = false;
@@ -270,6 +313,17 @@ class Engine {
       rec.viable = false;
     }
     std::lock_guard<std::mutex> g(mutex_);
+    // After an observer threw, a run that finishes is not reported.
+    if (stop_.load()) throw StudyStopped{};
+    if (opt_.observer != nullptr) {
+      try {
+        opt_.observer->OnRun(rec);
+      } catch (...) {
+        observer_error_ = std::current_exception();
+        stop_.store(true);
+        throw StudyStopped{};
+      }
+    }
     memo_.emplace(r.key, rec.outcome);
     if (rec.cached) {
       ++cached_;
@@ -277,7 +331,6 @@ class Engine {
     } else {
       ++executed_;
     }
-    if (opt_.observer != nullptr) opt_.observer->OnRun(rec);
     records_.push_back(rec);
     return rec;
   }
@@ -286,21 +339,22 @@ class Engine {
   std::vector<RunRecord> RunInstances(std::size_t cand, int eval,
                                       const std::vector<ParameterValue>& design) {
     std::vector<RunRecord> out(instances_);
-    pool_.ParallelFor(instances_, [&](std::size_t i) {
+    For(instances_, [&](std::size_t i) {
       out[i] = Execute(Request(cand, i, eval, design));
     });
     return out;
   }
 
-  // Runs many (candidate, design) points over every instance in one batch.
+  // Runs candidates first, first + 1, ..., first + n - 1 over every
+  // instance in one batch; design(k) makes the k-th of them when its runs
+  // start.
   std::vector<std::vector<RunRecord>> RunCandidates(
-      const std::vector<std::size_t>& cands,
-      const std::vector<std::vector<ParameterValue>>& designs) {
-    std::vector<std::vector<RunRecord>> out(cands.size(),
-                                            std::vector<RunRecord>(instances_));
-    pool_.ParallelFor(cands.size() * instances_, [&](std::size_t j) {
+      std::size_t first, std::size_t n,
+      const std::function<std::vector<ParameterValue>(std::size_t)>& design) {
+    std::vector<std::vector<RunRecord>> out(n, std::vector<RunRecord>(instances_));
+    For(n * instances_, [&](std::size_t j) {
       const std::size_t c = j / instances_, i = j % instances_;
-      out[c][i] = Execute(Request(cands[c], i, 0, designs[c]));
+      out[c][i] = Execute(Request(first + c, i, 0, design(c)));
     });
     return out;
   }
@@ -390,20 +444,23 @@ class Engine {
   std::vector<std::vector<ParameterSetting>> test_settings_;
   std::vector<std::uint64_t> seeds_;
   std::mutex mutex_;
+  std::atomic<bool> stop_{false};        // an observer threw
+  std::exception_ptr observer_error_;    // what it threw
   std::map<std::string, RunOutcome> memo_;
   std::vector<RunRecord> records_;
   int executed_ = 0, cached_ = 0, resumed_ = 0;
 };
 
 StudyResult RunGrid(const Study& st, Engine* eng) {
-  std::vector<std::vector<ParameterValue>> designs = Combinations(st, {});
-  std::vector<std::size_t> idx(designs.size());
-  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  std::vector<std::vector<RunRecord>> recs = eng->RunCandidates(idx, designs);
+  const CandidateGrid grid(st, {});
+  std::vector<std::vector<RunRecord>> recs = eng->RunCandidates(
+      0, grid.size(), [&grid](std::size_t c) { return grid.At(c); });
   std::vector<CandidateSummary> cands;
-  for (std::size_t c = 0; c < designs.size(); ++c) {
-    cands.push_back(eng->Summarise(c, designs[c], recs[c]));
+  cands.reserve(grid.size());
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    cands.push_back(eng->Summarise(c, recs[c].front().request.design, recs[c]));
   }
+  recs.clear();
 
   if (st.search.method == SearchMethod::kRefine) {
     // Per refined parameter: the candidates' positions in units of
@@ -413,15 +470,10 @@ StudyResult RunGrid(const Study& st, Engine* eng) {
       axes.push_back(static_cast<std::size_t>(st.DesignIndex(n)));
     }
     std::vector<std::map<std::size_t, long>> units(cands.size());  // axis -> k
+    std::vector<std::size_t> digits;
     for (std::size_t c = 0; c < cands.size(); ++c) {
-      for (std::size_t a : axes) {
-        const auto& p = st.design[a];
-        const auto& vals = p.values;
-        const auto it = std::find_if(vals.begin(), vals.end(), [&](const ParameterValue& v) {
-          return v.label == cands[c].design[a].label;
-        });
-        units[c][a] = static_cast<long>(it - vals.begin());
-      }
+      grid.At(c, &digits);
+      for (std::size_t a : axes) units[c][a] = static_cast<long>(digits[a]);
     }
     for (int level = 1; level <= st.search.refine_levels; ++level) {
       for (auto& u : units) {
@@ -465,11 +517,11 @@ StudyResult RunGrid(const Study& st, Engine* eng) {
         }
       }
       if (new_designs.empty()) break;
-      std::vector<std::size_t> new_idx;
-      for (std::size_t i = 0; i < new_designs.size(); ++i) new_idx.push_back(cands.size() + i);
-      std::vector<std::vector<RunRecord>> nrecs = eng->RunCandidates(new_idx, new_designs);
+      const std::size_t first = cands.size();
+      std::vector<std::vector<RunRecord>> nrecs = eng->RunCandidates(
+          first, new_designs.size(), [&new_designs](std::size_t i) { return new_designs[i]; });
       for (std::size_t i = 0; i < new_designs.size(); ++i) {
-        cands.push_back(eng->Summarise(new_idx[i], new_designs[i], nrecs[i]));
+        cands.push_back(eng->Summarise(first + i, new_designs[i], nrecs[i]));
         units.push_back(new_units[i]);
       }
     }
@@ -484,7 +536,7 @@ StudyResult RunSearch(const Study& st, Engine* eng) {
     axes.push_back(static_cast<std::size_t>(st.DesignIndex(n)));
     searched.insert(axes.back());
   }
-  const std::vector<std::vector<ParameterValue>> configs = Combinations(st, searched);
+  const CandidateGrid configs(st, searched);
   const bool per_instance = st.search.per_instance;
   const std::size_t n_inst = eng->instances();
   const std::size_t tasks = per_instance ? configs.size() * n_inst : configs.size();
@@ -496,13 +548,14 @@ StudyResult RunSearch(const Study& st, Engine* eng) {
   };
   std::vector<TaskResult> results(tasks);
 
-  eng->pool().ParallelFor(tasks, [&](std::size_t t) {
+  eng->For(tasks, [&](std::size_t t) {
     const std::size_t c = per_instance ? t / n_inst : t;
     const std::size_t inst = per_instance ? t % n_inst : 0;
+    const std::vector<ParameterValue> config = configs.At(c);
     int eval = 0;
     std::vector<std::pair<std::vector<double>, std::vector<RunRecord>>> evaluated;
     auto design_at = [&](const std::vector<double>& x) {
-      std::vector<ParameterValue> d = configs[c];
+      std::vector<ParameterValue> d = config;
       for (std::size_t j = 0; j < axes.size(); ++j) d[axes[j]] = st.design[axes[j]].Numeric(x[j]);
       return d;
     };
@@ -566,11 +619,11 @@ StudyResult RunSearch(const Study& st, Engine* eng) {
   std::vector<SearchOutcome> searches;
   for (std::size_t c = 0; c < configs.size(); ++c) {
     std::vector<RunRecord> recs;
-    std::vector<ParameterValue> design = configs[c];
+    std::vector<ParameterValue> design = configs.At(c);
     std::map<std::string, std::vector<double>> best;
-    for (std::size_t t = 0; t < tasks; ++t) {
-      const std::size_t tc = per_instance ? t / n_inst : t;
-      if (tc != c) continue;
+    // The tasks of candidate c, in order.
+    const std::size_t t_end = per_instance ? (c + 1) * n_inst : c + 1;
+    for (std::size_t t = per_instance ? c * n_inst : c; t < t_end; ++t) {
       const auto& tr = results[t];
       searches.push_back(tr.outcome);
       recs.insert(recs.end(), tr.best_runs.begin(), tr.best_runs.end());
@@ -608,7 +661,12 @@ long EstimateRuns(const Study& st) {
       if (i >= 0) skip.insert(static_cast<std::size_t>(i));
     }
   }
-  const long configs = static_cast<long>(Combinations(st, skip).size());
+  std::uint64_t n = 1;
+  for (std::size_t k = 0; k < st.design.size(); ++k) {
+    if (skip.count(k) == 0) n = SatMul(n, st.design[k].GridSize());
+  }
+  constexpr std::uint64_t kLongMax = static_cast<std::uint64_t>(std::numeric_limits<long>::max());
+  const long configs = static_cast<long>(std::min(n, kLongMax / 4));
   const long inst = static_cast<long>(st.test_set.size());
   switch (st.search.method) {
     case SearchMethod::kGrid: return configs * inst;
@@ -621,10 +679,89 @@ long EstimateRuns(const Study& st) {
   }
 }
 
+RunCount CountRuns(const Study& st, std::uint64_t test_instances) {
+  const SearchMethod method = st.search.method;
+  const bool search = method == SearchMethod::kGoldenSection || method == SearchMethod::kNlopt;
+  std::set<std::size_t> searched, refined;
+  for (const auto& n : search ? st.search.parameters : st.search.refine_parameters) {
+    const int i = st.DesignIndex(n);
+    if (i >= 0) (search ? searched : refined).insert(static_cast<std::size_t>(i));
+  }
+  if (method == SearchMethod::kGrid) refined.clear();
+  std::string factors;
+  std::uint64_t grid = 1;
+  std::size_t shown = 0;
+  for (std::size_t k = 0; k < st.design.size(); ++k) {
+    if (searched.count(k)) continue;
+    const std::uint64_t n = st.design[k].GridSize();
+    grid = SatMul(grid, n);
+    factors += (shown++ ? " x " : "") + st.design[k].name + " " + std::to_string(n);
+  }
+  RunCount out;
+  std::string text = "study has ";
+  if (shown == 0) {
+    text += "1 configuration";
+  } else {
+    text += factors + (shown > 1 ? " = " + Count(grid) : "") +
+            (search ? " configurations" : " candidates");
+  }
+  std::uint64_t per_instance_runs = grid;
+  if (method == SearchMethod::kRefine) {
+    // Each level adds at most one midpoint per candidate and refined axis;
+    // and every candidate lies on the refined axes' grid of step / 2^L.
+    const int levels = st.search.refine_levels;
+    std::uint64_t by_growth = grid;
+    for (int l = 0; l < levels; ++l) by_growth = SatMul(by_growth, 1 + refined.size());
+    std::uint64_t by_lattice = 1;
+    for (std::size_t k = 0; k < st.design.size(); ++k) {
+      const std::uint64_t n = st.design[k].GridSize();
+      by_lattice = SatMul(by_lattice, refined.count(k)
+                                          ? SatAdd(SatMul(n - 1, std::uint64_t{1} << levels), 1)
+                                          : n);
+    }
+    per_instance_runs = std::min(by_growth, by_lattice);
+    text += ", refined " + std::to_string(levels) + " level" + (levels == 1 ? "" : "s") +
+            " to at most " + Count(per_instance_runs);
+  } else if (search) {
+    long evals = st.search.max_evaluations;
+    if (method == SearchMethod::kGoldenSection) {
+      try {
+        evals = EvaluationsPerSearch(st);
+      } catch (const ArgumentError&) {
+        // Invalid options: Check reports them; max_evaluations bounds it.
+      }
+    }
+    per_instance_runs = SatMul(grid, static_cast<std::uint64_t>(std::max(1L, evals)));
+    std::string over;
+    for (const auto& n : st.search.parameters) over += (over.empty() ? "" : ", ") + n;
+    text += " x " + std::to_string(evals) + " evaluations per " + SearchMethodName(method) +
+            " search (over " + over + ")";
+  }
+  std::string tests;
+  for (const auto& p : st.test_set.parameters) {
+    tests += (tests.empty() ? "" : " x ") + p.name + " " + std::to_string(p.values.size());
+  }
+  text += " x " + Count(test_instances) + " test instance" + (test_instances == 1 ? "" : "s");
+  if (!tests.empty()) text += " (" + tests + ")";
+  out.runs = SatMul(per_instance_runs, test_instances);
+  out.overflow = out.runs == kMaxU64;
+  text += " = " + std::string(method == SearchMethod::kGrid ? "" : "at most ") +
+          Count(out.runs) + " run" + (out.runs == 1 ? "" : "s");
+  out.explanation = text;
+  return out;
+}
+
+RunCount CountRuns(const Study& study) { return CountRuns(study, study.test_set.size()); }
+
 StudyResult RunStudy(const Study& study, const RunFunction& run,
                      const StudyOptions& options) {
   study.Check();
   if (!run) throw ArgumentError("RunStudy needs a run function");
+  const RunCount count = CountRuns(study);
+  if (count.runs > options.max_runs) {
+    throw ArgumentError(count.explanation + ", above the limit of " +
+                        std::to_string(options.max_runs) + " runs (StudyOptions::max_runs)");
+  }
   Engine eng(study, run, options);
   if (study.search.method == SearchMethod::kGrid ||
       study.search.method == SearchMethod::kRefine) {

@@ -14,8 +14,12 @@ struct TaskPool::Batch {
   const std::function<void(std::size_t)>* fn = nullptr;
   std::size_t n = 0;
   std::size_t next = 0;      // next unclaimed index
-  std::size_t finished = 0;  // indices done
-  std::vector<std::exception_ptr> errors;
+  std::size_t finished = 0;  // indices done (or skipped after a stop)
+  const std::atomic<bool>* stop = nullptr;
+  // The exception of the lowest index that threw (one pointer, not one per
+  // index: a batch may have millions of indices).
+  std::size_t error_index = 0;
+  std::exception_ptr error;
 };
 
 TaskPool::TaskPool(int threads, ThreadStarter start) : threads_(threads) {
@@ -65,6 +69,14 @@ int TaskPool::DefaultThreads() {
 
 bool TaskPool::RunOne(Batch* b, std::unique_lock<std::mutex>* lock) {
   if (b->next >= b->n) return false;
+  if (b->stop != nullptr && b->stop->load()) {
+    // Stopped: skip every index not yet started.
+    b->finished += b->n - b->next;
+    b->next = b->n;
+    open_.erase(std::find(open_.begin(), open_.end(), b));
+    done_cv_.notify_all();
+    return false;
+  }
   const std::size_t i = b->next++;
   if (b->next >= b->n) {
     open_.erase(std::find(open_.begin(), open_.end(), b));
@@ -77,7 +89,10 @@ bool TaskPool::RunOne(Batch* b, std::unique_lock<std::mutex>* lock) {
     err = std::current_exception();
   }
   lock->lock();
-  if (err) b->errors[i] = err;
+  if (err && (!b->error || i < b->error_index)) {
+    b->error = err;
+    b->error_index = i;
+  }
   ++b->finished;
   done_cv_.notify_all();
   return true;
@@ -92,12 +107,13 @@ void TaskPool::WorkerLoop() {
   }
 }
 
-void TaskPool::ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn) {
+void TaskPool::ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn,
+                           const std::atomic<bool>* stop) {
   if (n == 0) return;
   Batch b;
   b.fn = &fn;
   b.n = n;
-  b.errors.resize(n);
+  b.stop = stop;
   std::unique_lock<std::mutex> lock(mutex_);
   open_.push_back(&b);
   work_cv_.notify_all();
@@ -106,9 +122,7 @@ void TaskPool::ParallelFor(std::size_t n, const std::function<void(std::size_t)>
   }
   done_cv_.wait(lock, [&b] { return b.finished == b.n; });
   lock.unlock();
-  for (auto& e : b.errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  if (b.error) std::rethrow_exception(b.error);
 }
 
 }  // namespace furrow

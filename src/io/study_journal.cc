@@ -105,13 +105,14 @@ std::string Fingerprint(const Study& st) {
   settings(st.fixed);
   for (const auto& p : st.design) {
     f += "design " + p.name + "\n";
-    if (p.kind == ParameterKind::kRange && p.values.size() > 1000) {
+    if (p.kind == ParameterKind::kRange && p.GridSize() > 1000) {
       // A long range is its bounds and step (its values follow from them),
-      // not up to 1e7 lines.
+      // not millions of lines.
       f += " range " + FormatExact(p.range.min) + " " + FormatExact(p.range.max) + " " +
            FormatExact(p.range.step) + "\n";
     } else {
-      for (const auto& v : p.values) {
+      for (std::size_t i = 0; i < p.GridSize(); ++i) {
+        const ParameterValue v = p.GridValue(i);
         f += " " + v.label + "\n";
         settings(v.settings);
       }

@@ -149,7 +149,9 @@ TestParameter ToTest(const DesignParameter& d) {
   return t;
 }
 
-TestSet ReadTestSet(const Value& v) {
+// A product test set comes back with its parameters only: its instances
+// are made (TestSet::Product) once the study's run count is checked.
+TestSet ReadTestSet(const Value& v, bool* product) {
   MapReader m(v, {"product", "list"});
   std::optional<Value> prod = m.Optional("product");
   std::optional<Value> list = m.Optional("list");
@@ -201,8 +203,12 @@ TestSet ReadTestSet(const Value& v) {
         item.Fail(e.what());
       }
     }
-    return TestSet::Product(std::move(params));
+    *product = true;
+    TestSet t;
+    t.parameters = std::move(params);
+    return t;
   }
+  *product = false;
   MapReader lm(*list, {"parameters", "instances"});
   TestSet t;
   std::vector<std::string> origins;
@@ -400,7 +406,7 @@ void CheckValue(const std::string& scenario, const std::vector<ParameterSetting>
 
 }  // namespace
 
-LoadedStudy LoadStudy(const std::string& path) {
+LoadedStudy LoadStudy(const std::string& path, const StudyLoadOptions& options) {
   LoadedStudy out;
   out.study_path = path;
   const Value root = io::LoadYamlFile(path);
@@ -472,16 +478,15 @@ LoadedStudy LoadStudy(const std::string& path) {
     st.design.push_back(std::move(p));
     design_items.push_back(item);
   }
+  bool product_test_set = true;  // no test set: the product of no parameters
   if (auto tv = m.Optional("test_set")) {
-    st.test_set = ReadTestSet(*tv);
+    st.test_set = ReadTestSet(*tv, &product_test_set);
     for (const auto& p : st.test_set.parameters) {
       not_a_metric(*tv, p.name);
       if (st.DesignIndex(p.name) >= 0) {
         tv->Fail("test parameter '" + p.name + "' has the name of a design parameter");
       }
     }
-  } else {
-    st.test_set = TestSet::Product({});
   }
   {
     // A run applies 'set', then the design parameters in order, then the
@@ -543,6 +548,19 @@ LoadedStudy LoadStudy(const std::string& path) {
   if (auto s = m.Optional("search")) {
     ReadSearch(*s, &st);
   }
+  {
+    // The run count from the parameters' sizes, before any candidate or
+    // test instance is made.
+    const std::uint64_t instances = product_test_set
+                                        ? TestSet::ProductSize(st.test_set.parameters)
+                                        : st.test_set.instances.size();
+    const RunCount count = CountRuns(st, instances);
+    if (count.runs > options.max_runs) {
+      dv.Fail(count.explanation + ", above --max-runs " + std::to_string(options.max_runs) +
+              "; use a coarser step or fewer values, or raise --max-runs");
+    }
+    if (product_test_set) st.test_set = TestSet::Product(std::move(st.test_set.parameters));
+  }
 
   auto need_design = [&st](const Value& v, bool numeric) {
     const std::string n = v.AsString();
@@ -590,20 +608,21 @@ LoadedStudy LoadStudy(const std::string& path) {
   } catch (const ArgumentError& e) {
     root.Fail(e.what());
   }
-  // Every value on its own against the base scenario. A range may have up
-  // to 1e7 grid values (and a searched one uses none of them): a scenario
-  // load each would take hours, so a long range is checked at its first two
-  // and last grid values and at min and max (the scenario's bounds on a
-  // field are intervals; the second value catches a step an integer field
-  // rejects).
+  // Every value on its own against the base scenario. A range may have
+  // millions of grid values (and a searched one uses none of them): a
+  // scenario load each would take hours, so a long range is checked at its
+  // first two and last grid values and at min and max (the scenario's bounds
+  // on a field are intervals; the second value catches a step an integer
+  // field rejects).
   constexpr std::size_t kCheckEveryValueUpTo = 1000;
   for (const auto& p : st.design) {
-    const std::size_t n = p.values.size();
+    const std::size_t n = p.GridSize();
     for (std::size_t i = 0; i < n; ++i) {
       if (p.kind == ParameterKind::kRange && n > kCheckEveryValueUpTo && i >= 2 && i + 1 < n) {
+        i = n - 2;  // on to the last value
         continue;
       }
-      CheckValue(st.scenario_path, st.fixed, p.values[i]);
+      CheckValue(st.scenario_path, st.fixed, p.GridValue(i));
     }
     if (p.kind == ParameterKind::kRange) {
       CheckValue(st.scenario_path, st.fixed, p.Numeric(p.range.min));

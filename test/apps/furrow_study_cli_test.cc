@@ -449,8 +449,8 @@ TEST_F(FurrowStudyTest, ASearchOverAOneValueRangeIsRejectedAtItsLine) {
 
 TEST_F(FurrowStudyTest, ALongRangeLoadsWithoutAScenarioLoadPerValue) {
   // 100 001 grid values of a searched range (whose step a search does not
-  // use): loading each against the scenario took minutes (hours at the
-  // 1e7 limit), and the journal's fingerprint listed every value.
+  // use): loading each against the scenario took minutes (hours at
+  // 1e7 values), and the journal's fingerprint listed every value.
   const fs::path study = dir_ / "long_range.yaml";
   std::ofstream(study) << "name: long_range\n"
                        << "scenario: " << kSourceDir << "/config/scenarios/asubot_route.yaml\n"
@@ -465,7 +465,7 @@ TEST_F(FurrowStudyTest, ALongRangeLoadsWithoutAScenarioLoadPerValue) {
   const furrow::LoadedStudy loaded = furrow::LoadStudy(study.string());
   const double load_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(loaded.study.design[0].values.size(), 100001u);
+  EXPECT_EQ(loaded.study.design[0].GridSize(), 100001u);
   EXPECT_LT(load_s, 20.0);
   {
     furrow::StudyJournal journal(loaded, (dir_ / "o").string(), false);

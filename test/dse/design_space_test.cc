@@ -30,6 +30,13 @@ std::vector<std::string> Labels(const std::vector<ParameterValue>& values) {
   return out;
 }
 
+// Every grid value of a parameter, made one at a time.
+std::vector<ParameterValue> Grid(const DesignParameter& p) {
+  std::vector<ParameterValue> out;
+  for (std::size_t i = 0; i < p.GridSize(); ++i) out.push_back(p.GridValue(i));
+  return out;
+}
+
 // ---- FormatExact ------------------------------------------------------------
 
 TEST(FormatExactTest, GivesTheShortestText) {
@@ -66,17 +73,36 @@ TEST(DesignParameterTest, RangeGridLabelsAreExactDecimals) {
   EXPECT_EQ(p.kind, ParameterKind::kRange);
   EXPECT_TRUE(p.IsNumeric());
   // 3 * 0.1 is 0.30000000000000004 in doubles; the grid says 0.3.
-  EXPECT_THAT(Labels(p.values), ElementsAre("0", "0.1", "0.2", "0.3", "0.4"));
-  EXPECT_EQ(p.values[3].number, 0.3);
-  ASSERT_EQ(p.values[3].settings.size(), 1u);
-  EXPECT_EQ(p.values[3].settings[0].path, "vehicle.dcg_m");
-  EXPECT_EQ(p.values[3].settings[0].yaml, "0.3");
+  const std::vector<ParameterValue> grid = Grid(p);
+  EXPECT_THAT(Labels(grid), ElementsAre("0", "0.1", "0.2", "0.3", "0.4"));
+  EXPECT_EQ(grid[3].number, 0.3);
+  ASSERT_EQ(grid[3].settings.size(), 1u);
+  EXPECT_EQ(grid[3].settings[0].path, "vehicle.dcg_m");
+  EXPECT_EQ(grid[3].settings[0].yaml, "0.3");
 
   const DesignParameter speed =
       MakeRangeParameter("speed_mps", {"controller.cruise_speed_mps"},
                          ParameterRange{1.0, 2.0, 0.2});
-  EXPECT_THAT(Labels(speed.values),
+  EXPECT_THAT(Labels(Grid(speed)),
               ElementsAre("1", "1.2", "1.4", "1.6", "1.8", "2"));
+}
+
+// Pins that a range's grid is not materialised: a trillion grid values
+// cost nothing until one is asked for (a study counts them before making
+// any; see CountRuns), and the last one is max exactly.
+TEST(DesignParameterTest, ATrillionValueRangeIsMadeOneValueAtATime) {
+  const DesignParameter p = MakeRangeParameter(
+      "speed_mps", {"controller.cruise_speed_mps"}, ParameterRange{1.0, 2.0, 1e-12}, "s.yaml:3");
+  EXPECT_TRUE(p.values.empty());
+  EXPECT_EQ(p.GridSize(), 1000000000001u);
+  EXPECT_EQ(p.GridValue(0).label, "1");
+  EXPECT_EQ(p.GridValue(p.GridSize() - 1).number, 2.0);
+  EXPECT_EQ(p.GridValue(500000000000).label, "1.5");
+  EXPECT_THROW(p.GridValue(p.GridSize()), ArgumentError);
+  const DesignParameter w = MakeValuesParameter("mode", {"m"}, {"a", "b"});
+  EXPECT_EQ(w.GridSize(), 2u);
+  EXPECT_EQ(w.GridValue(1).label, "b");
+  EXPECT_THROW(w.GridValue(2), ArgumentError);
 }
 
 TEST(DesignParameterTest, NumericSnapsToTwelveSignificantDigits) {
@@ -205,6 +231,20 @@ TEST(TestSetTest, ParameterWithoutValuesIsAnError) {
         TestSet::Product({TestParameter{"friction", {"world.friction"}, {}}});
       }),
       ContainsRegex("'friction' has no values"));
+}
+
+// Pins that the size of a test-set product is counted before it is made,
+// saturating instead of wrapping when it overflows 64 bits.
+TEST(TestSetTest, ProductSizeSaturates) {
+  const DesignParameter p = MakeValuesParameter(
+      "v", {"p"}, {"1", "2", "3", "4", "5", "6", "7", "8", "9", "10"});
+  const TestParameter t{p.name, p.paths, p.values};
+  EXPECT_EQ(TestSet::ProductSize({}), 1u);
+  EXPECT_EQ(TestSet::ProductSize({t, t, t}), 1000u);
+  EXPECT_EQ(TestSet::ProductSize(std::vector<TestParameter>(19, t)),
+            10000000000000000000u);
+  EXPECT_EQ(TestSet::ProductSize(std::vector<TestParameter>(20, t)),
+            std::numeric_limits<std::uint64_t>::max());
 }
 
 }  // namespace

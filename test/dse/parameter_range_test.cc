@@ -41,6 +41,32 @@ TEST(ParameterRangeTest, InvalidRangesAreRejected) {
   EXPECT_THROW((ParameterRange{0.0, 1.0, -1.0}.Values()), ArgumentError);
 }
 
+// Pins that Value(i) is Values()[i] bit for bit (the grid a study runs is
+// made one value at a time), including the last value snapped to max.
+TEST(ParameterRangeTest, ValueIsTheIthGridValue) {
+  for (const ParameterRange& r : {ParameterRange{1.0, 2.0, 0.2}, ParameterRange{0.0, 0.4, 0.1},
+                                  ParameterRange{0.0, 1.0, 0.3}, ParameterRange{-3.0, 7.0, 0.7}}) {
+    const auto v = r.Values();
+    ASSERT_EQ(v.size(), r.size());
+    for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(r.Value(i), v[i]) << i;
+    EXPECT_THROW(r.Value(v.size()), ArgumentError);
+  }
+}
+
+// Pins the bound on a range's length: up to 1e15 grid values (the index
+// stays exact in a double) is a valid range, whose values are computed on
+// demand; more is invalid, naming the bound.
+TEST(ParameterRangeTest, ARangeHasBelow1e15GridValues) {
+  const ParameterRange r{0.0, 1.0, 1e-14};
+  std::string why;
+  EXPECT_TRUE(r.IsValid(&why)) << why;
+  EXPECT_EQ(r.size(), 100000000000001u);
+  EXPECT_EQ(r.Value(r.size() - 1), 1.0);
+  EXPECT_FALSE((ParameterRange{0.0, 1.0, 1e-16}.IsValid(&why)));
+  EXPECT_NE(why.find("below 1e15 grid values"), std::string::npos) << why;
+  EXPECT_FALSE((ParameterRange{-1e300, 1e300, 1e-300}.IsValid(&why)));
+}
+
 TEST(ParameterRangeTest, CartesianProductOrder) {
   const auto p = CartesianProduct({{1, 2}, {10, 20, 30}});
   ASSERT_EQ(p.size(), 6u);

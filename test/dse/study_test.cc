@@ -1292,5 +1292,132 @@ TEST(StudyCheckTest, InconsistentStudiesAreRejected) {
   EXPECT_THROW(RunStudy(GridStudy(), RunFunction{}, Jobs(1)), ArgumentError);
 }
 
+// ---- counting the runs before making any -----------------------------------
+
+// Pins the count of every method from the parameters' sizes, and that it
+// names each parameter with its size: grid = candidates x instances;
+// refine = what its levels can reach; searches = configurations x the
+// evaluation budget x instances. Each bound holds for the runs made.
+TEST(StudyCountTest, CountsEveryMethodFromTheSizes) {
+  const RunCount grid = CountRuns(GridStudy());
+  EXPECT_EQ(grid.runs, 18u);
+  EXPECT_FALSE(grid.overflow);
+  EXPECT_EQ(grid.explanation,
+            "study has a 3 x b 2 = 6 candidates x 3 test instances (load_kg 3) = 18 runs");
+
+  // x 5 x y 6 = 30, one level on y: at most 5 x (5 * 2 + 1) = 55.
+  const RunCount one = CountRuns(RefineStudy(1, {"y"}));
+  EXPECT_EQ(one.runs, 55u);
+  EXPECT_THAT(one.explanation, HasSubstr("refined 1 level to at most 55"));
+  // Two levels on both: min(30 x 3^2, 17 x 21) = 270.
+  const Study two_st = RefineStudy(2, {"x", "y"});
+  const RunCount two = CountRuns(two_st);
+  EXPECT_EQ(two.runs, 270u);
+  EXPECT_LE(RunStudy(two_st, RefineRun, Jobs(2)).runs.size(), two.runs);
+
+  const Study golden = GoldenStudy(true);
+  const RunCount g = CountRuns(golden);
+  EXPECT_EQ(g.runs, static_cast<std::uint64_t>(2 * kGoldenEvals * 3));
+  EXPECT_THAT(g.explanation,
+              HasSubstr("mode 2 configurations x 16 evaluations per golden_section search "
+                        "(over d_t) x 3 test instances (target 3) = at most 96 runs"));
+  EXPECT_EQ(RunStudy(golden, GoldenRun, Jobs(2)).runs.size(), g.runs);
+
+  const RunCount n = CountRuns(NloptStudy(NloptAlgorithm::kBobyqa, 200));
+  EXPECT_EQ(n.runs, 2u * 200u * 2u);
+  EXPECT_THAT(n.explanation, HasSubstr("200 evaluations per nlopt search (over x, y)"));
+}
+
+// Pins overflow-safe counting: a product beyond 64 bits is "more than"
+// the largest count, never a wrapped small number; and the instance count
+// given (the loader's, before it makes the test set) is the one used.
+TEST(StudyCountTest, AProductBeyond64BitsSaturates) {
+  Study st = GridStudy();
+  // Steps of 2^-30 divide [0, 1] exactly: 2^30 + 1 values each.
+  st.design = {Range("a", 0.0, 1.0, std::ldexp(1.0, -30)),
+               Range("b", 0.0, 1.0, std::ldexp(1.0, -30))};
+  const RunCount small = CountRuns(st, 1);
+  EXPECT_FALSE(small.overflow);
+  EXPECT_EQ(small.runs, 1073741825ull * 1073741825ull);
+  const RunCount c = CountRuns(st, 1000u);
+  EXPECT_TRUE(c.overflow);
+  EXPECT_EQ(c.runs, std::numeric_limits<std::uint64_t>::max());
+  EXPECT_THAT(c.explanation, HasSubstr("a 1073741825 x b 1073741825 = 1152921506754330625"));
+  EXPECT_THAT(c.explanation, HasSubstr("= more than 18446744073709551614 runs"));
+}
+
+// Pins that RunStudy refuses a study above max_runs before running
+// anything, with the count in the message; at the limit it runs.
+TEST(StudyCountTest, RunStudyRefusesAboveMaxRuns) {
+  CallLog log;
+  StudyOptions o = Jobs(2);
+  o.max_runs = 17;
+  try {
+    RunStudy(GridStudy(), Logged(GridRun, &log), o);
+    ADD_FAILURE() << "a study of 18 runs ran with max_runs 17";
+  } catch (const ArgumentError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("= 18 runs, above the limit of 17 runs"));
+  }
+  EXPECT_EQ(log.calls.load(), 0);
+  o.max_runs = 18;
+  EXPECT_EQ(RunStudy(GridStudy(), Logged(GridRun, &log), o).runs.size(), 18u);
+  Study huge = GridStudy();
+  huge.design = {Range("a", 0.0, 1.0, 1e-12), Range("b", 0.0, 1.0, 1e-12)};
+  EXPECT_THROW(RunStudy(huge, GridRun, Jobs(1)), ArgumentError);
+}
+
+// ---- an observer that fails stops the study ---------------------------------
+
+struct ObserverFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Accepts `accept` runs, then throws on every later call.
+class FailingObserver : public RunObserver {
+ public:
+  explicit FailingObserver(int accept) : accept_(accept) {}
+  void OnRun(const RunRecord&) override {
+    if (calls_++ >= accept_) throw ObserverFailure("disk full");
+  }
+  int accept_;
+  int calls_ = 0;
+};
+
+// Pins that an observer's exception (a journal that cannot write) stops
+// the study: no run starts after it, the observer is not called again, and
+// RunStudy rethrows it; for a grid batch and for searches whose runs are
+// nested batches.
+TEST(StudyStopTest, AnObserverThatThrowsStopsTheStudy) {
+  for (int jobs : {1, 3}) {
+    SCOPED_TRACE(jobs);
+    struct Case {
+      const char* name;
+      Study study;
+      RunFunction run;
+    };
+    Study big_grid = GridStudy();
+    big_grid.design = {Range("a", 1.0, 3.0, 0.001), Values("b", {"10", "20"})};
+    for (const Case& c : {Case{"grid", big_grid, GridRun},
+                          Case{"golden per candidate", GoldenStudy(false), GoldenRun},
+                          Case{"golden per instance", GoldenStudy(true), GoldenRun},
+                          Case{"nlopt", NloptStudy(NloptAlgorithm::kBobyqa, 200), NloptRun}}) {
+      SCOPED_TRACE(c.name);
+      CallLog log;
+      FailingObserver obs(5);
+      StudyOptions o = Jobs(jobs);
+      o.observer = &obs;
+      try {
+        RunStudy(c.study, Logged(c.run, &log), o);
+        ADD_FAILURE() << "the study went on";
+      } catch (const ObserverFailure& e) {
+        EXPECT_STREQ(e.what(), "disk full");
+      }
+      EXPECT_EQ(obs.calls_, 6);  // five accepted, the sixth threw, no more
+      // The runs that had started may finish; none starts afterwards.
+      EXPECT_LE(log.calls.load(), 6 + jobs);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace furrow

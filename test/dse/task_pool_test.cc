@@ -259,5 +259,34 @@ TEST(TaskPoolTest, NestedExceptionsReachTheOuterCaller) {
   }
 }
 
+// Pins the stop flag: once it is set, no index starts (a million-index
+// batch ends after the few that had begun), ParallelFor returns, and the
+// pool is usable afterwards; an unset flag changes nothing.
+TEST(TaskPoolTest, AStopFlagSkipsTheIndicesNotYetStarted) {
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    TaskPool pool(threads);
+    std::atomic<bool> stop{false};
+    std::atomic<int> calls{0};
+    constexpr std::size_t kN = 1000000;
+    pool.ParallelFor(
+        kN,
+        [&](std::size_t i) {
+          ++calls;
+          if (i == 10) stop = true;
+          Jitter(i);
+        },
+        &stop);
+    EXPECT_GE(calls.load(), 11);
+    // The indices other threads took before the flag was seen, not a million.
+    EXPECT_LT(calls.load(), 1000);
+    if (threads == 1) EXPECT_EQ(calls.load(), 11);
+    std::atomic<bool> never{false};
+    std::atomic<int> all{0};
+    pool.ParallelFor(100, [&](std::size_t) { ++all; }, &never);
+    EXPECT_EQ(all.load(), 100);
+  }
+}
+
 }  // namespace
 }  // namespace furrow

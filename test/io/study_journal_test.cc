@@ -181,7 +181,7 @@ TEST_F(StudyJournalTest, RowsAreTheColumnsInOrder) {
   r.request.run_id = 5;
   r.request.candidate = 2;
   r.request.instance = 1;
-  r.request.design = {study_.study.design[0].values.at(1), study_.study.design[1].values.at(0)};
+  r.request.design = {study_.study.design[0].GridValue(1), study_.study.design[1].values.at(0)};
   r.request.seed = 42;
   r.outcome.status = "ok";
   r.outcome.metrics["xte_max_m"] = 0.125;

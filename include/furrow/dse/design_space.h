@@ -58,8 +58,17 @@ struct DesignParameter {
   ParameterKind kind = ParameterKind::kValues;
   std::vector<std::string> paths;  ///< Fields set by range/values kinds.
   ParameterRange range;            ///< For kRange.
-  std::vector<ParameterValue> values;  ///< Grid values (every kind).
+  /// The values of kValues and kAlternatives. Empty for kRange, whose grid
+  /// values are made one at a time by GridValue (a range may have up to
+  /// 1e15 of them).
+  std::vector<ParameterValue> values;
   std::string origin;              ///< "file:line" of its definition.
+
+  /// Number of grid values: range.size() for kRange, else values.size().
+  std::size_t GridSize() const;
+  /// The i-th grid value (i < GridSize()): Numeric(range.Value(i)) for
+  /// kRange, else values[i]. Throws ArgumentError for i >= GridSize().
+  ParameterValue GridValue(std::size_t i) const;
 
   /// The value x of a range or numeric parameter (any x, not only grid
   /// points), snapped to its nearest 12-significant-digit decimal (so that
@@ -69,7 +78,8 @@ struct DesignParameter {
   bool IsNumeric() const;
 };
 
-/// Builds a range parameter and its grid values. Throws ArgumentError.
+/// Builds a range parameter (its grid values are not materialised; see
+/// GridValue). Throws ArgumentError for an invalid range.
 DesignParameter MakeRangeParameter(std::string name,
                                    std::vector<std::string> paths,
                                    const ParameterRange& range,
@@ -98,7 +108,11 @@ struct TestSet {
 
   /// All combinations of the parameters' values (Cartesian product, the
   /// last parameter varying fastest). No parameters: one empty instance.
+  /// Materialises every instance: check ProductSize first.
   static TestSet Product(std::vector<TestParameter> parameters);
+  /// The number of instances Product would make: the product of the
+  /// parameters' value counts, or UINT64_MAX when that overflows 64 bits.
+  static std::uint64_t ProductSize(const std::vector<TestParameter>& parameters);
   /// Number of instances (>= 1 for a valid set).
   std::size_t size() const { return instances.size(); }
   /// The settings of instance i.

@@ -156,8 +156,45 @@ struct SearchOutcome {
 class RunObserver {
  public:
   virtual ~RunObserver() = default;
+  /// A run finished. Throwing stops the study: no run starts after it, the
+  /// runs in progress finish without being passed here, and RunStudy
+  /// rethrows this exception (a journal that cannot write stops the study
+  /// rather than compute runs it cannot keep).
   virtual void OnRun(const RunRecord& record) = 0;
 };
+
+/// The most runs a study makes unless told otherwise (StudyOptions::max_runs,
+/// `furrow study --max-runs`): ten million, days of computing even at a few
+/// milliseconds a run.
+constexpr std::uint64_t kDefaultMaxRuns = 10000000;
+
+/// An upper bound of the runs a study makes, counted from the sizes of its
+/// parameters without making a single candidate (see CountRuns).
+struct RunCount {
+  std::uint64_t runs = 0;  ///< The bound; UINT64_MAX when it overflows.
+  bool overflow = false;   ///< The product does not fit in 64 bits.
+  /// How it was counted, naming every parameter and its size, e.g.
+  /// "study has cg_shift_back_m 5 x speed_mps 6 = 30 candidates x 3 test
+  /// instances (friction 3) = 90 runs".
+  std::string explanation;
+};
+
+/// Counts the runs of `study` (whose searched and refined parameters must
+/// name its range parameters) over `test_instances` instances, in
+/// saturating 64-bit arithmetic:
+///   - grid: the product of the design parameters' grid sizes (candidates)
+///     x test_instances;
+///   - refine: the candidates the levels can reach, at most both
+///     C (1 + A)^L (each level adds at most one point per candidate and
+///     refined axis) and the product of (n - 1) 2^L + 1 over the A refined
+///     axes of n values times the other sizes, x test_instances;
+///   - golden_section, nlopt: the product of the other parameters' sizes
+///     (configurations) x the evaluations per search (GoldenSectionEvaluations,
+///     or max_evaluations, which bound every search) x test_instances.
+RunCount CountRuns(const Study& study, std::uint64_t test_instances);
+
+/// CountRuns(study, study.test_set.size()).
+RunCount CountRuns(const Study& study);
 
 /// Running options (these do not change results).
 struct StudyOptions {
@@ -165,6 +202,9 @@ struct StudyOptions {
   /// Outcomes of earlier runs by RunRequest::key (resume); may be null.
   const std::map<std::string, RunOutcome>* cache = nullptr;
   RunObserver* observer = nullptr;  ///< Journal, progress; may be null.
+  /// RunStudy refuses (ArgumentError, before any run) a study whose
+  /// CountRuns is above this.
+  std::uint64_t max_runs = kDefaultMaxRuns;
 };
 
 /// Everything a study found.
@@ -188,7 +228,11 @@ std::string RunKey(const std::vector<std::string>& design_labels,
 /// An estimate of the runs a study makes (exact for grids), for progress.
 long EstimateRuns(const Study& study);
 
-/// Runs the study. Throws ArgumentError for an inconsistent study.
+/// Runs the study. Throws ArgumentError for an inconsistent study or one
+/// of more than options.max_runs runs (before any run), and rethrows what
+/// the observer throws (see RunObserver::OnRun). Candidates are made one at
+/// a time from their index (the last design parameter varying fastest),
+/// never as a list of the whole grid.
 StudyResult RunStudy(const Study& study, const RunFunction& run,
                      const StudyOptions& options);
 

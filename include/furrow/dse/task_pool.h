@@ -9,12 +9,16 @@
 /// more than `threads` threads in all. Exceptions thrown by tasks are kept
 /// and the one of the lowest index is rethrown once the batch is done.
 /// With threads == 1 everything runs on the calling thread, in order.
+/// A batch can be stopped: once its stop flag is set, the indices not yet
+/// started are skipped (fn is not called for them), the ones running
+/// finish, and ParallelFor returns.
 ///
 /// If a worker thread cannot be started (std::thread throws
 /// std::system_error, e.g. at the process's thread limit), the constructor
 /// stops and joins the workers it did start and rethrows the system_error
 /// with a message naming the thread count: never std::terminate.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -44,8 +48,12 @@ class TaskPool {
   TaskPool(const TaskPool&) = delete;
   TaskPool& operator=(const TaskPool&) = delete;
 
-  /// Runs fn(i) for i in [0, n) and waits for all of them.
-  void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn);
+  /// Runs fn(i) for i in [0, n) and waits for all of them. If `stop` is
+  /// not null, an index is started only while *stop is false; the indices
+  /// skipped after it is set are not run (the caller tells a stopped batch
+  /// by *stop). Rethrows the exception of the lowest index that threw.
+  void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn,
+                   const std::atomic<bool>* stop = nullptr);
 
   /// Threads in use, including the caller.
   int threads() const { return threads_; }

@@ -4,6 +4,7 @@
 /// study itself (dse::Study) and what `furrow study` writes and plots
 /// beside it.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,10 +35,18 @@ struct LoadedStudy {
                                             ///< 0 stores no paths.
 };
 
+/// Options of LoadStudy.
+struct StudyLoadOptions {
+  /// A study whose CountRuns is above this is refused (InputError at its
+  /// 'design' key naming every parameter's size), counted from the sizes
+  /// alone, before any candidate or test instance is made.
+  std::uint64_t max_runs = kDefaultMaxRuns;
+};
+
 /// Loads and checks a study file: the base scenario and every design and
 /// test value are loaded once on their own, so that a misspelt path or an
 /// out-of-range value is reported now, at the study file's line. Throws
 /// InputError.
-LoadedStudy LoadStudy(const std::string& path);
+LoadedStudy LoadStudy(const std::string& path, const StudyLoadOptions& options = {});
 
 }  // namespace furrow
