@@ -2,7 +2,13 @@
 // File and cell helpers shared by the study journal and outputs (private to
 // furrow_io).
 
+#include <fcntl.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -26,18 +32,55 @@ inline std::string ReadFileText(const std::string& path) {
   return os.str();
 }
 
-/// Writes `text` to `path` whole or not at all: to path + ".tmp", then
-/// renamed. Throws std::runtime_error naming the file it cannot write.
+/// Writes all of `data` to `fd` (retrying short writes and EINTR); false
+/// with errno set when the system refuses (ENOSPC, EFBIG, EIO, ...).
+inline bool WriteAll(int fd, const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    if (n == 0) {
+      errno = EIO;
+      return false;
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+/// "cannot write 'path': <the system's reason>" for the current errno.
+inline std::string CannotWrite(const std::string& path) {
+  return "cannot write '" + path + "': " + std::strerror(errno);
+}
+
+/// Writes `text` to `path` whole or not at all: to path + ".tmp", fsync'd
+/// and closed (every step checked), then renamed over `path`. On failure
+/// the temporary file is removed, `path` is unchanged, and
+/// std::runtime_error names the file and the system's reason.
 inline void WriteFileText(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot open '" + tmp + "' for writing");
-    f << text;
-    f.close();
-    if (!f) throw std::runtime_error("failed writing '" + tmp + "'");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(CannotWrite(tmp));
+  if (!WriteAll(fd, text.data(), text.size()) || ::fsync(fd) != 0) {
+    const std::string why = CannotWrite(tmp);
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(why);
   }
-  std::filesystem::rename(tmp, path);
+  if (::close(fd) != 0) {
+    const std::string why = CannotWrite(tmp);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(why);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = "cannot rename '" + tmp + "' to '" + path + "': " +
+                            std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(why);
+  }
 }
 
 }  // namespace furrow::io

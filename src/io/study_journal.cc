@@ -3,6 +3,10 @@
 
 #include "furrow/io/study_journal.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -151,8 +155,10 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
     throw InputError(SourceLocation{dir, 0, 0}, "",
                      "cannot create the study directory: " + ec.message());
   }
-  const std::string runs_path = (fs::path(dir) / "runs.csv").string();
-  const std::string paths_path = (fs::path(dir) / "paths.csv").string();
+  runs_path_ = (fs::path(dir) / "runs.csv").string();
+  paths_path_ = (fs::path(dir) / "paths.csv").string();
+  const std::string& runs_path = runs_path_;
+  const std::string& paths_path = paths_path_;
   const std::vector<std::string> header = RunsCsvColumns(study);
   const bool exists = fs::exists(runs_path);
   if (exists && !resume) {
@@ -176,7 +182,29 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
               "another --out directory");
     }
   }
-  if (!exists) io::WriteFileText(fp_path, fp);
+  // Rewrites a file whole; a failure is the journal's (nothing has run).
+  auto write_whole = [](const std::string& path, const std::string& text) {
+    try {
+      io::WriteFileText(path, text);
+    } catch (const std::exception& e) {
+      throw JournalError(e.what());
+    }
+  };
+  auto cut = [](const std::string& path, std::size_t size) {
+    std::error_code cut_ec;
+    fs::resize_file(path, size, cut_ec);
+    if (cut_ec) {
+      throw JournalError("cannot cut the torn last line of '" + path + "': " + cut_ec.message());
+    }
+  };
+  const std::string path_header_text = "run_id,x_m,y_m\n";
+  if (!exists) {
+    // Fingerprint, then paths.csv, then runs.csv, each whole: runs.csv (what
+    // makes DIR "a study that has run") appears last, with its header.
+    write_whole(fp_path, fp);
+    write_whole(paths_path, path_header_text);
+    write_whole(runs_path, FormatCsvRecord(header));
+  }
   std::map<long, std::string> key_of_run;
   if (exists) {
     const std::string text = io::ReadFileText(runs_path);
@@ -237,7 +265,7 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
       cache_[key] = std::move(o);
     }
     // Drop a torn last line so that appending continues cleanly.
-    if (complete < text.size()) fs::resize_file(runs_path, complete);
+    if (complete < text.size()) cut(runs_path, complete);
     // Keep the paths of journalled runs only. A run's path is written before
     // its row, so a study killed in between leaves an orphan path; were it
     // kept, the run's re-run could append its path right after it and the
@@ -277,43 +305,114 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
         kept += FormatCsvRecord(pr);
       }
       for (auto& [id, p] : paths) cache_[key_of_run.at(id)].path = std::move(p);
-      if (!rewrite && pcomplete < ptext.size()) fs::resize_file(paths_path, pcomplete);
+      if (!rewrite && pcomplete < ptext.size()) cut(paths_path, pcomplete);
     }
-    if (rewrite) io::WriteFileText(paths_path, kept);
+    if (rewrite) write_whole(paths_path, kept);
   }
-  runs_ = std::fopen(runs_path.c_str(), "ab");
-  paths_ = std::fopen(paths_path.c_str(), "ab");
-  if (runs_ == nullptr || paths_ == nullptr) {
-    throw InputError(SourceLocation{runs_path, 0, 0}, "",
-                     std::string("cannot open for appending: ") + std::strerror(errno));
+  auto open_append = [](const std::string& path, long long* size) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    struct stat sb {};
+    if (fd < 0 || ::fstat(fd, &sb) != 0) {
+      const std::string why = std::string("cannot open '") + path + "' for appending: " +
+                              std::strerror(errno);
+      if (fd >= 0) ::close(fd);
+      throw JournalError(why);
+    }
+    *size = static_cast<long long>(sb.st_size);
+    return fd;
+  };
+  paths_fd_ = open_append(paths_path, &paths_bytes_);
+  try {
+    runs_fd_ = open_append(runs_path, &runs_bytes_);
+  } catch (...) {
+    ::close(paths_fd_);
+    paths_fd_ = -1;
+    throw;
   }
-  if (!exists) {
-    const std::string h = FormatCsvRecord(header);
-    std::fwrite(h.data(), 1, h.size(), runs_);
-    const std::string ph = "run_id,x_m,y_m\n";
-    std::fwrite(ph.data(), 1, ph.size(), paths_);
-    std::fflush(runs_);
-    std::fflush(paths_);
+  last_sync_ = std::chrono::steady_clock::now();
+}
+
+StudyJournal::~StudyJournal() {
+  try {
+    Close();
+  } catch (const JournalError&) {
+    // The caller that wants to know calls Close itself.
   }
 }
 
-StudyJournal::~StudyJournal() { Close(); }
+void StudyJournal::Sync() {
+  for (const auto& [fd, path] : {std::pair<int, const std::string*>{paths_fd_, &paths_path_},
+                                 std::pair<int, const std::string*>{runs_fd_, &runs_path_}}) {
+    if (fd >= 0 && ::fsync(fd) != 0) {
+      throw JournalError("cannot sync '" + *path + "' to disk: " + std::strerror(errno));
+    }
+  }
+  last_sync_ = std::chrono::steady_clock::now();
+}
 
 void StudyJournal::Close() {
-  if (runs_ != nullptr) std::fclose(runs_);
-  if (paths_ != nullptr) std::fclose(paths_);
-  runs_ = paths_ = nullptr;
+  if (runs_fd_ < 0 && paths_fd_ < 0) return;
+  std::string why;
+  try {
+    Sync();
+  } catch (const JournalError& e) {
+    why = e.what();
+  }
+  for (auto [fd, path] : {std::pair<int*, const std::string*>{&paths_fd_, &paths_path_},
+                          std::pair<int*, const std::string*>{&runs_fd_, &runs_path_}}) {
+    if (*fd >= 0 && ::close(*fd) != 0 && why.empty()) {
+      why = "cannot close '" + *path + "': " + std::strerror(errno);
+    }
+    *fd = -1;
+  }
+  if (!why.empty()) {
+    failed_ = true;
+    throw JournalError(why);
+  }
+}
+
+void StudyJournal::Abandon() {
+  // Shrinking needs no space and no file-size allowance: whatever part of
+  // the failed run reached the files goes, so they end at a complete run.
+  if (paths_fd_ >= 0) {
+    if (::ftruncate(paths_fd_, paths_bytes_) == 0) ::fsync(paths_fd_);
+    ::close(paths_fd_);
+  }
+  if (runs_fd_ >= 0) {
+    if (::ftruncate(runs_fd_, runs_bytes_) == 0) ::fsync(runs_fd_);
+    ::close(runs_fd_);
+  }
+  paths_fd_ = runs_fd_ = -1;
+  failed_ = true;
 }
 
 void StudyJournal::OnRun(const RunRecord& r) {
-  if (r.cached || runs_ == nullptr) return;  // already in the journal
+  if (r.cached || runs_fd_ < 0) return;  // already in the journal, or closed
   // The path first: a run whose row is in runs.csv has its whole path.
   const std::string p = PathsCsvRows(r.request.run_id, r.outcome.path);
-  std::fwrite(p.data(), 1, p.size(), paths_);
-  std::fflush(paths_);
+  if (!io::WriteAll(paths_fd_, p.data(), p.size())) {
+    const std::string why = io::CannotWrite(paths_path_);
+    Abandon();
+    throw JournalError(why);
+  }
   const std::string row = RunsCsvRow(study_, r);
-  std::fwrite(row.data(), 1, row.size(), runs_);
-  std::fflush(runs_);
+  if (!io::WriteAll(runs_fd_, row.data(), row.size())) {
+    const std::string why = io::CannotWrite(runs_path_);
+    Abandon();
+    throw JournalError(why);
+  }
+  paths_bytes_ += static_cast<long long>(p.size());
+  runs_bytes_ += static_cast<long long>(row.size());
+  ++appended_;
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - last_sync_).count() >= kJournalSyncInterval_s) {
+    try {
+      Sync();
+    } catch (const JournalError&) {
+      Abandon();
+      throw;
+    }
+  }
 }
 
 std::string RunsCsvRow(const LoadedStudy& study, const RunRecord& record) {

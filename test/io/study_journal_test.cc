@@ -1,17 +1,24 @@
 // Tests of StudyJournal: the runs it journals read back as the resume cache
 // exactly, a torn last line of runs.csv or paths.csv is cut off, and a
 // directory written by another study or already holding a study is refused
-// with a message naming the file.
+// with a message naming the file; a journal that runs out of space (a
+// file-size limit in a child process) stops at a complete run, says so, and
+// resumes to the uninterrupted journal.
 
 #include "furrow/io/study_journal.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -198,6 +205,149 @@ TEST_F(StudyJournalTest, RowsAreTheColumnsInOrder) {
   EXPECT_THAT(row, ::testing::EndsWith(",0.125,1,1.500000\n"));
   EXPECT_EQ(PathsCsvRows(5, {{0.0, 1.0}, {0.25, -2.5}}), "5,0,1\n5,0.25,-2.5\n");
   EXPECT_EQ(PathsCsvRows(5, {}), "");
+}
+
+// Runs `body` in a forked child whose files may grow to `limit_bytes`
+// (the soft RLIMIT_FSIZE, with SIGXFSZ ignored so that a write past it
+// fails with EFBIG, as on a full disk); then, with the limit lifted, writes
+// what body put in *message to `message_file`. Returns the child's exit
+// code (body's value).
+int InChildWithFileSizeLimit(rlim_t limit_bytes, const fs::path& message_file,
+                             const std::function<int(std::string*)>& body) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    struct rlimit rl {};
+    getrlimit(RLIMIT_FSIZE, &rl);
+    const rlim_t soft = rl.rlim_cur;
+    rl.rlim_cur = limit_bytes;
+    int code = 90;
+    std::string message;
+    if (setrlimit(RLIMIT_FSIZE, &rl) == 0) {
+      try {
+        code = body(&message);
+      } catch (...) {
+        code = 91;
+      }
+    }
+    rl.rlim_cur = soft;
+    setrlimit(RLIMIT_FSIZE, &rl);
+    std::ofstream(message_file) << message;
+    _exit(code);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// runs.csv without its last column (wall_time_s).
+std::string WithoutWallTime(const std::string& csv) {
+  std::string out;
+  std::istringstream is(csv);
+  for (std::string l; std::getline(is, l);) out += l.substr(0, l.rfind(',')) + "\n";
+  return out;
+}
+
+// Pins the journal on a full disk: the first write that fails stops the
+// study with JournalError naming the file and the reason; runs.csv and
+// paths.csv end at a complete run (no torn row, no orphan path) that every
+// reported run is in; and resuming without the limit gives the journal of
+// an uninterrupted study, byte for byte but for the wall times.
+TEST_F(StudyJournalTest, AFullDiskStopsTheStudyAtACompleteRunAndResumes) {
+  const std::string full = (dir_ / "full").string();
+  {
+    StudyJournal journal(study_, full, false);
+    StudyOptions options;
+    options.jobs = 1;
+    options.observer = &journal;
+    RunStudy(study_.study, furrow_test::FakeRun, options);
+    journal.Close();
+  }
+  const std::string full_runs = ReadFile(fs::path(full) / "runs.csv");
+  const std::string full_paths = ReadFile(fs::path(full) / "paths.csv");
+  const std::size_t header = full_runs.find('\n') + 1;
+  // Room for the header and about half of the runs.
+  const rlim_t limit = static_cast<rlim_t>(header + (full_runs.size() - header) / 2);
+  ASSERT_GT(fs::file_size(fs::path(full) / "study_fingerprint.txt"), 0u);
+  ASSERT_LT(fs::file_size(fs::path(full) / "study_fingerprint.txt"), limit);
+
+  const fs::path message_file = dir_ / "message.txt";
+  const int code = InChildWithFileSizeLimit(limit, message_file, [&](std::string* message) {
+    StudyJournal journal(study_, out_, false);
+    StudyOptions options;
+    options.jobs = 1;
+    options.observer = &journal;
+    try {
+      RunStudy(study_.study, furrow_test::FakeRun, options);
+    } catch (const JournalError& e) {
+      *message = std::string(e.what()) + "\n" + std::to_string(journal.journalled()) + "\n" +
+                 (journal.failed() ? "1" : "0");
+      return 10;
+    }
+    return 11;
+  });
+  ASSERT_EQ(code, 10) << "the study did not stop at the file-size limit";
+  const std::string message = ReadFile(message_file);
+  EXPECT_THAT(message, HasSubstr("cannot write '" + out_ + "/runs.csv': File too large"));
+
+  const std::string runs = ReadFile(fs::path(out_) / "runs.csv");
+  const std::string paths = ReadFile(fs::path(out_) / "paths.csv");
+  EXPECT_LE(runs.size(), limit);
+  EXPECT_EQ(ParseCsvRecords(runs).complete_bytes, runs.size()) << "a torn row";
+  EXPECT_EQ(ParseCsvRecords(paths).complete_bytes, paths.size()) << "a torn path";
+  const std::size_t rows = ParseCsvRecords(runs).rows.size() - 1;
+  EXPECT_GT(rows, 0u);
+  EXPECT_LT(rows, study_.study.design.size() * 4u);
+  // What the journal said it holds is what is there, a prefix of the
+  // uninterrupted journal, and paths.csv holds the paths of those runs only.
+  EXPECT_THAT(message, HasSubstr("\n" + std::to_string(rows) + "\n1"));
+  EXPECT_EQ(WithoutWallTime(full_runs).substr(0, WithoutWallTime(runs).size()),
+            WithoutWallTime(runs));
+  EXPECT_EQ(full_paths.substr(0, paths.size()), paths);
+  std::size_t full_path_rows = 0;
+  for (const auto& r : ParseCsvRecords(paths).rows) full_path_rows += r[0] != "run_id";
+  EXPECT_EQ(full_path_rows, rows * 2) << "FakeRun's paths have two points";
+
+  // A re-run without --resume is refused as for any started study; with
+  // --resume, without the limit, the study finishes to the same journal.
+  EXPECT_THROW(StudyJournal(study_, out_, false), InputError);
+  {
+    StudyJournal journal(study_, out_, true);
+    EXPECT_EQ(journal.cache().size(), rows);
+    StudyOptions options;
+    options.jobs = 1;
+    options.observer = &journal;
+    options.cache = &journal.cache();
+    const StudyResult r = RunStudy(study_.study, furrow_test::FakeRun, options);
+    EXPECT_EQ(r.resumed, static_cast<int>(rows));
+    journal.Close();
+  }
+  EXPECT_EQ(WithoutWallTime(ReadFile(fs::path(out_) / "runs.csv")), WithoutWallTime(full_runs));
+  EXPECT_EQ(ReadFile(fs::path(out_) / "paths.csv"), full_paths);
+}
+
+// Pins a journal that cannot even start (its header does not fit): a
+// JournalError, no runs.csv and no temporary file left behind, so the same
+// study then starts in that directory as if nothing had happened.
+TEST_F(StudyJournalTest, AJournalThatCannotStartLeavesNothingToRefuse) {
+  const fs::path message_file = dir_ / "message.txt";
+  const int code = InChildWithFileSizeLimit(64, message_file, [&](std::string* message) {
+    try {
+      StudyJournal journal(study_, out_, false);
+    } catch (const JournalError& e) {
+      *message = e.what();
+      return 10;
+    }
+    return 11;
+  });
+  ASSERT_EQ(code, 10);
+  EXPECT_THAT(ReadFile(message_file), HasSubstr("File too large"));
+  EXPECT_FALSE(fs::exists(fs::path(out_) / "runs.csv"));
+  for (const auto& e : fs::directory_iterator(out_)) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
+  const StudyResult r = RunJournalled(furrow_test::FakeRun);
+  EXPECT_EQ(r.executed, static_cast<int>(r.runs.size()));
 }
 
 }  // namespace

@@ -1,18 +1,24 @@
 // Tests of WriteStudyOutputs and StudyBriefReport on a small study whose
 // runs are stood in for (study_fixture.h): the files written, the table of
 // the largest viable speed per CG shift, candidates.csv, runs.csv and
-// paths.csv in run-id order, summary.json and the terminal report.
+// paths.csv in run-id order, summary.json and the terminal report; an
+// output that cannot be written (a file-size limit in a child process)
+// leaves every file whole and says which one failed.
 
 #include "furrow/io/study_outputs.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -169,6 +175,54 @@ TEST_F(StudyOutputsTest, TheBriefReportNamesTheBestCandidateAndTheTable) {
             "best: candidate 0 (cg_shift_back_m = 0, speed_mps = 1) cost " + cost + "\n"
             "speed_schedule.yaml: largest viable speed_mps per cg_shift_back_m: 0->2 "
             "0.1->1\n");
+}
+
+// Pins that an output that cannot be written is reported, not torn: with
+// files limited to one byte less than the largest output, WriteStudyOutputs
+// throws naming the file and the system's reason, every file in the
+// directory is still the whole earlier version, and no temporary file is
+// left behind.
+TEST_F(StudyOutputsTest, AnOutputThatCannotBeWrittenLeavesEveryFileWhole) {
+  const std::vector<std::string> written =
+      WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+  std::map<std::string, std::string> before;
+  std::uintmax_t largest = 0;
+  for (const auto& f : written) {
+    before[f] = ReadFile(f);
+    largest = std::max<std::uintmax_t>(largest, fs::file_size(f));
+  }
+  const fs::path message_file = dir_ / "message.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    struct rlimit rl {};
+    getrlimit(RLIMIT_FSIZE, &rl);
+    const rlim_t soft = rl.rlim_cur;
+    rl.rlim_cur = static_cast<rlim_t>(largest - 1);
+    if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(90);
+    int code = 11;
+    std::string message;
+    try {
+      WriteStudyOutputs(study_, result_, (dir_ / "out").string());
+    } catch (const std::exception& e) {
+      message = e.what();
+      code = 10;
+    }
+    rl.rlim_cur = soft;
+    setrlimit(RLIMIT_FSIZE, &rl);
+    std::ofstream(message_file) << message;
+    _exit(code);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 10) << "no output failed";
+  EXPECT_THAT(ReadFile(message_file), ::testing::ContainsRegex(
+                                          "cannot write '.*/out/[a-z_.]+\\.tmp': File too large"));
+  for (const auto& [f, text] : before) EXPECT_EQ(ReadFile(f), text) << f;
+  for (const auto& e : fs::directory_iterator(dir_ / "out")) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
 }
 
 }  // namespace
