@@ -13,6 +13,11 @@ namespace furrow_cli {
 /// can be written back to a scenario or a study file.
 constexpr std::uint64_t kMaxSeed = 9223372036854775807ULL;
 
+/// The largest --max-runs: 1e12 runs, centuries of computing at
+/// milliseconds a run. Run ids (and the counts behind them) then stay far
+/// inside 64 bits whatever a search multiplies them by.
+constexpr std::uint64_t kMaxStudyRuns = 1000000000000ULL;
+
 /// A CLI11 check that accepts only plain decimal integers in [min, max]:
 /// digits, with a leading '-' only when min < 0. Signs, fractions ("1.5"),
 /// exponents ("1e23"), hex, separators, spaces and values that overflow are

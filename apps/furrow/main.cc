@@ -3,7 +3,7 @@
 //              [--realtime [FACTOR]] [--controller in-process|lcm]
 //              [--controller-timeout S] [--controller-wait S] [--lcm-log FILE]
 //   furrow validate SCENARIO.yaml
-//   furrow study STUDY.yaml --out DIR [--jobs N] [--resume]
+//   furrow study STUDY.yaml --out DIR [--jobs N] [--max-runs N] [--resume]
 //   furrow plot DIR [--out PLOTDIR] [--metric NAME]...
 //   furrow spy [URL] [--channels REGEX] [--duration S] [--refresh S] [--once]
 //   furrow replay LOG SCENARIO.yaml [--tolerance X] [--watchdog S]
@@ -498,6 +498,11 @@ int main(int argc, char** argv) {
                         " (runs are single-threaded: more than the cores only cost "
                         "memory); 0 or default: all cores; results do not depend on it")
       ->check(furrow_cli::IntegerIn(0, static_cast<std::uint64_t>(furrow::TaskPool::kMaxThreads)));
+  study->add_option("--max-runs", study_args.max_runs,
+                    "Refuse a study of more runs than this, counted from its parameters' "
+                    "sizes before anything is written (default " +
+                        std::to_string(furrow::kDefaultMaxRuns) + ")")
+      ->check(furrow_cli::IntegerIn(1, furrow_cli::kMaxStudyRuns));
   study->add_flag("--resume", study_args.resume,
                   "Continue a study in --out, skipping the runs already in runs.csv");
   study->add_flag("--quiet", study_args.quiet, "No progress and no report");

@@ -76,6 +76,11 @@ class ProgressJournal final : public furrow::RunObserver {
     Print(std::chrono::steady_clock::now(), true);
   }
 
+  /// Ends a progress bar's line before an error message.
+  void Abort() {
+    if (!quiet_ && tty_ && done_ > 0) std::fputc('\n', stderr);
+  }
+
  private:
   void Print(std::chrono::steady_clock::time_point now, bool final) {
     const double el = std::chrono::duration<double>(now - start_).count();
@@ -119,7 +124,9 @@ class ProgressJournal final : public furrow::RunObserver {
 int StudyCommand(const StudyArgs& a) {
   furrow::LoadedStudy study;
   try {
-    study = furrow::LoadStudy(a.study);
+    furrow::StudyLoadOptions load;
+    load.max_runs = a.max_runs;
+    study = furrow::LoadStudy(a.study, load);
   } catch (const furrow::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;
@@ -134,13 +141,35 @@ int StudyCommand(const StudyArgs& a) {
     return kExitBadInput;
   }
   const int jobs = a.jobs > 0 ? a.jobs : furrow::TaskPool::DefaultThreads();
+  const std::string resume_command =
+      "furrow study " + a.study + " --out " + a.out_dir + " --resume";
   std::unique_ptr<furrow::StudyJournal> journal;
   try {
     journal = std::make_unique<furrow::StudyJournal>(study, a.out_dir, a.resume);
   } catch (const furrow::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Nothing has run: what is in DIR is what was there (or a journal
+    // without runs), and the same command works once the cause is gone.
+    std::fprintf(stderr, "error: starting the study's journal: %s; no run was made (free "
+                 "space or choose another --out, then run the same command)\n", e.what());
+    return kExitSimFailed;
   }
+  // What a stopped study says: what is on disk, what is lost, how to go on.
+  auto stopped = [&](const std::string& why) {
+    std::fprintf(stderr,
+                 "error: the study stopped: %s\n"
+                 "  on disk: %s/runs.csv holds the %zu runs finished so far, each with its "
+                 "path in paths.csv: every run reported done is kept\n"
+                 "  lost: only the runs that were in progress (at most %d); they run again "
+                 "on resume\n"
+                 "  to go on: free space (or lift the limit), then `%s`; or copy %s to a disk "
+                 "with space and resume there\n",
+                 why.c_str(), a.out_dir.c_str(), journal->journalled(), jobs,
+                 resume_command.c_str(), a.out_dir.c_str());
+    return kExitSimFailed;
+  };
   const long estimate = furrow::EstimateRuns(study.study);
   if (!a.quiet) {
     std::fprintf(stderr, "study %s: ~%ld runs on %d thread%s into %s%s\n",
@@ -157,12 +186,16 @@ int StudyCommand(const StudyArgs& a) {
   opt.jobs = jobs;
   opt.cache = &journal->cache();
   opt.observer = &progress;
+  opt.max_runs = a.max_runs;
   furrow::StudyResult result;
   try {
     result = furrow::RunStudy(
         study.study,
         [&study](const furrow::RunRequest& r) { return furrow::RunStudyScenario(study, r); },
         opt);
+  } catch (const furrow::JournalError& e) {
+    progress.Abort();
+    return stopped(e.what());
   } catch (const furrow::ArgumentError& e) {
     std::fprintf(stderr, "error: %s: %s\n", a.study.c_str(), e.what());
     return kExitBadInput;
@@ -173,13 +206,24 @@ int StudyCommand(const StudyArgs& a) {
     return kExitSimFailed;
   }
   progress.Finish();
-  journal->Close();
+  try {
+    journal->Close();
+  } catch (const furrow::JournalError& e) {
+    return stopped(e.what());
+  }
   std::vector<std::string> files;
   try {
     files = furrow::WriteStudyOutputs(study, result, a.out_dir);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: writing the study's outputs: %s (runs.csv keeps every run; "
-                 "--resume rewrites them)\n", e.what());
+    // Each output is written beside and renamed: a file is whole (old or
+    // new) or absent, and runs.csv (journalled, synced) holds every run.
+    std::fprintf(stderr,
+                 "error: writing the study's outputs: %s\n"
+                 "  on disk: all %zu runs are in %s/runs.csv; the outputs written before "
+                 "this one are complete, the others are missing\n"
+                 "  to go on: free space, then `%s`: it writes the outputs again without "
+                 "running anything\n",
+                 e.what(), result.runs.size(), a.out_dir.c_str(), resume_command.c_str());
     return kExitSimFailed;
   }
   if (!a.quiet) {

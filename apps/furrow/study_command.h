@@ -1,8 +1,11 @@
 #pragma once
 // `furrow study` and `furrow plot` (see study_command.cc).
 
+#include <cstdint>
 #include <string>
 #include <vector>
+
+#include "furrow/dse/study.h"
 
 namespace furrow_cli {
 
@@ -16,11 +19,15 @@ struct StudyArgs {
   std::string study;
   std::string out_dir;
   int jobs = 0;  ///< 0: all hardware threads; at most TaskPool::kMaxThreads.
+  /// Refuse (exit 2, before writing in out_dir) a study of more runs.
+  std::uint64_t max_runs = furrow::kDefaultMaxRuns;
   bool resume = false;
   bool quiet = false;
 };
 
-/// Runs a study file into out_dir. 0 done, 1 output failure, 2 bad input.
+/// Runs a study file into out_dir. 0 done; 1 the study failed (a run
+/// could not be journalled, the outputs could not be written, the threads
+/// could not start), with what is on disk and how to resume; 2 bad input.
 int StudyCommand(const StudyArgs& args);
 
 struct PlotArgs {

@@ -1,13 +1,16 @@
 // Tests of `furrow study` (FURROW_CLI) on the ASuBot route: results do not
 // depend on --jobs, a killed study resumes to the uninterrupted results, an
 // impossible combination is recorded and does not stop the study, an
-// existing study directory is never overwritten, and the bundled studies
-// load.
+// existing study directory is never overwritten, a study above --max-runs
+// is refused before anything is written, a full disk stops a study with a
+// true message and it resumes elsewhere, and the bundled studies load.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -79,6 +82,43 @@ class FurrowStudyTest : public ::testing::Test {
     const fs::path p = dir_ / (name + ".yaml");
     std::ofstream(p) << s.str();
     return p;
+  }
+
+  // Runs the CLI in a child process whose files may grow to `limit_bytes`
+  // (the soft RLIMIT_FSIZE, SIGXFSZ ignored: a write past it fails with
+  // EFBIG, as on a full disk). stdout and stderr are not limited.
+  Cli RunWithFileSizeLimit(rlim_t limit_bytes, const std::vector<std::string>& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    std::vector<std::string> all = {FURROW_CLI};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      signal(SIGXFSZ, SIG_IGN);  // kept across exec
+      struct rlimit rl {};
+      getrlimit(RLIMIT_FSIZE, &rl);
+      rl.rlim_cur = limit_bytes;
+      if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(90);
+      dup2(out_fd, STDOUT_FILENO);
+      dup2(err_fd, STDERR_FILENO);
+      const int null_fd = ::open("/dev/null", O_RDONLY);
+      dup2(null_fd, STDIN_FILENO);
+      execv(FURROW_CLI, argv.data());
+      _exit(91);
+    }
+    ::close(out_fd);
+    ::close(err_fd);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    Cli r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadFile(out);
+    r.err = ReadFile(err);
+    return r;
   }
 
   Cli Run(const std::vector<std::string>& args) {
@@ -544,6 +584,147 @@ TEST_F(FurrowStudyTest, ATestParameterDefinedTwiceIsNamedAtItsLine) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("twice.yaml:8"));
   EXPECT_THAT(r.err, HasSubstr("'f' is defined twice"));
+}
+
+// Pins the run limit: a study whose parameters multiply beyond --max-runs
+// (default 10 million) is refused in well under a second with exit 2, a
+// message naming every parameter and its size, the product and the limit,
+// and no study directory; a 1e12-value range and a 1e9-instance test set are
+// counted, not made; a study at the limit runs.
+TEST_F(FurrowStudyTest, AStudyAboveMaxRunsIsRefusedBeforeAnythingIsWritten) {
+  const std::string head = "name: big\nscenario: " + kSourceDir +
+                           "/config/scenarios/asubot_route.yaml\ndesign:\n";
+  const std::string criterion = "criterion:\n  cost: {metric: xte_max_m}\n";
+  const fs::path grid = dir_ / "grid.yaml";
+  std::ofstream(grid)
+      << head
+      << "  - {name: cg_shift_back_m, path: cg_shift_back_m, range: {min: 0, max: 0.999, step: 0.001}}\n"
+      << "  - {name: speed_mps, path: controller.cruise_speed_mps, range: {min: 1, max: 1.999, step: 0.001}}\n"
+      << "  - {name: friction_set, path: terrain.default_friction, range: {min: 0.1, max: 1.099, step: 0.001}}\n"
+      << "test_set:\n  product:\n"
+      << "    - {name: seed_set, path: simulation.seed, values: [1, 2, 3]}\n"
+      << criterion;
+  const fs::path range = dir_ / "range.yaml";
+  std::ofstream(range)
+      << head
+      << "  - {name: speed_mps, path: controller.cruise_speed_mps, range: {min: 1, max: 2, step: 1.0e-12}}\n"
+      << criterion;
+  std::string thousand;
+  for (int i = 0; i < 1000; ++i) thousand += (i ? ", " : "") + std::to_string(i);
+  const fs::path tests = dir_ / "tests.yaml";
+  std::ofstream(tests)
+      << head << "  - {name: speed_mps, path: controller.cruise_speed_mps, values: [1.0, 2.0]}\n"
+      << "test_set:\n  product:\n"
+      << "    - {name: s1, path: simulation.seed, values: [" << thousand << "]}\n"
+      << "    - {name: x1, path: initial_pose.x_m, values: [" << thousand << "]}\n"
+      << "    - {name: y1, path: initial_pose.y_m, values: [" << thousand << "]}\n"
+      << criterion;
+  struct Case {
+    fs::path study;
+    std::string message;
+  };
+  for (const Case& c :
+       {Case{grid, "grid.yaml:4:3: field 'design': study has cg_shift_back_m 1000 x speed_mps "
+                   "1000 x friction_set 1000 = 1000000000 candidates x 3 test instances "
+                   "(seed_set 3) = 3000000000 runs, above --max-runs 10000000"},
+        Case{range, "study has speed_mps 1000000000001 candidates x 1 test instance = "
+                    "1000000000001 runs, above --max-runs 10000000"},
+        Case{tests, "study has speed_mps 2 candidates x 1000000000 test instances (s1 1000 x "
+                    "x1 1000 x y1 1000) = 2000000000 runs, above --max-runs 10000000"}}) {
+    SCOPED_TRACE(c.study.string());
+    const fs::path out = dir_ / ("out_" + c.study.stem().string());
+    const auto t0 = std::chrono::steady_clock::now();
+    const Cli r = Run({"study", c.study.string(), "--out", out.string()});
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message));
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_LT(took, 20.0);
+  }
+  // --max-runs raises the limit; the count is still checked against it.
+  const Cli raised = Run({"study", grid.string(), "--out", (dir_ / "raised").string(),
+                          "--max-runs", "2999999999"});
+  EXPECT_EQ(raised.exit_code, 2);
+  EXPECT_THAT(raised.err, HasSubstr("= 3000000000 runs, above --max-runs 2999999999"));
+
+  // A small study of 1 x 2 x 1 candidates x 2 frictions = 4 runs.
+  const fs::path small = WriteStudy("small", 1, 2.0);
+  const Cli below = Run({"study", small.string(), "--out", (dir_ / "below").string(),
+                         "--max-runs", "3"});
+  EXPECT_EQ(below.exit_code, 2);
+  EXPECT_THAT(below.err, HasSubstr("cg_shift_back_m 1 x speed_mps 2 x length 1 = 2 candidates "
+                                   "x 2 test instances (friction 2) = 4 runs, above "
+                                   "--max-runs 3"));
+  EXPECT_FALSE(fs::exists(dir_ / "below"));
+  const Cli at = Run({"study", small.string(), "--out", (dir_ / "at").string(),
+                      "--max-runs", "4", "--quiet"});
+  EXPECT_EQ(at.exit_code, 0) << at.err;
+}
+
+// Pins that --max-runs is a plain integer in 1..1e12.
+TEST_F(FurrowStudyTest, BadMaxRunsExitsTwoNamingTheRange) {
+  const fs::path study = WriteStudy("badmax", 1, 2.0);
+  for (const char* v : {"0", "-1", "1.5", "1e7", "1000000000001", "abc"}) {
+    const fs::path out = dir_ / "out";
+    const Cli r = Run({"study", study.string(), "--out", out.string(), "--max-runs", v});
+    EXPECT_EQ(r.exit_code, 2) << "--max-runs " << v;
+    EXPECT_THAT(r.err, HasSubstr("--max-runs: " + std::string(v) +
+                                 ": expected an integer in 1..1000000000000"));
+    EXPECT_FALSE(fs::exists(out)) << "--max-runs " << v;
+  }
+}
+
+// Pins the study on a full disk (a file-size limit on the CLI's process):
+// it stops at the first write that fails, exit 1, saying what is on disk
+// (the runs journalled, every one reported done), what is lost and how to
+// resume; the directory, copied elsewhere, resumes to outputs identical to
+// an uninterrupted study's, file for file (runs.csv but for wall times).
+TEST_F(FurrowStudyTest, AFullDiskStopsTheStudyTrulyAndItResumesElsewhere) {
+  const fs::path study = WriteStudy("disk", 3, 10.0);
+  const fs::path full = dir_ / "full", part = dir_ / "part", moved = dir_ / "moved";
+  ASSERT_EQ(Run({"study", study.string(), "--out", full.string(), "--quiet"}).exit_code, 0);
+  // paths.csv is the largest journal file: let it reach about half its size.
+  const rlim_t limit = static_cast<rlim_t>(fs::file_size(full / "paths.csv") / 2);
+  ASSERT_GT(limit, fs::file_size(full / "study_fingerprint.txt"));
+
+  const Cli stopped = RunWithFileSizeLimit(
+      limit, {"study", study.string(), "--out", part.string(), "--jobs", "2"});
+  EXPECT_EQ(stopped.exit_code, 1) << stopped.err;
+  EXPECT_THAT(stopped.err, HasSubstr("error: the study stopped: cannot write '" +
+                                     (part / "paths.csv").string() + "': File too large"));
+  const std::size_t rows = Lines(ReadFile(part / "runs.csv")).size() - 1;
+  EXPECT_GT(rows, 0u);
+  EXPECT_LT(rows, 12u);
+  EXPECT_THAT(stopped.err, HasSubstr("runs.csv holds the " + std::to_string(rows) +
+                                     " runs finished so far"));
+  EXPECT_THAT(stopped.err, HasSubstr("every run reported done is kept"));
+  EXPECT_THAT(stopped.err, HasSubstr("furrow study " + study.string() + " --out " +
+                                     part.string() + " --resume"));
+  EXPECT_THAT(stopped.err, ::testing::Not(HasSubstr("runs.csv keeps every run")));
+  EXPECT_FALSE(fs::exists(part / "summary.json"));
+
+  fs::copy(part, moved, fs::copy_options::recursive);
+  const Cli resumed = Run({"study", study.string(), "--out", moved.string(), "--resume",
+                           "--jobs", "2"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(resumed.out, HasSubstr(std::to_string(rows) + " resumed"));
+  std::size_t compared = 0;
+  for (const auto& e : fs::directory_iterator(full)) {
+    const std::string f = e.path().filename().string();
+    SCOPED_TRACE(f);
+    ASSERT_TRUE(fs::exists(moved / f));
+    if (f == "runs.csv") {
+      EXPECT_EQ(WithoutWallTime(ReadFile(full / f)), WithoutWallTime(ReadFile(moved / f)));
+    } else {
+      EXPECT_EQ(ReadFile(full / f), ReadFile(moved / f));
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 7u);
+  for (const auto& e : fs::directory_iterator(moved)) {
+    EXPECT_TRUE(fs::exists(full / e.path().filename())) << e.path();
+  }
 }
 
 TEST(BundledStudies, EveryStudyFileLoads) {
