@@ -240,7 +240,9 @@ class Engine {
   void For(std::size_t n, const std::function<void(std::size_t)>& fn) {
     try {
       pool_.ParallelFor(n, fn, &stop_);
-    } catch (const StudyStopped&) {
+    } catch (...) {
+      // Once stopped, whatever a task threw is a consequence of the stop.
+      if (!stop_.load()) throw;
     }
     if (stop_.load()) std::rethrow_exception(observer_error_);
   }
