@@ -280,7 +280,9 @@ TEST(TaskPoolTest, AStopFlagSkipsTheIndicesNotYetStarted) {
     EXPECT_GE(calls.load(), 11);
     // The indices other threads took before the flag was seen, not a million.
     EXPECT_LT(calls.load(), 1000);
-    if (threads == 1) EXPECT_EQ(calls.load(), 11);
+    if (threads == 1) {
+      EXPECT_EQ(calls.load(), 11);
+    }
     std::atomic<bool> never{false};
     std::atomic<int> all{0};
     pool.ParallelFor(100, [&](std::size_t) { ++all; }, &never);
