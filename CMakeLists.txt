@@ -41,6 +41,7 @@ if(NOT FURROW_CONTROL_ONLY)
       "NLopt_DIR at its cmake/nlopt_cxx folder")
   endif()
   find_package(urdfdom REQUIRED)
+  find_package(fcl 0.7 REQUIRED)
   find_package(yaml-cpp REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(LCM REQUIRED)
@@ -62,6 +63,7 @@ furrow_add_library(control
           src/control/coverage.cc src/control/speed_control.cc
           src/control/feeding.cc src/estimation/wheel_radius_estimator.cc
           src/estimation/reader_health.cc src/control/mission_controller.cc
+          src/control/arm_ik.cc
   PUBLIC_LINKS furrow::core
   PRIVATE_LINKS Ceres::ceres)
 
@@ -92,6 +94,7 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/config/yaml_reader.cc src/config/urdf_description.cc
             src/config/controller_reader.cc src/config/world_reader.cc
             src/config/route_reader.cc src/config/mission_loader.cc
+            src/config/urdf_arms.cc
     PUBLIC_LINKS furrow::control furrow::world
     PRIVATE_LINKS yaml-cpp)
   target_include_directories(furrow_config PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -102,7 +105,9 @@ if(NOT FURROW_CONTROL_ONLY)
             src/plant/four_wheel_vehicle.cc src/plant/differential_drive.cc
             src/plant/actuators.cc src/plant/terrain.cc src/plant/vehicle.cc
             src/sensors/pose_sensor.cc src/sensors/sensors.cc
-    PUBLIC_LINKS furrow::core furrow::world)
+            src/plant/collision.cc
+    PUBLIC_LINKS furrow::core furrow::world
+    PRIVATE_LINKS fcl)
 
   # ---- layer: sim (the above, SUNDIALS) ------------------------------------
   furrow_add_library(sim

@@ -107,6 +107,8 @@ furrow_add_test(plant_dynamic_bicycle_test plant/dynamic_bicycle_test.cc
 furrow_add_test(plant_four_wheel_vehicle_test plant/four_wheel_vehicle_test.cc
   LIBS furrow::sim)
 furrow_add_test(plant_tyre_test plant/tyre_test.cc LIBS furrow::sim)
+furrow_add_test(plant_joint_motion_test plant/joint_motion_test.cc LIBS furrow::plant)
+furrow_add_test(plant_collision_test plant/collision_test.cc LIBS furrow::plant)
 furrow_add_test(plant_terrain_test plant/terrain_test.cc LIBS furrow::sim)
 furrow_add_test(plant_differential_drive_test plant/differential_drive_test.cc
   LIBS furrow::sim)
@@ -133,6 +135,7 @@ furrow_add_test(io_urdf_vehicle_test io/urdf_vehicle_test.cc LIBS furrow::io)
 # The controller process's scenario reading against the simulator's.
 furrow_add_test(config_mission_loader_test config/mission_loader_test.cc
   LIBS furrow::config furrow::io)
+furrow_add_test(config_urdf_arms_test config/urdf_arms_test.cc LIBS furrow::config)
 furrow_add_test(config_urdf_description_test config/urdf_description_test.cc
   LIBS furrow::config furrow::io)
 furrow_add_test(estimation_ekf_localizer_test estimation/ekf_localizer_test.cc
@@ -146,6 +149,7 @@ furrow_add_test(control_route_test control/route_test.cc LIBS furrow::control)
 furrow_add_test(control_path_trackers_test control/path_trackers_test.cc
   LIBS furrow::sim)
 furrow_add_test(control_coverage_test control/coverage_test.cc LIBS furrow::control)
+furrow_add_test(control_arm_ik_test control/arm_ik_test.cc LIBS furrow::control)
 furrow_add_test(control_speed_control_test control/speed_control_test.cc
   LIBS furrow::control)
 furrow_add_test(control_feeding_test control/feeding_test.cc LIBS furrow::control)
