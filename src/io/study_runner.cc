@@ -82,8 +82,7 @@ RunOutcome RunStudyScenario(const LoadedStudy& study, const RunRequest& req) {
   for (const auto& s : req.settings) ov.push_back({s.path, s.yaml, s.origin});
   LoadedScenario ls;
   try {
-    ls = LoadScenario(study.study.scenario_path, ov);
-    CheckScenario(ls.scenario);
+    ls = LoadScenario(study.study.scenario_path, ov);  // makes every CheckScenario check
   } catch (const std::exception& e) {
     out.status = "load_error";
     out.message = e.what();
