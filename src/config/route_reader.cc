@@ -34,6 +34,10 @@ std::vector<Vec2> SampleWaypoints(const std::vector<RouteElement>& elements) {
 // Route geometry within 10,000 km of the origin: far beyond any field, and
 // well inside where a double still resolves millimetres.
 constexpr double kMaxRouteCoordinateM = 1e7;
+// The most passes a coverage plan may have: each pass adds a few route
+// elements and about twenty waypoints, and ten thousand passes cover 2.5 km
+// at a 0.25 m working width or 120 km at a 12 m boom.
+constexpr double kMaxCoveragePasses = 10000;
 
 bool WithinRouteRange(const Vec2& q) {
   return std::fabs(q.x()) <= kMaxRouteCoordinateM &&
@@ -135,6 +139,25 @@ void ReadRoute(const std::optional<Value>& rv, const Value& root,
         cp.headland_passes = static_cast<int>(h->AsInt(0, 100));
       }
       cp.turn_radius_m = cm2.Double("turn_radius_m", Range::Positive());
+      // The passes' count, from the field's extent across the driving
+      // direction, bounded before any is planned.
+      {
+        const Vec2 across(-std::sin(cp.driving_angle_rad), std::cos(cp.driving_angle_rad));
+        double lo = 0.0, hi = 0.0;
+        for (std::size_t i = 0; i < cp.field.size(); ++i) {
+          const double d = across.dot(cp.field[i]);
+          lo = i == 0 ? d : std::min(lo, d);
+          hi = i == 0 ? d : std::max(hi, d);
+        }
+        const double passes = (hi - lo) / cp.working_width_m;
+        if (!(passes <= kMaxCoveragePasses)) {
+          cm2.Required("working_width_m")
+              .Fail("the field is " + Fmt(hi - lo) + " m across the passes: at a working width of " +
+                    Fmt(cp.working_width_m) + " m that is " + Fmt(std::ceil(passes)) +
+                    " passes; expected at most " + Fmt(kMaxCoveragePasses) +
+                    " (check the units of the field and the width)");
+        }
+      }
       CoveragePlan plan;
       try {
         plan = PlanCoverage(cp);
