@@ -346,9 +346,9 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
           f.dispense_rate_kgps =
               fm.Double("dispense_rate_kgps", Range::Positive(), f.dispense_rate_kgps);
           f.arm_deploy_time_ns = FromSeconds(fm.Double(
-              "arm_deploy_time_s", Range::NonNegative(), DurationSeconds(f.arm_deploy_time_ns)));
+              "arm_deploy_time_s", Range::Closed(0.0, 3600.0), DurationSeconds(f.arm_deploy_time_ns)));
           f.arm_retract_time_ns = FromSeconds(fm.Double(
-              "arm_retract_time_s", Range::NonNegative(), DurationSeconds(f.arm_retract_time_ns)));
+              "arm_retract_time_s", Range::Closed(0.0, 3600.0), DurationSeconds(f.arm_retract_time_ns)));
           f.feeding_speed_mps = fm.Double("feeding_speed_mps", Range::OpenClosed(0.0, 0.25),
                                           f.feeding_speed_mps);
           f.entry_s_m = ctx.world.cages.front().start_m -
