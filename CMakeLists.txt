@@ -14,6 +14,33 @@ cmake_dependent_option(FURROW_BUILD_APPS "Build the executables" ON
   "NOT FURROW_CONTROL_ONLY" OFF)
 option(FURROW_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
+# FURROW_SANITIZE builds everything (libraries, apps, tests) with the
+# sanitizers listed, for example "address,undefined" or "thread"
+# (scripts/sanitize.sh). Undefined behaviour aborts instead of printing
+# and going on, so a finding fails its test. FURROW_SANITIZE is also a
+# compile definition: the tests that replace malloc to count allocations
+# skip themselves, since the sanitizer's runtime owns the allocator.
+set(FURROW_SANITIZE "" CACHE STRING
+  "Sanitizers to build with (-fsanitize=...), empty for none")
+# FURROW_FUZZ (clang only) instruments the libraries for libFuzzer and
+# builds the harnesses in fuzz/ (scripts/fuzz.sh).
+option(FURROW_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(FURROW_SANITIZE)
+  add_compile_options(-fsanitize=${FURROW_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FURROW_SANITIZE})
+  if(FURROW_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  add_compile_definitions(FURROW_SANITIZE="${FURROW_SANITIZE}")
+endif()
+if(FURROW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FURROW_FUZZ needs clang (libFuzzer): configure with "
+      "-DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -215,6 +242,10 @@ endif()
 if(FURROW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+
+if(FURROW_FUZZ AND NOT FURROW_CONTROL_ONLY)
+  add_subdirectory(fuzz)
 endif()
 
 if(FURROW_BUILD_BENCHMARKS AND NOT FURROW_CONTROL_ONLY)

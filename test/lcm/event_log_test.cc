@@ -849,6 +849,7 @@ TEST_F(EventLogTest, MovedWriterAndReaderKeepTheirFile) {
 // ---- allocation -------------------------------------------------------------
 
 TEST_F(EventLogTest, NoHeapAllocationPerEventOnceWarm) {
+  FURROW_SKIP_WITHOUT_ALLOCATION_COUNTING();
   const Scenario s = MakeScenario(61, 50);
   const fs::path p = File("alloc.lcmlog");
   {

@@ -231,6 +231,7 @@ TEST(PlantJacobianTest, DefaultPlantProvidesNone) {
 // Jacobian() allocates nothing (fixed-size derivative vectors on the
 // stack): it is called inside the integrator's Newton iterations.
 TEST(PlantJacobianTest, DoesNotAllocate) {
+  FURROW_SKIP_WITHOUT_ALLOCATION_COUNTING();
   std::mt19937_64 rng(5);
   for (VehicleModel m : plant_cases::kModels) {
     for (int v = 0; v < plant_cases::NumVariants(m); ++v) {

@@ -362,6 +362,7 @@ class StepLoopAllocationTest
           std::tuple<VehicleModel, IntegratorOptions::Method>> {};
 
 TEST_P(StepLoopAllocationTest, StepLoopDoesNotAllocate) {
+  FURROW_SKIP_WITHOUT_ALLOCATION_COUNTING();
   auto count = [](double duration) {
     Scenario sc = SmallScenario(duration);
     sc.vehicle.model = std::get<0>(GetParam());

@@ -533,6 +533,7 @@ class PacedStepLoopAllocationTest
     : public testing::TestWithParam<VehicleModel> {};
 
 TEST_P(PacedStepLoopAllocationTest, PacedStepLoopDoesNotAllocate) {
+  FURROW_SKIP_WITHOUT_ALLOCATION_COUNTING();
   auto count = [](double duration) {
     Scenario sc = SmallScenario(duration);
     sc.sim.realtime_factor = 1000.0;
