@@ -545,7 +545,10 @@ TEST_F(EventLogTest, EveryTruncationKeepsCompleteEventsAndSaysWhere) {
   for (std::size_t n = 0; n <= full.size(); ++n) {
     WriteBytes(cut, full, n);
     std::size_t complete = 0;
-    while (s.starts[complete + 1] <= static_cast<std::int64_t>(n)) ++complete;
+    while (complete + 1 < s.starts.size() &&
+           s.starts[complete + 1] <= static_cast<std::int64_t>(n)) {
+      ++complete;
+    }
     const bool at_boundary = s.starts[complete] == static_cast<std::int64_t>(n);
     std::string error;
     const std::vector<LogRecord> recs = ReadAll(cut, &error);
