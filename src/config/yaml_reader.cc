@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <fstream>
 #include <sstream>
+#include <vector>
+#include <yaml-cpp/eventhandler.h>
 
 namespace furrow::io {
 namespace {
@@ -431,6 +433,84 @@ void CheckQuotesClosed(const std::string& text, const std::string& path) {
   }
 }
 
+// Where each document of a YAML text starts and where its first node is,
+// as yaml-cpp's parser reports them (no nodes are built).
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start;  ///< The document's first token.
+    YAML::Mark node;   ///< Its first node (null, scalar, sequence, map...).
+    bool has_node = false;
+  };
+  std::vector<Document> documents;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    documents.push_back(Document{mark, mark, false});
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    Node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&,
+                       YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& mark) {
+    if (!documents.empty() && !documents.back().has_node) {
+      documents.back().node = mark;
+      documents.back().has_node = true;
+    }
+  }
+};
+
+SourceLocation At(const std::string& path, const YAML::Mark& m) {
+  return SourceLocation{path, m.line >= 0 ? m.line + 1 : 0,
+                        m.column >= 0 ? m.column + 1 : 0};
+}
+
+// Refuses a text of more than one document, reading at most three.
+// yaml-cpp's LoadAll cannot be used: on a token that cannot start a node
+// outside a flow collection (a ',' at the top level, for one) its parser
+// returns without consuming it, so every further call is one more empty
+// document at the same place, and LoadAll collects them until memory runs
+// out. A document that starts where the previous one started is that
+// stuck token: a syntax error there.
+void CheckOneDocument(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentMarks marks;
+  while (marks.documents.size() < 3 && parser.HandleNextDocument(marks)) {
+    const auto& docs = marks.documents;
+    if (docs.size() >= 2 && docs[docs.size() - 1].start.pos ==
+                                docs[docs.size() - 2].start.pos) {
+      const YAML::Mark m = docs.back().start;
+      const std::size_t pos = m.pos >= 0 ? static_cast<std::size_t>(m.pos) : 0;
+      const std::string token =
+          pos < text.size() ? std::string(1, text[pos]) : std::string();
+      throw InputError(At(path, m), "",
+                       "YAML syntax error: unexpected '" + token +
+                           "' (not inside a [...] sequence or {...} mapping)");
+    }
+  }
+  if (marks.documents.size() > 1) {
+    const auto& second = marks.documents[1];
+    throw InputError(At(path, second.has_node ? second.node : second.start), "",
+                     "a second YAML document (after '---'); expected one "
+                     "document per file");
+  }
+}
+
 }  // namespace
 
 Value LoadYamlFile(const std::string& path) {
@@ -448,17 +528,9 @@ Value LoadYamlFile(const std::string& path) {
   buf << in.rdbuf();
   const std::string text = buf.str();
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      const YAML::Mark m = docs[1].Mark();
-      throw InputError(
-          SourceLocation{path, m.line >= 0 ? m.line + 1 : 0,
-                         m.column >= 0 ? m.column + 1 : 0},
-          "", "a second YAML document (after '---'); expected one document "
-              "per file");
-    }
+    CheckOneDocument(text, path);
     CheckQuotesClosed(text, path);
-    YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
+    YAML::Node root = YAML::Load(text);
     if (!root.IsDefined() || root.IsNull()) {
       throw InputError(SourceLocation{path, 0, 0}, "",
                        "the file is empty; expected a YAML mapping");

@@ -60,6 +60,28 @@ TEST(YamlDocumentsTest, ASecondDocumentIsRefused) {
       << e.what();
 }
 
+// A ',' outside a flow collection stops yaml-cpp's parser without being
+// consumed: LoadAll would count empty documents there until memory ran out
+// (found by fuzz/scenario_loader_fuzz). It is a syntax error at the comma.
+TEST(YamlDocumentsTest, AStrayCommaIsASyntaxErrorAtTheComma) {
+  furrow_test::TempDir dir;
+  const std::string p = dir.Write("comma.yaml", ",\n");
+  const InputError e = CatchInputError([&] { LoadScenario(p); });
+  EXPECT_EQ(e.where().file, p);
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_EQ(e.where().column, 1);
+  EXPECT_NE(std::string(e.what()).find("YAML syntax error: unexpected ','"),
+            std::string::npos)
+      << e.what();
+  // The fuzzer's case: a top-level node, then a comma less indented.
+  const std::string q = dir.Write("after.yaml", "    - [-0.36, 0.72]\n   , 1.68]\n");
+  const InputError f = CatchInputError([&] { LoadScenario(q); });
+  EXPECT_EQ(f.where().line, 2);
+  EXPECT_EQ(f.where().column, 4);
+  EXPECT_NE(std::string(f.what()).find("unexpected ','"), std::string::npos)
+      << f.what();
+}
+
 TEST(YamlDocumentsTest, ClosedQuotesBlockScalarsApostrophesAndCommentsAreFine) {
   furrow_test::TempDir dir;
   const std::string p = Lego(
