@@ -103,10 +103,11 @@ for t in "${targets[@]}"; do
     -timeout=30 -rss_limit_mb=2560 -max_len=65536 \
     -artifact_prefix="$crashes/" $(dict_of "$t") \
     "$corpus" "$seeds/$t" > "$log" 2>&1 || rc=$?
+  # A run stopped by a finding prints no "Done": the counts may be missing.
   execs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" |
-    grep -oE '[0-9]+$' | tail -1)
+    grep -oE '[0-9]+$' | tail -1 || true)
   secs=$(grep -oE 'Done [0-9]+ runs in [0-9]+ second' "$log" |
-    grep -oE 'in [0-9]+' | grep -oE '[0-9]+' | tail -1)
+    grep -oE 'in [0-9]+' | grep -oE '[0-9]+' | tail -1 || true)
   units=$(find "$corpus" -type f | wc -l)
   line="$(printf '%-22s %10s execs  %5s s  corpus %6s  %s' "$t" "${execs:-?}" \
     "${secs:-?}" "$units" "$([ "$rc" -eq 0 ] && echo ok || echo "FAILED (exit $rc)")")"
