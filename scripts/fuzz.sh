@@ -13,7 +13,7 @@
 # ignored by git) and grows from run to run; the seeds (config/ and LCM logs
 # recorded here by `furrow run --lcm-log`) are read from
 # $FURROW_FUZZ_DIR/seeds/<target>, remade each run. A crash, leak, timeout
-# or escaped exception is written to $FURROW_FUZZ_DIR/crashes/<target>/ and
+# (one input over 30 s; 120 s for a study) or escaped exception is written to $FURROW_FUZZ_DIR/crashes/<target>/ and
 # makes the script exit 1 (after the other targets have run); reproduce it
 # with build-asan/fuzz/<target> <file>. Logs: $FURROW_FUZZ_DIR/logs/.
 set -euo pipefail
@@ -87,6 +87,16 @@ dict_of() {
   esac
 }
 
+# The time one input may take before it is a finding. LoadStudy loads the
+# base scenario once per design and test value: a shipped study (a seed)
+# takes 10-40 s under ASan on a busy two-core machine.
+timeout_of() {
+  case "$1" in
+    study_loader_fuzz) echo 120 ;;
+    *) echo 30 ;;
+  esac
+}
+
 # ---- runs -----------------------------------------------------------------
 mkdir -p "$work/logs"
 failed=()
@@ -100,7 +110,7 @@ for t in "${targets[@]}"; do
   rc=0
   # shellcheck disable=SC2046
   build-asan/fuzz/"$t" -max_total_time="$seconds" -print_final_stats=1 \
-    -timeout=30 -rss_limit_mb=2560 -max_len=65536 \
+    -timeout="$(timeout_of "$t")" -rss_limit_mb=2560 -max_len=65536 \
     -artifact_prefix="$crashes/" $(dict_of "$t") \
     "$corpus" "$seeds/$t" > "$log" 2>&1 || rc=$?
   # A run stopped by a finding prints no "Done": the counts may be missing.
