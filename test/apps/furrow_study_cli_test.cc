@@ -626,11 +626,11 @@ TEST_F(FurrowStudyTest, AStudyAboveMaxRunsIsRefusedBeforeAnythingIsWritten) {
   for (const Case& c :
        {Case{grid, "grid.yaml:4:3: field 'design': study has cg_shift_back_m 1000 x speed_mps "
                    "1000 x friction_set 1000 = 1000000000 candidates x 3 test instances "
-                   "(seed_set 3) = 3000000000 runs, above --max-runs 10000000"},
+                   "(seed_set 3) = 3000000000 runs, above --max-runs 200000"},
         Case{range, "study has speed_mps 1000000000001 candidates x 1 test instance = "
-                    "1000000000001 runs, above --max-runs 10000000"},
+                    "1000000000001 runs, above --max-runs 200000"},
         Case{tests, "study has speed_mps 2 candidates x 1000000000 test instances (s1 1000 x "
-                    "x1 1000 x y1 1000) = 2000000000 runs, above --max-runs 10000000"}}) {
+                    "x1 1000 x y1 1000) = 2000000000 runs, above --max-runs 200000"}}) {
     SCOPED_TRACE(c.study.string());
     const fs::path out = dir_ / ("out_" + c.study.stem().string());
     const auto t0 = std::chrono::steady_clock::now();

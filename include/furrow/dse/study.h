@@ -164,9 +164,11 @@ class RunObserver {
 };
 
 /// The most runs a study makes unless told otherwise (StudyOptions::max_runs,
-/// `furrow study --max-runs`): ten million, days of computing even at a few
-/// milliseconds a run.
-constexpr std::uint64_t kDefaultMaxRuns = 10000000;
+/// `furrow study --max-runs`): 200,000, twice the thesis' full mink test
+/// set. Every run's record (settings, metrics, path) stays in memory until
+/// the outputs are written, about 50 kB a run on asubot_route at the
+/// default path spacing: the default keeps that to about 10 GB.
+constexpr std::uint64_t kDefaultMaxRuns = 200000;
 
 /// An upper bound of the runs a study makes, counted from the sizes of its
 /// parameters without making a single candidate (see CountRuns).
