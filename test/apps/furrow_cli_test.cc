@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "../file_text.h"
+#include "../shell_quote.h"
 #include "../temp_dir.h"
 
 namespace {
@@ -107,18 +108,7 @@ double JsonNumber(const std::string& json, const std::string& key) {
   return std::stod(m[1].str());
 }
 
-// A word in single quotes for /bin/sh.
-std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
+using furrow_test::ShellQuote;
 
 struct CliResult {
   int exit_code = -1;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "../file_text.h"
+#include "../shell_quote.h"
 #include "../temp_dir.h"
 
 namespace {
@@ -28,17 +29,7 @@ using ::testing::Not;
 
 const fs::path kConfig = fs::path(FURROW_SOURCE_DIR) / "config";
 
-std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
+using furrow_test::ShellQuote;
 
 struct CliResult {
   int exit_code = -1;
