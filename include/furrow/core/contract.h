@@ -30,6 +30,15 @@ struct Controlled {
   double dispense_rate_kgps = 0.0;   ///< Payload outflow (fodder outlet), >= 0.
   double drive_torque_cmd_nm = 0.0;  ///< Torque-mode drives: total wheel
                                      ///< torque on the driven axle.
+  /// Feeding arms (up to two, each a chain of two joints from the body to
+  /// the outlet): joint position demands, m for a prismatic joint and rad
+  /// for a revolute one; 0 is the folded (transport) position. armA is the
+  /// vehicle's first arm, armB its second; q1 is the joint next to the
+  /// body, q2 the outer one. Never delayed by an actuator dead time.
+  double arm_a_q1_cmd = 0.0;
+  double arm_a_q2_cmd = 0.0;
+  double arm_b_q1_cmd = 0.0;
+  double arm_b_q2_cmd = 0.0;
 
   friend bool operator==(const Controlled&, const Controlled&) = default;
 };
@@ -141,6 +150,39 @@ struct RadiusMeasurement {
   friend bool operator==(const RadiusMeasurement&, const RadiusMeasurement&) = default;
 };
 
+/// The feeding arms' joint encoders: true joint positions (m or rad, as in
+/// Controlled's arm commands), sampled at the controller's period.
+struct ArmMeasurement {
+  TimeNs stamp_ns = 0;
+  bool valid = false;
+  long seq = 0;
+  double arm_a_q1 = 0.0;
+  double arm_a_q2 = 0.0;
+  double arm_b_q1 = 0.0;
+  double arm_b_q2 = 0.0;
+  friend bool operator==(const ArmMeasurement&, const ArmMeasurement&) = default;
+};
+
+/// Joint k (0 or 1) of arm `arm` (0 or 1) of an arm command or measurement:
+/// a reference to its member (arm_a_q1 ... arm_b_q2).
+inline double& ArmJointCommand(Controlled& c, int arm, int joint) {
+  return arm == 0 ? (joint == 0 ? c.arm_a_q1_cmd : c.arm_a_q2_cmd)
+                  : (joint == 0 ? c.arm_b_q1_cmd : c.arm_b_q2_cmd);
+}
+/// As above, read only.
+inline double ArmJointCommand(const Controlled& c, int arm, int joint) {
+  return ArmJointCommand(const_cast<Controlled&>(c), arm, joint);
+}
+/// Joint `joint` of arm `arm` of a measurement.
+inline double& ArmJointPosition(ArmMeasurement& m, int arm, int joint) {
+  return arm == 0 ? (joint == 0 ? m.arm_a_q1 : m.arm_a_q2)
+                  : (joint == 0 ? m.arm_b_q1 : m.arm_b_q2);
+}
+/// As above, read only.
+inline double ArmJointPosition(const ArmMeasurement& m, int arm, int joint) {
+  return ArmJointPosition(const_cast<ArmMeasurement&>(m), arm, joint);
+}
+
 /// CT -> DE: everything the controllers may know about the world.
 struct Monitored {
   PoseMeasurement pose;  ///< Latest pose-sensor sample.
@@ -150,6 +192,7 @@ struct Monitored {
   TagEdges tags;
   VisionMeasurement vision;
   RadiusMeasurement radius;
+  ArmMeasurement arm;
 
   friend bool operator==(const Monitored&, const Monitored&) = default;
 };
