@@ -170,6 +170,7 @@ if(NOT FURROW_CONTROL_ONLY)
     lcmtypes/vehicle_state_t.lcm lcmtypes/pose_t.lcm lcmtypes/gnss_t.lcm
     lcmtypes/imu_t.lcm lcmtypes/encoders_t.lcm lcmtypes/tag_edge_t.lcm
     lcmtypes/landmark_t.lcm lcmtypes/vision_t.lcm lcmtypes/radius_t.lcm
+    lcmtypes/arm_t.lcm
     lcmtypes/command_t.lcm lcmtypes/estimator_state_t.lcm
     lcmtypes/event_t.lcm lcmtypes/control_tick_t.lcm)
   furrow_add_library(lcm

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <furrow_lcm/arm_t.hpp>
 #include <furrow_lcm/command_t.hpp>
 #include <furrow_lcm/control_tick_t.hpp>
 #include <furrow_lcm/encoders_t.hpp>
@@ -60,6 +61,7 @@ void DecodeAll(const std::uint8_t* data, int size) {
                                                              &assembler);
   Monitored<furrow_lcm::radius_t, furrow::RadiusMeasurement>(data, size,
                                                              &assembler);
+  Monitored<furrow_lcm::arm_t, furrow::ArmMeasurement>(data, size, &assembler);
   if (furrow_lcm::command_t m{}; DecodeAs(data, size, &m)) {
     furrow::Controlled c;
     (void)furrow::FromMessage(m, &c);

@@ -18,7 +18,8 @@ ContractChannels ContractChannels::WithPrefix(const std::string& prefix) {
   ContractChannels c;
   for (std::string* s :
        {&c.pose, &c.gnss, &c.imu, &c.encoders, &c.tag_edge, &c.vision,
-        &c.radius, &c.command, &c.state, &c.estimate, &c.event, &c.tick}) {
+        &c.radius, &c.arm, &c.command, &c.state, &c.estimate, &c.event,
+        &c.tick}) {
     *s = prefix + *s;
   }
   return c;
@@ -119,6 +120,15 @@ bool FromMessage(const furrow_lcm::radius_t& msg, RadiusMeasurement* out) {
   return true;
 }
 
+furrow_lcm::arm_t ToMessage(const ArmMeasurement& m, TimeNs now_ns) {
+  return Stamped<furrow_lcm::arm_t>(m, now_ns);
+}
+
+bool FromMessage(const furrow_lcm::arm_t& msg, ArmMeasurement* out) {
+  PartFromMessage(msg, out);
+  return true;
+}
+
 furrow_lcm::command_t ToMessage(const Controlled& c, long tick, TimeNs t_ns,
                                 bool done) {
   furrow_lcm::command_t msg = Stamped<furrow_lcm::command_t>(c, t_ns);
@@ -192,6 +202,7 @@ int MonitoredChanges::messages() const {
   return static_cast<int>(pose) + static_cast<int>(gnss) +
          static_cast<int>(imu) + static_cast<int>(encoders) +
          static_cast<int>(vision) + static_cast<int>(radius) +
+         static_cast<int>(arm) +
          static_cast<int>(edges);
 }
 
@@ -213,7 +224,8 @@ bool SameBits(const Monitored& a, const Monitored& b) {
          SameFields<furrow_lcm::encoders_t>(a.encoders, b.encoders) &&
          SameTags(a.tags, b.tags) &&
          SameFields<furrow_lcm::vision_t>(a.vision, b.vision) &&
-         SameFields<furrow_lcm::radius_t>(a.radius, b.radius);
+         SameFields<furrow_lcm::radius_t>(a.radius, b.radius) &&
+         SameFields<furrow_lcm::arm_t>(a.arm, b.arm);
 }
 
 MonitoredChanges ChangedParts(const Monitored& prev, const Monitored& cur) {
@@ -224,6 +236,7 @@ MonitoredChanges ChangedParts(const Monitored& prev, const Monitored& cur) {
   c.encoders = !SameFields<furrow_lcm::encoders_t>(prev.encoders, cur.encoders);
   c.vision = !SameFields<furrow_lcm::vision_t>(prev.vision, cur.vision);
   c.radius = !SameFields<furrow_lcm::radius_t>(prev.radius, cur.radius);
+  c.arm = !SameFields<furrow_lcm::arm_t>(prev.arm, cur.arm);
   c.end_edge = cur.tags.total;
   c.first_edge =
       std::max(prev.tags.total, cur.tags.total - TagEdges::kCapacity);
@@ -282,6 +295,12 @@ bool MonitoredAssembler::Apply(const furrow_lcm::vision_t& msg) {
 
 bool MonitoredAssembler::Apply(const furrow_lcm::radius_t& msg) {
   FromMessage(msg, &m_.radius);
+  ++applied_;
+  return true;
+}
+
+bool MonitoredAssembler::Apply(const furrow_lcm::arm_t& msg) {
+  FromMessage(msg, &m_.arm);
   ++applied_;
   return true;
 }

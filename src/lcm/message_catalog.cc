@@ -3,6 +3,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <furrow_lcm/arm_t.hpp>
 #include <furrow_lcm/command_t.hpp>
 #include <furrow_lcm/control_tick_t.hpp>
 #include <furrow_lcm/encoders_t.hpp>
@@ -322,6 +323,7 @@ const std::vector<CatalogEntry>& Catalog() {
       Entry<furrow_lcm::landmark_t>(),
       Entry<furrow_lcm::vision_t>(),
       Entry<furrow_lcm::radius_t>(),
+      Entry<furrow_lcm::arm_t>(),
       Entry<furrow_lcm::command_t>(),
       Entry<furrow_lcm::control_tick_t>(),
       Entry<furrow_lcm::estimator_state_t>(),

@@ -48,6 +48,7 @@ TEST(ContractMessagesTest, EveryPartConvertsExactly) {
     ExpectExact(RandomEncoders(v), now);
     ExpectExact(RandomVision(v), now);
     ExpectExact(RandomRadius(v), now);
+    ExpectExact(RandomArm(v), now);
 
     const TagEdge e = RandomEdge(v);
     const long index = v.I64();
@@ -193,6 +194,7 @@ TEST(ContractMessagesTest, FeedingPhaseValuesFollowTheSequencerEnum) {
 TEST(ContractMessagesTest, ChannelsTakeAPrefix) {
   const ContractChannels c = ContractChannels::WithPrefix("R2_");
   EXPECT_EQ(c.pose, "R2_FURROW_POSE");
+  EXPECT_EQ(c.arm, "R2_FURROW_ARM");
   EXPECT_EQ(c.tick, "R2_FURROW_TICK");
   EXPECT_EQ(c.state, "R2_FURROW_STATE");
   EXPECT_EQ(ContractChannels{}.state, std::string(kStateChannel));
@@ -277,6 +279,9 @@ TEST(ContractMessagesTest, AssemblerRebuildsEverySnapshotAcrossRingWraps) {
       m.vision = f;
     }
     if (k % 50 == 0) m.radius = {t, true, m.radius.seq + 1, v.D()};
+    if (k % 3 == 0) {
+      m.arm = {t, true, m.arm.seq + 1, v.D(), v.D(), v.D(), v.D()};
+    }
     const std::uint64_t r = v.rng()() % 100;
     const int burst = r < 70   ? 0
                       : r < 95 ? 1 + static_cast<int>(r % 3)

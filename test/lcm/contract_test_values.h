@@ -116,8 +116,12 @@ inline VisionMeasurement RandomVision(Values& v) {
 inline RadiusMeasurement RandomRadius(Values& v) {
   return RadiusMeasurement{v.I64(), v.B(), v.I64(), v.D()};
 }
+inline ArmMeasurement RandomArm(Values& v) {
+  return ArmMeasurement{v.I64(), v.B(), v.I64(), v.D(), v.D(), v.D(), v.D()};
+}
 inline Controlled RandomControlled(Values& v) {
-  return Controlled{v.D(), v.D(), v.D(), v.D(), v.D(), v.D()};
+  return Controlled{v.D(), v.D(), v.D(), v.D(), v.D(),
+                    v.D(), v.D(), v.D(), v.D(), v.D()};
 }
 // A report with an estimate (the only kind a controller sends), with or
 // without a feeding sequence (without one, the feeding fields are default,

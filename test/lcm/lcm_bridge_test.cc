@@ -119,6 +119,8 @@ TEST(LcmBridgeTest, EveryContractMessageRoundTripsExactly) {
     EXPECT_EQ(RoundTrip<furrow_lcm::vision_t>(bridge, ch.vision, vis, at), vis);
     const RadiusMeasurement rad = RandomRadius(v);
     EXPECT_EQ(RoundTrip<furrow_lcm::radius_t>(bridge, ch.radius, rad, at), rad);
+    const ArmMeasurement arm = RandomArm(v);
+    EXPECT_EQ(RoundTrip<furrow_lcm::arm_t>(bridge, ch.arm, arm, at), arm);
 
     const TagEdge edge = RandomEdge(v);
     const long index = v.I64();

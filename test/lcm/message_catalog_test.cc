@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <furrow_lcm/arm_t.hpp>
 #include <furrow_lcm/command_t.hpp>
 #include <furrow_lcm/control_tick_t.hpp>
 #include <furrow_lcm/encoders_t.hpp>
@@ -194,6 +195,21 @@ std::vector<Example> Examples() {
                   true, 13});
   }
   {
+    furrow_lcm::arm_t m{};
+    m.utime = 18;
+    m.stamp_ns = 18000;
+    m.valid = 1;
+    m.seq = 11;
+    m.arm_a_q1 = 0.125;  // a prismatic joint, m
+    m.arm_a_q2 = -0.5;   // a revolute one, rad
+    m.arm_b_q1 = 0.0;
+    m.arm_b_q2 = 1.5;
+    ex.push_back({"furrow_lcm.arm_t", Encode(m),
+                  "utime=18 stamp_ns=18000 valid=true seq=11 arm_a_q1=0.125 "
+                  "arm_a_q2=-0.5 arm_b_q1=0 arm_b_q2=1.5",
+                  true, 18});
+  }
+  {
     furrow_lcm::command_t m{};
     m.utime = 14;
     m.tick = 8;
@@ -204,12 +220,18 @@ std::vector<Example> Examples() {
     m.right_speed_cmd_mps = 0.3;
     m.dispense_rate_kgps = 0.05;
     m.drive_torque_cmd_nm = 12.5;
+    m.arm_a_q1_cmd = 0.375;
+    m.arm_a_q2_cmd = -0.75;
+    m.arm_b_q1_cmd = 0.0;
+    m.arm_b_q2_cmd = 1.25;
     m.done = 1;
     ex.push_back({"furrow_lcm.command_t", Encode(m),
                   "utime=14 tick=8 t_ns=14000 speed_cmd_mps=0.25 "
                   "steer_cmd_rad=-0.125 left_speed_cmd_mps=0.2 "
                   "right_speed_cmd_mps=0.3 dispense_rate_kgps=0.05 "
-                  "drive_torque_cmd_nm=12.5 done=true",
+                  "drive_torque_cmd_nm=12.5 arm_a_q1_cmd=0.375 "
+                  "arm_a_q2_cmd=-0.75 arm_b_q1_cmd=0 arm_b_q2_cmd=1.25 "
+                  "done=true",
                   true, 14});
   }
   {
@@ -303,7 +325,7 @@ TEST(MessageCatalogTest, KnowsEveryTypeOfTheLcmFiles) {
       }
     }
   }
-  ASSERT_GE(defined.size(), 13u);
+  ASSERT_GE(defined.size(), 14u);
   const std::vector<std::string>& known = KnownMessageTypes();
   const std::set<std::string> known_set(known.begin(), known.end());
   EXPECT_EQ(known_set.size(), known.size()) << "duplicate catalog entries";

@@ -258,11 +258,12 @@ TEST(MessageFieldsTest, EveryFieldOfEveryMessageIsListedOnce) {
   ExpectEveryMessageFieldListed<furrow_lcm::landmark_t>();
   ExpectEveryMessageFieldListed<furrow_lcm::vision_t>();
   ExpectEveryMessageFieldListed<furrow_lcm::radius_t>();
+  ExpectEveryMessageFieldListed<furrow_lcm::arm_t>();
   ExpectEveryMessageFieldListed<furrow_lcm::command_t>();
   ExpectEveryMessageFieldListed<furrow_lcm::control_tick_t>();
   ExpectEveryMessageFieldListed<furrow_lcm::estimator_state_t>();
   ExpectEveryMessageFieldListed<furrow_lcm::event_t>();
-  EXPECT_EQ(KnownMessageTypes().size(), 13u);
+  EXPECT_EQ(KnownMessageTypes().size(), 14u);
 }
 
 // Every member of the part is reached by a Field or Sequence entry, or is
@@ -286,6 +287,7 @@ TEST(MessageFieldsTest, EveryMemberOfEveryContractPartIsListed) {
   ExpectEveryPartMemberListed<furrow_lcm::landmark_t>();
   ExpectEveryPartMemberListed<furrow_lcm::vision_t>();
   ExpectEveryPartMemberListed<furrow_lcm::radius_t>();
+  ExpectEveryPartMemberListed<furrow_lcm::arm_t>();
   ExpectEveryPartMemberListed<furrow_lcm::command_t>();
   // MissionReport: has_estimate (FromMessage sets it) and has_feeding
   // (carried by feeding_phase) have no entry of their own.
@@ -308,6 +310,7 @@ TEST(MessageFieldsTest, EveryFieldTravelsThroughItsPart) {
   ExpectEveryFieldRoundTrips<furrow_lcm::tag_edge_t>();
   ExpectEveryFieldRoundTrips<furrow_lcm::vision_t>();
   ExpectEveryFieldRoundTrips<furrow_lcm::radius_t>();
+  ExpectEveryFieldRoundTrips<furrow_lcm::arm_t>();
   ExpectEveryFieldRoundTrips<furrow_lcm::command_t>();
   ExpectEveryFieldRoundTrips<furrow_lcm::estimator_state_t>();
   ExpectEveryFieldRoundTrips<furrow_lcm::event_t>();
@@ -359,6 +362,8 @@ TEST(MessageFieldsTest, SameNoticesAChangeInAnySingleField) {
                                                 &MonitoredChanges::vision);
   ExpectSameSeesEachField<furrow_lcm::radius_t>(&Monitored::radius,
                                                 &MonitoredChanges::radius);
+  ExpectSameSeesEachField<furrow_lcm::arm_t>(&Monitored::arm,
+                                             &MonitoredChanges::arm);
   ExpectSameSeesEachField<furrow_lcm::tag_edge_t>();
   ExpectSameSeesEachField<furrow_lcm::command_t>();
   ExpectSameSeesEachField<furrow_lcm::estimator_state_t>();

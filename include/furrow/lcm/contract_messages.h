@@ -37,6 +37,7 @@
 /// - event_t strings are C strings on the wire: no embedded NUL characters.
 
 #include <cstdint>
+#include <furrow_lcm/arm_t.hpp>
 #include <furrow_lcm/command_t.hpp>
 #include <furrow_lcm/control_tick_t.hpp>
 #include <furrow_lcm/encoders_t.hpp>
@@ -71,6 +72,7 @@ struct ContractChannels {
   std::string tag_edge = "FURROW_TAG_EDGE";  ///< tag_edge_t
   std::string vision = "FURROW_VISION";      ///< vision_t
   std::string radius = "FURROW_RADIUS";      ///< radius_t
+  std::string arm = "FURROW_ARM";            ///< arm_t
   std::string command = "FURROW_COMMAND";    ///< command_t
   std::string state = "FURROW_STATE";        ///< vehicle_state_t (sim only)
   std::string estimate = "FURROW_ESTIMATE";  ///< estimator_state_t
@@ -84,7 +86,8 @@ struct ContractChannels {
 
 /// Calls f(channel, Msg{}) for each monitored part: its channel in
 /// `channels` and a default message of its type (pose_t, gnss_t, imu_t,
-/// encoders_t, tag_edge_t, vision_t, radius_t, in publishing order). The one
+/// encoders_t, tag_edge_t, vision_t, radius_t, arm_t, in publishing
+/// order). The one
 /// list of the monitored channels and their types, for subscribers and log
 /// readers.
 template <class F>
@@ -96,6 +99,7 @@ void ForEachMonitoredChannel(const ContractChannels& channels, F&& f) {
   f(channels.tag_edge, furrow_lcm::tag_edge_t{});
   f(channels.vision, furrow_lcm::vision_t{});
   f(channels.radius, furrow_lcm::radius_t{});
+  f(channels.arm, furrow_lcm::arm_t{});
 }
 
 /// Microseconds for a message's utime: floor(t_ns / 1000).
@@ -140,6 +144,10 @@ bool FromMessage(const furrow_lcm::vision_t& msg, VisionMeasurement* out);
 /// RadiusMeasurement <-> radius_t.
 furrow_lcm::radius_t ToMessage(const RadiusMeasurement& m, TimeNs now_ns);
 bool FromMessage(const furrow_lcm::radius_t& msg, RadiusMeasurement* out);
+
+/// ArmMeasurement <-> arm_t.
+furrow_lcm::arm_t ToMessage(const ArmMeasurement& m, TimeNs now_ns);
+bool FromMessage(const furrow_lcm::arm_t& msg, ArmMeasurement* out);
 
 // ---- commands and lockstep ticks --------------------------------------------
 
@@ -194,7 +202,7 @@ furrow_lcm::event_t MakeEvent(TimeNs t_ns, const std::string& kind,
 /// Which parts of a Monitored changed between two snapshots.
 struct MonitoredChanges {
   bool pose = false, gnss = false, imu = false, encoders = false;
-  bool vision = false, radius = false;
+  bool vision = false, radius = false, arm = false;
   long first_edge = 0;  ///< New tag edges are numbers [first_edge, end_edge).
   long end_edge = 0;
   /// Messages these changes take (one per part, one per edge).
@@ -225,8 +233,8 @@ class MonitoredPublisher {
   /// Calls sink(const std::string& channel, const Msg& msg) for each
   /// changed part of `cur` since the last call (or since Reset()), in the
   /// order pose, gnss, imu, encoders, tag edges (by index), vision, radius,
-  /// all with utime = UtimeFromNs(now_ns); then remembers `cur`. Returns the
-  /// number of messages. A lockstep simulator sends MakeControlTick() after.
+  /// arm, all with utime = UtimeFromNs(now_ns); then remembers `cur`.
+  /// Returns the number of messages. A lockstep simulator sends MakeControlTick() after.
   template <class Sink>
   int Publish(const Monitored& cur, TimeNs now_ns, Sink&& sink);
 
@@ -257,6 +265,7 @@ class MonitoredAssembler {
   bool Apply(const furrow_lcm::tag_edge_t& msg);
   bool Apply(const furrow_lcm::vision_t& msg);
   bool Apply(const furrow_lcm::radius_t& msg);
+  bool Apply(const furrow_lcm::arm_t& msg);
 
   /// The assembled values.
   const Monitored& monitored() const { return m_; }
@@ -312,6 +321,10 @@ int MonitoredPublisher::Publish(const Monitored& cur, TimeNs now_ns,
   }
   if (ch.radius) {
     sink(channels_.radius, ToMessage(cur.radius, now_ns));
+    ++n;
+  }
+  if (ch.arm) {
+    sink(channels_.arm, ToMessage(cur.arm, now_ns));
     ++n;
   }
   last_ = cur;

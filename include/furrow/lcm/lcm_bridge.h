@@ -199,7 +199,7 @@ class LcmBridge {
 };
 
 /// Subscribes `assembler` to the monitored channels (pose, gnss, imu,
-/// encoders, tag edges, vision, radius) of `channels`. The assembler must
+/// encoders, tag edges, vision, radius, arm) of `channels`. The assembler must
 /// outlive the bridge's handling.
 void SubscribeMonitored(LcmBridge* bridge, MonitoredAssembler* assembler,
                         const ContractChannels& channels = {});

@@ -27,8 +27,10 @@
 ///   std::array travel, with count clamped to [0, array size].
 ///
 /// Units: SI as in the names ("m", "rad", "ns", "us", "m/s", "rad/s",
-/// "kg/s", "N m", "m^2", "rad^2"), "1" for counters, ids and other pure
-/// numbers, "text" for strings, and kBoolUnit for LCM booleans (int8_t in
+/// "kg/s", "N m", "m^2", "rad^2"), "m|rad" for an arm joint's position or
+/// command (m for a prismatic joint, rad for a revolute one: the message
+/// does not say which, the vehicle's arm description does), "1" for
+/// counters, ids and other pure numbers, "text" for strings, and kBoolUnit for LCM booleans (int8_t in
 /// the generated C++, printed true/false).
 ///
 /// PartToMessage, PartFromMessage and SameFields below are the three
@@ -38,6 +40,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <furrow_lcm/arm_t.hpp>
 #include <furrow_lcm/command_t.hpp>
 #include <furrow_lcm/control_tick_t.hpp>
 #include <furrow_lcm/encoders_t.hpp>
@@ -270,6 +273,25 @@ struct MessageFields<furrow_lcm::radius_t> {
   }
 };
 
+/// arm_t <-> ArmMeasurement (joint positions in m or rad, "m|rad").
+template <>
+struct MessageFields<furrow_lcm::arm_t> {
+  using Part = ArmMeasurement;  ///< The contract struct.
+  using M = furrow_lcm::arm_t;  ///< The message.
+  /// Visits the fields (see the file comment).
+  template <class V>
+  static void Visit(V& v) {
+    v.Wire("utime", &M::utime, "us");
+    v.Field("stamp_ns", &Part::stamp_ns, &M::stamp_ns, "ns");
+    v.Field("valid", &Part::valid, &M::valid, kBoolUnit);
+    v.Field("seq", &Part::seq, &M::seq, "1");
+    v.Field("arm_a_q1", &Part::arm_a_q1, &M::arm_a_q1, "m|rad");
+    v.Field("arm_a_q2", &Part::arm_a_q2, &M::arm_a_q2, "m|rad");
+    v.Field("arm_b_q1", &Part::arm_b_q1, &M::arm_b_q1, "m|rad");
+    v.Field("arm_b_q2", &Part::arm_b_q2, &M::arm_b_q2, "m|rad");
+  }
+};
+
 /// command_t <-> Controlled (tick, t_ns and done are the converter's
 /// arguments).
 template <>
@@ -292,6 +314,10 @@ struct MessageFields<furrow_lcm::command_t> {
             &M::dispense_rate_kgps, "kg/s");
     v.Field("drive_torque_cmd_nm", &Part::drive_torque_cmd_nm,
             &M::drive_torque_cmd_nm, "N m");
+    v.Field("arm_a_q1_cmd", &Part::arm_a_q1_cmd, &M::arm_a_q1_cmd, "m|rad");
+    v.Field("arm_a_q2_cmd", &Part::arm_a_q2_cmd, &M::arm_a_q2_cmd, "m|rad");
+    v.Field("arm_b_q1_cmd", &Part::arm_b_q1_cmd, &M::arm_b_q1_cmd, "m|rad");
+    v.Field("arm_b_q2_cmd", &Part::arm_b_q2_cmd, &M::arm_b_q2_cmd, "m|rad");
     v.Wire("done", &M::done, kBoolUnit);
   }
 };
