@@ -4,12 +4,16 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <string_view>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "furrow/core/error.h"
 #include "furrow/deploy/controller_node.h"
 #include "furrow/lcm/event_log.h"
 #include "furrow/lcm/lcm_bridge.h"
+#include "furrow/lcm/message_fields.h"
 
 namespace furrow {
 namespace {
@@ -20,19 +24,51 @@ bool Same(double a, double b, double tol) {
   return std::fabs(a - b) <= tol;
 }
 
+using CommandField = std::pair<const char*, double furrow_lcm::command_t::*>;
+
+// Collects the command fields that carry a Controlled member (all doubles)
+// from command_t's one field list, so a command added to the contract is
+// compared without a list of its own here.
+struct CommandFieldCollector {
+  using M = furrow_lcm::command_t;
+  std::vector<CommandField>* out;
+  template <class T>
+  void Wire(const char*, T M::*, std::string_view) {}
+  template <class PM, class T>
+  void Field(const char* name, const PM&, T M::*mm, std::string_view) {
+    static_assert(std::is_same_v<T, double>,
+                  "replay compares command fields as doubles");
+    out->emplace_back(name, mm);
+  }
+  template <class T, class E, class D>
+  void Converted(const char*, T M::*, std::string_view, const E&, const D&) {
+    static_assert(sizeof(T) == 0, "command_t has no converted fields");
+  }
+  template <class CP, class C, class AP, class A>
+  void Sequence(const char*, const CP&, C M::*, const char*, const AP&,
+                A M::*) {
+    static_assert(sizeof(C) == 0, "command_t has no sequences");
+  }
+};
+
+// The compared fields, in command_t's order (speed_cmd_mps, ...,
+// drive_torque_cmd_nm, arm_a_q1_cmd, ..., arm_b_q2_cmd).
+const std::vector<CommandField>& CommandFields() {
+  static const std::vector<CommandField> fields = [] {
+    std::vector<CommandField> f;
+    CommandFieldCollector c{&f};
+    MessageFields<furrow_lcm::command_t>::Visit(c);
+    return f;
+  }();
+  return fields;
+}
+
 // Compares one logged and one replayed command; appends the differing
 // fields (up to the report's limit). True if they agree.
 bool Compare(const furrow_lcm::command_t& logged,
              const furrow_lcm::command_t& replayed, long tick, double tol,
              std::size_t max_kept, ReplayReport* r) {
-  const std::pair<const char*, double furrow_lcm::command_t::*> fields[] = {
-      {"speed_cmd_mps", &furrow_lcm::command_t::speed_cmd_mps},
-      {"steer_cmd_rad", &furrow_lcm::command_t::steer_cmd_rad},
-      {"left_speed_cmd_mps", &furrow_lcm::command_t::left_speed_cmd_mps},
-      {"right_speed_cmd_mps", &furrow_lcm::command_t::right_speed_cmd_mps},
-      {"dispense_rate_kgps", &furrow_lcm::command_t::dispense_rate_kgps},
-      {"drive_torque_cmd_nm", &furrow_lcm::command_t::drive_torque_cmd_nm},
-  };
+  const std::vector<CommandField>& fields = CommandFields();
   bool same = true;
   auto keep = [&](const char* field, double a, double b) {
     same = false;

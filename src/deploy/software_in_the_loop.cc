@@ -93,7 +93,8 @@ void RemoteMission::SendAll(const Monitored& m, TimeNs t) {
   }
   outlet_.Send(ch.vision, ToMessage(m.vision, t));
   outlet_.Send(ch.radius, ToMessage(m.radius, t));
-  stats_.monitored_messages += 6 + (m.tags.total - first);
+  outlet_.Send(ch.arm, ToMessage(m.arm, t));
+  stats_.monitored_messages += 7 + (m.tags.total - first);
 }
 
 void RemoteMission::Step(TimeNs t, const Monitored& m, Controlled* c) {

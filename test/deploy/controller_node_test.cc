@@ -376,6 +376,45 @@ TEST(ControllerNodeTest, WithoutAnyInputItHoldsTheVehicleStopped) {
   EXPECT_EQ(h.node().stats().mission_steps, 0);
 }
 
+// The arm joint encoders (arm_t on FURROW_ARM) are a monitored part like
+// the others: the node's Monitored holds them bit for bit, and they count
+// as fresh input for the watchdog.
+TEST(ControllerNodeTest, ArmEncodersReachTheNodesMonitoredExactly) {
+  NodeHarness h(0.5);
+  lcm_test::Values v(4242);
+  for (int k = 0; k < 5; ++k) {
+    const TimeNs t = k * FromSeconds(0.05);
+    ArmMeasurement arm = lcm_test::RandomArm(v);
+    arm.stamp_ns = t;
+    h.bridge().Publish("FURROW_ARM", ToMessage(arm, t));
+    h.Tick(t, false);
+    EXPECT_TRUE(SameFields<furrow_lcm::arm_t>(h.node().monitored().arm, arm))
+        << "tick " << k;
+  }
+  ASSERT_EQ(h.commands.size(), 5u);
+  EXPECT_TRUE(h.events.empty());  // never stale: no watchdog stop
+  EXPECT_EQ(h.node().stats().mission_steps, 5);
+  EXPECT_EQ(h.bridge().decode_failures(), 0);
+}
+
+// The safe stop zeroes what moves the vehicle or the fodder and holds the
+// steer and the arm joint demands (position demands: held, an arm stays
+// where it is).
+TEST(ControllerNodeTest, TheSafeStopHoldsTheSteerAndTheArms) {
+  Controlled c{0.4, 0.1, 0.3, 0.5, 0.02, 7.0, 0.25, -0.5, 1.0, -0.0};
+  ApplySafeStop(&c);
+  EXPECT_EQ(c.speed_cmd_mps, 0.0);
+  EXPECT_EQ(c.left_speed_cmd_mps, 0.0);
+  EXPECT_EQ(c.right_speed_cmd_mps, 0.0);
+  EXPECT_EQ(c.dispense_rate_kgps, 0.0);
+  EXPECT_EQ(c.drive_torque_cmd_nm, 0.0);
+  EXPECT_EQ(c.steer_cmd_rad, 0.1);
+  EXPECT_EQ(c.arm_a_q1_cmd, 0.25);
+  EXPECT_EQ(c.arm_a_q2_cmd, -0.5);
+  EXPECT_EQ(c.arm_b_q1_cmd, 1.0);
+  EXPECT_TRUE(std::signbit(c.arm_b_q2_cmd));
+}
+
 TEST(ControllerNodeTest, MalformedAndForeignMessagesAreCountedAndIgnored) {
   NodeHarness h(0.0);
   h.Tick(0, true);

@@ -95,6 +95,34 @@ TEST_F(ReplayTest, AChangedControllerIsCaughtAtItsFirstDifferentCommand) {
   EXPECT_NE(r.BriefReport().find("steer_cmd_rad logged"), std::string::npos);
 }
 
+// The arm joint demands are compared like every other command field: a
+// logged command with one changed is caught, naming the field.
+TEST_F(ReplayTest, AChangedArmCommandIsCaughtByName) {
+  const ContractChannels ch;
+  long commands = 0;
+  const std::string changed =
+      Filter("arm.lcmlog", [&](long, LogRecord* r) {
+        if (r->channel != ch.command) return true;
+        furrow_lcm::command_t c{};
+        EXPECT_EQ(c.decode(r->data.data(), 0,
+                           static_cast<int>(r->data.size())),
+                  static_cast<int>(r->data.size()));
+        if (commands++ == 100) {
+          c.arm_b_q2_cmd = 0.125;
+          r->data.resize(static_cast<std::size_t>(c.getEncodedSize()));
+          c.encode(r->data.data(), 0, static_cast<int>(r->data.size()));
+        }
+        return true;
+      });
+  const ReplayReport r = ReplayLog(changed, sc_.mission);
+  EXPECT_FALSE(r.same());
+  EXPECT_EQ(r.differing, 1) << r.BriefReport();
+  ASSERT_EQ(r.differences.size(), 1u);
+  EXPECT_EQ(r.differences[0].field, "arm_b_q2_cmd");
+  EXPECT_EQ(r.differences[0].logged, 0.125);
+  EXPECT_EQ(r.differences[0].replayed, 0.0);
+}
+
 TEST_F(ReplayTest, ADamagedLogIsUsedUpToTheDamageAndReported) {
   const std::string cut = Path("cut.lcmlog");
   std::filesystem::copy_file(log_, cut);

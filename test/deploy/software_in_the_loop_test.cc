@@ -12,11 +12,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "furrow/control/mission_controller.h"
 #include "furrow/deploy/controller_node.h"
+#include "furrow/lcm/contract_messages.h"
 #include "furrow/lcm/lcm_bridge.h"
 
 namespace furrow {
@@ -38,7 +41,9 @@ MissionConfig ShortMission(ControllerKind kind) {
 }
 
 // Step k's monitored values: a pose weaving along the route (invalid for
-// the first 3 steps), encoder counts and an IMU yaw rate for the EKF.
+// the first 3 steps), encoder counts and an IMU yaw rate for the EKF, and
+// arm joint encoders every other step (no controller reads them yet; they
+// travel all the same).
 Monitored MonitoredAt(int k, TimeNs t) {
   Monitored m;
   if (k >= 3) {
@@ -54,11 +59,18 @@ Monitored MonitoredAt(int k, TimeNs t) {
   m.imu.stamp_ns = t;
   m.imu.seq = k;
   m.imu.yaw_rate_radps = 0.03 * std::sin(0.05 * k);
+  m.arm.valid = true;
+  m.arm.stamp_ns = t - t % (2 * kPeriodNs);
+  m.arm.seq = k / 2;
+  m.arm.arm_a_q1 = 0.001 * (k / 2);
+  m.arm.arm_a_q2 = -0.01 * (k / 2);
+  m.arm.arm_b_q1 = -0.0;
+  m.arm.arm_b_q2 = std::sin(0.1 * (k / 2));
   return m;
 }
 
 bool SameBits(const Controlled& a, const Controlled& b) {
-  static_assert(sizeof(Controlled) == 6 * sizeof(double));
+  static_assert(sizeof(Controlled) == 10 * sizeof(double));
   return std::memcmp(&a, &b, sizeof(Controlled)) == 0;
 }
 
@@ -130,6 +142,59 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<ControllerKind>& param) {
       return std::string(ControllerKindName(param.param));
     });
+
+// A stand-in controller on the bridge that rebuilds the monitored stream
+// and answers every tick with arm joint demands made of the arm encoders
+// it received (and bit patterns a conversion could lose: -0.0, a
+// subnormal, an infinity): the simulator's side gets exactly those
+// commands, and the controller exactly the arm part that was sent.
+TEST(RemoteMissionArmTest, ArmEncodersAndArmCommandsTravelBitForBit) {
+  LcmBridge bridge("memq://");
+  const ContractChannels ch;
+  MonitoredAssembler assembler;
+  SubscribeMonitored(&bridge, &assembler, ch);
+  std::vector<ArmMeasurement> seen;
+  int arm_messages = 0;
+  bridge.Subscribe<furrow_lcm::arm_t>(
+      ch.arm, [&](const furrow_lcm::arm_t&) { ++arm_messages; });
+  auto demands = [](const ArmMeasurement& a, long tick) {
+    Controlled c;
+    c.speed_cmd_mps = 0.1;
+    c.arm_a_q1_cmd = a.arm_a_q1 + 0.5;
+    c.arm_a_q2_cmd = tick % 3 == 0 ? -0.0 : a.arm_a_q2;
+    c.arm_b_q1_cmd = std::numeric_limits<double>::denorm_min() *
+                     static_cast<double>(tick);
+    c.arm_b_q2_cmd = tick % 5 == 0 ? -std::numeric_limits<double>::infinity()
+                                   : a.arm_b_q2;
+    return c;
+  };
+  bridge.Subscribe<furrow_lcm::control_tick_t>(
+      ch.tick, [&](const furrow_lcm::control_tick_t& tk) {
+        if (tk.tick < 0) return;  // a new run
+        seen.push_back(assembler.monitored().arm);
+        bridge.Publish(ch.command, ToMessage(demands(seen.back(), tk.tick),
+                                             tk.tick, tk.t_ns));
+      });
+  RemoteMissionOptions ro;
+  ro.lockstep = true;
+  RemoteMission remote(&bridge, nullptr, ro);
+  constexpr int kSteps = 40;
+  for (int k = 0; k < kSteps; ++k) {
+    const TimeNs t = k * kPeriodNs;
+    const Monitored m = MonitoredAt(k, t);
+    Controlled c;
+    remote.Step(t, m, &c);
+    ASSERT_FALSE(remote.failed()) << remote.failure_message();
+    ASSERT_EQ(seen.size(), static_cast<std::size_t>(k + 1));
+    ASSERT_TRUE(SameFields<furrow_lcm::arm_t>(seen.back(), m.arm))
+        << "step " << k;
+    ASSERT_TRUE(SameBits(c, demands(m.arm, k))) << "step " << k;
+    ASSERT_TRUE(SameBits(assembler.monitored(), m)) << "step " << k;
+  }
+  // The arm part changed every other step: only those steps sent it.
+  EXPECT_EQ(arm_messages, kSteps / 2);
+  EXPECT_EQ(bridge.decode_failures(), 0);
+}
 
 // The controller answers five ticks and then goes away: the sixth tick
 // (number 5) is not answered within timeout_s, so the mission has failed

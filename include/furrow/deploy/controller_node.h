@@ -37,9 +37,9 @@
 /// the wall time since the newest monitored message arrived (free running).
 /// While the age exceeds the limit, or before any input, the node does not
 /// step the mission; it commands a safe stop (speed, wheel speeds, drive
-/// torque and outflow 0; the steer held), tells the mission it is held
-/// (MissionController::Hold: its speed ramp restarts from 0, no outflow is
-/// counted), still sends the estimate, and sends an event_t "watchdog_stop"
+/// torque and outflow 0; the steer and the arm joint demands held), tells
+/// the mission it is held (MissionController::Hold: its speed ramp restarts
+/// from 0, no outflow is counted), still sends the estimate, and sends an event_t "watchdog_stop"
 /// once. When input is fresh again it sends "watchdog_resume" and steps the
 /// mission again. With the watchdog off the node steps on whatever it has,
 /// like an in-process controller.
@@ -60,7 +60,8 @@
 namespace furrow {
 
 /// The watchdog's safe stop: speed, side speeds, drive torque and outflow
-/// 0; the steer (and nothing else) kept.
+/// 0; the steer and the arm joint demands kept (a held position demand
+/// keeps an arm where it was sent, rather than folding it on the move).
 void ApplySafeStop(Controlled* c);
 
 /// Where a controller's (or a simulator's) messages go: an LCM bridge, an

@@ -44,7 +44,10 @@ struct ReplayOptions {
 struct CommandDifference {
   long tick = 0;        ///< The tick, or the command's number without ticks.
   TimeNs t_ns = 0;
-  std::string field;    ///< "speed_cmd_mps", ..., "done", or "missing".
+  /// A command_t field that carries a Controlled member ("speed_cmd_mps",
+  /// ..., "drive_torque_cmd_nm", "arm_a_q1_cmd", ..., "arm_b_q2_cmd"),
+  /// "done", or "missing".
+  std::string field;
   double logged = 0.0, replayed = 0.0;
 };
 
