@@ -39,10 +39,10 @@
 /// step the mission; it commands a safe stop (speed, wheel speeds, drive
 /// torque and outflow 0; the steer and the arm joint demands held), tells
 /// the mission it is held (MissionController::Hold: its speed ramp restarts
-/// from 0, no outflow is counted), still sends the estimate, and sends an event_t "watchdog_stop"
-/// once. When input is fresh again it sends "watchdog_resume" and steps the
-/// mission again. With the watchdog off the node steps on whatever it has,
-/// like an in-process controller.
+/// from 0, no outflow is counted), still sends the estimate, and sends an
+/// event_t "watchdog_stop" once. When input is fresh again it sends
+/// "watchdog_resume" and steps the mission again. With the watchdog off
+/// the node steps on whatever it has, like an in-process controller.
 
 #include <chrono>
 #include <cstdint>

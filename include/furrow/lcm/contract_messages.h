@@ -234,7 +234,8 @@ class MonitoredPublisher {
   /// changed part of `cur` since the last call (or since Reset()), in the
   /// order pose, gnss, imu, encoders, tag edges (by index), vision, radius,
   /// arm, all with utime = UtimeFromNs(now_ns); then remembers `cur`.
-  /// Returns the number of messages. A lockstep simulator sends MakeControlTick() after.
+  /// Returns the number of messages. A lockstep simulator sends
+  /// MakeControlTick() after.
   template <class Sink>
   int Publish(const Monitored& cur, TimeNs now_ns, Sink&& sink);
 

@@ -30,8 +30,8 @@
 /// "kg/s", "N m", "m^2", "rad^2"), "m|rad" for an arm joint's position or
 /// command (m for a prismatic joint, rad for a revolute one: the message
 /// does not say which, the vehicle's arm description does), "1" for
-/// counters, ids and other pure numbers, "text" for strings, and kBoolUnit for LCM booleans (int8_t in
-/// the generated C++, printed true/false).
+/// counters, ids and other pure numbers, "text" for strings, and kBoolUnit
+/// for LCM booleans (int8_t in the generated C++, printed true/false).
 ///
 /// PartToMessage, PartFromMessage and SameFields below are the three
 /// visitors the converters are made of.
