@@ -133,6 +133,7 @@ if(NOT FURROW_CONTROL_ONLY)
             src/plant/actuators.cc src/plant/terrain.cc src/plant/vehicle.cc
             src/sensors/pose_sensor.cc src/sensors/sensors.cc
             src/plant/collision.cc
+            src/plant/arm_plant.cc
     PUBLIC_LINKS furrow::core furrow::world
     PRIVATE_LINKS fcl)
 

@@ -1,6 +1,7 @@
 // The `controller` section (with the EKF's localisation, the feeding
 // sequence and a speed schedule), and the small readers the control side's
 // sections share.
+#include <array>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -222,6 +223,90 @@ void ReadLocalization(const Value* v, const ControllerContext& ctx,
   c->use_gnss = m.Bool("use_gnss", c->use_gnss);
 }
 
+// The feeding of a vehicle with arms: the portions of the rows an arm
+// serves (in the order the outlets reach them), each row's placement, and
+// the reach check: at the lane centre (the tags' mean row-frame d, else the
+// initial pose's) heading along the row, every arm must reach its row.
+void ReadArmFeeding(const Value& fv, MapReader& fm, const ControllerContext& ctx,
+                    FeedingParams* f) {
+  for (const char* key : {"outlet_offset", "arm_deploy_time_s", "arm_retract_time_s"}) {
+    if (auto k = fm.Optional(key)) {
+      k->Fail(std::string(key) + " does not apply to a vehicle with feeding arms: the "
+              "outlet is the arms' forward kinematics, and deploying takes the joints' "
+              "own time (remove it)");
+    }
+  }
+  f->arms = ctx.vehicle.arms;
+  f->arm_mount = ctx.vehicle.arm_mount;
+  const double above = fm.Double("outlet_height_above_cage_m", Range::Closed(0.0, 5.0), 0.1);
+  const double inset = fm.Double("placement_inset_m", Range::Closed(0.0, 5.0), 0.15);
+  if (auto e = fm.Optional("elbow")) {
+    f->elbow = e->AsEnum({"up", "down"}) == "up" ? ArmElbow::kUp : ArmElbow::kDown;
+  }
+  f->joint_tolerance = fm.Double("joint_tolerance", Range::OpenClosed(0.0, 0.1), 1e-3);
+  std::array<int, 2> row_arm{-1, -1};
+  for (std::size_t a = 0; a < f->arms.size(); ++a) {
+    row_arm[static_cast<std::size_t>(ArmRow(f->arms[a]))] = static_cast<int>(a);
+  }
+  std::array<bool, 2> has_row{false, false};
+  for (const Cage& c : ctx.world.cages) {
+    const auto r = static_cast<std::size_t>(c.row);
+    if (!has_row[r]) {
+      has_row[r] = true;
+      f->rows[r].placement_d_m = c.row == 0 ? c.front_d_m - inset : c.front_d_m + inset;
+      f->rows[r].outlet_z_m = c.height_m + above;
+    }
+  }
+  struct Keyed {
+    double key;
+    FeedingTarget target;
+  };
+  std::vector<Keyed> keyed;
+  for (const Cage& c : ctx.world.cages) {
+    const int a = row_arm[static_cast<std::size_t>(c.row)];
+    if (a < 0) continue;  // no arm on that side
+    const double centre = 0.5 * (c.placement_start_m + c.placement_end_m);
+    const double outlet_x =
+        f->arm_mount.x_m + f->arms[static_cast<std::size_t>(a)].Outlet(ArmPositions::Zero()).x();
+    keyed.push_back({centre - outlet_x, {centre, c.portion_kg, c.row}});
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
+  for (const Keyed& k : keyed) f->targets.push_back(k.target);
+  if (f->targets.empty()) {
+    fv.Fail("the vehicle's arms serve the " +
+            std::string(row_arm[0] >= 0 ? "right" : "left") +
+            "-hand row, and the barn has no cages there");
+  }
+  // The reach check.
+  const Vec2 n(-std::sin(f->row_angle_rad), std::cos(f->row_angle_rad));
+  double lane_d = (Vec2(ctx.initial_pose.x_m, ctx.initial_pose.y_m) - f->row_origin).dot(n);
+  if (!ctx.world.tags.empty()) {
+    double sum = 0.0;
+    for (const Tag& t : ctx.world.tags) sum += (t.position - f->row_origin).dot(n);
+    lane_d = sum / static_cast<double>(ctx.world.tags.size());
+  }
+  const Pose2 nominal{f->row_origin.x() + n.x() * lane_d, f->row_origin.y() + n.y() * lane_d,
+                      f->row_angle_rad};
+  for (std::size_t a = 0; a < f->arms.size(); ++a) {
+    const int r = ArmRow(f->arms[a]);
+    if (!has_row[static_cast<std::size_t>(r)]) continue;
+    const FeedingRowPlacement& row = f->rows[static_cast<std::size_t>(r)];
+    const ArmIkSolution ik = ArmDeployIk(f->arms[a], f->arm_mount, row, f->row_origin,
+                                         f->row_angle_rad, nominal, f->elbow);
+    if (!ik.reachable) {
+      const double lateral = std::fabs(row.placement_d_m - lane_d);
+      fv.Fail("arm '" + f->arms[a].name + "' cannot reach the " + (r == 0 ? "right" : "left") +
+              "-hand row from the lane centre (row-frame d " + Fmt(lane_d) +
+              " m): the placement line is " + Fmt(lateral) + " m to the side at a height of " +
+              Fmt(row.outlet_z_m) + " m (cage top + outlet_height_above_cage_m), so the reach "
+              "needed is " + Fmt(lateral) + " m sideways and " +
+              Fmt(row.outlet_z_m - f->arm_mount.z_m) + " m above the arm's base frame; " +
+              ik.problem);
+    }
+  }
+}
+
 }  // namespace
 
 ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) {
@@ -333,16 +418,31 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
           MapReader fm(*fv, {"outlet_offset", "dispense_rate_kgps",
                              "arm_deploy_time_s", "arm_retract_time_s",
                              "feeding_speed_mps", "entry_margin_m",
-                             "exit_margin_m", "tolerance_m", "bulk_rate_kgps"});
+                             "exit_margin_m", "tolerance_m", "bulk_rate_kgps",
+                             "outlet_height_above_cage_m", "placement_inset_m",
+                             "elbow", "joint_tolerance"});
           FeedingParams& f = sc.mission.feeding;
           f.row_origin = ctx.world.row_origin;
           f.row_angle_rad = ctx.world.row_angle_rad;
           f.targets.clear();
-          for (const Cage& c : ctx.world.cages) {
-            f.targets.push_back({0.5 * (c.placement_start_m + c.placement_end_m),
-                                 c.portion_kg});
+          const std::vector<ArmChain>& arms = ctx.vehicle.arms;
+          if (arms.empty()) {
+            for (const char* key : {"outlet_height_above_cage_m", "placement_inset_m", "elbow",
+                                    "joint_tolerance"}) {
+              if (auto k = fm.Optional(key)) {
+                k->Fail(std::string(key) + " applies to a vehicle with feeding arms; the "
+                        "vehicle's URDF has none (no link named outlet*)");
+              }
+            }
+            for (const Cage& c : ctx.world.cages) {
+              if (c.row != 0) continue;  // a fixed outlet feeds the right-hand row
+              f.targets.push_back({0.5 * (c.placement_start_m + c.placement_end_m),
+                                   c.portion_kg, 0});
+            }
+          } else {
+            ReadArmFeeding(*fv, fm, ctx, &f);
           }
-          if (auto o = fm.Optional("outlet_offset")) f.outlet_offset_m = ReadVec2(*o);
+          if (auto o = fm.Optional("outlet_offset"); o && arms.empty()) f.outlet_offset_m = ReadVec2(*o);
           f.dispense_rate_kgps =
               fm.Double("dispense_rate_kgps", Range::Positive(), f.dispense_rate_kgps);
           f.arm_deploy_time_ns = FromSeconds(fm.Double(
@@ -351,10 +451,20 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
               "arm_retract_time_s", Range::Closed(0.0, 3600.0), DurationSeconds(f.arm_retract_time_ns)));
           f.feeding_speed_mps = fm.Double("feeding_speed_mps", Range::OpenClosed(0.0, 0.25),
                                           f.feeding_speed_mps);
-          f.entry_s_m = ctx.world.cages.front().start_m -
-                        fm.Double("entry_margin_m", Range::NonNegative(), 0.5);
-          f.exit_s_m = ctx.world.cages.back().end_m +
-                       fm.Double("exit_margin_m", Range::NonNegative(), 0.5);
+          {
+            // The rows' extent over the cages that are fed.
+            double first = 1e300, last = -1e300;
+            for (const Cage& c : ctx.world.cages) {
+              bool fed = false;
+              for (const FeedingTarget& tg : f.targets) fed = fed || tg.row == c.row;
+              if (!fed) continue;
+              first = std::min(first, c.start_m);
+              last = std::max(last, c.end_m);
+            }
+            if (f.targets.empty()) first = last = ctx.world.cages.front().start_m;
+            f.entry_s_m = first - fm.Double("entry_margin_m", Range::NonNegative(), 0.5);
+            f.exit_s_m = last + fm.Double("exit_margin_m", Range::NonNegative(), 0.5);
+          }
           sc.feeding_tolerance_m =
               fm.Double("tolerance_m", Range::Positive(), sc.feeding_tolerance_m);
           f.bulk_rate_kgps = fm.Double("bulk_rate_kgps", Range::NonNegative(), 0.0);
@@ -429,6 +539,44 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
   }
 
   return sc;
+}
+
+void ReadArmLimits(const std::optional<Value>& arms_section, const Value& vehicle,
+                   const Value& urdf, std::vector<ArmChain>* arms) {
+  if (arms->empty()) {
+    if (arms_section) {
+      arms_section->Fail("the vehicle's URDF has no arms (no link named outlet*); remove the "
+                         "arms section or name a URDF with feeding arms");
+    }
+    return;
+  }
+  if (!arms_section) {
+    vehicle.Fail("missing required key 'arms': the URDF " + urdf.AsString() + " has " +
+                 std::to_string(arms->size()) +
+                 " feeding arm(s) and URDF holds no acceleration limits; give "
+                 "arms: {prismatic_acceleration_mps2, revolute_acceleration_radps2}");
+  }
+  MapReader m(*arms_section, {"prismatic_acceleration_mps2", "revolute_acceleration_radps2"});
+  bool prismatic = false, revolute = false;
+  for (const ArmChain& a : *arms) {
+    for (const ArmJoint& j : a.joints) {
+      (j.type == ArmJointType::kPrismatic ? prismatic : revolute) = true;
+    }
+  }
+  const Range r = Range::OpenClosed(0.0, 1e4);
+  const double ap = prismatic ? m.Double("prismatic_acceleration_mps2", r) : 0.0;
+  const double ar = revolute ? m.Double("revolute_acceleration_radps2", r) : 0.0;
+  if (!prismatic) {
+    if (auto x = m.Optional("prismatic_acceleration_mps2")) x->Fail("the arms have no prismatic joint");
+  }
+  if (!revolute) {
+    if (auto x = m.Optional("revolute_acceleration_radps2")) x->Fail("the arms have no revolute joint");
+  }
+  for (ArmChain& a : *arms) {
+    for (ArmJoint& j : a.joints) {
+      j.max_acceleration = j.type == ArmJointType::kPrismatic ? ap : ar;
+    }
+  }
 }
 
 }  // namespace furrow::io

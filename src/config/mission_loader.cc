@@ -140,6 +140,9 @@ VehicleFacts ReadVehicleFacts(const Value& v, MapReader& root) {
     d.Set("track_m", u.track_m);
     d.Set("mass_kg", u.mass_kg);
   }
+  f.arms = u.arms;
+  io::ReadArmLimits(m.Optional("arms"), v, urdf, &f.arms);
+  f.arm_mount = ArmMount{-u.rear_axle_x_m - f.reference_ahead_m, -UrdfGroundZ(u)};
   return f;
 }
 

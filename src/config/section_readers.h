@@ -48,6 +48,16 @@ Pose2 ReadInitialPose(const std::optional<Value>& v);
 /// walls given one by one.
 World ReadWorld(const Value& v);
 
+/// The vehicle's `arms` section (`arms_section`, absent if not given) for
+/// the arms its URDF describes (`urdf`: the vehicle's urdf key, for the
+/// error when the section is missing): the joints' acceleration limits,
+///   prismatic_acceleration_mps2 (m/s^2) and revolute_acceleration_radps2
+///   (rad/s^2), each > 0 and required for the joint types present;
+/// set on every joint of *arms. A section for a URDF without arms, or arms
+/// without a section, is an error. `vehicle` is the vehicle mapping.
+void ReadArmLimits(const std::optional<Value>& arms_section, const Value& vehicle,
+                   const Value& urdf, std::vector<ArmChain>* arms);
+
 /// What the controller section is read against: the facts of the vehicle
 /// and sensors, the map, the vehicle's initial pose and the scenario file
 /// (relative paths are relative to it).

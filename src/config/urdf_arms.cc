@@ -92,7 +92,82 @@ ArmJoint ToArmJoint(const UrdfJoint& j, const Eigen::Isometry3d& origin,
   return a;
 }
 
+// A URDF collision as a shape in the frame `frame` (box or cylinder), or
+// false for another geometry.
+bool ToShape(const UrdfShape& c, const Eigen::Isometry3d& frame, ArmLinkShape* s) {
+  s->pose = frame * Iso(c.origin);
+  if (c.geometry.type == UrdfGeometryType::kBox) {
+    s->box = true;
+    s->size = Eigen::Vector3d(c.geometry.size_m[0], c.geometry.size_m[1], c.geometry.size_m[2]);
+    return true;
+  }
+  if (c.geometry.type == UrdfGeometryType::kCylinder) {
+    s->box = false;
+    s->size = Eigen::Vector3d(c.geometry.radius_m, c.geometry.radius_m, c.geometry.length_m);
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+std::vector<ArmLinkShape> DescribeUrdfBodyShapes(const UrdfTree& tree) {
+  std::map<std::string, const UrdfLink*> links;
+  for (const UrdfLink& l : tree.links) links[l.name] = &l;
+  std::map<std::string, std::vector<const UrdfJoint*>> children;
+  std::map<std::string, bool> has_parent;
+  for (const UrdfJoint& j : tree.joints) {
+    children[j.parent].push_back(&j);
+    has_parent[j.child] = true;
+  }
+  std::vector<ArmLinkShape> out;
+  // Depth first from each root (a valid URDF has one), every joint at 0;
+  // prismatic and revolute joints start an arm (or a steering joint):
+  // below a prismatic joint nothing is body; below a revolute one only the
+  // wheels (links under a continuous joint or a steering joint) are body.
+  struct Item {
+    std::string link;
+    Eigen::Isometry3d frame;
+  };
+  std::vector<Item> stack;
+  for (const auto& [name, l] : links) {
+    if (!has_parent.count(name)) stack.push_back({name, Eigen::Isometry3d::Identity()});
+  }
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    if (const auto lk = links.find(it.link); lk != links.end()) {
+      for (const UrdfShape& c : lk->second->collisions) {
+        ArmLinkShape s;
+        s.link = it.link;
+        s.arm_link = 0;
+        if (ToShape(c, it.frame, &s)) out.push_back(s);
+      }
+    }
+    if (const auto ch = children.find(it.link); ch != children.end()) {
+      for (const UrdfJoint* j : ch->second) {
+        if (j->type == UrdfJointType::kPrismatic) continue;
+        if (j->type == UrdfJointType::kRevolute) {
+          // An arm's revolute joint has an outlet below it; a steering
+          // joint does not.
+          bool arm = false;
+          std::vector<std::string> below{j->child};
+          while (!below.empty() && !arm) {
+            const std::string b = below.back();
+            below.pop_back();
+            if (b.rfind("outlet", 0) == 0) arm = true;
+            if (const auto c2 = children.find(b); c2 != children.end()) {
+              for (const UrdfJoint* k : c2->second) below.push_back(k->child);
+            }
+          }
+          if (arm) continue;
+        }
+        stack.push_back({j->child, it.frame * Iso(j->origin)});
+      }
+    }
+  }
+  return out;
+}
 
 std::vector<ArmChain> DescribeUrdfArms(const UrdfTree& tree, const std::string& file) {
   std::map<std::string, const UrdfLink*> links;
@@ -164,16 +239,7 @@ std::vector<ArmChain> DescribeUrdfArms(const UrdfTree& tree, const std::string& 
         ArmLinkShape s;
         s.link = child;
         s.arm_link = which;
-        s.pose = frame * Iso(c.origin);
-        if (c.geometry.type == UrdfGeometryType::kBox) {
-          s.box = true;
-          s.size = Eigen::Vector3d(c.geometry.size_m[0], c.geometry.size_m[1],
-                                   c.geometry.size_m[2]);
-        } else if (c.geometry.type == UrdfGeometryType::kCylinder) {
-          s.box = false;
-          s.size = Eigen::Vector3d(c.geometry.radius_m, c.geometry.radius_m,
-                                   c.geometry.length_m);
-        } else {
+        if (!ToShape(c, frame, &s)) {
           Fail(file, l.line, "link '" + child + "'",
                "arm link '" + child + "' has a collision that is not a box or a cylinder; "
                "expected <box> or <cylinder>");

@@ -1,5 +1,7 @@
 #include "furrow/config/urdf_description.h"
 
+#include "furrow/config/urdf_arms.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -417,6 +419,8 @@ UrdfVehicle DescribeUrdfVehicle(const UrdfTree& tree, const std::string& path) {
   v.cg_z_m = c.z();
   v.yaw_inertia_kg_m2 = I(2, 2);
   v.roll_inertia_kg_m2 = I(0, 0);
+  v.arms = DescribeUrdfArms(tree, path);
+  v.body_shapes = DescribeUrdfBodyShapes(tree);
   return v;
 }
 

@@ -18,7 +18,9 @@ World ReadWorld(const Value& v) {
                       "placement_length_m", "portion_kg", "tag_spacing_m",
                       "tag_offset_m", "lane_entry_m", "door_pole_gap_m",
                       "cage_height_m", "cage_depth_m", "wall_height_m",
-                      "pole_radius_m", "pole_height_m"});
+                      "pole_radius_m", "pole_height_m", "lane_exit_m",
+                      "double_sided", "lane_width_m", "second_row_shift_m",
+                      "second_row_cage_height_m"});
     CageRowSpec spec;
     if (auto o = c.Optional("origin")) spec.origin = ReadVec2(*o);
     spec.angle_rad = DegToRad(c.Double("angle_deg", Range::Closed(-360, 360), 0.0));
@@ -37,7 +39,25 @@ World ReadWorld(const Value& v) {
     spec.door_pole_gap_m = c.Double("door_pole_gap_m", Range::Positive(), spec.door_pole_gap_m);
     spec.cage_height_m = c.Double("cage_height_m", Range::OpenClosed(0.0, 10.0), spec.cage_height_m);
     spec.cage_depth_m = c.Double("cage_depth_m", Range::OpenClosed(0.0, 10.0), spec.cage_depth_m);
-    spec.wall_height_m = c.Double("wall_height_m", Range::OpenClosed(0.0, 20.0), spec.wall_height_m);
+    // The wall is the cages' front: as high as they are unless given.
+    spec.wall_height_m = c.Double("wall_height_m", Range::OpenClosed(0.0, 20.0), spec.cage_height_m);
+    spec.lane_exit_m = c.Double("lane_exit_m", Range::Closed(0.0, 1e4), spec.lane_exit_m);
+    if (auto ds = c.Optional("double_sided")) spec.double_sided = ds->AsBool();
+    for (const char* key : {"lane_width_m", "second_row_shift_m", "second_row_cage_height_m"}) {
+      if (auto k = c.Optional(key); k && !spec.double_sided) {
+        k->Fail(std::string(key) + " applies to a double-sided barn; set double_sided: true");
+      }
+    }
+    spec.lane_width_m = c.Double("lane_width_m", Range::OpenClosed(0.0, 100.0), 2.0 * spec.tag_offset_m);
+    spec.second_row_shift_m = c.Double("second_row_shift_m", Range::Closed(-1e4, 1e4),
+                                       0.5 * spec.cage_length_m);
+    spec.second_row_cage_height_m =
+        c.Double("second_row_cage_height_m", Range::OpenClosed(0.0, 10.0), spec.cage_height_m);
+    if (spec.double_sided && !(spec.lane_width_m > spec.tag_offset_m)) {
+      c.Required("lane_width_m")
+          .Fail("value " + Fmt(spec.lane_width_m) + " puts the second row's front at or right of the lane centre (tag_offset_m " +
+                Fmt(spec.tag_offset_m) + "); expected > tag_offset_m");
+    }
     spec.pole_radius_m = c.Double("pole_radius_m", Range::OpenClosed(0.0, 1.0), spec.pole_radius_m);
     spec.pole_height_m = c.Double("pole_height_m", Range::OpenClosed(0.0, 20.0), spec.pole_height_m);
     const double tags = CageRowTagCount(spec);

@@ -1,5 +1,8 @@
 #include "furrow/control/mission_controller.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include <cmath>
 #include <optional>
 #include <string>
@@ -43,6 +46,8 @@ class MissionController::Impl {
   virtual void Report(MissionReport*) const {}
   virtual const EkfTrackerController* ekf() const { return nullptr; }
   virtual const FeedingSequencer* sequencer() const { return nullptr; }
+  /// Every warning raised, in time order (nullptr: none).
+  virtual const std::vector<HealthWarning>* warnings() const { return nullptr; }
 };
 
 namespace {
@@ -80,7 +85,8 @@ class EkfMission final : public MissionController::Impl {
     ctl_.set_payload_kg(initial_payload_kg_ - dispensed_kg_);
     Controlled tracked = *c;
     ctl_.Step(t, m, &tracked);
-    seq_->Step(t, ctl_.estimate(), tracked, c);
+    seq_->Step(t, ctl_.estimate(), m.arm, tracked, c);
+    MergeWarnings();
     last_rate_ = c->dispense_rate_kgps;
     last_t_ = t;
     have_t_ = true;
@@ -119,8 +125,23 @@ class EkfMission final : public MissionController::Impl {
   }
   const EkfTrackerController* ekf() const override { return &ctl_; }
   const FeedingSequencer* sequencer() const override { return seq_.get(); }
+  const std::vector<HealthWarning>* warnings() const override {
+    return seq_ != nullptr ? &merged_ : &ctl_.warnings();
+  }
 
  private:
+  // The reader-health and the feeding warnings in time order (each list is
+  // in time order; ties keep the reader's first). Rebuilt only when one
+  // grew, which is rare.
+  void MergeWarnings() {
+    const auto& a = ctl_.warnings();
+    const auto& b = seq_->warnings();
+    if (a.size() + b.size() == merged_.size()) return;
+    merged_.clear();
+    std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(merged_),
+               [](const HealthWarning& x, const HealthWarning& y) { return x.t_ns < y.t_ns; });
+  }
+  std::vector<HealthWarning> merged_;
   EkfTrackerController ctl_;
   std::unique_ptr<FeedingSequencer> seq_;
   double initial_payload_kg_ = 0.0, dispensed_kg_ = 0.0, last_rate_ = 0.0;
@@ -238,8 +259,8 @@ MissionReport MissionController::report() const {
 }
 
 const std::vector<HealthWarning>& MissionController::warnings() const {
-  const EkfTrackerController* e = impl_->ekf();
-  return e != nullptr ? e->warnings() : NoWarnings();
+  const std::vector<HealthWarning>* w = impl_->warnings();
+  return w != nullptr ? *w : NoWarnings();
 }
 
 const EkfTrackerController* MissionController::ekf() const {

@@ -135,19 +135,6 @@ RecordedPath ReadRecordedPath(const Value& key, const std::string& path) {
   return r;
 }
 
-// The footprint of a four-wheel feeder about its reference point (the CG at
-// the initial payload): the wheels' extent plus the tyre radius, the track
-// plus 0.1 m.
-Footprint FeedingFootprint(const VehicleSpec& vs) {
-  const FourWheelParams& fw = vs.four_wheel;
-  const double b = ReferenceAheadOfRearAxle(vs);
-  Footprint f;
-  f.rear_m = -b - fw.rear_tyre.unloaded_radius_m;
-  f.front_m = fw.wheelbase_m - b + fw.front_tyre.unloaded_radius_m;
-  f.half_width_m = 0.5 * std::max(fw.front_track_m, fw.rear_track_m) + 0.1;
-  return f;
-}
-
 // The vehicle file a scenario names, parsed (with the load's override set),
 // or an error at the `vehicle` key if it cannot be opened.
 Value LoadVehicleFile(const Value& veh, const std::string& file) {
@@ -250,7 +237,6 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     sc.mission = std::move(cs.mission);
     sc.feeding_check.tolerance_m = cs.feeding_tolerance_m;
     if (sc.mission.has_feeding && vs.model == VehicleModel::kFourWheel) {
-      sc.feeding_check.footprint = FeedingFootprint(vs);
     }
     commands_v = cs.commands;
     if (cs.commands) {

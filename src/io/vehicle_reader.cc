@@ -123,7 +123,7 @@ FrictionMap CurrentTerrain(const VehicleSpec& v) {
 // The vehicle section: a mapping, from the scenario or its own file.
 void ReadVehicle(const Value& v, LoadedScenario* out) {
   MapReader m(v, {"name", "model", "urdf", "steering", "drive", "tyres",
-                  "roll", "payload", "skid", "dynamics"});
+                  "roll", "payload", "skid", "dynamics", "arms"});
   VehicleSpec& spec = out->scenario.vehicle;
   spec.name = m.String("name", "");
   const Value model_v = m.Required("model");
@@ -140,17 +140,12 @@ void ReadVehicle(const Value& v, LoadedScenario* out) {
   }
   const UrdfVehicle& u = out->urdf;
   if (spec.name.empty()) spec.name = u.name;
-  const double ground_z = [&] {
-    double z = 0.0;
-    int n = 0;
-    for (const auto& w : u.wheels) {
-      if (!w.steered) {
-        z += w.z_m - w.radius_m;
-        ++n;
-      }
-    }
-    return n > 0 ? z / n : 0.0;
-  }();
+  const double ground_z = UrdfGroundZ(u);
+  spec.arms = u.arms;
+  spec.body_shapes = u.body_shapes;
+  spec.urdf_origin_ahead_of_rear_axle_m = -u.rear_axle_x_m;
+  spec.urdf_origin_height_m = -ground_z;
+  ReadArmLimits(m.Optional("arms"), v, urdf, &spec.arms);
   const double cg_height = u.cg_z_m - ground_z;
   const double cg_ahead_of_rear = u.cg_x_m - u.rear_axle_x_m;
 
@@ -522,6 +517,8 @@ VehicleFacts SimVehicleFacts(const VehicleSpec& vs, double rear_wheel_radius_m,
   }
   AddVehicleDesignParameters(vs, &f.design_parameters);
   f.design_parameters.Set("pose_period_s", DurationSeconds(pose_sensor.period_ns));
+  f.arms = vs.arms;
+  f.arm_mount = ArmMountOf(vs);
   return f;
 }
 

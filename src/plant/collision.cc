@@ -37,6 +37,28 @@ fcl::Transform3d ToFcl(const Eigen::Isometry3d& p) {
   return t;
 }
 
+// The radius of a sphere about the shape's centre that holds it.
+double BoundingRadius(const CollisionShape& s) {
+  if (s.kind == CollisionShape::Kind::kBox) return 0.5 * s.size.norm();
+  return std::hypot(s.size.x(), 0.5 * s.size.z());
+}
+
+// A lower bound of the distance between two shapes: their bounding
+// spheres' (negative when those overlap).
+double SphereGap(const CollisionShape& a, const CollisionShape& b) {
+  return (a.pose.translation() - b.pose.translation()).norm() - BoundingRadius(a) -
+         BoundingRadius(b);
+}
+
+// Distance from point p to the segment a-b.
+double SegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
 }  // namespace
 
 CollisionShape CollisionShape::Box(std::string name, const Eigen::Vector3d& edges,
@@ -86,9 +108,19 @@ CollisionCheck CollisionWorld::Check(const std::vector<CollisionShape>& robot) c
   CollisionCheck out;
   fcl::CollisionRequestd creq(1, true);  // one contact per pair, with its depth
   fcl::DistanceRequestd dreq;
+  // Pairs nearest first by their bounding spheres; a pair whose spheres are
+  // apart by more than the clearance found so far can neither touch nor
+  // lower it, so FCL is asked only about the others: the result is the
+  // same as over every pair.
+  std::vector<std::pair<double, std::size_t>> order(impl_->objects.size());
   for (std::size_t i = 0; i < robot.size(); ++i) {
     const fcl::CollisionObjectd r(MakeGeometry(robot[i]), ToFcl(robot[i].pose));
-    for (std::size_t k = 0; k < impl_->objects.size(); ++k) {
+    for (std::size_t k = 0; k < objects_.size(); ++k) {
+      order[k] = {SphereGap(robot[i], objects_[k]), k};
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [gap, k] : order) {
+      if (gap > 0.0 && gap >= out.clearance_m) break;
       fcl::CollisionResultd cres;
       fcl::collide(&r, &impl_->objects[k], creq, cres);
       if (cres.isCollision()) {
@@ -124,7 +156,15 @@ CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
                                        fcl::CCDC_NAIVE);
   for (std::size_t i = 0; i < from.size(); ++i) {
     const Geometry g = MakeGeometry(from[i]);
+    const double ri = BoundingRadius(from[i]);
     for (std::size_t k = 0; k < impl_->objects.size(); ++k) {
+      // The shape's centre moves along a segment and the shape stays within
+      // its bounding sphere: an object whose sphere stays clear of that
+      // swept sphere cannot be touched.
+      if (SegmentDistance(objects_[k].pose.translation(), from[i].pose.translation(),
+                          to[i].pose.translation()) > ri + BoundingRadius(objects_[k])) {
+        continue;
+      }
       const fcl::CollisionObjectd& o = impl_->objects[k];
       fcl::ContinuousCollisionResultd res;
       fcl::continuousCollide(g.get(), ToFcl(from[i].pose), ToFcl(to[i].pose),
@@ -151,9 +191,9 @@ std::vector<CollisionShape> WorldObstacles(const World& w) {
   };
   for (const Cage& c : w.cages) {
     // Row frame: s along the row, d to the left of the wall line; the cages
-    // lie to its right (d < 0).
+    // lie between their front line and their back (Cage::back_d_m).
     const double s_mid = 0.5 * (c.start_m + c.end_m);
-    const Vec2 centre = RowPoint(w, s_mid, -0.5 * c.depth_m);
+    const Vec2 centre = RowPoint(w, s_mid, 0.5 * (c.front_d_m + c.back_d_m()));
     out.push_back(CollisionShape::Box("cage " + std::to_string(c.id),
                                       {c.end_m - c.start_m, c.depth_m, c.height_m},
                                       yawed(centre, 0.5 * c.height_m, w.row_angle_rad)));
@@ -171,6 +211,40 @@ std::vector<CollisionShape> WorldObstacles(const World& w) {
         yawed(l.position, 0.5 * l.height_m, 0.0)));
   }
   return out;
+}
+
+RobotShapes::RobotShapes(std::vector<ArmLinkShape> body, std::vector<ArmChain> arms,
+                         ArmMount mount)
+    : body_(std::move(body)), arms_(std::move(arms)), mount_(mount) {}
+
+std::size_t RobotShapes::size() const {
+  std::size_t n = body_.size();
+  for (const ArmChain& a : arms_) n += a.shapes.size();
+  return n;
+}
+
+void RobotShapes::Place(const Pose2& pose, const std::array<double, 4>& arm_q,
+                        std::vector<CollisionShape>* out) const {
+  out->resize(size());
+  Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+  root.translate(Eigen::Vector3d(pose.x_m, pose.y_m, 0.0));
+  root.rotate(Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()));
+  root.translate(Eigen::Vector3d(mount_.x_m, 0.0, mount_.z_m));
+  std::size_t n = 0;
+  auto put = [&](const ArmLinkShape& s, const Eigen::Isometry3d& p) {
+    CollisionShape& c = (*out)[n++];
+    c.name = s.link;
+    c.kind = s.box ? CollisionShape::Kind::kBox : CollisionShape::Kind::kCylinder;
+    c.size = s.size;
+    c.pose = p;
+  };
+  for (const ArmLinkShape& s : body_) put(s, root * s.pose);
+  for (std::size_t a = 0; a < arms_.size(); ++a) {
+    const ArmPositions q(arm_q[2 * a], arm_q[2 * a + 1]);
+    for (std::size_t i = 0; i < arms_[a].shapes.size(); ++i) {
+      put(arms_[a].shapes[i], root * arms_[a].ShapePose(i, q));
+    }
+  }
 }
 
 }  // namespace furrow

@@ -1,6 +1,7 @@
 #include "furrow/plant/vehicle.h"
 
 #include "furrow/core/error.h"
+#include "furrow/plant/arm_plant.h"
 
 namespace furrow {
 
@@ -86,7 +87,9 @@ bool VehicleSpec::IsValid(std::string* error) const {
   return false;
 }
 
-std::unique_ptr<Plant> MakePlant(const VehicleSpec& spec) {
+namespace {
+
+std::unique_ptr<Plant> MakeVehiclePlant(const VehicleSpec& spec) {
   switch (spec.model) {
     case VehicleModel::kKinematicBicycle:
       return std::make_unique<KinematicBicycle>(spec.kinematic);
@@ -98,6 +101,19 @@ std::unique_ptr<Plant> MakePlant(const VehicleSpec& spec) {
       return std::make_unique<DifferentialDrive>(spec.differential);
   }
   throw ArgumentError("unknown vehicle model");
+}
+
+}  // namespace
+
+std::unique_ptr<Plant> MakePlant(const VehicleSpec& spec) {
+  std::unique_ptr<Plant> p = MakeVehiclePlant(spec);
+  if (spec.arms.empty()) return p;
+  return std::make_unique<ArmedPlant>(std::move(p), spec.arms);
+}
+
+ArmMount ArmMountOf(const VehicleSpec& spec) {
+  return ArmMount{spec.urdf_origin_ahead_of_rear_axle_m - ReferenceAheadOfRearAxle(spec),
+                  spec.urdf_origin_height_m};
 }
 
 void AddVehicleDesignParameters(const VehicleSpec& spec, DesignParameters* d) {

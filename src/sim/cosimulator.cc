@@ -259,7 +259,7 @@ RunSummary CoSimulator::Run() {
   plant_->InitialState(x0.data());
   plant_->UpdateModes(0.0, x0.data());
   applied_ = controlled_;
-  plant_->SetInputs(applied_);
+  plant_->SetInputsAt(0.0, applied_);
   integrator.Initialize(0.0, x0.data());
 
   std::vector<Firing> due;
@@ -295,6 +295,10 @@ RunSummary CoSimulator::Run() {
     ++summary.input_changes;
     Controlled next = applied_;
     next.dispense_rate_kgps = controlled_.dispense_rate_kgps;
+    next.arm_a_q1_cmd = controlled_.arm_a_q1_cmd;
+    next.arm_a_q2_cmd = controlled_.arm_a_q2_cmd;
+    next.arm_b_q1_cmd = controlled_.arm_b_q1_cmd;
+    next.arm_b_q2_cmd = controlled_.arm_b_q2_cmd;
     if (SteerDiffers(controlled_, before)) {
       if (options_.steer_dead_time_ns == 0) {
         CopySteer(controlled_, &next);
@@ -313,7 +317,7 @@ RunSummary CoSimulator::Run() {
     }
     if (next == applied_) return false;
     applied_ = next;
-    plant_->SetInputs(applied_);
+    plant_->SetInputsAt(ToSeconds(t_ns), applied_);
     return true;
   };
 
@@ -394,7 +398,7 @@ RunSummary CoSimulator::Run() {
       delivered = true;
     }
     if (delivered) {
-      plant_->SetInputs(applied_);
+      plant_->SetInputsAt(ToSeconds(t_ns), applied_);
       restart();
     }
 

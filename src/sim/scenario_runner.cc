@@ -111,55 +111,50 @@ class RadiusRecorder final : public ObserverTask {
          first_truth_ = 0.0;
 };
 
-// Where the fodder lands (the true outlet), per portion, and wall
-// collisions of the footprint.
+// Where the fodder lands (the true outlet: the fixed outlet offset, or the
+// forward kinematics of the true joint positions), per portion, and the
+// feeding's times.
 class FeedingRecorder final : public ObserverTask {
  public:
   FeedingRecorder(const Scenario& sc, const MissionTask* task, TimeNs period_ns)
       : sc_(sc), task_(task), geometry_(sc.mission.feeding),
         period_(DurationSeconds(period_ns)),
-        mass_(sc.mission.feeding.targets.size(), 0.0), moment_(sc.mission.feeding.targets.size(), 0.0) {}
+        mass_(sc.mission.feeding.targets.size(), 0.0), moment_(sc.mission.feeding.targets.size(), 0.0) {
+    const FeedingParams& f = sc.mission.feeding;
+    for (std::size_t a = 0; a < f.arms.size(); ++a) row_arm_[static_cast<std::size_t>(ArmRow(f.arms[a]))] = static_cast<int>(a);
+  }
   void Observe(const Snapshot& s) override {
     const PlantOutputs& y = *s.truth;
     const Pose2 truth{y.x_m, y.y_m, y.yaw_rad};
     const MissionReport& rep = task_->report();
+    const double t = ToSeconds(s.t_ns);
+    if (rep.has_feeding) {
+      if (rep.feeding_phase != FeedingPhase::kApproach && std::isnan(t_deploy_)) t_deploy_ = t;
+      if (rep.feeding_phase == FeedingPhase::kFeeding && std::isnan(t_feed_)) t_feed_ = t;
+      if (rep.feeding_phase == FeedingPhase::kDone && std::isnan(t_done_)) t_done_ = t;
+    }
     // The portions' flow: the command less any bulk discharge.
     double q = s.controlled->dispense_rate_kgps;
     if (rep.has_feeding && rep.feeding_phase == FeedingPhase::kFeeding) {
       q -= sc_.mission.feeding.bulk_rate_kgps;
     }
-    if (q > 1e-12 && rep.has_feeding) {
+    if (q > 1e-12 && rep.has_feeding && !mass_.empty()) {
       std::size_t k = rep.next_target;
       if (k >= mass_.size()) k = mass_.size() - 1;
       // The flow over the coming period, landing as the outlet moves.
       const double m = q * period_;
-      const double s0 = geometry_.OutletS(truth) + 0.5 * y.speed_mps * period_;
+      const double s0 = OutletS(truth, y, k) + 0.5 * y.speed_mps * period_;
       mass_[k] += m;
       moment_[k] += m * s0;
     }
-    // Collisions: a footprint corner beyond a wall line, within its extent.
-    bool hit = false;
-    const double c = std::cos(y.yaw_rad), sn = std::sin(y.yaw_rad);
-    for (const Wall& w : sc_.world.walls) {
-      const Vec2 e = (w.b - w.a).normalized();
-      for (double bx : {sc_.feeding_check.footprint.rear_m, sc_.feeding_check.footprint.front_m}) {
-        for (double by : {-sc_.feeding_check.footprint.half_width_m, sc_.feeding_check.footprint.half_width_m}) {
-          const Vec2 p(y.x_m + c * bx - sn * by, y.y_m + sn * bx + c * by);
-          const double along = (p - w.a).dot(e);
-          const double side = e.x() * (p - w.a).y() - e.y() * (p - w.a).x();
-          if (along >= 0.0 && along <= (w.b - w.a).norm() && side < 0.0) hit = true;
-        }
-      }
-    }
-    if (hit && !in_contact_) ++collisions_;
-    in_contact_ = hit;
   }
-  FeedingMetrics metrics() const {
+  FeedingMetrics metrics(int collisions) const {
     FeedingMetrics f;
     f.b_tot = static_cast<int>(mass_.size());
     for (std::size_t i = 0; i < mass_.size(); ++i) {
       f.landed_kg += mass_[i];
       const FeedingTarget& tg = sc_.mission.feeding.targets[i];
+      f.landing_row.push_back(tg.row);
       if (mass_[i] <= 0.0) {
         f.landing_error_m.push_back(std::numeric_limits<double>::quiet_NaN());
         continue;
@@ -173,18 +168,162 @@ class FeedingRecorder final : public ObserverTask {
       }
     }
     f.cost = f.b_tot > 0 ? -static_cast<double>(f.b_suc) * f.b_suc / f.b_tot : 0.0;
-    f.collisions = collisions_;
+    f.collisions = collisions;
+    if (!std::isnan(t_deploy_) && !std::isnan(t_done_)) {
+      f.feeding_time_s = t_done_ - t_deploy_;
+      if (f.b_tot > 0) f.feeding_time_per_cage_s = f.feeding_time_s / f.b_tot;
+    }
+    if (!std::isnan(t_deploy_) && !std::isnan(t_feed_)) f.deploy_time_s = t_feed_ - t_deploy_;
     return f;
   }
 
  private:
+  double OutletS(const Pose2& truth, const PlantOutputs& y, std::size_t k) const {
+    const FeedingParams& f = sc_.mission.feeding;
+    if (f.arms.empty()) return geometry_.OutletS(truth);
+    const int a = row_arm_[static_cast<std::size_t>(f.targets[k].row)];
+    const auto ai = static_cast<std::size_t>(a);
+    const ArmPositions q(y.arm_q[2 * ai], y.arm_q[2 * ai + 1]);
+    const Vec2 o = ArmOutletXY(f.arms[ai], f.arm_mount, q, truth);
+    return (o - f.row_origin).dot(Vec2(std::cos(f.row_angle_rad), std::sin(f.row_angle_rad)));
+  }
+
   const Scenario& sc_;
   const MissionTask* task_;
-  FeedingSequencer geometry_;  // for the outlet's row coordinate only
+  FeedingSequencer geometry_;  // for the fixed outlet's row coordinate only
   double period_;
   std::vector<double> mass_, moment_;
-  int collisions_ = 0;
-  bool in_contact_ = false;
+  std::array<int, 2> row_arm_{-1, -1};
+  double t_deploy_ = std::numeric_limits<double>::quiet_NaN();
+  double t_feed_ = std::numeric_limits<double>::quiet_NaN();
+  double t_done_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The collision checks (CollisionMetrics).
+class CollisionRecorder final : public ObserverTask {
+ public:
+  CollisionRecorder(const Scenario& sc, const MissionTask* task, std::size_t rows)
+      : world_(WorldObstacles(sc.world)),
+        robot_(sc.vehicle.body_shapes, sc.vehicle.arms, ArmMountOf(sc.vehicle)),
+        task_(task) {
+    thinnest_ = std::numeric_limits<double>::infinity();
+    for (const CollisionShape& o : world_.objects()) {
+      const double t = o.kind == CollisionShape::Kind::kBox ? o.size.minCoeff() : 2.0 * o.size.x();
+      thinnest_ = std::min(thinnest_, t);
+    }
+    trace_.reserve(rows);
+    in_contact_.assign(robot_.size() * world_.objects().size(), false);
+  }
+  void Observe(const Snapshot& s) override {
+    const PlantOutputs& y = *s.truth;
+    robot_.Place(Pose2{y.x_m, y.y_m, y.yaw_rad}, y.arm_q, &now_);
+    const double t = ToSeconds(s.t_ns);
+    ++m_.checks;
+    const CollisionCheck c = world_.Check(now_);
+    // A sweep over the interval before, where a shape moved far enough to
+    // pass through the thinnest object unseen.
+    if (have_prev_) {
+      double moved = 0.0;
+      for (std::size_t i = 0; i < now_.size(); ++i) {
+        moved = std::max(moved, (now_[i].pose.translation() - prev_[i].pose.translation()).norm());
+        // A rotating shape's far end moves by up to angle * radius.
+        const Eigen::AngleAxisd turn(prev_[i].pose.linear().transpose() * now_[i].pose.linear());
+        moved = std::max(moved, std::fabs(turn.angle()) * 0.5 * now_[i].size.norm());
+      }
+      if (moved > 0.5 * thinnest_ && prev_clear_ && c.contacts.empty()) {
+        ++m_.sweeps;
+        const int steps = std::min(1000, 2 + static_cast<int>(std::ceil(2.0 * moved / thinnest_)));
+        const CollisionSweep sw = world_.Sweep(prev_, now_, steps);
+        if (sw.contact) {
+          ++m_.contacts;
+          if (std::isnan(m_.first_contact_t_s)) {
+            m_.first_contact_t_s = prev_t_ + sw.time_fraction * (t - prev_t_);
+            m_.first_contact_link = now_[sw.robot].name;
+            m_.first_contact_object = world_.objects()[sw.object].name;
+          }
+        }
+      }
+    }
+    std::vector<bool> touching(in_contact_.size(), false);
+    const std::size_t no = world_.objects().size();
+    for (const CollisionContact& k : c.contacts) {
+      const std::size_t idx = k.robot * no + k.object;
+      touching[idx] = true;
+      m_.max_penetration_m = std::max(m_.max_penetration_m, k.depth_m);
+      if (!in_contact_[idx]) {
+        ++m_.contacts;
+        if (std::isnan(m_.first_contact_t_s)) {
+          m_.first_contact_t_s = t;
+          m_.first_contact_link = now_[k.robot].name;
+          m_.first_contact_object = world_.objects()[k.object].name;
+        }
+      }
+    }
+    in_contact_.swap(touching);
+    if (c.clearance_m < m_.min_clearance_m) {
+      m_.min_clearance_m = c.clearance_m;
+      m_.min_clearance_t_s = t;
+      m_.min_clearance_link = now_[c.clearance_robot].name;
+      m_.min_clearance_object = world_.objects()[c.clearance_object].name;
+    }
+    if (robot_.IsArm(c.clearance_robot)) {
+      m_.min_arm_clearance_m = std::min(m_.min_arm_clearance_m, c.clearance_m);
+    } else if (robot_.size() > 0 && robot_.IsArm(robot_.size() - 1)) {
+      // The least clearance was the body's: the arms' own, from their shapes.
+      std::vector<CollisionShape> arm(now_.begin() + static_cast<long>(first_arm()), now_.end());
+      m_.min_arm_clearance_m = std::min(m_.min_arm_clearance_m, world_.Check(arm).clearance_m);
+    }
+    trace_.push_back({m_.contacts, c.clearance_m, y.arm_q});
+    const MissionReport& rep = task_ != nullptr ? task_->report() : no_report_;
+    if (rep.has_feeding && rep.feeding_phase == FeedingPhase::kFeeding && feeding_pose_.empty()) {
+      feeding_pose_ = now_;
+      feeding_t_ = t;
+    }
+    prev_.swap(now_);
+    prev_t_ = t;
+    have_prev_ = true;
+    prev_clear_ = c.contacts.empty();
+  }
+  const CollisionMetrics& metrics() const { return m_; }
+  const std::vector<CollisionTraceRow>& trace() const { return trace_; }
+  const std::vector<CollisionShape>& feeding_pose() const { return feeding_pose_; }
+  double feeding_t() const { return feeding_t_; }
+  const std::vector<CollisionShape>& objects() const { return world_.objects(); }
+
+ private:
+  std::size_t first_arm() const {
+    std::size_t i = 0;
+    while (i < robot_.size() && !robot_.IsArm(i)) ++i;
+    return i;
+  }
+  CollisionWorld world_;
+  RobotShapes robot_;
+  const MissionTask* task_;
+  MissionReport no_report_;
+  double thinnest_ = 0.0;
+  CollisionMetrics m_;
+  std::vector<CollisionShape> now_, prev_, feeding_pose_;
+  std::vector<bool> in_contact_;
+  std::vector<CollisionTraceRow> trace_;
+  double prev_t_ = 0.0, feeding_t_ = std::numeric_limits<double>::quiet_NaN();
+  bool have_prev_ = false, prev_clear_ = true;
+};
+
+// The arms' joint encoders: the true joint positions, every control period.
+class ArmEncoderTask final : public SensorTask {
+ public:
+  void Sample(TimeNs t, const PlantOutputs& y, Monitored* m) override {
+    m->arm.stamp_ns = t;
+    m->arm.valid = true;
+    m->arm.seq = ++seq_;
+    m->arm.arm_a_q1 = y.arm_q[0];
+    m->arm.arm_a_q2 = y.arm_q[1];
+    m->arm.arm_b_q1 = y.arm_q[2];
+    m->arm.arm_b_q2 = y.arm_q[3];
+  }
+
+ private:
+  long seq_ = 0;
 };
 
 // Sensor adapters: each model polled at its own period.
@@ -476,6 +615,10 @@ ScenarioResult RunScenario(const Scenario& sc,
                   ss.vision.timing.period_ns);
   }
 
+  if (!sc.vehicle.arms.empty()) {
+    sim.AddSensor("arm_encoders", std::make_unique<ArmEncoderTask>(), control_ns);
+  }
+
   std::unique_ptr<VisionRadiusEstimator> radius_est;
   if (ss.has_radius_estimator) {
     radius_est = std::make_unique<VisionRadiusEstimator>(
@@ -532,6 +675,13 @@ ScenarioResult RunScenario(const Scenario& sc,
         std::make_unique<FeedingRecorder>(sc, mission_task, control_ns),
         control_ns));
   }
+  CollisionRecorder* col = nullptr;
+  if (!sc.world.cages.empty() || !sc.world.walls.empty() || !sc.world.landmarks.empty()) {
+    if (!sc.vehicle.body_shapes.empty() || !sc.vehicle.arms.empty()) {
+      col = static_cast<CollisionRecorder*>(sim.AddObserver(
+          "collision_recorder", std::make_unique<CollisionRecorder>(sc, mission_task, rows), log_ns));
+    }
+  }
   LocalizationRecorder* loc = nullptr;
   if (ekf) {
     loc = static_cast<LocalizationRecorder*>(sim.AddObserver(
@@ -559,9 +709,17 @@ ScenarioResult RunScenario(const Scenario& sc,
     r.has_wheel_radius = true;
     r.wheel_radius = rad->stats();
   }
+  if (col != nullptr) {
+    r.has_collision = true;
+    r.collision = col->metrics();
+    r.collision_trace = col->trace();
+    r.feeding_pose_shapes = col->feeding_pose();
+    r.feeding_pose_t_s = col->feeding_t();
+    r.world_objects = col->objects();
+  }
   if (feed != nullptr) {
     r.has_feeding = true;
-    r.feeding = feed->metrics();
+    r.feeding = feed->metrics(col != nullptr ? col->metrics().contacts : 0);
   }
   if (cov != nullptr) {
     r.has_coverage = true;

@@ -54,6 +54,13 @@ World GenerateCageRow(const CageRowSpec& s) {
   need(s.cage_height_m > 0 && s.cage_depth_m > 0, "cage_height_m and cage_depth_m must be > 0");
   need(s.wall_height_m > 0, "wall_height_m must be > 0");
   need(s.pole_radius_m > 0 && s.pole_height_m > 0, "pole_radius_m and pole_height_m must be > 0");
+  need(s.lane_exit_m >= 0, "lane_exit_m must be >= 0");
+  if (s.double_sided) {
+    need(s.lane_width_m > 0, "lane_width_m must be > 0");
+    need(std::isfinite(s.second_row_shift_m) && std::fabs(s.second_row_shift_m) <= 1e4,
+         "second_row_shift_m must be finite, within 10 km");
+    need(s.second_row_cage_height_m > 0, "second_row_cage_height_m must be > 0");
+  }
   need(CageRowTagCount(s) <= kMaxCageRowTags,
        "more than " + std::to_string(kMaxCageRowTags) + " tags");
   World w;
@@ -78,6 +85,24 @@ World GenerateCageRow(const CageRowSpec& s) {
     c.depth_m = s.cage_depth_m;
     w.cages.push_back(c);
   }
+  if (s.double_sided) {
+    const double shift = s.second_row_shift_m;
+    w.walls.push_back({RowPoint(w, -s.lane_entry_m - s.wall_extension_m + shift, s.lane_width_m),
+                       RowPoint(w, row_len + s.wall_extension_m + shift, s.lane_width_m)});
+    w.walls.back().height_m = s.wall_height_m;
+    for (int i = 0; i < s.num_cages; ++i) {
+      Cage c = w.cages[static_cast<std::size_t>(i)];
+      c.id = 1001 + i;
+      c.start_m += shift;
+      c.end_m += shift;
+      c.placement_start_m += shift;
+      c.placement_end_m += shift;
+      c.height_m = s.second_row_cage_height_m;
+      c.row = 1;
+      c.front_d_m = s.lane_width_m;
+      w.cages.push_back(c);
+    }
+  }
   // Tags along the lane centre line, from the first cage to the last.
   const int n_tags = static_cast<int>(std::floor(row_len / s.tag_spacing_m + 1e-9)) + 1;
   for (int k = 0; k < n_tags; ++k) {
@@ -88,8 +113,8 @@ World GenerateCageRow(const CageRowSpec& s) {
   const double entry = -s.lane_entry_m;
   w.landmarks.push_back({1, RowPoint(w, entry, s.tag_offset_m - half)});
   w.landmarks.push_back({2, RowPoint(w, entry, s.tag_offset_m + half)});
-  w.landmarks.push_back({3, RowPoint(w, row_len, s.tag_offset_m - half)});
-  w.landmarks.push_back({4, RowPoint(w, row_len, s.tag_offset_m + half)});
+  w.landmarks.push_back({3, RowPoint(w, row_len + s.lane_exit_m, s.tag_offset_m - half)});
+  w.landmarks.push_back({4, RowPoint(w, row_len + s.lane_exit_m, s.tag_offset_m + half)});
   for (Landmark& l : w.landmarks) {
     l.radius_m = s.pole_radius_m;
     l.height_m = s.pole_height_m;

@@ -140,7 +140,7 @@ TEST(ConfigScenarioCaseTest, LegoCoverageMeasures) {
 // 0.08 m of its placement centre, the fodder that left the tank is the sum
 // of the portions (mass balance through the plant), and no wall is hit.
 // With dead reckoning alone the estimate drifts and portions miss; with the
-// lane moved against the wall the footprint hits it.
+// a body wider than the lane it hits the cage fronts.
 TEST(ConfigScenarioCaseTest, MinkFeedingSequence) {
   const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_feeding"));
   const ScenarioResult r = RunScenario(loaded.scenario);
@@ -161,10 +161,15 @@ TEST(ConfigScenarioCaseTest, MinkFeedingSequence) {
   ASSERT_TRUE(d.has_feeding);
   EXPECT_LT(d.feeding.b_suc, r.feeding.b_suc);
 
+  ASSERT_TRUE(r.has_collision);
+  EXPECT_EQ(r.collision.contacts, 0);
+  EXPECT_GT(r.collision.min_clearance_m, 0.0);
   Scenario tight = loaded.scenario;
-  tight.feeding_check.footprint.half_width_m = 0.9;  // wider than the lane's offset
+  ASSERT_FALSE(tight.vehicle.body_shapes.empty());
+  tight.vehicle.body_shapes[0].size.y() = 1.8;  // 0.9 m either side: past the wall at 0.8 m
   const ScenarioResult t = RunScenario(tight);
   EXPECT_GT(t.feeding.collisions, 0);
+  EXPECT_EQ(t.collision.first_contact_link, "base_link");
 }
 
 // Dual-tag radius: the odometry radius estimated from the two readers tracks

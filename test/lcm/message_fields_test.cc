@@ -425,7 +425,7 @@ TEST(MessageFieldsTest, OnlyHealthKindsBecomeWarnings) {
   EXPECT_EQ(w.message, "before");
   for (HealthWarning::Kind k :
        {HealthWarning::Kind::kReaderMissing, HealthWarning::Kind::kTagMisplaced,
-        HealthWarning::Kind::kTagUnread}) {
+        HealthWarning::Kind::kTagUnread, HealthWarning::Kind::kArmUnreachable}) {
     HealthWarning x;
     x.kind = k;
     x.message = "m";

@@ -24,6 +24,8 @@
 #include <utility>
 #include <vector>
 
+#include "furrow/core/arm_chain.h"
+
 #include "furrow/control/mission_controller.h"
 #include "furrow/core/contract.h"
 #include "furrow/core/geometry.h"
@@ -60,6 +62,11 @@ struct VehicleFacts {
   /// The vehicle's design parameters and the pose sensor's period (what a
   /// controller.speed_schedule may be keyed on).
   DesignParameters design_parameters;
+  /// Feeding arms from the URDF, with the acceleration limits of the
+  /// vehicle's `arms` section, and where they are mounted (the URDF root
+  /// relative to the reference point at the initial payload).
+  std::vector<ArmChain> arms;
+  ArmMount arm_mount;
 
   friend bool operator==(const VehicleFacts&, const VehicleFacts&) = default;
 };

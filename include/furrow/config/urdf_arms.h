@@ -30,4 +30,11 @@ namespace furrow {
 /// naming it and what is expected.
 std::vector<ArmChain> DescribeUrdfArms(const UrdfTree& tree, const std::string& file);
 
+/// The collision shapes (boxes and cylinders; other geometries are left
+/// out) of the vehicle's body: every link reached from the root without
+/// passing a prismatic joint or a revolute joint with an outlet link below
+/// it (an arm), every joint at position 0, in the root frame (arm_link 0).
+/// The wheels and the steered wheels are body.
+std::vector<ArmLinkShape> DescribeUrdfBodyShapes(const UrdfTree& tree);
+
 }  // namespace furrow

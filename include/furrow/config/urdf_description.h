@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "furrow/core/arm_chain.h"
+
 namespace furrow {
 
 /// One wheel joint found in the URDF.
@@ -60,7 +62,26 @@ struct UrdfVehicle {
   double yaw_inertia_kg_m2 = 0.0;    ///< I_zz about the CG.
   double roll_inertia_kg_m2 = 0.0;   ///< I_xx about the CG.
   std::vector<UrdfWheel> wheels;     ///< Every wheel joint, in visit order.
+  /// Feeding arms, one per outlet link (furrow/config/urdf_arms.h,
+  /// DescribeUrdfArms); none without an outlet link.
+  std::vector<ArmChain> arms;
+  /// The body's collision shapes in the root frame (DescribeUrdfBodyShapes).
+  std::vector<ArmLinkShape> body_shapes;
 };
+
+/// The ground's z in the URDF root frame: the mean over the rear (not
+/// steered) wheels of their joint z less their radius (0 without any).
+inline double UrdfGroundZ(const UrdfVehicle& u) {
+  double z = 0.0;
+  int n = 0;
+  for (const auto& w : u.wheels) {
+    if (!w.steered) {
+      z += w.z_m - w.radius_m;
+      ++n;
+    }
+  }
+  return n > 0 ? z / n : 0.0;
+}
 
 /// A URDF <origin>: the pose of a child frame in its parent's frame,
 /// p_parent = R(quaternion) p_child + xyz.

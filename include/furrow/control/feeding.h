@@ -10,11 +10,39 @@
 /// estimated outlet position along the row reaches the placement centre
 /// minus half the distance driven while it flows, so that it is centred on
 /// the area. Positions along the row are s = (p - origin) . (cos a, sin a).
+///
+/// With feeding arms (FeedingParams::arms, from the vehicle's URDF) the
+/// outlet is the forward kinematics of the arm's joint positions as the
+/// joint encoders report them (Monitored::arm), and deploying and
+/// retracting are motions of the joints, not fixed times:
+///   - at the deploy stop, each arm that serves a row with portions solves
+///     its inverse kinematics (SolveArmIk, closed form) for the outlet over
+///     the row's placement line (row-frame d) at the row's outlet height,
+///     from the estimated pose. An arm serves the row on the side where its
+///     outlet is at q = 0 (y < 0: the right-hand row 0; y > 0: row 1).
+///     A target out of reach is not clamped: that arm stays folded, its
+///     row's portions are skipped, and a kArmUnreachable warning gives the
+///     reach needed and the reach available;
+///   - a prismatic arm deploys in two stages, first the joint whose axis is
+///     the more vertical (lift, clearing the cage fronts), then the other
+///     (reach); it retracts in the reverse order. A revolute arm moves both
+///     joints together. A stage ends when every commanded joint is within
+///     joint_tolerance of its target by the encoders;
+///   - while feeding, the joints hold their targets; the outlet's row
+///     coordinate, for each portion, is that of the arm serving the
+///     portion's row, so that one pump feeds both rows in turn, one portion
+///     at a time, in the order the outlets reach the placement areas
+///     (FeedingParams::targets is in that order).
 
+#include <array>
+#include <string>
 #include <vector>
 
+#include "furrow/control/arm_ik.h"
+#include "furrow/core/arm_chain.h"
 #include "furrow/core/contract.h"
 #include "furrow/core/geometry.h"
+#include "furrow/core/health_warning.h"
 #include "furrow/core/mission_report.h"
 
 namespace furrow {
@@ -23,8 +51,16 @@ namespace furrow {
 struct FeedingTarget {
   double centre_s_m = 0.0;   ///< Centre of the placement area along the row.
   double portion_kg = 0.15;  ///< 0.08 to 0.3 kg.
+  int row = 0;               ///< 0: the row right of the lane; 1: left.
 
   friend bool operator==(const FeedingTarget&, const FeedingTarget&) = default;
+};
+
+/// Where the outlet goes over a row's cages (with arms).
+struct FeedingRowPlacement {
+  double placement_d_m = -0.15;  ///< Row-frame d of the placement line.
+  double outlet_z_m = 1.0;       ///< Outlet height above the ground.
+  friend bool operator==(const FeedingRowPlacement&, const FeedingRowPlacement&) = default;
 };
 
 /// Configuration of the feeding sequence.
@@ -44,9 +80,35 @@ struct FeedingParams {
   /// feed fence; here it drains the tank so that the load, and with it the
   /// tyres' rolling radius, changes during the run).
   double bulk_rate_kgps = 0.0;
+  /// Feeding arms (none: the fixed outlet_offset_m and the arm times
+  /// above), at most two, where they are mounted, each row's placement,
+  /// the revolute arms' elbow, and when a joint counts as arrived (m or
+  /// rad, > 0).
+  std::vector<ArmChain> arms;
+  ArmMount arm_mount;
+  std::array<FeedingRowPlacement, 2> rows{};
+  ArmElbow elbow = ArmElbow::kUp;
+  double joint_tolerance = 1e-3;
 
   friend bool operator==(const FeedingParams&, const FeedingParams&) = default;
 };
+
+/// The row (0 right, 1 left) an arm serves: the side of its outlet at
+/// q = 0 (y < 0 right).
+int ArmRow(const ArmChain& arm);
+
+/// Where the outlet of `arm` at joint positions q is on the ground plane,
+/// for the vehicle at `pose` (reference point, heading).
+Vec2 ArmOutletXY(const ArmChain& arm, const ArmMount& mount, const ArmPositions& q,
+                 const Pose2& pose);
+
+/// The inverse kinematics of the deploy: the joint positions that put the
+/// outlet of `arm` over row-frame d = `row.placement_d_m` at height
+/// row.outlet_z_m, for the vehicle at `pose` on a row of direction
+/// row_angle_rad through row_origin.
+ArmIkSolution ArmDeployIk(const ArmChain& arm, const ArmMount& mount,
+                          const FeedingRowPlacement& row, const Vec2& row_origin,
+                          double row_angle_rad, const Pose2& pose, ArmElbow elbow);
 
 /// The sequencer: it shapes the route tracker's command.
 class FeedingSequencer {
@@ -57,6 +119,9 @@ class FeedingSequencer {
   /// command; writes the command to the plant (speed, steer, outflow).
   void Step(TimeNs t_ns, const Pose2& estimate, const Controlled& tracked,
             Controlled* out);
+  /// As above, with the arms' joint encoders (needed with arms).
+  void Step(TimeNs t_ns, const Pose2& estimate, const ArmMeasurement& arm,
+            const Controlled& tracked, Controlled* out);
 
   /// The vehicle is held at t with the outlet closed (a watchdog's safe
   /// stop, not this sequencer's command): the portion in flow counts what
@@ -71,8 +136,29 @@ class FeedingSequencer {
   bool arm_deployed() const {
     return phase_ == FeedingPhase::kFeeding || phase_ == FeedingPhase::kRetracting;
   }
+  /// Warnings raised (kArmUnreachable), in time order.
+  const std::vector<HealthWarning>& warnings() const { return warnings_; }
+  /// The joint targets of arm a while feeding (0 if it stays folded).
+  const ArmPositions& arm_target(int a) const { return target_[static_cast<std::size_t>(a)]; }
 
  private:
+  void StepPhases(TimeNs t, double dt, const Pose2& est, const Controlled& tracked,
+                  Controlled* out);
+  double TargetS(const Pose2& est, std::size_t k) const;
+  void PlanDeploy(TimeNs t, const Pose2& est);
+  bool Arrived() const;
+  void WriteArms(Controlled* out) const;
+
+  std::array<ArmPositions, 2> target_{ArmPositions::Zero(), ArmPositions::Zero()};
+  std::array<ArmPositions, 2> command_{ArmPositions::Zero(), ArmPositions::Zero()};
+  std::array<bool, 2> active_{false, false};
+  std::array<int, 2> row_arm_{-1, -1};
+  std::array<int, 2> lift_joint_{1, 1};  // prismatic arms: the lift joint
+  std::vector<bool> skip_;               // portions of an unreachable row
+  int stage_ = 0;
+  bool arm_valid_ = false;
+  ArmPositions q_meas_[2] = {ArmPositions::Zero(), ArmPositions::Zero()};
+  std::vector<HealthWarning> warnings_;
   FeedingParams p_;
   FeedingPhase phase_ = FeedingPhase::kApproach;
   TimeNs phase_start_ = 0;

@@ -56,6 +56,13 @@ struct ArmJoint {
   }
   /// True when lower <= q <= upper.
   bool Within(double q) const { return q >= lower && q <= upper; }
+  /// Exact equality of every member.
+  friend bool operator==(const ArmJoint& a, const ArmJoint& b) {
+    return a.name == b.name && a.type == b.type && a.origin.matrix() == b.origin.matrix() &&
+           a.axis == b.axis && a.lower == b.lower && a.upper == b.upper &&
+           a.max_velocity == b.max_velocity && a.max_acceleration == b.max_acceleration &&
+           a.effort == b.effort;
+  }
 };
 
 /// Joint positions of a two-joint arm (joint 1, joint 2).
@@ -70,6 +77,11 @@ struct ArmLinkShape {
   bool box = true;       ///< Box, else cylinder.
   Eigen::Vector3d size = Eigen::Vector3d::Ones();  ///< See above.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< In the arm link.
+  /// Exact equality of every member.
+  friend bool operator==(const ArmLinkShape& a, const ArmLinkShape& b) {
+    return a.link == b.link && a.arm_link == b.arm_link && a.box == b.box &&
+           a.size == b.size && a.pose.matrix() == b.pose.matrix();
+  }
 };
 
 /// A two-joint arm and the outlet's frame on its last link.
@@ -102,6 +114,20 @@ struct ArmChain {
   bool Within(const ArmPositions& q) const {
     return joints[0].Within(q[0]) && joints[1].Within(q[1]);
   }
+  /// Exact equality of every member.
+  friend bool operator==(const ArmChain& a, const ArmChain& b) {
+    return a.name == b.name && a.joints == b.joints &&
+           a.outlet.matrix() == b.outlet.matrix() && a.shapes == b.shapes;
+  }
+};
+
+/// Where a vehicle carries its arms: the URDF root frame's origin in the
+/// plant's reference frame (x forward of the reference point, z above the
+/// ground), the root frame's axes parallel to the body's.
+struct ArmMount {
+  double x_m = 0.0;  ///< Root origin ahead of the reference point.
+  double z_m = 0.0;  ///< Root origin above the ground.
+  friend bool operator==(const ArmMount&, const ArmMount&) = default;
 };
 
 }  // namespace furrow

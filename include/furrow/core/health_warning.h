@@ -11,11 +11,12 @@
 
 namespace furrow {
 
-/// A warning raised by the reader-health monitor.
+/// A warning raised by the reader-health monitor or the feeding sequence.
 struct HealthWarning {
   /// What was found: a reader missing tags others read, a tag away from
-  /// its mapped position, a tag no reader read.
-  enum class Kind { kReaderMissing, kTagMisplaced, kTagUnread };
+  /// its mapped position, a tag no reader read; a feeding arm that cannot
+  /// reach its row's placement (value: the reach needed, m).
+  enum class Kind { kReaderMissing, kTagMisplaced, kTagUnread, kArmUnreachable };
   Kind kind = Kind::kReaderMissing;  ///< What was found.
   TimeNs t_ns = 0;                   ///< When it was raised.
   int reader = -1;                   ///< Reader index, -1 if none.
@@ -26,12 +27,13 @@ struct HealthWarning {
 };
 
 /// The kind's machine-readable name (event_t::kind): "reader_missing",
-/// "tag_misplaced" or "tag_unread".
+/// "tag_misplaced", "tag_unread" or "arm_unreachable".
 constexpr const char* HealthWarningKindName(HealthWarning::Kind kind) {
   switch (kind) {
     case HealthWarning::Kind::kReaderMissing: return "reader_missing";
     case HealthWarning::Kind::kTagMisplaced: return "tag_misplaced";
     case HealthWarning::Kind::kTagUnread: return "tag_unread";
+    case HealthWarning::Kind::kArmUnreachable: return "arm_unreachable";
   }
   return "";
 }
@@ -42,7 +44,7 @@ inline bool ParseHealthWarningKind(const std::string& name,
                                    HealthWarning::Kind* kind) {
   for (HealthWarning::Kind k :
        {HealthWarning::Kind::kReaderMissing, HealthWarning::Kind::kTagMisplaced,
-        HealthWarning::Kind::kTagUnread}) {
+        HealthWarning::Kind::kTagUnread, HealthWarning::Kind::kArmUnreachable}) {
     if (name == HealthWarningKindName(k)) {
       *kind = k;
       return true;

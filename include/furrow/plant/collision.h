@@ -17,6 +17,7 @@
 /// first pose to its second: it finds the first time of contact even when
 /// a shape passes through an object and is clear at both ends.
 
+#include <array>
 #include <limits>
 #include <memory>
 #include <string>
@@ -24,6 +25,8 @@
 
 #include <Eigen/Geometry>
 
+#include "furrow/core/arm_chain.h"
+#include "furrow/core/geometry.h"
 #include "furrow/world/world.h"
 
 namespace furrow {
@@ -108,5 +111,30 @@ class CollisionWorld {
 /// pole (a cylinder of landmark.radius_m, landmark.height_m tall). Names:
 /// "cage <id>", "wall <index>", "pole <id>".
 std::vector<CollisionShape> WorldObstacles(const World& world);
+
+/// The vehicle's collision shapes in the world: its body's (from the URDF,
+/// ArmLinkShape with arm_link 0, in the URDF root frame) and its arms'
+/// links at given joint positions, for the vehicle's reference point at a
+/// pose on level ground. The URDF root sits at `mount` in the reference
+/// frame (furrow/core/arm_chain.h). Body roll is not applied (the body
+/// shapes stay level). Names: the URDF link's.
+class RobotShapes {
+ public:
+  RobotShapes(std::vector<ArmLinkShape> body, std::vector<ArmChain> arms, ArmMount mount);
+  /// Writes the shapes (body first, then arm A's, then arm B's) for the
+  /// reference point at `pose` and joint positions arm_q (arm A q1, q2,
+  /// arm B q1, q2) into *out, resized to size().
+  void Place(const Pose2& pose, const std::array<double, 4>& arm_q,
+             std::vector<CollisionShape>* out) const;
+  /// The number of shapes.
+  std::size_t size() const;
+  /// True for shapes of an arm link (index >= the body's count).
+  bool IsArm(std::size_t i) const { return i >= body_.size(); }
+
+ private:
+  std::vector<ArmLinkShape> body_;
+  std::vector<ArmChain> arms_;
+  ArmMount mount_;
+};
 
 }  // namespace furrow

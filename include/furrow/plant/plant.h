@@ -44,6 +44,9 @@ struct PlantOutputs {
   std::array<double, 4> wheel_load_n{};
   std::array<double, 4> wheel_radius_m{};
   std::array<double, 4> wheel_mu{};
+  /// Feeding arms' true joint positions (m or rad), in the order of the
+  /// contract's arm commands: arm A q1, q2, arm B q1, q2 (0 without arms).
+  std::array<double, 4> arm_q{};
 };
 
 /// A continuous-time plant: x' = f(x, u) with u the held Controlled values.
@@ -57,6 +60,10 @@ class Plant {
   virtual void InitialState(double* x) const = 0;
   /// Sets the held inputs (zero-order hold until the next call).
   virtual void SetInputs(const Controlled& u) = 0;
+  /// Sets the held inputs at time t_s (what the co-simulator calls): the
+  /// default ignores the time. A plant part that follows its command by a
+  /// profile in time (ArmedPlant's joints) needs it.
+  virtual void SetInputsAt(double /*t_s*/, const Controlled& u) { SetInputs(u); }
   /// Writes x' = f(t, x, u) for the held inputs.
   virtual void Derivatives(double t_s, const double* x, double* xdot) const = 0;
   /// Writes the Jacobian df/dx of Derivatives() at (t, x) for the held

@@ -7,6 +7,9 @@
 #include <memory>
 #include <string>
 
+#include <vector>
+
+#include "furrow/core/arm_chain.h"
 #include "furrow/core/contract.h"
 #include "furrow/core/time.h"
 #include "furrow/plant/differential_drive.h"
@@ -39,6 +42,14 @@ struct VehicleSpec {
   DifferentialDriveParams differential;
   TimeNs steer_dead_time_ns = 0;  ///< Steering actuator dead time.
   TimeNs drive_dead_time_ns = 0;  ///< Drive actuator dead time.
+  /// Feeding arms (none, one or two; furrow/plant/arm_plant.h) with their
+  /// joint limits, and the body's collision shapes, in the URDF root frame.
+  std::vector<ArmChain> arms;
+  std::vector<ArmLinkShape> body_shapes;
+  /// The URDF root's origin: ahead of the rear axle centre, and above the
+  /// ground (ArmMountOf gives it relative to the reference point).
+  double urdf_origin_ahead_of_rear_axle_m = 0.0;
+  double urdf_origin_height_m = 0.0;
 
   /// The model's reference point for x, y in outputs ("rear_axle",
   /// "front_axle" or "cg").
@@ -55,8 +66,8 @@ struct VehicleSpec {
   bool IsValid(std::string* error) const;
 };
 
-/// Builds the plant of the selected model; throws ArgumentError if its
-/// parameters are invalid.
+/// Builds the plant of the selected model (an ArmedPlant around it when the
+/// vehicle has arms); throws ArgumentError if its parameters are invalid.
 std::unique_ptr<Plant> MakePlant(const VehicleSpec& spec);
 
 /// Adds the vehicle's design parameters to *d: max_speed_mps and
@@ -72,6 +83,10 @@ void AddVehicleDesignParameters(const VehicleSpec& spec, DesignParameters* d);
 /// 0 for the kinematic bicycle and the differential drive (their reference
 /// point is the rear axle's or the wheels' centre).
 double ReferenceAheadOfRearAxle(const VehicleSpec& spec);
+
+/// The URDF root frame's origin relative to the plant's reference point
+/// (at the initial payload) and the ground: where the arms are mounted.
+ArmMount ArmMountOf(const VehicleSpec& spec);
 
 /// The static state of a four-wheel vehicle at rest, level, with no drive
 /// force, carrying payload_kg: its wheel loads (N) and effective radii (m),

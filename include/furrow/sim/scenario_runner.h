@@ -7,7 +7,9 @@
 /// period, and optional extra observers (an LCM publisher). A scenario file
 /// fills Scenario (io/scenario_loader.h).
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,6 +32,7 @@
 #include "furrow/core/error.h"
 #include "furrow/plant/vehicle.h"
 #include "furrow/sensors/pose_sensor.h"
+#include "furrow/plant/collision.h"
 #include "furrow/sim/cosimulator.h"
 #include "furrow/sim/metrics.h"
 
@@ -78,18 +81,11 @@ struct CoverageTask {
   std::vector<bool> element_working;
 };
 
-/// The vehicle's footprint for wall collisions, body frame about the
-/// reference point: x in [rear_m, front_m], |y| <= half_width_m.
-struct Footprint {
-  double rear_m = -0.9, front_m = 0.9, half_width_m = 0.5;
-};
-
 /// How the feeding is judged: a portion succeeds when its landing centre
-/// is within tolerance_m of its placement centre; the footprint must not
-/// cross a wall.
+/// is within tolerance_m of its placement centre; no collision is allowed
+/// (CollisionMetrics).
 struct FeedingCheck {
   double tolerance_m = 0.08;
-  Footprint footprint;
 };
 
 /// Everything one run needs (plain data): the configs of its parts. Every
@@ -115,10 +111,11 @@ struct Scenario {
   DesignParameters design_parameters() const;
 };
 
-/// Feeding measures: portions expected (b_tot) and landed within the
-/// tolerance (b_suc), the thesis' cost -b_suc^2 / b_tot, the fodder landed,
-/// and collisions with walls (entries of the footprint beyond a wall line
-/// within the wall's extent; none allowed).
+/// Feeding measures: portions expected (b_tot, over every row the vehicle
+/// feeds) and landed within the tolerance (b_suc), the thesis' cost
+/// -b_suc^2 / b_tot, the fodder landed, the collisions (CollisionMetrics::
+/// contacts; none allowed), and the time from the deploy stop to the end
+/// of the retraction, in all and per portion.
 struct FeedingMetrics {
   int b_tot = 0;
   int b_suc = 0;
@@ -127,6 +124,41 @@ struct FeedingMetrics {
   double max_placement_error_m = 0.0;
   int collisions = 0;
   std::vector<double> landing_error_m;  ///< Per portion (NaN if none).
+  std::vector<int> landing_row;         ///< Per portion: its row.
+  double feeding_time_s = std::numeric_limits<double>::quiet_NaN();
+  double feeding_time_per_cage_s = std::numeric_limits<double>::quiet_NaN();
+  double deploy_time_s = std::numeric_limits<double>::quiet_NaN();  ///< Stop to feeding.
+};
+
+/// Collision checks of the vehicle's body and arm links (RobotShapes,
+/// furrow/plant/collision.h) against the world's cages, walls and door
+/// poles: at every log instant, and as a continuous sweep over the
+/// interval before it wherever a shape moved more than half the thinnest
+/// object's thickness in it. A contact is a (shape, object) pair that
+/// touches where it did not at the previous check, or a sweep that passes
+/// through an object between two clear instants (depth not measured: 0).
+struct CollisionMetrics {
+  long checks = 0;   ///< Instants checked.
+  long sweeps = 0;   ///< Intervals swept.
+  int contacts = 0;  ///< Contacts begun (see above).
+  double first_contact_t_s = std::numeric_limits<double>::quiet_NaN();
+  std::string first_contact_link, first_contact_object;  ///< Empty if none.
+  double max_penetration_m = 0.0;  ///< Deepest contact.
+  /// Least clearance of any shape to any object it did not touch, and
+  /// where and when.
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  double min_clearance_t_s = std::numeric_limits<double>::quiet_NaN();
+  std::string min_clearance_link, min_clearance_object;
+  /// Least clearance of an arm link (infinite without arms).
+  double min_arm_clearance_m = std::numeric_limits<double>::infinity();
+};
+
+/// Per log instant, beside the trace: contacts begun so far, the clearance
+/// at the instant, and the true arm joint positions.
+struct CollisionTraceRow {
+  int contacts = 0;
+  double clearance_m = 0.0;
+  std::array<double, 4> arm_q{};
 };
 
 /// The odometry's wheel radius against the true rear rolling radius.
@@ -157,6 +189,14 @@ struct ScenarioResult {
   FeedingMetrics feeding;
   bool has_wheel_radius = false;
   WheelRadiusStats wheel_radius;
+  bool has_collision = false;
+  CollisionMetrics collision;
+  std::vector<CollisionTraceRow> collision_trace;  ///< Aligned with trace.
+  /// The vehicle's shapes at the first instant it feeds (arms deployed),
+  /// and the world's objects, for pictures; empty if it never feeds.
+  std::vector<CollisionShape> feeding_pose_shapes;
+  std::vector<CollisionShape> world_objects;
+  double feeding_pose_t_s = std::numeric_limits<double>::quiet_NaN();
   /// Reader-health warnings raised by the EKF controller, in time order.
   std::vector<HealthWarning> warnings;
 };

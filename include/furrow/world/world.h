@@ -46,11 +46,21 @@ struct Cage {
   double placement_start_m = 0.0;  ///< Placement area along the row.
   double placement_end_m = 0.0;
   double portion_kg = 0.15;        ///< Portion for this cage (80-300 g).
-  /// The cage as a box: from the wall line `depth_m` away from the lane
-  /// (to the right of the row), from the floor up to `height_m`, where the
-  /// fodder is placed on its top.
+  /// The cage as a box: from its front line (at row-frame d = front_d_m)
+  /// `depth_m` away from the lane, from the floor up to `height_m`, where
+  /// the fodder is placed on its top.
   double height_m = 0.9;
   double depth_m = 0.8;
+  /// Which row: 0 the row on the lane's right (the row's wall line, d = 0,
+  /// cages at d in [-depth, 0]); 1 the row on the lane's left of a
+  /// double-sided barn (front at d = front_d_m > 0, cages at d in
+  /// [front_d, front_d + depth]).
+  int row = 0;
+  double front_d_m = 0.0;  ///< Row-frame d of the cage's front (lane side).
+
+  /// Row-frame d of the cage's far side: front_d_m - depth_m on the right
+  /// row, front_d_m + depth_m on the left row.
+  double back_d_m() const { return row == 0 ? front_d_m - depth_m : front_d_m + depth_m; }
 };
 
 /// Everything static around the vehicle.
@@ -91,9 +101,20 @@ struct CageRowSpec {
   double wall_extension_m = 2.0; ///< Wall beyond the row's ends.
   double cage_height_m = 0.9;    ///< Cage tops above the floor, > 0.
   double cage_depth_m = 0.8;     ///< Cages' extent beyond the wall line, > 0.
-  double wall_height_m = 1.2;    ///< > 0.
+  double wall_height_m = 0.9;    ///< The row's wall (the cage fronts), > 0.
   double pole_radius_m = 0.05;   ///< Door poles, > 0.
   double pole_height_m = 2.0;    ///< Door poles, > 0.
+  /// Distance of the exit door poles beyond the last cage, >= 0 (0: at
+  /// the row's end).
+  double lane_exit_m = 0.0;
+  /// A double-sided barn: a second row of cages on the lane's left, its
+  /// front at row-frame d = lane_width_m, shifted along the row by
+  /// second_row_shift_m (a double-sided feeder whose arms sit half a cage
+  /// apart feeds both rows from one pump), with its own cage height.
+  bool double_sided = false;
+  double lane_width_m = 1.6;           ///< Front to front, > 0.
+  double second_row_shift_m = 0.5;     ///< Along the row, finite.
+  double second_row_cage_height_m = 0.9;  ///< > 0.
 };
 
 /// The most tags a generated cage row may hold: every tag is a root
@@ -110,9 +131,12 @@ double CageRowTagCount(const CageRowSpec& spec);
 /// vehicle drives along +angle with the wall at y = 0 of the row frame and
 /// the lane at y = +tag_offset), tags every d_t along the lane centre line
 /// starting at the first cage, door poles either side of the lane at the
-/// entrance (lane_entry before the first cage) and exit, and the feeding
-/// area spanning the row. Throws ArgumentError for invalid values and for
-/// more than kMaxCageRowTags tags.
+/// entrance (lane_entry before the first cage) and exit (lane_exit after
+/// the last), and the feeding area spanning the row. Double-sided: a
+/// second wall at d = lane_width and its cages (ids from 1001, row 1)
+/// beyond it, shifted by second_row_shift along the row. Throws
+/// ArgumentError for invalid values and for more than kMaxCageRowTags
+/// tags.
 World GenerateCageRow(const CageRowSpec& spec);
 
 /// Position of a point given in the row frame (s along the row, d to the
