@@ -66,37 +66,37 @@
   </joint>
   <link name="arm_right_upper">
     <inertial>
-      <origin xyz="0 -0.225 0" rpy="0 0 0"/>
+      <origin xyz="0 0 0.225" rpy="0 0 0"/>
       <mass value="8"/>
-      <inertia ixx="0.13740" ixy="0" ixz="0" iyy="0.00480" iyz="0" izz="0.13740"/>
+      <inertia ixx="0.13740" ixy="0" ixz="0" iyy="0.13740" iyz="0" izz="0.00480"/>
     </inertial>
     <collision>
-      <origin xyz="0 -0.225 0" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.45 0.06"/></geometry>
+      <origin xyz="0 0 0.225" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.06 0.45"/></geometry>
     </collision>
   </link>
   <joint name="arm_right_shoulder" type="revolute">
     <parent link="base_link"/><child link="arm_right_upper"/>
     <origin xyz="0.8 -0.3 0.5" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.8" upper="0.6" velocity="0.5" effort="120"/>
+    <limit lower="-0.5" upper="2.6" velocity="0.5" effort="120"/>
   </joint>
   <link name="arm_right_forearm">
     <inertial>
-      <origin xyz="0 -0.2 0" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="4"/>
-      <inertia ixx="0.05417" ixy="0" ixz="0" iyy="0.00167" iyz="0" izz="0.05417"/>
+      <inertia ixx="0.05417" ixy="0" ixz="0" iyy="0.05417" iyz="0" izz="0.00167"/>
     </inertial>
     <collision>
-      <origin xyz="0 -0.2 0" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.4 0.05"/></geometry>
+      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.4"/></geometry>
     </collision>
   </link>
   <joint name="arm_right_elbow" type="revolute">
     <parent link="arm_right_upper"/><child link="arm_right_forearm"/>
-    <origin xyz="0 -0.45 0" rpy="0 0 0"/>
+    <origin xyz="0 0 0.45" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="0" upper="2.8" velocity="0.5" effort="60"/>
+    <limit lower="-3" upper="3" velocity="0.5" effort="60"/>
   </joint>
   <link name="outlet_right">
     <collision>
@@ -106,41 +106,41 @@
   </link>
   <joint name="outlet_right_joint" type="fixed">
     <parent link="arm_right_forearm"/><child link="outlet_right"/>
-    <origin xyz="0 -0.4 0" rpy="0 0 0"/>
+    <origin xyz="0 0 -0.4" rpy="0 0 0"/>
   </joint>
   <link name="arm_left_upper">
     <inertial>
-      <origin xyz="0 0.225 0" rpy="0 0 0"/>
+      <origin xyz="0 0 0.225" rpy="0 0 0"/>
       <mass value="8"/>
-      <inertia ixx="0.13740" ixy="0" ixz="0" iyy="0.00480" iyz="0" izz="0.13740"/>
+      <inertia ixx="0.13740" ixy="0" ixz="0" iyy="0.13740" iyz="0" izz="0.00480"/>
     </inertial>
     <collision>
-      <origin xyz="0 0.225 0" rpy="0 0 0"/>
-      <geometry><box size="0.06 0.45 0.06"/></geometry>
+      <origin xyz="0 0 0.225" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.06 0.45"/></geometry>
     </collision>
   </link>
   <joint name="arm_left_shoulder" type="revolute">
     <parent link="base_link"/><child link="arm_left_upper"/>
     <origin xyz="1.3 0.3 0.5" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="1.8" velocity="0.5" effort="120"/>
+    <limit lower="-2.6" upper="0.5" velocity="0.5" effort="120"/>
   </joint>
   <link name="arm_left_forearm">
     <inertial>
-      <origin xyz="0 0.2 0" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="4"/>
-      <inertia ixx="0.05417" ixy="0" ixz="0" iyy="0.00167" iyz="0" izz="0.05417"/>
+      <inertia ixx="0.05417" ixy="0" ixz="0" iyy="0.05417" iyz="0" izz="0.00167"/>
     </inertial>
     <collision>
-      <origin xyz="0 0.2 0" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.4 0.05"/></geometry>
+      <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.4"/></geometry>
     </collision>
   </link>
   <joint name="arm_left_elbow" type="revolute">
     <parent link="arm_left_upper"/><child link="arm_left_forearm"/>
-    <origin xyz="0 0.45 0" rpy="0 0 0"/>
+    <origin xyz="0 0 0.45" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-2.8" upper="0" velocity="0.5" effort="60"/>
+    <limit lower="-3" upper="3" velocity="0.5" effort="60"/>
   </joint>
   <link name="outlet_left">
     <collision>
@@ -150,7 +150,7 @@
   </link>
   <joint name="outlet_left_joint" type="fixed">
     <parent link="arm_left_forearm"/><child link="outlet_left"/>
-    <origin xyz="0 0.4 0" rpy="0 0 0"/>
+    <origin xyz="0 0 -0.4" rpy="0 0 0"/>
   </joint>
 
   <!-- Rear axle: driven wheels.

@@ -244,6 +244,9 @@ void ReadArmFeeding(const Value& fv, MapReader& fm, const ControllerContext& ctx
     f->elbow = e->AsEnum({"up", "down"}) == "up" ? ArmElbow::kUp : ArmElbow::kDown;
   }
   f->joint_tolerance = fm.Double("joint_tolerance", Range::OpenClosed(0.0, 0.1), 1e-3);
+  if (auto rd = fm.Optional("revolute_deploy")) {
+    f->revolute_staged = rd->AsEnum({"staged", "together"}) == "staged";
+  }
   std::array<int, 2> row_arm{-1, -1};
   for (std::size_t a = 0; a < f->arms.size(); ++a) {
     row_arm[static_cast<std::size_t>(ArmRow(f->arms[a]))] = static_cast<int>(a);
@@ -420,7 +423,7 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
                              "feeding_speed_mps", "entry_margin_m",
                              "exit_margin_m", "tolerance_m", "bulk_rate_kgps",
                              "outlet_height_above_cage_m", "placement_inset_m",
-                             "elbow", "joint_tolerance"});
+                             "elbow", "joint_tolerance", "revolute_deploy"});
           FeedingParams& f = sc.mission.feeding;
           f.row_origin = ctx.world.row_origin;
           f.row_angle_rad = ctx.world.row_angle_rad;
@@ -428,7 +431,7 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx) 
           const std::vector<ArmChain>& arms = ctx.vehicle.arms;
           if (arms.empty()) {
             for (const char* key : {"outlet_height_above_cage_m", "placement_inset_m", "elbow",
-                                    "joint_tolerance"}) {
+                                    "joint_tolerance", "revolute_deploy"}) {
               if (auto k = fm.Optional(key)) {
                 k->Fail(std::string(key) + " applies to a vehicle with feeding arms; the "
                         "vehicle's URDF has none (no link named outlet*)");

@@ -49,8 +49,7 @@ World ReadWorld(const Value& v) {
       }
     }
     spec.lane_width_m = c.Double("lane_width_m", Range::OpenClosed(0.0, 100.0), 2.0 * spec.tag_offset_m);
-    spec.second_row_shift_m = c.Double("second_row_shift_m", Range::Closed(-1e4, 1e4),
-                                       0.5 * spec.cage_length_m);
+    spec.second_row_shift_m = c.Double("second_row_shift_m", Range::Closed(-1e4, 1e4), 0.0);
     spec.second_row_cage_height_m =
         c.Double("second_row_cage_height_m", Range::OpenClosed(0.0, 10.0), spec.cage_height_m);
     if (spec.double_sided && !(spec.lane_width_m > spec.tag_offset_m)) {

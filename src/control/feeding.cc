@@ -76,7 +76,9 @@ FeedingSequencer::FeedingSequencer(const FeedingParams& p) : p_(p) {
     if (c.joints[0].type == ArmJointType::kPrismatic) {
       const Eigen::Vector3d d0 = (c.joints[0].origin.linear() * c.joints[0].axis);
       const Eigen::Vector3d d1 = (c.LinkPose(1, ArmPositions::Zero()).linear() * c.joints[1].axis);
-      lift_joint_[a] = std::fabs(d0.z()) > std::fabs(d1.z()) ? 0 : 1;
+      first_joint_[a] = std::fabs(d0.z()) > std::fabs(d1.z()) ? 0 : 1;
+    } else {
+      first_joint_[a] = p.revolute_staged ? 1 : -1;
     }
   }
   if (!p.arms.empty()) {
@@ -182,6 +184,14 @@ void FeedingSequencer::Step(TimeNs t, const Pose2& est, const ArmMeasurement& ar
   }
   arm_valid_ = arm.valid;
   StepPhases(t, dt, est, tracked, out);
+  // Standing for the arms, the vehicle does not steer: the steer demand
+  // stays what it was when the vehicle stopped (steering a vehicle at rest
+  // only scrubs its tyres).
+  const bool standing =
+      phase_ == FeedingPhase::kDeploying || phase_ == FeedingPhase::kRetracting;
+  if (standing && was_standing_) out->steer_cmd_rad = held_steer_rad_;
+  if (!standing || !was_standing_) held_steer_rad_ = out->steer_cmd_rad;
+  was_standing_ = standing;
   WriteArms(out);
 }
 
@@ -207,8 +217,8 @@ void FeedingSequencer::StepPhases(TimeNs t, double dt, const Pose2& est,
           for (std::size_t a = 0; a < p_.arms.size(); ++a) {
             command_[a] = ArmPositions::Zero();
             if (!active_[a]) continue;
-            if (p_.arms[a].joints[0].type == ArmJointType::kPrismatic) {
-              command_[a][lift_joint_[a]] = target_[a][lift_joint_[a]];
+            if (first_joint_[a] >= 0) {
+              command_[a][first_joint_[a]] = target_[a][first_joint_[a]];
             } else {
               command_[a] = target_[a];
             }
@@ -279,9 +289,8 @@ void FeedingSequencer::StepPhases(TimeNs t, double dt, const Pose2& est,
         if (arms) {
           stage_ = 0;
           for (std::size_t a = 0; a < p_.arms.size(); ++a) {
-            if (p_.arms[a].joints[0].type == ArmJointType::kPrismatic) {
-              const int reach = 1 - lift_joint_[a];
-              command_[a][reach] = 0.0;
+            if (first_joint_[a] >= 0) {
+              command_[a][1 - first_joint_[a]] = 0.0;
             } else {
               command_[a] = ArmPositions::Zero();
             }

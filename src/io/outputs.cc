@@ -30,6 +30,18 @@ void WriteFile(const std::string& path, const std::string& text) {
 
 void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
   std::string out = kTraceHeader;
+  // With collision checks: the contacts begun so far and the clearance,
+  // and with arms the true joint positions (kTraceCollisionColumns).
+  const bool extra = r.has_collision && r.collision_trace.size() == r.trace.size();
+  bool arms = false;
+  if (extra) {
+    for (const CollisionTraceRow& c : r.collision_trace) {
+      for (double q : c.arm_q) arms = arms || q != 0.0;
+    }
+    out += kTraceCollisionColumns;
+    if (arms) out += kTraceArmColumns;
+  }
+  std::size_t k = 0;
   out += '\n';
   out.reserve(r.trace.size() * 200 + 100);
   auto num = [&out](double v) {
@@ -62,6 +74,15 @@ void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
     num(row.rear_right_wheel_rad);
     num(row.rear_left_radius_m);
     num(row.rear_right_radius_m);
+    if (extra) {
+      const CollisionTraceRow& c = r.collision_trace[k];
+      out += std::to_string(c.contacts) + ",";
+      num(c.clearance_m);
+      if (arms) {
+        for (double q : c.arm_q) num(q);
+      }
+    }
+    ++k;
     out.back() = '\n';
   }
   WriteFile(path, out);
@@ -159,10 +180,33 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
     e["landed_kg"] = Num(f.landed_kg);
     e["max_placement_error_m"] = Num(f.max_placement_error_m);
     e["collisions"] = f.collisions;
+    e["feeding_time_s"] = Num(f.feeding_time_s);
+    e["feeding_time_per_cage_s"] = Num(f.feeding_time_per_cage_s);
+    e["deploy_time_s"] = Num(f.deploy_time_s);
     Json errors = Json::array();
     for (double x : f.landing_error_m) errors.push_back(Num(x));
     e["placement_error_m"] = std::move(errors);
+    Json rows = Json::array();
+    for (int row : f.landing_row) rows.push_back(row);
+    e["placement_row"] = std::move(rows);
     j["feeding"] = std::move(e);
+  }
+  if (r.has_collision) {
+    const CollisionMetrics& c = r.collision;
+    Json e = Json::object();
+    e["checks"] = c.checks;
+    e["sweeps"] = c.sweeps;
+    e["contacts"] = c.contacts;
+    e["first_contact_t_s"] = Num(c.first_contact_t_s);
+    e["first_contact_link"] = c.first_contact_link;
+    e["first_contact_object"] = c.first_contact_object;
+    e["max_penetration_m"] = Num(c.max_penetration_m);
+    e["min_clearance_m"] = Num(c.min_clearance_m);
+    e["min_clearance_t_s"] = Num(c.min_clearance_t_s);
+    e["min_clearance_link"] = c.min_clearance_link;
+    e["min_clearance_object"] = c.min_clearance_object;
+    e["min_arm_clearance_m"] = Num(c.min_arm_clearance_m);
+    j["collision"] = std::move(e);
   }
   if (r.has_coverage) {
     const CoverageMetrics& c = r.coverage;
@@ -309,9 +353,26 @@ std::string HumanSummary(const LoadedScenario& loaded,
     std::snprintf(buf, sizeof(buf),
                   "feeding       %d of %d portions placed (b_suc of b_tot), "
                   "cost %.3f, %.3f kg landed, max placement error %.3f m, "
-                  "%d wall collisions\n",
+                  "%d collisions\n",
                   f.b_suc, f.b_tot, f.cost, f.landed_kg, f.max_placement_error_m,
                   f.collisions);
+    out += buf;
+  }
+  if (r.has_collision) {
+    const CollisionMetrics& c = r.collision;
+    if (c.contacts > 0) {
+      std::snprintf(buf, sizeof(buf),
+                    "collision     %d contacts, first at t = %.2f s: %s with %s; max "
+                    "penetration %.3f m; min clearance %.3f m\n",
+                    c.contacts, c.first_contact_t_s, c.first_contact_link.c_str(),
+                    c.first_contact_object.c_str(), c.max_penetration_m, c.min_clearance_m);
+    } else {
+      std::snprintf(buf, sizeof(buf),
+                    "collision     no contacts in %ld checks (%ld swept); min clearance "
+                    "%.3f m (%s to %s at t = %.2f s)\n",
+                    c.checks, c.sweeps, c.min_clearance_m, c.min_clearance_link.c_str(),
+                    c.min_clearance_object.c_str(), c.min_clearance_t_s);
+    }
     out += buf;
   }
   if (r.has_coverage) {

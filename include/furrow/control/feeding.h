@@ -23,11 +23,14 @@
 ///     A target out of reach is not clamped: that arm stays folded, its
 ///     row's portions are skipped, and a kArmUnreachable warning gives the
 ///     reach needed and the reach available;
-///   - a prismatic arm deploys in two stages, first the joint whose axis is
-///     the more vertical (lift, clearing the cage fronts), then the other
-///     (reach); it retracts in the reverse order. A revolute arm moves both
-///     joints together. A stage ends when every commanded joint is within
-///     joint_tolerance of its target by the encoders;
+///   - an arm deploys in two stages and retracts in the reverse order: a
+///     prismatic arm first moves the joint whose axis is the more vertical
+///     (lift, clearing the cage fronts), then the other (reach); a revolute
+///     arm first unfolds the elbow (joint 2) with the upper arm upright,
+///     then leans the shoulder (joint 1) out, or, with revolute_staged
+///     false, moves both joints together. A stage ends when every
+///     commanded joint is within joint_tolerance of its target by the
+///     encoders;
 ///   - while feeding, the joints hold their targets; the outlet's row
 ///     coordinate, for each portion, is that of the arm serving the
 ///     portion's row, so that one pump feeds both rows in turn, one portion
@@ -89,6 +92,7 @@ struct FeedingParams {
   std::array<FeedingRowPlacement, 2> rows{};
   ArmElbow elbow = ArmElbow::kUp;
   double joint_tolerance = 1e-3;
+  bool revolute_staged = true;  ///< Revolute arms: elbow, then shoulder.
 
   friend bool operator==(const FeedingParams&, const FeedingParams&) = default;
 };
@@ -110,7 +114,9 @@ ArmIkSolution ArmDeployIk(const ArmChain& arm, const ArmMount& mount,
                           const FeedingRowPlacement& row, const Vec2& row_origin,
                           double row_angle_rad, const Pose2& pose, ArmElbow elbow);
 
-/// The sequencer: it shapes the route tracker's command.
+/// The sequencer: it shapes the route tracker's command. While the vehicle
+/// stands to deploy or retract, the steer demand is held at its value at
+/// the stop.
 class FeedingSequencer {
  public:
   explicit FeedingSequencer(const FeedingParams& params);
@@ -153,9 +159,11 @@ class FeedingSequencer {
   std::array<ArmPositions, 2> command_{ArmPositions::Zero(), ArmPositions::Zero()};
   std::array<bool, 2> active_{false, false};
   std::array<int, 2> row_arm_{-1, -1};
-  std::array<int, 2> lift_joint_{1, 1};  // prismatic arms: the lift joint
+  std::array<int, 2> first_joint_{0, 0};  // moves first on deploy; -1: both
   std::vector<bool> skip_;               // portions of an unreachable row
   int stage_ = 0;
+  bool was_standing_ = false;
+  double held_steer_rad_ = 0.0;
   bool arm_valid_ = false;
   ArmPositions q_meas_[2] = {ArmPositions::Zero(), ArmPositions::Zero()};
   std::vector<HealthWarning> warnings_;

@@ -21,7 +21,14 @@ inline constexpr const char* kTraceHeader =
     "lateral_speed,yaw_rate,roll,mass,payload,rear_left_wheel_angle,"
     "rear_right_wheel_angle,rear_left_radius,rear_right_radius";
 
-/// Writes the trace as CSV with the kTraceHeader header row. Doubles are
+/// The columns a run with collision checks adds (contacts begun so far, the
+/// clearance at the instant, m), and those a run whose arms moved adds
+/// (true joint positions, m or rad).
+inline constexpr const char* kTraceCollisionColumns = ",contacts,clearance";
+inline constexpr const char* kTraceArmColumns = ",arm_a_q1,arm_a_q2,arm_b_q1,arm_b_q2";
+
+/// Writes the trace as CSV with the kTraceHeader header row (and the
+/// columns above, where they apply). Doubles are
 /// written with 17 significant digits, so the file round-trips exactly.
 /// Throws std::runtime_error naming the path if it cannot be written.
 void WriteTraceCsv(const std::string& path, const ScenarioResult& result);

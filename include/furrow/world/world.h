@@ -109,11 +109,12 @@ struct CageRowSpec {
   double lane_exit_m = 0.0;
   /// A double-sided barn: a second row of cages on the lane's left, its
   /// front at row-frame d = lane_width_m, shifted along the row by
-  /// second_row_shift_m (a double-sided feeder whose arms sit half a cage
-  /// apart feeds both rows from one pump), with its own cage height.
+  /// second_row_shift_m, with its own cage height. (With the rows aligned,
+  /// a double-sided feeder whose arms sit half a cage apart reaches the
+  /// two rows' placement areas in turn, so one pump feeds both.)
   bool double_sided = false;
   double lane_width_m = 1.6;           ///< Front to front, > 0.
-  double second_row_shift_m = 0.5;     ///< Along the row, finite.
+  double second_row_shift_m = 0.0;     ///< Along the row, finite.
   double second_row_cage_height_m = 0.9;  ///< > 0.
 };
 
