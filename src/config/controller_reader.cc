@@ -188,7 +188,9 @@ void ReadLocalization(const Value* v, const ControllerContext& ctx,
   c->precalibration_error_m =
       m.Double("precalibration_error_m", Range::Any(), c->precalibration_error_m);
   if (auto dv = m.Optional("dual_tag")) {
-    MapReader dm(*dv, {"window_passes", "cauchy_scale", "edge_sigma_m"});
+    MapReader dm(*dv, {"window_passes", "cauchy_scale", "edge_sigma_m", "load_model",
+                       "load_sensitivity_prior_m_per_kg",
+                       "load_sensitivity_sigma_m_per_kg"});
     if (auto w = dm.Optional("window_passes")) {
       c->dual_tag.window_passes = static_cast<int>(w->AsInt(1, 1000));
     }
@@ -196,6 +198,17 @@ void ReadLocalization(const Value* v, const ControllerContext& ctx,
         dm.Double("cauchy_scale", Range::NonNegative(), c->dual_tag.cauchy_scale);
     c->dual_tag.edge_sigma_m =
         dm.Double("edge_sigma_m", Range::Positive(), c->dual_tag.edge_sigma_m);
+    if (auto lm = dm.Optional("load_model")) {
+      c->dual_tag.load_model = lm->AsEnum({"constant", "linear"}) == "constant"
+                                   ? RadiusLoadModel::kConstant
+                                   : RadiusLoadModel::kLinear;
+    }
+    c->dual_tag.load_sensitivity_prior_m_per_kg =
+        dm.Double("load_sensitivity_prior_m_per_kg", Range::Any(),
+                  c->dual_tag.load_sensitivity_prior_m_per_kg);
+    c->dual_tag.load_sensitivity_sigma_m_per_kg =
+        dm.Double("load_sensitivity_sigma_m_per_kg", Range::Positive(),
+                  c->dual_tag.load_sensitivity_sigma_m_per_kg);
   }
   if (auto wr = m.Optional("wheel_radius_m"); wr && is_auto(*wr)) {
     // The thesis' Static estimate: the mean of the rear effective radius

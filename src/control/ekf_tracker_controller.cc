@@ -97,11 +97,14 @@ void EkfTrackerController::UpdateRadius(const Monitored& m) {
         const int bit = (e.reader == 0 ? 0 : 2) + (e.entering ? 0 : 1);
         TagPass& p = slot->pass;
         p.tag_id = e.tag_id;
+        // The payload booked at this step (the edge is at most a control
+        // period old: at 20 kg/s and 50 ms, 1 kg, 8 um of radius).
+        const double kg = payload_kg_;
         switch (bit) {
-          case 0: p.a_in_s = t; p.a_in_n = n; break;
-          case 1: p.a_out_s = t; p.a_out_n = n; break;
-          case 2: p.b_in_s = t; p.b_in_n = n; break;
-          case 3: p.b_out_s = t; p.b_out_n = n; break;
+          case 0: p.a_in_s = t; p.a_in_n = n; p.a_in_kg = kg; break;
+          case 1: p.a_out_s = t; p.a_out_n = n; p.a_out_kg = kg; break;
+          case 2: p.b_in_s = t; p.b_in_n = n; p.b_in_kg = kg; break;
+          case 3: p.b_out_s = t; p.b_out_n = n; p.b_out_kg = kg; break;
         }
         slot->have |= 1 << bit;
         if (slot->have == 15) {
@@ -109,7 +112,12 @@ void EkfTrackerController::UpdateRadius(const Monitored& m) {
           *slot = PassEdges{};
         }
       }
-      if (dual_.estimate().valid) radius_m_ = dual_.estimate().radius_m;
+      // The window's fit at the payload booked now (follows the load
+      // between tags; the latest estimate itself for the constant model).
+      if (dual_.estimate().valid) {
+        prediction_ = dual_.Predict(payload_kg_);
+        radius_m_ = prediction_.radius_m;
+      }
       break;
     }
   }

@@ -1,5 +1,6 @@
 #include "furrow/control/mission_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -77,7 +78,9 @@ class EkfMission final : public MissionController::Impl {
     }
     // The controller's own payload bookkeeping: what it has dispensed.
     if (have_t_) dispensed_kg_ += last_rate_ * ToSeconds(t - last_t_);
-    ctl_.set_payload_kg(initial_payload_kg_ - dispensed_kg_);
+    // An empty tank stays empty: the plant's outflow stops at 0 kg
+    // (m' = -q min(1, m / eps)), so the booking does too.
+    ctl_.set_payload_kg(std::max(0.0, initial_payload_kg_ - dispensed_kg_));
     Controlled tracked = *c;
     ctl_.Step(t, m, &tracked);
     seq_->Step(t, ctl_.estimate(), tracked, c);

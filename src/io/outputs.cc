@@ -143,6 +143,8 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
                                                       : "dual_tag";
     e["rms_error_m"] = Num(w.rms_error_m);
     e["rms_error_after_3_tags_m"] = Num(w.rms_error_after_3_tags_m);
+    e["coverage_2sigma"] = Num(w.coverage_2sigma);
+    e["samples_after_3_tags"] = w.samples_after_3_tags;
     e["initial_true_m"] = Num(w.initial_true_m);
     e["final_true_m"] = Num(w.final_true_m);
     e["final_used_m"] = Num(w.final_used_m);

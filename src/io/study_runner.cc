@@ -21,6 +21,7 @@ const std::vector<std::string>& StudyMetricNames() {
       "b_tot", "b_suc", "success_rate", "feeding_cost", "landed_kg", "max_placement_error_m",
       "collisions", "tag_spacing_m", "row_length_m",
       "radius_rms_error_m", "radius_final_error_m",
+      "radius_rms_error_after_3_tags_m", "radius_coverage_2sigma",
       "coverage_worked_m2", "coverage_missed_m2", "coverage_overlapped_m2",
       "warnings", "final_payload_kg", "integrator_steps"};
   return kNames;
@@ -66,6 +67,8 @@ MetricMap ScenarioMetrics(const LoadedScenario& ls, const ScenarioResult& r) {
   if (r.has_wheel_radius) {
     m["radius_rms_error_m"] = r.wheel_radius.rms_error_m;
     m["radius_final_error_m"] = r.wheel_radius.final_used_m - r.wheel_radius.final_true_m;
+    m["radius_rms_error_after_3_tags_m"] = r.wheel_radius.rms_error_after_3_tags_m;
+    m["radius_coverage_2sigma"] = r.wheel_radius.coverage_2sigma;
   }
   if (r.has_coverage) {
     m["coverage_worked_m2"] = r.coverage.worked_area_m2;

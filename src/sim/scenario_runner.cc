@@ -71,7 +71,8 @@ class BorrowedTask final : public ControllerTask {
 };
 
 // The odometry radius against the true rear rolling radius (mean of the
-// two rear wheels), from the third dual-tag pass on.
+// two rear wheels), from the third dual-tag pass on; there also the share
+// of samples with |error| <= 2 x the sigma the controller reports.
 class RadiusRecorder final : public ObserverTask {
  public:
   explicit RadiusRecorder(const MissionTask* task) : task_(task) {}
@@ -86,6 +87,7 @@ class RadiusRecorder final : public ObserverTask {
     if (c.radius_passes >= 3) {
       ++n_;
       sum2_ += e * e;
+      if (std::fabs(e) <= 2.0 * c.wheel_radius_sigma_m) ++inside_2sigma_;
     }
     last_truth_ = truth;
     last_used_ = c.wheel_radius_m;
@@ -96,6 +98,9 @@ class RadiusRecorder final : public ObserverTask {
     w.rms_error_m = n_all_ > 0 ? std::sqrt(sum2_all_ / static_cast<double>(n_all_)) : 0.0;
     w.rms_error_after_3_tags_m =
         n_ > 0 ? std::sqrt(sum2_ / static_cast<double>(n_)) : std::numeric_limits<double>::quiet_NaN();
+    w.coverage_2sigma = n_ > 0 ? static_cast<double>(inside_2sigma_) / static_cast<double>(n_)
+                               : std::numeric_limits<double>::quiet_NaN();
+    w.samples_after_3_tags = n_;
     w.final_true_m = last_truth_;
     w.initial_true_m = first_truth_;
     w.final_used_m = last_used_;
@@ -106,7 +111,7 @@ class RadiusRecorder final : public ObserverTask {
 
  private:
   const MissionTask* task_;
-  long n_ = 0, n_all_ = 0;
+  long n_ = 0, n_all_ = 0, inside_2sigma_ = 0;
   double sum2_ = 0.0, sum2_all_ = 0.0, last_truth_ = 0.0, last_used_ = 0.0,
          first_truth_ = 0.0;
 };

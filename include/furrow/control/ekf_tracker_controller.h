@@ -99,10 +99,14 @@ class EkfTrackerController {
 
   bool done() const { return tracker_.done(); }
   Pose2 estimate() const { return ekf_.pose(); }
-  /// The radius the odometry uses now, and the dual-tag estimate.
+  /// The radius the odometry uses now.
   double wheel_radius_m() const { return radius_m_; }
-  const RadiusEstimate& radius_estimate() const { return dual_.estimate(); }
-  /// The payload the controller believes it carries (for pre-calibration).
+  /// The dual-tag estimate in use: the estimator's window fit predicted at
+  /// the payload booked at the last step (WheelRadiusEstimator::Predict),
+  /// with its sigma; not valid before the first pass or in other modes.
+  const RadiusEstimate& radius_estimate() const { return prediction_; }
+  /// The payload the controller believes it carries (for pre-calibration,
+  /// and booked at each tag edge for the dual-tag load model).
   void set_payload_kg(double kg) { payload_kg_ = kg; }
   const EkfLocalizer& ekf() const { return ekf_; }
   const EkfTrackerStats& stats() const { return stats_; }
@@ -114,6 +118,7 @@ class EkfTrackerController {
   EkfTrackerConfig c_;
   EkfLocalizer ekf_;
   WheelRadiusEstimator dual_;
+  RadiusEstimate prediction_;  // dual_'s fit at payload_kg_
   ReaderHealth health_;
   long health_tags_read_ = 0;
   double radius_m_ = 0.0;

@@ -14,7 +14,8 @@
 ///   (EkfTrackerController), optionally shaped by the feeding sequence
 ///   (FeedingSequencer) with the controller's own payload bookkeeping: the
 ///   payload it believes it carries is initial_payload_kg less what it has
-///   commanded out, integrated as rate x time between its steps.
+///   commanded out, integrated as rate x time between its steps, and never
+///   below 0 (an empty tank delivers nothing).
 /// - kPathTracker: methods 2, 3, pure pursuit, Stanley or method 1 on the
 ///   route's elements, chosen per element by the element the vehicle is on;
 ///   the speed ramps to the cruise speed at max_accel_mps2 (per control

@@ -133,6 +133,11 @@ struct FeedingMetrics {
 struct WheelRadiusStats {
   double rms_error_m = 0.0;               ///< Over the run.
   double rms_error_after_3_tags_m = 0.0;  ///< From the third dual-tag pass.
+  /// Share of those samples with |R used - R true| <= 2 sigma_m (the
+  /// sigma the controller reports with the radius it uses); NaN without
+  /// samples.
+  double coverage_2sigma = 0.0;
+  long samples_after_3_tags = 0;          ///< Samples of the two above.
   double initial_true_m = 0.0, final_true_m = 0.0;
   double final_used_m = 0.0;              ///< Radius in use at the end.
   double final_sigma_m = 0.0;             ///< Dual-tag estimate's sigma.
