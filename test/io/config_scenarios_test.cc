@@ -210,6 +210,32 @@ TEST(ConfigScenarioCaseTest, DualTagTracksTheGrowingRadius) {
   EXPECT_TRUE(d.warnings.empty());
 }
 
+// The barn layout (8 kg/s, 80 kg between two tags): the payload-following
+// fit's RMS error after three tags and its 2-sigma coverage beat the
+// one-parameter window's (0.80 mm and 0.53 against 1.12 mm and 0.016 with
+// seed 1; docs/wheel_radius.md "The barn layout"), with every portion
+// placed in both.
+TEST(ConfigScenarioCaseTest, BarnDualTagFollowsTheLoad) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("mink_barn_dual_tag"));
+  ASSERT_EQ(loaded.scenario.mission.localization.dual_tag.load_model,
+            RadiusLoadModel::kLinear);
+  const ScenarioResult lin = RunScenario(loaded.scenario);
+  Scenario sc = loaded.scenario;
+  sc.mission.localization.dual_tag.load_model = RadiusLoadModel::kConstant;
+  const ScenarioResult con = RunScenario(sc);
+  ASSERT_TRUE(lin.run.ok() && con.run.ok());
+  std::printf("RMS after 3 tags: linear %.3f mm (coverage %.3f), constant %.3f mm (%.3f)\n",
+              1e3 * lin.wheel_radius.rms_error_after_3_tags_m, lin.wheel_radius.coverage_2sigma,
+              1e3 * con.wheel_radius.rms_error_after_3_tags_m, con.wheel_radius.coverage_2sigma);
+  EXPECT_LT(lin.wheel_radius.rms_error_after_3_tags_m, 0.9e-3);
+  EXPECT_GT(con.wheel_radius.rms_error_after_3_tags_m, 1.0e-3);
+  EXPECT_GT(lin.wheel_radius.coverage_2sigma, con.wheel_radius.coverage_2sigma + 0.3);
+  EXPECT_GT(lin.wheel_radius.samples_after_3_tags, 100);
+  EXPECT_EQ(lin.feeding.b_suc, lin.feeding.b_tot);
+  EXPECT_EQ(con.feeding.b_suc, con.feeding.b_tot);
+  EXPECT_TRUE(lin.warnings.empty());
+}
+
 // The four radius modes of the thesis' study on the full-tank run: each
 // odometry radius is off the true one by what the mode states: Static by
 // the difference to the mean of empty and full, Pre-calibration by its

@@ -685,3 +685,48 @@ TEST_F(ScenarioOverridesTest, BelievedInitialPoseIsTheNominalPlacement) {
 
 }  // namespace
 }  // namespace furrow
+
+namespace furrow {
+namespace {
+
+const std::string kMinkDualTag =
+    std::string(FURROW_SOURCE_DIR) + "/config/scenarios/mink_dual_tag.yaml";
+
+// The dual-tag load model's keys: the default is the payload-following
+// fit; each key is read into WheelRadiusOptions, and a bad value is an
+// error at its field naming the value.
+TEST(DualTagLoadModelKeysTest, ReadIntoTheOptionsWithLocatedErrors) {
+  const WheelRadiusOptions& d =
+      LoadScenario(kMinkDualTag).scenario.mission.localization.dual_tag;
+  EXPECT_EQ(d.load_model, RadiusLoadModel::kLinear);
+  EXPECT_EQ(d.load_sensitivity_prior_m_per_kg, 0.0);
+  EXPECT_EQ(d.load_sensitivity_sigma_m_per_kg, 1e-4);
+  const WheelRadiusOptions& o =
+      LoadScenario(kMinkDualTag,
+                   {{"controller.localization.dual_tag",
+                     "{load_model: constant, load_sensitivity_prior_m_per_kg: -8.0e-6, "
+                     "load_sensitivity_sigma_m_per_kg: 2.0e-6}",
+                     "test"}})
+          .scenario.mission.localization.dual_tag;
+  EXPECT_EQ(o.load_model, RadiusLoadModel::kConstant);
+  EXPECT_EQ(o.load_sensitivity_prior_m_per_kg, -8.0e-6);
+  EXPECT_EQ(o.load_sensitivity_sigma_m_per_kg, 2.0e-6);
+  const InputError word = CatchInputError([&] {
+    LoadScenario(kMinkDualTag,
+                 {{"controller.localization.dual_tag.load_model", "quadratic", "test"}});
+  });
+  EXPECT_EQ(word.field(), "controller.localization.dual_tag.load_model");
+  EXPECT_THAT(word.what(), HasSubstr("quadratic"));
+  EXPECT_THAT(word.what(), HasSubstr("constant"));
+  EXPECT_THAT(word.what(), HasSubstr("linear"));
+  const InputError sigma = CatchInputError([&] {
+    LoadScenario(kMinkDualTag,
+                 {{"controller.localization.dual_tag.load_sensitivity_sigma_m_per_kg",
+                   "0", "test"}});
+  });
+  EXPECT_EQ(sigma.field(), "controller.localization.dual_tag.load_sensitivity_sigma_m_per_kg");
+  EXPECT_THAT(sigma.what(), HasSubstr("value 0 is out of range; expected > 0"));
+}
+
+}  // namespace
+}  // namespace furrow
