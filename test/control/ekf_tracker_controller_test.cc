@@ -231,6 +231,76 @@ TEST(EkfTrackerControllerTest, EstimatorRadiusIsTheLastValidMeasurement) {
   EXPECT_EQ(ctl.wheel_radius_m(), 0.193);
 }
 
+// kDualTag with the load model: five passes of a vehicle whose radius is
+// R(m) = R0 + k_m m, each read at the payload booked then (600, 520, ...,
+// 280 kg; fine counts, 2^20 a revolution, so that rounding is below
+// 1e-6 m). The controller books each edge at that payload, the fit finds
+// k_m, and at a later step the odometry uses R at the payload booked at
+// that step; with load_model constant it keeps the window's one radius,
+// about R at the window's mean payload (440 kg): 1.9 mm off at 200 kg.
+TEST(EkfTrackerControllerTest, DualTagRadiusFollowsTheBookedPayload) {
+  const double r0 = 0.2008, km = -8e-6;
+  auto run = [&](RadiusLoadModel model, double final_kg, RadiusEstimate* est) {
+    EkfTrackerConfig cfg = BaseConfig(Pose2{});
+    cfg.radius_mode = RadiusMode::kDualTag;
+    cfg.counts_per_revolution = 1 << 20;
+    cfg.readers = {ReaderConfig{Vec2(0.5, 0.0), 0.05, 0.1},
+                   ReaderConfig{Vec2(-0.5, 0.0), 0.05, 0.1}};
+    cfg.dual_tag.cauchy_scale = 0.0;
+    cfg.dual_tag.load_model = model;
+    EkfTrackerController ctl(cfg, {}, kRoute);
+    Controlled c;
+    ctl.set_payload_kg(600.0);
+    ctl.Step(0, OdometryAt(0, 0, 0.0), &c);
+    EXPECT_FALSE(ctl.radius_estimate().valid);
+    EXPECT_EQ(ctl.wheel_radius_m(), kRadiusM);
+    TagEdges tags;
+    double count = 1000.0;
+    int k = 1;
+    for (int pass = 0; pass < 5; ++pass) {
+      const double kg = 600.0 - 80.0 * pass;
+      const double per_m = cfg.counts_per_revolution / (2 * kPi * (r0 + km * kg));
+      // A-in at 0, A-out 0.1 m, B-in 1.0 m, B-out 1.1 m of travel.
+      const struct { double s; int reader; bool entering; } edges[] = {
+          {0.0, 0, true}, {0.1, 0, false}, {1.0, 1, true}, {1.1, 1, false}};
+      for (const auto& ed : edges) {
+        TagEdge e;
+        e.edge_ns = k * kPeriodNs;
+        e.report_ns = e.edge_ns;
+        e.reader = ed.reader;
+        e.tag_id = 100 + pass;
+        e.entering = ed.entering;
+        e.rear_left_count = e.rear_right_count = std::llround(count + ed.s * per_m);
+        tags.ring[static_cast<std::size_t>(tags.total % TagEdges::kCapacity)] = e;
+        ++tags.total;
+      }
+      count += 2.5 * per_m;
+      ctl.set_payload_kg(kg);
+      Monitored m = OdometryAt(k, k * kPeriodNs, 0.0);
+      m.tags = tags;
+      ctl.Step(k * kPeriodNs, m, &c);
+      EXPECT_TRUE(ctl.radius_estimate().valid);
+      ++k;
+    }
+    ctl.set_payload_kg(final_kg);
+    Monitored m = OdometryAt(k, k * kPeriodNs, 0.0);
+    m.tags = tags;
+    ctl.Step(k * kPeriodNs, m, &c);
+    *est = ctl.radius_estimate();
+    EXPECT_EQ(est->radius_m, ctl.wheel_radius_m());
+    return ctl.wheel_radius_m();
+  };
+  RadiusEstimate a, b, far;
+  EXPECT_NEAR(run(RadiusLoadModel::kLinear, 200.0, &a), r0 + km * 200.0, 1e-6);
+  EXPECT_NEAR(a.load_sensitivity_m_per_kg, km, 1e-8);
+  EXPECT_NEAR(a.reference_payload_kg, 440.0, 1e-9);  // mean of 600..280 kg
+  EXPECT_EQ(a.payload_kg, 200.0);
+  run(RadiusLoadModel::kLinear, 0.0, &far);
+  EXPECT_NEAR(far.radius_m, r0, 1e-6);
+  EXPECT_GT(far.sigma_m, a.sigma_m);  // further from the window's payloads
+  EXPECT_NEAR(run(RadiusLoadModel::kConstant, 200.0, &b), r0 + km * 440.0, 5e-5);
+}
+
 TEST(EkfTrackerControllerTest, RadiusModesWithoutTheirInputsAreRefused) {
   EkfTrackerConfig pre = BaseConfig(Pose2{});
   pre.radius_mode = RadiusMode::kPreCalibration;
