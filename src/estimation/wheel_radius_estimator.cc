@@ -199,8 +199,8 @@ RadiusEstimate WheelRadiusEstimator::AddPass(const TagPass& pass) {
   est_.reference_payload_kg = m_ref;
   est_.load_sensitivity_m_per_kg = linear ? p[1] : 0.0;
   est_.var_reference_m2 = std::max(c[0], 0.0);
-  est_.cov_reference_sensitivity = linear ? c[1] : 0.0;
-  est_.var_sensitivity = linear ? std::max(c[3], 0.0) : 0.0;
+  est_.cov_reference_sensitivity_m2_per_kg = linear ? c[1] : 0.0;
+  est_.var_sensitivity_m2_per_kg2 = linear ? std::max(c[3], 0.0) : 0.0;
   est_.speed_mps = PassSpeed(d);
   est_.passes = static_cast<int>(window_.size());
   const double m_pass =
@@ -223,8 +223,9 @@ RadiusEstimate WheelRadiusEstimator::Predict(double payload_kg) const {
   const double dm = payload_kg - est_.reference_payload_kg;
   e.payload_kg = payload_kg;
   e.radius_m = est_.reference_radius_m + est_.load_sensitivity_m_per_kg * dm;
-  const double var = est_.var_reference_m2 + 2.0 * dm * est_.cov_reference_sensitivity +
-                     dm * dm * est_.var_sensitivity;
+  const double var = est_.var_reference_m2 +
+                     2.0 * dm * est_.cov_reference_sensitivity_m2_per_kg +
+                     dm * dm * est_.var_sensitivity_m2_per_kg2;
   e.sigma_m = std::sqrt(std::max(var, 0.0));
   return e;
 }

@@ -219,9 +219,10 @@ TEST(WheelRadiusEstimatorTest, LoadModelRecoversUnloadedRadiusAndSensitivity) {
     ASSERT_TRUE(e.valid);
     const double mr = e.reference_payload_kg;
     const double r0 = e.reference_radius_m - e.load_sensitivity_m_per_kg * mr;
-    const double s_r0 = std::sqrt(e.var_reference_m2 - 2 * mr * e.cov_reference_sensitivity +
-                                  mr * mr * e.var_sensitivity);
-    const double s_k = std::sqrt(e.var_sensitivity);
+    const double s_r0 =
+        std::sqrt(e.var_reference_m2 - 2 * mr * e.cov_reference_sensitivity_m2_per_kg +
+                  mr * mr * e.var_sensitivity_m2_per_kg2);
+    const double s_k = std::sqrt(e.var_sensitivity_m2_per_kg2);
     if (trial == 0) {
       std::printf("R0 %.6f (sigma %.2e), k_m %.3e (sigma %.2e)\n", r0, s_r0,
                   e.load_sensitivity_m_per_kg, s_k);
@@ -340,7 +341,7 @@ TEST(WheelRadiusEstimatorTest, ConstantLoadFallsBackToTheOneParameterFit) {
   EXPECT_NEAR(a.radius_m, b.radius_m, 1e-9);
   EXPECT_NEAR(a.sigma_m, b.sigma_m, 1e-3 * b.sigma_m);
   EXPECT_NEAR(a.load_sensitivity_m_per_kg, -5e-6, 1e-9);
-  EXPECT_NEAR(std::sqrt(a.var_sensitivity), 2e-5, 1e-3 * 2e-5);
+  EXPECT_NEAR(std::sqrt(a.var_sensitivity_m2_per_kg2), 2e-5, 1e-3 * 2e-5);
   const RadiusEstimate far = el.Predict(400.0);
   EXPECT_NEAR(far.radius_m, a.radius_m - 5e-6 * 100.0, 1e-9);
   EXPECT_NEAR(far.sigma_m, std::hypot(b.sigma_m, 100.0 * 2e-5), 1e-3 * far.sigma_m);

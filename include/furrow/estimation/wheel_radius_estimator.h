@@ -144,8 +144,9 @@ struct RadiusEstimate {
   double reference_radius_m = 0.0;
   double reference_payload_kg = 0.0;
   double load_sensitivity_m_per_kg = 0.0;
-  double var_reference_m2 = 0.0, cov_reference_sensitivity = 0.0,
-         var_sensitivity = 0.0;
+  double var_reference_m2 = 0.0;
+  double cov_reference_sensitivity_m2_per_kg = 0.0;
+  double var_sensitivity_m2_per_kg2 = 0.0;
 };
 
 /// Sliding-window Ceres estimate of the rolling radius.
