@@ -20,7 +20,7 @@ World ReadWorld(const Value& v) {
                       "cage_height_m", "cage_depth_m", "wall_height_m",
                       "pole_radius_m", "pole_height_m", "lane_exit_m",
                       "double_sided", "lane_width_m", "second_row_shift_m",
-                      "second_row_cage_height_m"});
+                      "second_row_cage_height_m", "second_row_wall_height_m"});
     CageRowSpec spec;
     if (auto o = c.Optional("origin")) spec.origin = ReadVec2(*o);
     spec.angle_rad = DegToRad(c.Double("angle_deg", Range::Closed(-360, 360), 0.0));
@@ -43,7 +43,8 @@ World ReadWorld(const Value& v) {
     spec.wall_height_m = c.Double("wall_height_m", Range::OpenClosed(0.0, 20.0), spec.cage_height_m);
     spec.lane_exit_m = c.Double("lane_exit_m", Range::Closed(0.0, 1e4), spec.lane_exit_m);
     if (auto ds = c.Optional("double_sided")) spec.double_sided = ds->AsBool();
-    for (const char* key : {"lane_width_m", "second_row_shift_m", "second_row_cage_height_m"}) {
+    for (const char* key : {"lane_width_m", "second_row_shift_m", "second_row_cage_height_m",
+                            "second_row_wall_height_m"}) {
       if (auto k = c.Optional(key); k && !spec.double_sided) {
         k->Fail(std::string(key) + " applies to a double-sided barn; set double_sided: true");
       }
@@ -52,6 +53,8 @@ World ReadWorld(const Value& v) {
     spec.second_row_shift_m = c.Double("second_row_shift_m", Range::Closed(-1e4, 1e4), 0.0);
     spec.second_row_cage_height_m =
         c.Double("second_row_cage_height_m", Range::OpenClosed(0.0, 10.0), spec.cage_height_m);
+    spec.second_row_wall_height_m = c.Double("second_row_wall_height_m", Range::OpenClosed(0.0, 20.0),
+                                             spec.second_row_cage_height_m);
     if (spec.double_sided && !(spec.lane_width_m > spec.tag_offset_m)) {
       c.Required("lane_width_m")
           .Fail("value " + Fmt(spec.lane_width_m) + " puts the second row's front at or right of the lane centre (tag_offset_m " +

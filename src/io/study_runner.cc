@@ -23,7 +23,9 @@ const std::vector<std::string>& StudyMetricNames() {
       "radius_rms_error_m", "radius_final_error_m",
       "radius_rms_error_after_3_tags_m", "radius_coverage_2sigma",
       "coverage_worked_m2", "coverage_missed_m2", "coverage_overlapped_m2",
-      "warnings", "final_payload_kg", "integrator_steps"};
+      "warnings", "final_payload_kg", "integrator_steps",
+      "contacts", "first_contact_t_s", "max_penetration_m", "min_clearance_m",
+      "min_arm_clearance_m", "feeding_time_s", "feeding_time_per_cage_s"};
   return kNames;
 }
 
@@ -58,6 +60,16 @@ MetricMap ScenarioMetrics(const LoadedScenario& ls, const ScenarioResult& r) {
     m["landed_kg"] = f.landed_kg;
     m["max_placement_error_m"] = f.max_placement_error_m;
     m["collisions"] = f.collisions;
+    m["feeding_time_s"] = f.feeding_time_s;
+    m["feeding_time_per_cage_s"] = f.feeding_time_per_cage_s;
+  }
+  if (r.has_collision) {
+    const CollisionMetrics& c = r.collision;
+    m["contacts"] = c.contacts;
+    m["first_contact_t_s"] = c.first_contact_t_s;
+    m["max_penetration_m"] = c.max_penetration_m;
+    m["min_clearance_m"] = c.min_clearance_m;
+    m["min_arm_clearance_m"] = c.min_arm_clearance_m;
   }
   const World& w = ls.scenario.world;
   if (!w.cages.empty()) {

@@ -60,6 +60,7 @@ World GenerateCageRow(const CageRowSpec& s) {
     need(std::isfinite(s.second_row_shift_m) && std::fabs(s.second_row_shift_m) <= 1e4,
          "second_row_shift_m must be finite, within 10 km");
     need(s.second_row_cage_height_m > 0, "second_row_cage_height_m must be > 0");
+    need(s.second_row_wall_height_m > 0, "second_row_wall_height_m must be > 0");
   }
   need(CageRowTagCount(s) <= kMaxCageRowTags,
        "more than " + std::to_string(kMaxCageRowTags) + " tags");
@@ -89,7 +90,7 @@ World GenerateCageRow(const CageRowSpec& s) {
     const double shift = s.second_row_shift_m;
     w.walls.push_back({RowPoint(w, -s.lane_entry_m - s.wall_extension_m + shift, s.lane_width_m),
                        RowPoint(w, row_len + s.wall_extension_m + shift, s.lane_width_m)});
-    w.walls.back().height_m = s.wall_height_m;
+    w.walls.back().height_m = s.second_row_wall_height_m;
     for (int i = 0; i < s.num_cages; ++i) {
       Cage c = w.cages[static_cast<std::size_t>(i)];
       c.id = 1001 + i;

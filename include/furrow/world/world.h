@@ -116,6 +116,7 @@ struct CageRowSpec {
   double lane_width_m = 1.6;           ///< Front to front, > 0.
   double second_row_shift_m = 0.0;     ///< Along the row, finite.
   double second_row_cage_height_m = 0.9;  ///< > 0.
+  double second_row_wall_height_m = 0.9;  ///< The second row's wall, > 0.
 };
 
 /// The most tags a generated cage row may hold: every tag is a root
