@@ -125,6 +125,7 @@ furrow_add_test(plant_jacobian_test plant/plant_jacobian_test.cc
   LIBS furrow::plant)
 furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
+furrow_add_test(sim_feeding_arms_test sim/feeding_arms_test.cc LIBS furrow::io)
 # One YAML document per file, quotes closed (located errors otherwise).
 furrow_add_test(io_yaml_documents_test io/yaml_documents_test.cc LIBS furrow::io)
 # The files a scenario names: located errors at the key and the row.

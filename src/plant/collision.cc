@@ -143,6 +143,15 @@ CollisionCheck CollisionWorld::Check(const std::vector<CollisionShape>& robot) c
   return out;
 }
 
+// The pose a fraction t of the way from a to b: translation interpolated
+// linearly, rotation by spherical interpolation.
+Eigen::Isometry3d Between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double t) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translate((1.0 - t) * a.translation() + t * b.translation());
+  p.rotate(Eigen::Quaterniond(a.linear()).slerp(t, Eigen::Quaterniond(b.linear())));
+  return p;
+}
+
 CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
                                      const std::vector<CollisionShape>& to,
                                      int steps) const {
@@ -150,10 +159,14 @@ CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
     throw ArgumentError("collision sweep: the two instants have different shapes");
   }
   if (steps < 2) throw ArgumentError("collision sweep: steps must be >= 2");
+  // Each shape is examined at `steps` evenly spaced instants of its motion
+  // (discrete checks, the same as Check's), and the first contact is
+  // narrowed down by bisection between the last clear instant and the
+  // first touching one. (FCL's own continuous collision gave different
+  // answers for the same poses from one process to the next, so it is not
+  // used.)
   CollisionSweep out;
-  fcl::ContinuousCollisionRequestd req(static_cast<std::size_t>(steps), 1e-6,
-                                       fcl::CCDM_LINEAR, fcl::GST_LIBCCD,
-                                       fcl::CCDC_NAIVE);
+  fcl::CollisionRequestd creq;
   for (std::size_t i = 0; i < from.size(); ++i) {
     const Geometry g = MakeGeometry(from[i]);
     const double ri = BoundingRadius(from[i]);
@@ -166,15 +179,26 @@ CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
         continue;
       }
       const fcl::CollisionObjectd& o = impl_->objects[k];
-      fcl::ContinuousCollisionResultd res;
-      fcl::continuousCollide(g.get(), ToFcl(from[i].pose), ToFcl(to[i].pose),
-                             o.collisionGeometry().get(), o.getTransform(),
-                             o.getTransform(), req, res);
-      if (res.is_collide && (!out.contact || res.time_of_contact < out.time_fraction)) {
+      auto touches = [&](double t) {
+        const fcl::CollisionObjectd r(g, ToFcl(Between(from[i].pose, to[i].pose, t)));
+        fcl::CollisionResultd res;
+        fcl::collide(&r, &o, creq, res);
+        return res.isCollision();
+      };
+      for (int j = 0; j < steps; ++j) {
+        const double t = static_cast<double>(j) / (steps - 1);
+        if (out.contact && t >= out.time_fraction) break;
+        if (!touches(t)) continue;
+        double lo = j > 0 ? static_cast<double>(j - 1) / (steps - 1) : 0.0, hi = t;
+        for (int it = 0; it < 20 && j > 0; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (touches(mid) ? hi : lo) = mid;
+        }
         out.contact = true;
-        out.time_fraction = res.time_of_contact;
+        out.time_fraction = hi;
         out.robot = i;
         out.object = k;
+        break;
       }
     }
   }

@@ -1,6 +1,7 @@
 # Configures and builds Furrow with FURROW_CONTROL_ONLY=ON in a scratch tree:
 # the embedded controller library (furrow::core + furrow::control) must build
-# with Eigen and Ceres alone. Fails if that configuration looks for any
+# with Eigen and Ceres alone (no SUNDIALS, NLopt, urdfdom, yaml-cpp, LCM,
+# CLI11 or FCL). Fails if that configuration looks for any
 # simulator dependency.
 set(work ${BINARY_DIR}/control_only_test)
 file(REMOVE_RECURSE ${work})
@@ -11,7 +12,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "control-only configure failed:\n${out}\n${err}")
 endif()
 file(READ ${work}/CMakeCache.txt cache)
-foreach(dep SUNDIALS NLopt urdfdom yaml-cpp LCM CLI11)
+foreach(dep SUNDIALS NLopt urdfdom yaml-cpp LCM CLI11 fcl)
   string(REGEX MATCH "(^|\n)${dep}_DIR:[^\n]*" hit "${cache}")
   if(hit AND NOT hit MATCHES "NOTFOUND")
     message(FATAL_ERROR "control-only configure looked up ${dep}: ${hit}")

@@ -91,10 +91,11 @@ class CollisionWorld {
   CollisionCheck Check(const std::vector<CollisionShape>& robot) const;
 
   /// The first contact while each shape moves from its pose in `from` to
-  /// its pose in `to` (same shapes, same order). `steps` is how many
-  /// instants along the motion FCL examines per pair (>= 2): choose it so
-  /// that no shape moves more than half the thinnest object's thickness
-  /// between two of them.
+  /// its pose in `to` (same shapes, same order; translation linear,
+  /// rotation slerp). `steps` is how many evenly spaced instants of the
+  /// motion are checked per pair (>= 2), the first contact then narrowed by
+  /// bisection: choose it so that no shape moves more than half the
+  /// thinnest object's thickness between two of them.
   CollisionSweep Sweep(const std::vector<CollisionShape>& from,
                        const std::vector<CollisionShape>& to, int steps) const;
 
