@@ -81,6 +81,8 @@ void DifferentialDrive::Outputs(double t_s, const double* x,
   y->t_s = t_s;
   y->x_m = x[kX];
   y->y_m = x[kY];
+  y->chassis_x_m = x[kX];  // the reference point is fixed in the body
+  y->chassis_y_m = x[kY];
   y->yaw_rad = WrapToPi(x[kYaw]);
   y->speed_mps = x[kU];
   y->lateral_speed_mps = x[kV];

@@ -79,6 +79,7 @@ FourWheelVehicle::FourWheelVehicle(const FourWheelParams& params)
                              Vec2(0.0, p_.rear_track_m / 2),
                              Vec2(0.0, -p_.rear_track_m / 2)}) {
   const MassProperties mp = Mass(p_.payload_initial_kg);
+  b0_m_ = mp.b_m;
   const auto& q = p_.initial_pose;
   contacts_.Update(q.x_m - mp.b_m * std::cos(q.yaw_rad),
                    q.y_m - mp.b_m * std::sin(q.yaw_rad), q.yaw_rad);
@@ -122,6 +123,9 @@ void FourWheelVehicle::Outputs(double t_s, const double* x,
   y->payload_kg = std::max(x[kPayload], 0.0);
   y->cg_to_front_m = w.mass.a_m;
   y->cg_to_rear_m = w.mass.b_m;
+  const Pose2 chassis = ReferencePose(x);
+  y->chassis_x_m = chassis.x_m;
+  y->chassis_y_m = chassis.y_m;
   for (int i = 0; i < 4; ++i) {
     const TyreParams& tp = i < 2 ? p_.front_tyre : p_.rear_tyre;
     y->wheel_angle_rad[i] = x[kWheelFL + i];
@@ -129,6 +133,12 @@ void FourWheelVehicle::Outputs(double t_s, const double* x,
     y->wheel_radius_m[i] = EffectiveRollingRadius(tp, w.fz[i]);
     y->wheel_mu[i] = contacts_.Mu(i);
   }
+}
+
+Pose2 FourWheelVehicle::ReferencePose(const double* x) const {
+  const double shift = Mass(x[kPayload]).b_m - b0_m_;
+  return Pose2{x[kX] - shift * std::cos(x[kYaw]), x[kY] - shift * std::sin(x[kYaw]),
+               x[kYaw]};
 }
 
 void FourWheelVehicle::Roots(double, const double* x, double* g) const {

@@ -14,9 +14,12 @@ void CheckTiming(const SensorTiming& t, const char* who) {
   std::string why;
   if (!t.IsValid(&why)) throw ArgumentError(std::string(who) + ": " + why);
 }
+// A body-mounted point at offset c (body axes) from the chassis point, which
+// is fixed in the body (PlantOutputs::chassis_x_m), not from the CG.
 Vec2 MountPoint(const PlantOutputs& y, const Vec2& c) {
   const double cy = std::cos(y.yaw_rad), sy = std::sin(y.yaw_rad);
-  return Vec2(y.x_m + cy * c.x() - sy * c.y(), y.y_m + sy * c.x() + cy * c.y());
+  return Vec2(y.chassis_x_m + cy * c.x() - sy * c.y(),
+              y.chassis_y_m + sy * c.x() + cy * c.y());
 }
 }  // namespace
 

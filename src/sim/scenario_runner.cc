@@ -130,7 +130,8 @@ class FeedingRecorder final : public ObserverTask {
   }
   void Observe(const Snapshot& s) override {
     const PlantOutputs& y = *s.truth;
-    const Pose2 truth{y.x_m, y.y_m, y.yaw_rad};
+    // The outlet is mounted on the chassis point (fixed in the body).
+    const Pose2 truth{y.chassis_x_m, y.chassis_y_m, y.yaw_rad};
     const MissionReport& rep = task_->report();
     const double t = ToSeconds(s.t_ns);
     if (rep.has_feeding) {
@@ -221,7 +222,7 @@ class CollisionRecorder final : public ObserverTask {
   }
   void Observe(const Snapshot& s) override {
     const PlantOutputs& y = *s.truth;
-    robot_.Place(Pose2{y.x_m, y.y_m, y.yaw_rad}, y.arm_q, &now_);
+    robot_.Place(Pose2{y.chassis_x_m, y.chassis_y_m, y.yaw_rad}, y.arm_q, &now_);
     const double t = ToSeconds(s.t_ns);
     ++m_.checks;
     const CollisionCheck c = world_.Check(now_);

@@ -243,6 +243,53 @@ TEST(FourWheelVehicleTest, DispensingWhileParkedLeavesTheAxlesInPlace) {
   EXPECT_GT(std::hypot(x[V::kX] - x0[V::kX], x[V::kY] - x0[V::kY]), 0.01);
 }
 
+// Driving straight at constant speed while the tank drains fast (600 kg in
+// 40 s): the CG moves back in the body by b(0) - b(t) (63 mm), but the
+// chassis point (ReferencePose, PlantOutputs::chassis_x_m) stays b(0) ahead
+// of the rear axle and advances exactly with the wheel travel (the distance
+// state), so a sensor mounted on it sees the body's speed, not the CG's.
+TEST(FourWheelVehicleTest, ChassisPointStaysFixedInTheBodyWhileThePayloadDrains) {
+  FourWheelParams p = Feeder();
+  p.payload_initial_kg = 600.0;
+  p.initial_pose = Pose2{2.0, 1.0, 0.7};
+  p.initial_speed_mps = 0.25;
+  V car(p);
+  Controlled u;
+  u.speed_cmd_mps = 0.25;
+  u.dispense_rate_kgps = 15.0;
+  car.SetInputs(u);
+  std::vector<double> x0(V::kNumStates);
+  car.InitialState(x0.data());
+  const double b0 = car.Mass(p.payload_initial_kg).b_m;
+  EXPECT_DOUBLE_EQ(car.chassis_to_rear_m(), b0);
+  const Pose2 c0 = car.ReferencePose(x0.data());
+  EXPECT_EQ(c0.x_m, x0[V::kX]);  // at the initial payload: the CG itself
+  EXPECT_EQ(c0.y_m, x0[V::kY]);
+  const auto x = Simulate(car, 40.0);
+  ASSERT_FALSE(x.empty());
+  EXPECT_NEAR(x[V::kPayload], 0.0, 0.02);
+  PlantOutputs y;
+  car.Outputs(40.0, x.data(), &y);
+  const Pose2 c = car.ReferencePose(x.data());
+  EXPECT_EQ(y.chassis_x_m, c.x_m);
+  EXPECT_EQ(y.chassis_y_m, c.y_m);
+  const Vec2 heading(std::cos(0.7), std::sin(0.7));
+  const Vec2 rear(y.x_m - y.cg_to_rear_m * heading.x(), y.y_m - y.cg_to_rear_m * heading.y());
+  const Vec2 chassis(y.chassis_x_m, y.chassis_y_m);
+  const Vec2 cg(y.x_m, y.y_m);
+  // The CG has moved in the body; the chassis point has not.
+  EXPECT_GT(b0 - y.cg_to_rear_m, 0.06);
+  EXPECT_NEAR((chassis - rear).dot(heading), b0, 1e-9);
+  // Both advanced along the heading only; the chassis point by the wheel
+  // travel, the CG by that less its shift in the body.
+  const Vec2 dc = chassis - Vec2(x0[V::kX], x0[V::kY]);
+  const Vec2 dg = cg - Vec2(x0[V::kX], x0[V::kY]);
+  EXPECT_NEAR(dc.dot(heading), x[V::kDistance], 1e-6);
+  EXPECT_NEAR(dc.norm(), x[V::kDistance], 1e-6);
+  EXPECT_NEAR(dg.dot(heading), x[V::kDistance] - (b0 - y.cg_to_rear_m), 1e-6);
+  EXPECT_NEAR(x[V::kDistance], 0.25 * 40.0, 1e-6);
+}
+
 // Ackermann angles keep their sign past the singular steer angle
 // atan(2 L / T_f), and mirror exactly.
 TEST(FourWheelVehicleTest, AckermannBeyondNinetyDegreesInnerWheel) {

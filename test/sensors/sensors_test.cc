@@ -159,6 +159,87 @@ TEST(TagReadersTest, EdgesAtTheAnalyticInstantsReportedAtTheNextPoll) {
   }
 }
 
+// Records the chassis point and the CG at every located zone edge.
+class EdgeRecorder final : public RootSource {
+ public:
+  explicit EdgeRecorder(TagReaders* r) : r_(r) {}
+  int num_roots() const override { return r_->num_roots(); }
+  void Roots(const Pose2& pose, double* g) const override { r_->Roots(pose, g); }
+  void OnRoot(TimeNs t, int index, int direction, const PlantOutputs& y) override {
+    r_->OnCrossing(t, index, direction, y);
+    chassis_x.push_back(y.chassis_x_m);
+    cg_x.push_back(y.x_m);
+  }
+  std::vector<double> chassis_x, cg_x;
+
+ private:
+  TagReaders* r_;
+};
+
+class HoldSpeedAndDispense final : public ControllerTask {
+ public:
+  HoldSpeedAndDispense(double u, double q) : u_(u), q_(q) {}
+  void Step(TimeNs, const Monitored&, Controlled* c) override {
+    c->speed_cmd_mps = u_;
+    c->dispense_rate_kgps = q_;
+  }
+
+ private:
+  double u_, q_;
+};
+
+// The reader of EdgesAtTheAnalyticInstants..., with a full tank drained at
+// 0, 10 and 30 kg/s (the CG moves back in the body by up to 63 mm): the
+// reader is mounted on the chassis point, so its zone edges meet the tags
+// at the same analytic instants whatever the drain, with the chassis point
+// at tag - 0.6 -+ half there, while the CG is behind it by b(0) - b(t)
+// (2 to 5 mm at 10 kg/s, more at 30 kg/s).
+TEST(TagReadersTest, EdgesAtTheChassisMountedZoneWhateverThePayload) {
+  for (const double q : {0.0, 10.0, 30.0}) {
+    FourWheelParams p;
+    const double u0 = 0.25;
+    p.initial_speed_mps = u0;
+    p.payload_initial_kg = 600.0;
+    CoSimOptions o;
+    o.duration_ns = 20 * kNsPerSec;
+    o.stop_when_controllers_done = false;
+    o.integrator.rel_tol = 1e-9;
+    o.integrator.abs_tol = 1e-11;
+    CoSimulator sim(std::make_unique<FourWheelVehicle>(p), o);
+    sim.AddController("hold", std::make_unique<HoldSpeedAndDispense>(u0, q), 50 * kMs);
+    TagReaderParams rp;
+    rp.mount_offset_m = Vec2(0.6, 0.0);
+    rp.half_length_m = 0.05;
+    rp.half_width_m = 0.15;
+    rp.poll_period_ns = 20 * kNsPerMs;
+    const std::vector<Tag> tags{{7, Vec2(2.0, 0.0)}, {8, Vec2(3.333, 0.05)}};
+    TagReaders readers({rp}, tags, 1);
+    EdgeRecorder roots(&readers);
+    sim.AddRootSource(&roots);
+    sim.AddSensor("poll", std::make_unique<TagPoll>(&readers), 20 * kMs);
+    ASSERT_TRUE(sim.Run().ok());
+    const TagEdges& e = sim.monitored().tags;
+    ASSERT_EQ(e.total, 4) << q;
+    ASSERT_EQ(roots.chassis_x.size(), 4u) << q;
+    for (long k = 0; k < 4; ++k) {
+      const TagEdge& edge = e.at(k);
+      const Tag& tag = tags[k < 2 ? 0 : 1];
+      const double dy = tag.position.y() / rp.half_width_m;
+      const double half = rp.half_length_m * std::sqrt(1.0 - dy * dy);
+      const double x_edge = edge.entering ? 0.6 + half : 0.6 - half;
+      EXPECT_NEAR(ToSeconds(edge.edge_ns), (tag.position.x() - x_edge) / u0, 1e-6)
+          << q << " " << k;
+      const auto i = static_cast<std::size_t>(k);
+      EXPECT_NEAR(roots.chassis_x[i] + x_edge, tag.position.x(), 1e-6) << q << " " << k;
+      if (q == 0.0) {
+        EXPECT_EQ(roots.cg_x[i], roots.chassis_x[i]) << k;
+      } else {
+        EXPECT_GT(roots.chassis_x[i] - roots.cg_x[i], 0.002) << q << " " << k;
+      }
+    }
+  }
+}
+
 // The same seed gives bit-identical sensor streams; another seed differs.
 TEST(SensorStreamsTest, SameSeedSameStream) {
   auto stream = [](std::uint64_t seed) {
@@ -166,7 +247,7 @@ TEST(SensorStreamsTest, SameSeedSameStream) {
     GnssSensor gnss(GnssParams{}, seed + 1);
     PlantOutputs y;
     y.yaw_rate_radps = 0.1;
-    y.x_m = 1.0;
+    y.x_m = y.chassis_x_m = 1.0;
     ImuMeasurement m;
     GnssMeasurement g;
     std::vector<double> out;
@@ -193,7 +274,7 @@ TEST(GnssTest, LatencyAndOutages) {
   GnssMeasurement m;
   PlantOutputs y;
   for (int k = 0; k <= 30; ++k) {
-    y.x_m = 0.1 * k;
+    y.x_m = y.chassis_x_m = 0.1 * k;  // the antenna is on the chassis point
     g.Poll(k * 100 * kMs, y, &m);
     if (k >= 3 && m.valid) {
       const double t = 0.1 * k;
@@ -216,9 +297,9 @@ TEST(GnssTest, BiasOffsetsEveryFix) {
   GnssSensor g(p, 1);
   GnssMeasurement m;
   PlantOutputs y;
-  y.x_m = 2.0;
-  y.y_m = 1.0;
-  y.yaw_rad = kPi / 2;  // antenna 0.5 m north of the reference point
+  y.x_m = y.chassis_x_m = 2.0;
+  y.y_m = y.chassis_y_m = 1.0;
+  y.yaw_rad = kPi / 2;  // antenna 0.5 m north of the chassis point
   g.Poll(0, y, &m);
   ASSERT_TRUE(m.valid);
   EXPECT_NEAR(m.x_m, 2.0 + 0.3, 1e-12);

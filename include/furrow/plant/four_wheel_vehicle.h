@@ -6,6 +6,12 @@
 /// angles, rear drive through an open differential.
 ///
 /// Reference point: the current CG (it moves as the payload changes).
+/// Chassis point (PlantOutputs::chassis_x_m, ReferencePose): the body point
+/// that is the CG at the initial payload, b(0) ahead of the rear axle:
+///   chassis = CG - (b(t) - b(0)) (cos yaw, sin yaw).
+/// It is fixed in the body, so the sensors (tag readers, camera, GNSS
+/// antenna), the arms' mount and the collision shapes are placed from it:
+/// otherwise a dual-tag pass would measure R (1 + b'/u) instead of R.
 /// States x = [x, y, yaw, u, v, r, roll, roll_rate, steer, payload_kg,
 ///             wheel angle FL, FR, RL, RR, distance, drive force (torque
 ///             mode; else 0)].
@@ -139,8 +145,14 @@ class FourWheelVehicle final : public Plant {
   int num_roots() const override { return contacts_.num_roots(); }
   void Roots(double t_s, const double* x, double* g) const override;
   bool UpdateModes(double t_s, const double* x) override;
+  /// The chassis point's pose (file comment), not the CG's: what the
+  /// sensors' root functions take.
+  Pose2 ReferencePose(const double* x) const override;
 
   const FourWheelParams& params() const { return p_; }
+  /// b(0): the chassis point's distance ahead of the rear axle (the CG's at
+  /// the initial payload).
+  double chassis_to_rear_m() const { return b0_m_; }
   /// Mass properties with payload m_p (negative counts as 0).
   MassProperties Mass(double payload_kg) const { return MassT(payload_kg); }
   /// Mass in scalar type T.
@@ -167,6 +179,7 @@ class FourWheelVehicle final : public Plant {
 
  private:
   FourWheelParams p_;
+  double b0_m_ = 0.0;  // b at the initial payload
   ContactFriction contacts_;  // wheel contact points from the rear axle
   Controlled u_;
 };

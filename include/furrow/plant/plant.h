@@ -38,6 +38,14 @@ struct PlantOutputs {
   double payload_kg = 0.0;   ///< Current payload mass.
   double cg_to_front_m = 0.0;  ///< a: CG to front axle (dynamic models).
   double cg_to_rear_m = 0.0;   ///< b: CG to rear axle.
+  /// The chassis point: the body-fixed point that is the reference point at
+  /// the initial payload. Sensors, arms and collision shapes are mounted
+  /// relative to it. It equals (x_m, y_m) for models whose CG does not move
+  /// in the body; for FourWheelVehicle it is the CG less (b(t) - b(0))
+  /// along the heading (b = cg_to_rear_m), so it moves with the chassis
+  /// while the CG moves in the body as the tank drains.
+  double chassis_x_m = 0.0;
+  double chassis_y_m = 0.0;    ///< Chassis point y (see chassis_x_m).
   /// Per wheel (WheelIndex order): rotation angle (rad, + rolling forward),
   /// vertical load (N), effective rolling radius (m), friction coefficient.
   std::array<double, 4> wheel_angle_rad{};
@@ -89,8 +97,12 @@ class Plant {
   /// wheel). Returns true if the right-hand side changed, so the integrator
   /// must restart there.
   virtual bool UpdateModes(double /*t_s*/, const double* /*x*/) { return false; }
-  /// Pose of the reference point for state x (every model keeps x, y, yaw
-  /// as its first three states). Sensor root functions use it.
+  /// Pose of the chassis point (PlantOutputs::chassis_x_m) for state x: the
+  /// pose body-mounted sensors are placed from, and the one their root
+  /// functions (tag-reader zones) take. By default the reference point
+  /// (every model keeps x, y, yaw as its first three states), which is the
+  /// chassis point when the CG does not move in the body; FourWheelVehicle
+  /// overrides it with its chassis point.
   virtual Pose2 ReferencePose(const double* x) const {
     return Pose2{x[0], x[1], x[2]};
   }

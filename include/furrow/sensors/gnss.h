@@ -1,7 +1,10 @@
 #pragma once
 /// @file
 /// GNSS/RTK receiver: the position of its antenna, mounted at a body offset
-/// c from the vehicle's reference point, p + R(yaw) c, plus a constant bias
+/// c from the vehicle's chassis point p (PlantOutputs::chassis_x_m: the
+/// reference point at the initial payload, fixed in the body; the antenna is
+/// bolted to the chassis, so it does not follow a CG that moves as the tank
+/// drains), p + R(yaw) c, plus a constant bias
 /// (a world-frame offset, e.g. a base-station error) and white Gaussian
 /// noise; none during outages (time windows, e.g. indoors the whole run).
 

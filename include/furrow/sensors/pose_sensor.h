@@ -3,7 +3,10 @@
 /// A pose sensor (the LEGO platform's indoor GPS, or an ideal one): samples
 /// the plant's reference-point pose at its own period and writes
 /// Monitored::pose. Optional white Gaussian noise on position and heading,
-/// from a seeded stream; with zero noise it is ideal.
+/// from a seeded stream; with zero noise it is ideal. It reports the
+/// reference point (PlantOutputs x_m, y_m: the CG for the four-wheel
+/// vehicle) by definition, not the chassis point: it is the idealised
+/// "where is the vehicle" sensor, without a mount of its own.
 
 #include <cstdint>
 #include <string>

@@ -1,6 +1,8 @@
 #pragma once
 /// @file
-/// Tag readers (RFID, bar-code or QR alike) mounted at body positions, each
+/// Tag readers (RFID, bar-code or QR alike) mounted at body positions (from
+/// the chassis point, Plant::ReferencePose, which is fixed in the body even
+/// when the CG moves as the payload drains), each
 /// with a detection zone (an ellipse or a rectangle, axes along the body)
 /// and a polling period. For reader r and tag j the zone function of the
 /// tag's position (dx, dy) in the reader's frame,
@@ -46,7 +48,8 @@ class TagReaders {
   int num_roots() const {
     return static_cast<int>(readers_.size() * tags_.size());
   }
-  /// Zone function of tag j for reader r at the vehicle pose.
+  /// Zone function of tag j for reader r at the chassis pose
+  /// (Plant::ReferencePose: the zone centre is pose + R(yaw) mount_offset_m).
   double Zone(int r, int j, const Pose2& pose) const;
   /// All root functions (reader-major).
   void Roots(const Pose2& pose, double* g) const;

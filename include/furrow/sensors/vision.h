@@ -3,7 +3,8 @@
 /// Vision (the thesis' two measurement models): range and bearing to the
 /// landmarks (door poles) in the camera's field of view, and inside the
 /// feeding area the signed distance and relative angle of the side wall.
-/// Camera at body offset c: p_c = p + R(yaw) c, for landmark l with
+/// Camera at body offset c from the chassis point p (PlantOutputs::chassis_x_m,
+/// fixed in the body): p_c = p + R(yaw) c, for landmark l with
 /// d = l - p_c: range |d|, bearing atan2(d_y, d_x) - yaw, each with a
 /// constant bias and white Gaussian noise; in view when range <= max range and |bearing| <= half
 /// the field of view. Wall (a line through a with direction angle a_w):
