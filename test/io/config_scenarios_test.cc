@@ -41,14 +41,16 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ConfigScenarioTest,
                                          "field_robot_dd_open_loop",
                                          "mink_feeding", "asubot_route",
                                          "lego_coverage", "mink_dual_tag",
-                                         "mink_barn_dual_tag"));
+                                         "mink_barn_dual_tag",
+                                         "mink_feeding_arms"));
 
 // Every scenario file in the folder is in the list above.
 TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
   const std::vector<std::string> listed = {
       "lego_tractor", "lego_open_loop", "asubot_open_loop",
       "mink_feeder_open_loop", "field_robot_dd_open_loop", "mink_feeding",
-      "asubot_route", "lego_coverage", "mink_dual_tag", "mink_barn_dual_tag"};
+      "asubot_route", "lego_coverage", "mink_dual_tag", "mink_barn_dual_tag",
+      "mink_feeding_arms"};
   for (const auto& e : std::filesystem::directory_iterator(
            std::string(FURROW_SOURCE_DIR) + "/config/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
