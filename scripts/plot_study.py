@@ -891,6 +891,19 @@ def run(argv):
         raise StudyError(f"{out}: the plot directory is not writable")
 
     plotter = Plotter(study, out)
+    scenes = os.path.join(args.dir, "scenes")
+    if os.path.isdir(scenes):
+        labels = {}
+        for k in range(len(study.candidates)):
+            try:
+                labels[str(study.candidates.ints("candidate")[k])] = study.candidate_label(k)
+            except Exception:  # a label is a nicety: the file name remains
+                pass
+        for f in sorted(os.listdir(scenes)):
+            if f.startswith("candidate_") and f.endswith(".json"):
+                cid = f[len("candidate_"):-len(".json")]
+                plot_scene(os.path.join(scenes, f), out, f"arm_views_{cid}.png",
+                           f"{study.name}: {labels.get(cid, 'candidate ' + cid)}")
     plotter.paths()
     plotter.viable_map()
     for m in metrics:
@@ -902,6 +915,97 @@ def run(argv):
         print("plot_study: boxplot_best skipped: summary.json names no search_parameter",
               file=sys.stderr)
     return 0
+
+
+def read_scene(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            scene = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        raise StudyError(f"{path}: cannot read the scene: {e}") from None
+    for key in ("robot", "objects"):
+        if not isinstance(scene.get(key), list):
+            raise StudyError(f"{path}: '{key}' is missing or not a list")
+    return scene
+
+
+def shape_corners(np, shape):
+    """The 8 corners of a box, or of a cylinder's bounding prism with a
+    16-gon section, in the world frame."""
+    sx, sy, sz = shape["size"]
+    if shape["kind"] == "box":
+        local = np.array([[x, y, z] for x in (-sx / 2, sx / 2) for y in (-sy / 2, sy / 2)
+                          for z in (-sz / 2, sz / 2)])
+    else:
+        a = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+        ring = np.stack([sx * np.cos(a), sx * np.sin(a)], axis=1)
+        local = np.array([[p[0], p[1], z] for z in (-sz / 2, sz / 2) for p in ring])
+    rot = np.array(shape["rotation"])
+    return local @ rot.T + np.array(shape["position"])
+
+
+def plot_scene(path, out_dir, name, title):
+    """A top view (x-y) and a side view across the lane (y-z) of a scene:
+    the vehicle's body and arm links at its first feeding stop, and the
+    cages, walls and door poles near it, each shape as the convex hull of
+    its corners in the view's plane; the least clearance in the title."""
+    np, _, plt = import_plotting()
+    scene = read_scene(path)
+    robot = scene["robot"]
+    if not robot:
+        return
+    pts = np.concatenate([shape_corners(np, s) for s in robot])
+    lo, hi = pts.min(axis=0) - 1.0, pts.max(axis=0) + 1.0
+    near = [o for o in scene["objects"]
+            if np.all(shape_corners(np, o).max(axis=0)[:2] >= lo[:2])
+            and np.all(shape_corners(np, o).min(axis=0)[:2] <= hi[:2])]
+    fig, (top, side) = plt.subplots(1, 2, figsize=(12, 5))
+
+    def hull(ax, corners, i, j, **kw):
+        p = corners[:, [i, j]]
+        # Convex hull by angle about the centroid (a box's or prism's
+        # projection is convex).
+        c = p.mean(axis=0)
+        order = np.argsort(np.arctan2(p[:, 1] - c[1], p[:, 0] - c[0]))
+        ax.fill(p[order, 0], p[order, 1], **kw)
+
+    for o in near:
+        kind = o["name"].split(" ")[0]
+        colour = {"cage": "#c8b68a", "wall": "#8c8c8c", "pole": "#444444"}.get(kind, "#999999")
+        for ax, (i, j) in ((top, (0, 1)), (side, (1, 2))):
+            hull(ax, shape_corners(np, o), i, j, color=colour, alpha=0.5, lw=0)
+    for s in robot:
+        arm = s["name"].startswith(("arm_", "outlet"))
+        colour = "#d62728" if arm else "#1f77b4"
+        for ax, (i, j) in ((top, (0, 1)), (side, (1, 2))):
+            hull(ax, shape_corners(np, s), i, j, facecolor=colour, alpha=0.7 if arm else 0.35,
+                 edgecolor="black", lw=0.5)
+    top.set_xlim(lo[0], hi[0])
+    top.set_ylim(lo[1], hi[1])
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y [m]")
+    top.set_title("top view")
+    side.set_xlim(lo[1], hi[1])
+    side.set_ylim(0.0, max(hi[2], 1.5))
+    side.set_xlabel("y [m] (across the lane)")
+    side.set_ylabel("z [m]")
+    side.set_title("side view (looking along the row)")
+    for ax in (top, side):
+        ax.set_aspect("equal")
+        ax.grid(True, lw=0.3)
+    clr = scene.get("clearance_m")
+    t = scene.get("t_s")
+    fig.suptitle(f"{title} at its first feeding stop (t = {t:.2f} s); least clearance "
+                 f"{clr * 1000:.0f} mm" if isinstance(clr, (int, float)) and isinstance(t, (int, float))
+                 else title)
+    out = os.path.join(out_dir, name)
+    try:
+        fig.savefig(out, dpi=DPI, bbox_inches="tight")
+    except OSError as e:
+        raise StudyError(f"{out}: cannot write: {e.strerror or e}") from None
+    finally:
+        plt.close(fig)
+    print(out, flush=True)
 
 
 def main(argv=None):

@@ -314,6 +314,7 @@ int Run(const RunArgs& a) {
   try {
     furrow::WriteTraceCsv(trace, result);
     furrow::WriteSummaryJson(summary, loaded, result, val);
+    furrow::WriteSceneJson((std::filesystem::path(a.out_dir) / "scene.json").string(), result);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitSimFailed;

@@ -28,6 +28,43 @@ void WriteFile(const std::string& path, const std::string& text) {
 
 }  // namespace
 
+std::string SceneJson(const ScenarioResult& r) {
+  if (!r.has_collision || r.feeding_pose_shapes.empty()) return "";
+  auto shapes = [](const std::vector<CollisionShape>& v) {
+    Json a = Json::array();
+    for (const CollisionShape& c : v) {
+      Json e = Json::object();
+      e["name"] = c.name;
+      e["kind"] = c.kind == CollisionShape::Kind::kBox ? "box" : "cylinder";
+      e["size"] = {c.size.x(), c.size.y(), c.size.z()};
+      const Eigen::Vector3d t = c.pose.translation();
+      e["position"] = {t.x(), t.y(), t.z()};
+      Json rot = Json::array();
+      for (int i = 0; i < 3; ++i) {
+        rot.push_back({c.pose.linear()(i, 0), c.pose.linear()(i, 1), c.pose.linear()(i, 2)});
+      }
+      e["rotation"] = std::move(rot);
+      a.push_back(std::move(e));
+    }
+    return a;
+  };
+  Json j = Json::object();
+  j["t_s"] = Num(r.feeding_pose_t_s);
+  double clearance = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < r.trace.size() && k < r.collision_trace.size(); ++k) {
+    if (std::fabs(r.trace[k].t_s - r.feeding_pose_t_s) < 1e-9) clearance = r.collision_trace[k].clearance_m;
+  }
+  j["clearance_m"] = Num(clearance);
+  j["robot"] = shapes(r.feeding_pose_shapes);
+  j["objects"] = shapes(r.world_objects);
+  return io::DumpJson(j);
+}
+
+void WriteSceneJson(const std::string& path, const ScenarioResult& r) {
+  const std::string text = SceneJson(r);
+  if (!text.empty()) WriteFile(path, text);
+}
+
 void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
   std::string out = kTraceHeader;
   // With collision checks: the contacts begun so far and the clearance,

@@ -82,6 +82,16 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
     written.push_back(path_of("runs.csv"));
     written.push_back(path_of("paths.csv"));
   }
+  // scenes/candidate_<k>.json: each candidate at its first feeding stop,
+  // from its first instance's run (when that run was made now, not
+  // resumed).
+  for (const auto& r : res.runs) {
+    if (r.outcome.scene.empty() || r.resumed) continue;
+    fs::create_directories(path_of("scenes"));
+    const std::string f = path_of("scenes/candidate_" + std::to_string(r.request.candidate) + ".json");
+    io::WriteFileText(f, r.outcome.scene);
+    written.push_back(f);
+  }
 
   const bool search = st.search.method == SearchMethod::kGoldenSection ||
                       st.search.method == SearchMethod::kNlopt;

@@ -3,6 +3,8 @@
 
 #include "furrow/io/study_runner.h"
 
+#include "furrow/io/outputs.h"
+
 #include <exception>
 #include <limits>
 
@@ -114,6 +116,7 @@ RunOutcome RunStudyScenario(const LoadedStudy& study, const RunRequest& req) {
   out.status = r.run.ok() ? "ok" : "failed";
   out.message = r.run.message;
   out.metrics = ScenarioMetrics(ls, r);
+  if (req.instance == 0 && req.evaluation == 0) out.scene = SceneJson(r);
   if (study.path_spacing_m > 0.0 && !r.trace.empty()) {
     const double d2 = study.path_spacing_m * study.path_spacing_m;
     double lx = r.trace.front().x_m, ly = r.trace.front().y_m;

@@ -103,6 +103,9 @@ struct RunOutcome {
   MetricMap metrics;
   double wall_time_s = 0.0;
   std::vector<std::pair<double, double>> path;  ///< Decimated x, y (m).
+  /// A picture's data (JSON text, or empty): the first instance's run of a
+  /// candidate may carry its vehicle and world at its first feeding stop.
+  std::string scene;
   bool ok() const { return status == "ok"; }
 };
 

@@ -27,6 +27,18 @@ inline constexpr const char* kTraceHeader =
 inline constexpr const char* kTraceCollisionColumns = ",contacts,clearance";
 inline constexpr const char* kTraceArmColumns = ",arm_a_q1,arm_a_q2,arm_b_q1,arm_b_q2";
 
+/// The vehicle's collision shapes at its first feeding instant with the
+/// arms deployed and the world's objects, as JSON text (empty when the run
+/// has none): {"t_s", "clearance_m", "robot": [...], "objects": [...]},
+/// each shape {"name", "kind" ("box" or "cylinder"), "size" [x, y, z] (a
+/// cylinder's [r, r, length]), "position" [x, y, z], "rotation" (3 x 3,
+/// rows)}, world frame, m. `furrow plot` draws it (scene.json of a run,
+/// scenes/ of a study).
+std::string SceneJson(const ScenarioResult& result);
+/// Writes SceneJson(result) to `path` when it is not empty; throws
+/// std::runtime_error naming the path if it cannot be written.
+void WriteSceneJson(const std::string& path, const ScenarioResult& result);
+
 /// Writes the trace as CSV with the kTraceHeader header row (and the
 /// columns above, where they apply). Doubles are
 /// written with 17 significant digits, so the file round-trips exactly.
