@@ -126,6 +126,8 @@ furrow_add_test(plant_jacobian_test plant/plant_jacobian_test.cc
 furrow_add_test(io_config_scenarios_test io/config_scenarios_test.cc
   LIBS furrow::io)
 furrow_add_test(sim_feeding_arms_test sim/feeding_arms_test.cc LIBS furrow::io)
+furrow_add_test(sim_arm_plant_test sim/arm_plant_test.cc LIBS furrow::sim)
+furrow_add_test(control_feeding_arms_test control/feeding_arms_test.cc LIBS furrow::control)
 # One YAML document per file, quotes closed (located errors otherwise).
 furrow_add_test(io_yaml_documents_test io/yaml_documents_test.cc LIBS furrow::io)
 # The files a scenario names: located errors at the key and the row.
