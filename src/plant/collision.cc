@@ -37,26 +37,32 @@ fcl::Transform3d ToFcl(const Eigen::Isometry3d& p) {
   return t;
 }
 
-// The radius of a sphere about the shape's centre that holds it.
-double BoundingRadius(const CollisionShape& s) {
-  if (s.kind == CollisionShape::Kind::kBox) return 0.5 * s.size.norm();
-  return std::hypot(s.size.x(), 0.5 * s.size.z());
+using Aabb = CollisionAabb;
+
+// The axis-aligned box holding a shape (world frame).
+Aabb AabbOf(const CollisionShape& s) {
+  const Eigen::Matrix3d& r = s.pose.linear();
+  Eigen::Vector3d e;
+  if (s.kind == CollisionShape::Kind::kBox) {
+    e = r.cwiseAbs() * (0.5 * s.size);
+  } else {
+    // A cylinder of radius a and half length l about its z axis: along
+    // world axis j, l |r_j2| + a sqrt(1 - r_j2^2).
+    const double a = s.size.x(), l = 0.5 * s.size.z();
+    for (int j = 0; j < 3; ++j) {
+      const double c = std::fabs(r(j, 2));
+      e[j] = l * c + a * std::sqrt(std::max(0.0, 1.0 - c * c));
+    }
+  }
+  const Eigen::Vector3d c = s.pose.translation();
+  return {c - e, c + e};
 }
 
-// A lower bound of the distance between two shapes: their bounding
-// spheres' (negative when those overlap).
-double SphereGap(const CollisionShape& a, const CollisionShape& b) {
-  return (a.pose.translation() - b.pose.translation()).norm() - BoundingRadius(a) -
-         BoundingRadius(b);
-}
-
-// Distance from point p to the segment a-b.
-double SegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                       const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
+// The distance between two axis-aligned boxes (0 when they overlap): a
+// lower bound of the distance between the shapes they hold.
+double AabbGap(const Aabb& a, const Aabb& b) {
+  const Eigen::Vector3d d = (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(0.0);
+  return d.norm();
 }
 
 }  // namespace
@@ -95,6 +101,7 @@ CollisionWorld::CollisionWorld(std::vector<CollisionShape> objects)
     : objects_(std::move(objects)), impl_(std::make_unique<Impl>()) {
   impl_->objects.reserve(objects_.size());
   for (const CollisionShape& s : objects_) {
+    object_boxes_.push_back(AabbOf(s));
     impl_->objects.emplace_back(MakeGeometry(s), ToFcl(s.pose));
     impl_->objects.back().computeAABB();
   }
@@ -104,42 +111,72 @@ CollisionWorld::~CollisionWorld() = default;
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
-CollisionCheck CollisionWorld::Check(const std::vector<CollisionShape>& robot) const {
+CollisionCheck CollisionWorld::Check(const std::vector<CollisionShape>& robot,
+                                     std::size_t first_arm) const {
   CollisionCheck out;
   fcl::CollisionRequestd creq(1, true);  // one contact per pair, with its depth
   fcl::DistanceRequestd dreq;
-  // Pairs nearest first by their bounding spheres; a pair whose spheres are
-  // apart by more than the clearance found so far can neither touch nor
-  // lower it, so FCL is asked only about the others: the result is the
-  // same as over every pair.
-  std::vector<std::pair<double, std::size_t>> order(impl_->objects.size());
+  // Every pair, nearest first by their axis-aligned bounding boxes (a lower
+  // bound of their distance). Boxes apart mean shapes apart, so only pairs
+  // whose boxes overlap are tested for contact, and a pair whose boxes are
+  // further apart than the clearance found so far (and, for an arm shape,
+  // than the arms' clearance) cannot lower it: FCL is asked only about the
+  // others, and the answer is the one over every pair.
+  std::vector<Aabb> boxes(robot.size());
+  std::vector<fcl::CollisionObjectd> shapes;
+  shapes.reserve(robot.size());
   for (std::size_t i = 0; i < robot.size(); ++i) {
-    const fcl::CollisionObjectd r(MakeGeometry(robot[i]), ToFcl(robot[i].pose));
-    for (std::size_t k = 0; k < objects_.size(); ++k) {
-      order[k] = {SphereGap(robot[i], objects_[k]), k};
+    boxes[i] = AabbOf(robot[i]);
+    shapes.emplace_back(MakeGeometry(robot[i]), ToFcl(robot[i].pose));
+  }
+  struct Pair {
+    double gap;
+    std::size_t robot, object;
+    bool operator<(const Pair& o) const {
+      return gap != o.gap ? gap < o.gap : robot != o.robot ? robot < o.robot : object < o.object;
     }
-    std::sort(order.begin(), order.end());
-    for (const auto& [gap, k] : order) {
-      if (gap > 0.0 && gap >= out.clearance_m) break;
+  };
+  std::vector<Pair> pairs;
+  pairs.reserve(robot.size() * objects_.size());
+  for (std::size_t i = 0; i < robot.size(); ++i) {
+    for (std::size_t k = 0; k < objects_.size(); ++k) {
+      pairs.push_back({AabbGap(boxes[i], object_boxes_[k]), i, k});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  for (const Pair& p : pairs) {
+    const bool arm = p.robot >= first_arm;
+    if (p.gap > 0.0 && p.gap >= out.clearance_m && (!arm || p.gap >= out.arm_clearance_m)) {
+      if (p.gap >= std::max(out.clearance_m, out.arm_clearance_m)) break;
+      continue;
+    }
+    const fcl::CollisionObjectd& r = shapes[p.robot];
+    if (p.gap <= 0.0) {
       fcl::CollisionResultd cres;
-      fcl::collide(&r, &impl_->objects[k], creq, cres);
+      fcl::collide(&r, &impl_->objects[p.object], creq, cres);
       if (cres.isCollision()) {
         double depth = 0.0;
         for (std::size_t c = 0; c < cres.numContacts(); ++c) {
           depth = std::max(depth, cres.getContact(c).penetration_depth);
         }
-        out.contacts.push_back({i, k, depth});
+        out.contacts.push_back({p.robot, p.object, depth});
         continue;
       }
-      fcl::DistanceResultd dres;
-      fcl::distance(&r, &impl_->objects[k], dreq, dres);
-      if (dres.min_distance < out.clearance_m) {
-        out.clearance_m = dres.min_distance;
-        out.clearance_robot = i;
-        out.clearance_object = k;
-      }
     }
+    fcl::DistanceResultd dres;
+    fcl::distance(&r, &impl_->objects[p.object], dreq, dres);
+    if (dres.min_distance < out.clearance_m) {
+      out.clearance_m = dres.min_distance;
+      out.clearance_robot = p.robot;
+      out.clearance_object = p.object;
+    }
+    if (arm && dres.min_distance < out.arm_clearance_m) out.arm_clearance_m = dres.min_distance;
   }
+  // Contacts in (robot, object) order, whatever the visiting order.
+  std::sort(out.contacts.begin(), out.contacts.end(),
+            [](const CollisionContact& a, const CollisionContact& b) {
+              return a.robot != b.robot ? a.robot < b.robot : a.object < b.object;
+            });
   return out;
 }
 
@@ -169,15 +206,16 @@ CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
   fcl::CollisionRequestd creq;
   for (std::size_t i = 0; i < from.size(); ++i) {
     const Geometry g = MakeGeometry(from[i]);
-    const double ri = BoundingRadius(from[i]);
+    // The motion stays within the two ends' bounding boxes grown by what
+    // the turn can add (the angle times the shape's half diagonal): an
+    // object whose box is apart from that cannot be touched.
+    const Aabb a = AabbOf(from[i]), b = AabbOf(to[i]);
+    const double turn =
+        Eigen::AngleAxisd(from[i].pose.linear().transpose() * to[i].pose.linear()).angle();
+    const double grow = std::fabs(turn) * 0.5 * from[i].size.norm();
+    const Aabb swept{a.lo.cwiseMin(b.lo).array() - grow, a.hi.cwiseMax(b.hi).array() + grow};
     for (std::size_t k = 0; k < impl_->objects.size(); ++k) {
-      // The shape's centre moves along a segment and the shape stays within
-      // its bounding sphere: an object whose sphere stays clear of that
-      // swept sphere cannot be touched.
-      if (SegmentDistance(objects_[k].pose.translation(), from[i].pose.translation(),
-                          to[i].pose.translation()) > ri + BoundingRadius(objects_[k])) {
-        continue;
-      }
+      if (AabbGap(swept, object_boxes_[k]) > 0.0) continue;
       const fcl::CollisionObjectd& o = impl_->objects[k];
       auto touches = [&](double t) {
         const fcl::CollisionObjectd r(g, ToFcl(Between(from[i].pose, to[i].pose, t)));

@@ -225,7 +225,7 @@ class CollisionRecorder final : public ObserverTask {
     robot_.Place(Pose2{y.chassis_x_m, y.chassis_y_m, y.yaw_rad}, y.arm_q, &now_);
     const double t = ToSeconds(s.t_ns);
     ++m_.checks;
-    const CollisionCheck c = world_.Check(now_);
+    const CollisionCheck c = world_.Check(now_, first_arm());
     // A sweep over the interval before, where a shape moved far enough to
     // pass through the thinnest object unseen.
     if (have_prev_) {
@@ -272,13 +272,7 @@ class CollisionRecorder final : public ObserverTask {
       m_.min_clearance_link = now_[c.clearance_robot].name;
       m_.min_clearance_object = world_.objects()[c.clearance_object].name;
     }
-    if (robot_.IsArm(c.clearance_robot)) {
-      m_.min_arm_clearance_m = std::min(m_.min_arm_clearance_m, c.clearance_m);
-    } else if (robot_.size() > 0 && robot_.IsArm(robot_.size() - 1)) {
-      // The least clearance was the body's: the arms' own, from their shapes.
-      std::vector<CollisionShape> arm(now_.begin() + static_cast<long>(first_arm()), now_.end());
-      m_.min_arm_clearance_m = std::min(m_.min_arm_clearance_m, world_.Check(arm).clearance_m);
-    }
+    m_.min_arm_clearance_m = std::min(m_.min_arm_clearance_m, c.arm_clearance_m);
     trace_.push_back({m_.contacts, c.clearance_m, y.arm_q});
     const MissionReport& rep = task_ != nullptr ? task_->report() : no_report_;
     if (rep.has_feeding && rep.feeding_phase == FeedingPhase::kFeeding && feeding_pose_.empty()) {

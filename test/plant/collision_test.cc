@@ -6,6 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
 #include "furrow/core/error.h"
 
 namespace furrow {
@@ -128,6 +133,67 @@ TEST(WorldObstaclesTest, CagesWallsAndPolesWhereTheRowPutsThem) {
   ASSERT_EQ(into.contacts.size(), 1u);
   EXPECT_EQ(obstacles[into.contacts[0].object].name, "cage 2");
   EXPECT_NEAR(into.contacts[0].depth_m, 0.05, 1e-3);
+}
+
+// The broad phase (pairs nearest first by their bounding boxes, pruned by
+// the clearance found so far) gives the answer of every pair checked on its
+// own: random boxes and cylinders, turned every way, against a two-sided
+// barn, by the full check and by one check per pair.
+TEST(CollisionWorldTest, PrunedCheckEqualsEveryPairOnItsOwn) {
+  CageRowSpec spec;
+  spec.num_cages = 4;
+  spec.double_sided = true;
+  spec.lane_width_m = 1.6;
+  spec.second_row_cage_height_m = 1.05;
+  const std::vector<CollisionShape> objects = WorldObstacles(GenerateCageRow(spec));
+  const CollisionWorld world(objects);
+  std::vector<CollisionWorld> single;
+  for (const CollisionShape& o : objects) single.emplace_back(std::vector<CollisionShape>{o});
+  std::uint64_t seed = 12345;
+  auto uniform = [&seed](double lo, double hi) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  int with_contacts = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<CollisionShape> robot;
+    for (int i = 0; i < 5; ++i) {
+      Eigen::Isometry3d p = At(uniform(-1, 5), uniform(0.0, 1.6), uniform(0.1, 1.4));
+      p.rotate(Eigen::AngleAxisd(uniform(-3, 3), Eigen::Vector3d(uniform(-1, 1), uniform(-1, 1),
+                                                                  uniform(0.1, 1)).normalized()));
+      robot.push_back(i % 2 == 0
+                          ? CollisionShape::Box("b" + std::to_string(i),
+                                                {uniform(0.02, 0.5), uniform(0.02, 0.5), uniform(0.02, 0.5)}, p)
+                          : CollisionShape::Cylinder("c" + std::to_string(i), uniform(0.01, 0.2),
+                                                     uniform(0.05, 0.6), p));
+    }
+    const std::size_t first_arm = 2;
+    const CollisionCheck all = world.Check(robot, first_arm);
+    double clearance = std::numeric_limits<double>::infinity();
+    double arm_clearance = std::numeric_limits<double>::infinity();
+    std::vector<std::pair<std::size_t, std::size_t>> contacts;
+    for (std::size_t i = 0; i < robot.size(); ++i) {
+      for (std::size_t k = 0; k < objects.size(); ++k) {
+        const CollisionCheck one = single[k].Check({robot[i]});
+        if (!one.contacts.empty()) {
+          contacts.emplace_back(i, k);
+          continue;
+        }
+        clearance = std::min(clearance, one.clearance_m);
+        if (i >= first_arm) arm_clearance = std::min(arm_clearance, one.clearance_m);
+      }
+    }
+    ASSERT_EQ(all.contacts.size(), contacts.size()) << trial;
+    for (std::size_t c = 0; c < contacts.size(); ++c) {
+      EXPECT_EQ(all.contacts[c].robot, contacts[c].first);
+      EXPECT_EQ(all.contacts[c].object, contacts[c].second);
+    }
+    with_contacts += contacts.empty() ? 0 : 1;
+    EXPECT_EQ(all.clearance_m, clearance) << trial;
+    EXPECT_EQ(all.arm_clearance_m, arm_clearance) << trial;
+  }
+  EXPECT_GT(with_contacts, 5);  // the trials include contacts and clear ones
+  EXPECT_LT(with_contacts, 50);
 }
 
 }  // namespace

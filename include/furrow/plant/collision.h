@@ -56,6 +56,12 @@ struct CollisionContact {
   double depth_m = 0.0;      ///< Penetration depth.
 };
 
+/// An axis-aligned box in the world frame (the checks' broad phase).
+struct CollisionAabb {
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero();  ///< Least corner.
+  Eigen::Vector3d hi = Eigen::Vector3d::Zero();  ///< Greatest corner.
+};
+
 /// The result of a check at one instant.
 struct CollisionCheck {
   std::vector<CollisionContact> contacts;  ///< Every pair in contact.
@@ -63,6 +69,9 @@ struct CollisionCheck {
   double clearance_m = std::numeric_limits<double>::infinity();
   std::size_t clearance_robot = 0;   ///< The robot shape of clearance_m.
   std::size_t clearance_object = 0;  ///< The object of clearance_m.
+  /// The least clearance of the shapes from Check's first_arm on (infinite
+  /// when there are none).
+  double arm_clearance_m = std::numeric_limits<double>::infinity();
   /// The largest penetration depth among the contacts (0 without any).
   double max_depth_m() const;
 };
@@ -87,8 +96,11 @@ class CollisionWorld {
   /// The objects, as given.
   const std::vector<CollisionShape>& objects() const { return objects_; }
 
-  /// Contacts and clearance of `robot` (shapes in the world frame).
-  CollisionCheck Check(const std::vector<CollisionShape>& robot) const;
+  /// Contacts and clearance of `robot` (shapes in the world frame), and
+  /// the clearance of its shapes from index `first_arm` on (the arm links).
+  /// Contacts are in (robot, object) order.
+  CollisionCheck Check(const std::vector<CollisionShape>& robot,
+                       std::size_t first_arm = static_cast<std::size_t>(-1)) const;
 
   /// The first contact while each shape moves from its pose in `from` to
   /// its pose in `to` (same shapes, same order; translation linear,
@@ -102,6 +114,7 @@ class CollisionWorld {
  private:
   struct Impl;
   std::vector<CollisionShape> objects_;
+  std::vector<CollisionAabb> object_boxes_;
   std::unique_ptr<Impl> impl_;
 };
 
