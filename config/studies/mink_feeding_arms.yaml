@@ -3,7 +3,7 @@
 # per arm (config/vehicles/mink_feeder_arm_*.urdf), in the double-sided barn
 # of mink_feeding_arms.yaml, over a min-mean-max test set of load, friction,
 # start pose and the two rows' cage heights: 81 instances x 4 candidates,
-# 324 runs (about two minutes on two cores).
+# 324 runs (about 15 s on two cores).
 #
 # A single-sided robot feeds the row on its side (20 portions); a
 # double-sided one feeds both rows in the same pass (40 portions, one pump,
