@@ -156,6 +156,18 @@ std::vector<BrokenCase> Cases() {
       {"NegativeUrdfRadius", "asubot_route.yaml",
        {{"vehicles/asubot.urdf", "radius=\"", "radius=\"-"}},
        "", ""},
+      {"ArmCannotReachTheRow", "mink_feeding_arms.yaml",
+       {{"scenarios/mink_feeding_arms.yaml", "cage_height_m: 0.9 ", "cage_height_m: 1.3 "}},
+       "controller.feeding", "reach needed"},
+      {"ArmWithoutAccelerationLimit", "mink_feeding_arms.yaml",
+       {{"vehicles/mink_feeder_arm_double_prismatic.yaml", "prismatic_acceleration_mps2: 0.5",
+         "revolute_acceleration_radps2: 0.5"}},
+       "arms", "missing required key 'prismatic_acceleration_mps2'"},
+      {"ArmLinkWithoutCollision", "mink_feeding_arms.yaml",
+       {{"vehicles/mink_feeder_arm_double_prismatic.urdf",
+         "<collision>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.08 0.08 0.12\"/></geometry>\n    </collision>\n",
+         ""}},
+       "", "has no <collision>"},
   };
 }
 
