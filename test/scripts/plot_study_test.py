@@ -405,6 +405,43 @@ class GridStudyTest(ScriptCase):
         self.assert_user_error(r, "no_such_metric", "runs.csv", "xte_max_m")
 
 
+def write_scene(d, candidate, clearance=0.08):
+    """A scene as `furrow study` writes it: a body box and an arm's two
+    links over a cage, a wall and a pole."""
+    def shape(name, kind, size, pos, yaw=0.0):
+        c, s = math.cos(yaw), math.sin(yaw)
+        return {"name": name, "kind": kind, "size": size, "position": pos,
+                "rotation": [[c, -s, 0], [s, c, 0], [0, 0, 1]]}
+    scene = {"t_s": 36.1, "clearance_m": clearance,
+             "robot": [shape("base_link", "box", [1.6, 0.7, 0.5], [-0.9, 0.8, 0.42]),
+                       shape("arm_right_beam", "box", [0.1, 0.3, 0.08], [-0.5, 0.1, 1.25]),
+                       shape("arm_right_spout", "cylinder", [0.03, 0.03, 0.25], [-0.5, -0.05, 1.12])],
+             "objects": [shape("cage 1", "box", [1.0, 0.8, 0.9], [0.5, -0.4, 0.45]),
+                         shape("wall 0", "box", [27.0, 0.05, 0.9], [8.5, 0.0, 0.45]),
+                         shape("pole 1", "cylinder", [0.05, 0.05, 2.0], [-3.0, 0.1, 1.0]),
+                         shape("cage 9", "box", [1.0, 0.8, 0.9], [40.5, -0.4, 0.45])]}
+    os.makedirs(os.path.join(d, "scenes"), exist_ok=True)
+    with open(os.path.join(d, "scenes", f"candidate_{candidate}.json"), "w") as f:
+        json.dump(scene, f)
+
+
+class SceneTest(ScriptCase):
+    def test_arm_views_of_each_scene(self):
+        d = make_grid_study(os.path.join(self.tmp, "grid"))
+        write_scene(d, 0)
+        write_scene(d, 3, clearance=0.012)
+        r = run_script(d)
+        self.assert_ok(r)
+        self.assert_pngs(os.path.join(d, "plots"), ["arm_views_0.png", "arm_views_3.png"], r)
+
+    def test_malformed_scene(self):
+        d = make_grid_study(os.path.join(self.tmp, "grid"))
+        os.makedirs(os.path.join(d, "scenes"))
+        with open(os.path.join(d, "scenes", "candidate_0.json"), "w") as f:
+            f.write('{"robot": 3}')
+        self.assert_user_error(run_script(d), "candidate_0.json", "'robot'")
+
+
 class SearchStudyTest(ScriptCase):
     def test_golden_section_figures(self):
         d = make_search_study(os.path.join(self.tmp, "search"))
