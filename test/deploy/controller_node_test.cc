@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -114,6 +115,40 @@ TEST(SoftwareInTheLoopTest, LockstepTraceEqualsInProcessForRouteTrackers) {
 // The EKF, tag readers, vision and the feeding sequence: the metrics that
 // come from the controller's report (localisation, wheel radius, feeding)
 // are the same too, and so is route completion.
+// Feeding arms behind LCM: the deployed controller reads the arm encoders
+// (arm_t) and sends the joint demands (command_t), and the run is the
+// in-process one bit for bit: the trace, the true joint positions, where
+// every portion landed and the collision checks.
+TEST(SoftwareInTheLoopTest, LockstepArmFeedingRunEqualsInProcess) {
+  const Scenario sc = LoadScenario(ScenarioPath("mink_feeding_arms.yaml")).scenario;
+  const ScenarioResult in_process = RunScenario(sc);
+  const SilRun sil = RunLockstep(sc);
+  const ScenarioResult& r = sil.result;
+  ExpectSameTrace(r.trace, in_process.trace);
+  ASSERT_EQ(r.collision_trace.size(), in_process.collision_trace.size());
+  double lift = 0.0;
+  for (std::size_t k = 0; k < r.collision_trace.size(); ++k) {
+    ASSERT_EQ(std::memcmp(r.collision_trace[k].arm_q.data(),
+                          in_process.collision_trace[k].arm_q.data(), 4 * sizeof(double)),
+              0)
+        << "row " << k;
+    lift = std::max(lift, r.collision_trace[k].arm_q[0]);
+  }
+  EXPECT_GT(lift, 0.5);  // the arms did deploy
+  ASSERT_TRUE(r.has_feeding);
+  EXPECT_EQ(r.feeding.b_tot, 40);
+  EXPECT_EQ(r.feeding.b_suc, in_process.feeding.b_suc);
+  EXPECT_EQ(r.feeding.landing_error_m.size(), in_process.feeding.landing_error_m.size());
+  for (std::size_t i = 0; i < r.feeding.landing_error_m.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&r.feeding.landing_error_m[i], &in_process.feeding.landing_error_m[i],
+                          sizeof(double)),
+              0)
+        << "portion " << i;
+  }
+  EXPECT_EQ(r.collision.contacts, in_process.collision.contacts);
+  EXPECT_EQ(r.collision.min_clearance_m, in_process.collision.min_clearance_m);
+}
+
 TEST(SoftwareInTheLoopTest, LockstepFeedingRunEqualsInProcessInEveryMetric) {
   const Scenario sc = LoadScenario(ScenarioPath("mink_feeding.yaml")).scenario;
   const ScenarioResult in_process = RunScenario(sc);
