@@ -238,7 +238,10 @@ class CollisionRecorder final : public ObserverTask {
       }
       if (moved > 0.5 * thinnest_ && prev_clear_ && c.contacts.empty()) {
         ++m_.sweeps;
-        const int steps = std::min(1000, 2 + static_cast<int>(std::ceil(2.0 * moved / thinnest_)));
+        // Enough instants that no shape moves more than half the thinnest
+        // object between two (at most 1000; clamped as a double first, so a
+        // diverging run cannot overflow the int).
+        const int steps = static_cast<int>(std::min(1000.0, 2.0 + std::ceil(2.0 * moved / thinnest_)));
         const CollisionSweep sw = world_.Sweep(prev_, now_, steps);
         if (sw.contact) {
           ++m_.contacts;
