@@ -74,6 +74,23 @@ if(NOT FURROW_CONTROL_ONLY)
   find_package(LCM REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(Threads REQUIRED)
+  # MPI (optional): `mpirun -n N furrow study ...` runs a study's runs on
+  # N processes. Unset, FURROW_WITH_MPI becomes ON when an MPI C library is
+  # found (Debian: libopenmpi-dev); ON requires one; OFF builds without.
+  # Furrow calls MPI's C API from C++: MPI::MPI_CXX without the deprecated
+  # MPI C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  if(NOT DEFINED FURROW_WITH_MPI)
+    find_package(MPI COMPONENTS CXX QUIET)
+    if(MPI_CXX_FOUND)
+      set(FURROW_WITH_MPI ON CACHE BOOL "Run studies on MPI processes")
+    else()
+      set(FURROW_WITH_MPI OFF CACHE BOOL "Run studies on MPI processes")
+    endif()
+  elseif(FURROW_WITH_MPI)
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  endif()
+  message(STATUS "Furrow: MPI studies ${FURROW_WITH_MPI}")
 endif()
 
 # ---- layer: core (Eigen) ---------------------------------------------------
@@ -152,8 +169,13 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/dse/parameter_range.cc src/dse/search.cc
             src/dse/design_space.cc src/dse/criterion.cc
             src/dse/task_pool.cc src/dse/study.cc
+            src/dse/run_codec.cc src/dse/mpi_runner.cc
     PUBLIC_LINKS furrow::sim Threads::Threads
     PRIVATE_LINKS NLopt::nlopt_cxx)
+  if(FURROW_WITH_MPI)
+    target_link_libraries(furrow_dse PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(furrow_dse PRIVATE FURROW_HAVE_MPI=1)
+  endif()
 
   # ---- layer: io (sim, dse, yaml-cpp, urdfdom, nlohmann-json) --------------
   furrow_add_library(io

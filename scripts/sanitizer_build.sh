@@ -7,6 +7,11 @@
 #   harnesses in fuzz/.
 # build-tsan: clang-14, ThreadSanitizer, -O1 -g, only the targets of the
 #   threaded tests (scripts/sanitize.sh names them).
+# Both build without MPI (FURROW_WITH_MPI=OFF): Open MPI's own allocations
+# at start-up read as leaks and its uninstrumented shared-memory transport
+# as races, and its code is not ours to fix. The sanitizer builds test the
+# refusal of a build without MPI under mpirun instead; the MPI runner's
+# tests run in the normal stage.
 
 FURROW_SAN_CXX="${FURROW_SAN_CXX:-clang++-14}"
 
@@ -22,6 +27,7 @@ furrow_configure_sanitizer() {
     -DCMAKE_CXX_COMPILER="$FURROW_SAN_CXX" \
     -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g -DNDEBUG" \
     -DFURROW_SANITIZE="$sanitizers" -DFURROW_BUILD_BENCHMARKS=OFF \
+    -DFURROW_WITH_MPI=OFF \
     "${launcher[@]}" "$@"
 }
 

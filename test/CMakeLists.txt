@@ -42,6 +42,7 @@ furrow_add_test(dse_design_space_test dse/design_space_test.cc LIBS furrow::dse)
 furrow_add_test(dse_criterion_test dse/criterion_test.cc LIBS furrow::dse)
 furrow_add_test(dse_task_pool_test dse/task_pool_test.cc LIBS furrow::dse)
 furrow_add_test(dse_study_test dse/study_test.cc LIBS furrow::dse)
+furrow_add_test(dse_run_codec_test dse/run_codec_test.cc LIBS furrow::dse)
 furrow_add_test(io_scenario_loader_test io/scenario_loader_test.cc
   LIBS furrow::io)
 furrow_add_test(lcm_lcm_bridge_test lcm/lcm_bridge_test.cc LIBS furrow::lcm)
@@ -183,6 +184,18 @@ set_tests_properties(scripts.plot_study PROPERTIES TIMEOUT 300)
 # furrow study: --jobs independence, kill and resume, recorded failures.
 furrow_add_test(apps_furrow_study_cli_test apps/furrow_study_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_study_cli_test furrow)
+target_compile_definitions(apps_furrow_study_cli_test PRIVATE
+  FURROW_TEST_WITH_MPI=$<BOOL:${FURROW_WITH_MPI}>)
+# `mpirun -n N furrow study`: only in builds with MPI.
+if(FURROW_WITH_MPI)
+  furrow_add_test(apps_furrow_study_mpi_test apps/furrow_study_mpi_test.cc LIBS furrow::io)
+  add_dependencies(apps_furrow_study_mpi_test furrow)
+  target_compile_definitions(apps_furrow_study_mpi_test PRIVATE
+    MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()
+# The Slurm batch script parses (bash -n: syntax only, nothing runs).
+add_test(NAME slurm_study_script_parses
+  COMMAND bash -n ${PROJECT_SOURCE_DIR}/scripts/slurm_study.sbatch)
 
 # furrow-controller and furrow run --controller lcm, replay and spy as real
 # processes over udpm:// on the loopback (each test on its own port).

@@ -4,6 +4,7 @@
 //              [--controller-timeout S] [--controller-wait S] [--lcm-log FILE]
 //   furrow validate SCENARIO.yaml
 //   furrow study STUDY.yaml --out DIR [--jobs N] [--max-runs N] [--resume]
+//   mpirun -n N furrow study STUDY.yaml --out DIR [--jobs J]  (MPI builds)
 //   furrow plot DIR [--out PLOTDIR] [--metric NAME]...
 //   furrow spy [URL] [--channels REGEX] [--duration S] [--refresh S] [--once]
 //   furrow replay LOG SCENARIO.yaml [--tolerance X] [--watchdog S]
@@ -34,6 +35,7 @@
 #include "furrow/sim/scenario_runner.h"
 #include "integer_option.h"
 #include "spy_command.h"
+#include "furrow/dse/mpi_runner.h"
 #include "study_command.h"
 
 namespace {
@@ -431,7 +433,11 @@ int main(int argc, char** argv) {
   // Simulations and study workers are single-threaded: no BLAS workers.
   furrow::LimitBlasThreads();
   CLI::App app{"furrow: co-simulation of agricultural robot vehicles"};
-  app.set_version_flag("--version", std::string("furrow ") + FURROW_VERSION);
+  app.set_version_flag("--version",
+                       std::string("furrow ") + FURROW_VERSION + "\nMPI studies: " +
+                           (furrow::MpiBuiltIn()
+                                ? "yes (" + furrow::MpiLibraryName() + ")"
+                                : std::string("no (built without FURROW_WITH_MPI)")));
   app.require_subcommand(1);
 
   RunArgs run_args;
@@ -497,7 +503,9 @@ int main(int argc, char** argv) {
   study->add_option("--jobs,-j", study_args.jobs,
                     "Parallel runs, at most " + std::to_string(furrow::TaskPool::kMaxThreads) +
                         " (runs are single-threaded: more than the cores only cost "
-                        "memory); 0 or default: all cores; results do not depend on it")
+                        "memory); 0 or default: all cores; under mpirun: threads per "
+                        "process, default this host's cores shared among its processes; "
+                        "results do not depend on it")
       ->check(furrow_cli::IntegerIn(0, static_cast<std::uint64_t>(furrow::TaskPool::kMaxThreads)));
   study->add_option("--max-runs", study_args.max_runs,
                     "Refuse a study of more runs than this, counted from its parameters' "
@@ -546,6 +554,42 @@ int main(int argc, char** argv) {
   if (lcm_opt->count() > 0) {
     run_args.lcm_url = lcm_url.empty() ? std::string(furrow::kDefaultLcmUrl)
                                        : lcm_url;
+  }
+  study_args.jobs_given = study->count("--jobs") > 0;
+  // Started by an MPI launcher: only `furrow study` runs across processes;
+  // any other command (or a build without MPI) would have N processes do
+  // the same work into the same files.
+  const furrow::MpiLaunch launch = furrow::DetectMpiLaunch();
+  if (launch.launched && launch.size != 1) {
+    const std::string procs = launch.size > 0 ? std::to_string(launch.size) : "several";
+    const bool say = launch.rank == 0;  // one message, not one per process
+    if (!*study) {
+      if (say) {
+        std::fprintf(stderr,
+                     "error: started as %s processes by an MPI launcher (%s); only `furrow "
+                     "study` runs across processes: start this command without mpirun\n",
+                     procs.c_str(), launch.variable.c_str());
+      }
+      return kExitBadInput;
+    }
+    if (!furrow::MpiBuiltIn()) {
+      if (say) {
+        std::fprintf(stderr,
+                     "error: started as %s processes by an MPI launcher (%s), but this furrow "
+                     "was built without MPI: each process would run the whole study into %s. "
+                     "Rebuild with MPI (install libopenmpi-dev; cmake -DFURROW_WITH_MPI=ON), or "
+                     "run `furrow study` without mpirun\n",
+                     procs.c_str(), launch.variable.c_str(), study_args.out_dir.c_str());
+      }
+      return kExitBadInput;
+    }
+    try {
+      furrow::MpiSession session;
+      return furrow_cli::StudyCommand(study_args, &session);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: MPI: %s\n", e.what());
+      return furrow_cli::kExitInternal;
+    }
   }
   try {
     if (*run) return Run(run_args);

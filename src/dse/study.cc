@@ -304,8 +304,12 @@ class Engine {
         rec.outcome.status = "failed";
         rec.outcome.message = "unknown exception (not a std::exception)";
       }
-      rec.outcome.wall_time_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      // A run function that measured its run where it ran (another
+      // process) keeps its own figure; else the time of the call.
+      if (!(rec.outcome.wall_time_s > 0.0)) {
+        rec.outcome.wall_time_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
     }
     if (rec.outcome.ok()) {
       rec.cost = st_.criterion.RunCost(rec.outcome.metrics);

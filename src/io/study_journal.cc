@@ -88,7 +88,9 @@ std::string FileHash(const std::string& path) {
   return b;
 }
 
-std::string Fingerprint(const Study& st) {
+}  // namespace
+
+std::string StudyFingerprint(const Study& st) {
   std::string f = "scenario " + st.scenario_path + "\n";
   // The contents of the base scenario and every file it reads, so that a
   // resumed study notices an edited input.
@@ -133,7 +135,29 @@ std::string Fingerprint(const Study& st) {
   return f;
 }
 
-}  // namespace
+std::string DescribeFingerprintDifference(const std::string& reference,
+                                          const std::string& here) {
+  if (reference == here) return "";
+  const auto a = Lines(reference), b = Lines(here);
+  std::size_t i = 0;
+  while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+  const std::string ref = i < a.size() ? a[i] : "", own = i < b.size() ? b[i] : "";
+  // "file PATH HASH" on both sides: the same file with other contents.
+  auto split = [](const std::string& line, std::string* path, std::string* hash) {
+    if (line.rfind("file ", 0) != 0) return false;
+    const auto sp = line.rfind(' ');
+    if (sp <= 5) return false;
+    *path = line.substr(5, sp - 5);
+    *hash = line.substr(sp + 1);
+    return true;
+  };
+  std::string pa, ha, pb, hb;
+  if (split(ref, &pa, &ha) && split(own, &pb, &hb) && pa == pb) {
+    return "file '" + pa + "' has content hash " + hb + " here but " + ha + " on rank 0";
+  }
+  return "line " + std::to_string(i + 1) + " of the study's fingerprint is '" + own +
+         "' here but '" + ref + "' on rank 0";
+}
 
 std::vector<std::string> RunsCsvColumns(const LoadedStudy& study) {
   const Study& st = study.study;
@@ -155,6 +179,13 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
     throw InputError(SourceLocation{dir, 0, 0}, "",
                      "cannot create the study directory: " + ec.message());
   }
+  // A directory this process cannot write in (a read-only mount, another
+  // user's): bad input, named before any file is made.
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    const int err = errno;
+    throw InputError(SourceLocation{dir, 0, 0}, "",
+                     std::string("the study directory is not writable: ") + std::strerror(err));
+  }
   runs_path_ = (fs::path(dir) / "runs.csv").string();
   paths_path_ = (fs::path(dir) / "paths.csv").string();
   const std::string& runs_path = runs_path_;
@@ -167,7 +198,7 @@ StudyJournal::StudyJournal(const LoadedStudy& study, const std::string& dir, boo
                      "choose another --out directory (nothing is overwritten)");
   }
   const std::string fp_path = (fs::path(dir) / "study_fingerprint.txt").string();
-  const std::string fp = Fingerprint(st);
+  const std::string fp = StudyFingerprint(st);
   if (exists && fs::exists(fp_path)) {
     const std::string old = io::ReadFileText(fp_path);
     if (old != fp) {

@@ -744,3 +744,52 @@ TEST(BundledStudies, EveryStudyFileLoads) {
 }
 
 }  // namespace
+
+namespace {
+
+// An MPI launcher's environment (as mpirun sets it), faked for one child.
+Cli RunUnderFakeLauncher(const std::vector<std::string>& args,
+                                         const std::string& dir) {
+  std::string cmd = "OMPI_COMM_WORLD_SIZE=3 OMPI_COMM_WORLD_RANK=0 exec '" +
+                    std::string(FURROW_CLI) + "'";
+  for (const auto& a : args) cmd += " '" + a + "'";
+  cmd += " </dev/null >'" + dir + "/o.txt' 2>'" + dir + "/e.txt'";
+  const int status = std::system(cmd.c_str());
+  Cli r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(dir + "/o.txt");
+  r.err = ReadFile(dir + "/e.txt");
+  return r;
+}
+
+// Pins that only `furrow study` runs on several MPI processes: any other
+// command started so exits 2 before doing anything (no MPI is started).
+TEST(FurrowUnderMpiLauncher, OtherCommandsRefuse) {
+  furrow_test::TempDir tmp;
+  const auto r = RunUnderFakeLauncher(
+      {"run", kSourceDir + "/config/scenarios/lego_tractor.yaml", "--out",
+       (tmp.path() / "run").string()},
+      tmp.path().string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("started as 3 processes by an MPI launcher "
+                               "(OMPI_COMM_WORLD_SIZE)"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "run"));
+}
+
+// Pins that a build without MPI, started as several MPI processes, refuses
+// clearly instead of running the whole study N times into one directory.
+TEST(FurrowUnderMpiLauncher, ABuildWithoutMpiRefusesAStudy) {
+  if (FURROW_TEST_WITH_MPI) GTEST_SKIP() << "built with MPI: apps_furrow_study_mpi_test";
+  furrow_test::TempDir tmp;
+  const auto r = RunUnderFakeLauncher(
+      {"study", kSourceDir + "/config/studies/asubot_speed_cg.yaml", "--out",
+       (tmp.path() / "out").string()},
+      tmp.path().string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("this furrow was built without MPI"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "out"));
+  const auto v = RunUnderFakeLauncher({"--version"}, tmp.path().string());
+  EXPECT_THAT(v.out, HasSubstr("MPI studies: no"));
+}
+
+}  // namespace

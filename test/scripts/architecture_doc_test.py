@@ -30,6 +30,8 @@ EXTERNAL = {
     "NLopt::nlopt_cxx": "NLopt", "Threads::Threads": "Threads",
     "urdfdom::urdfdom_model": "urdfdom", "LCM::lcm": "LCM", "fcl": "FCL",
     "nlohmann_json::nlohmann_json": "nlohmann-json",
+    # Linked only when the build has it (FURROW_WITH_MPI).
+    "MPI::MPI_CXX": "MPI (optional)",
 }
 
 
@@ -66,6 +68,20 @@ for m in re.finditer(r"furrow_add_library\((\w+)(.*?)\)", cmake, re.S):
                 problems.append(f"CMakeLists.txt: {name} links '{w}', unknown to this test")
             else:
                 externals[name].add(ext)
+
+# Links added to a layer after furrow_add_library (optional dependencies).
+for m in re.finditer(r"target_link_libraries\((furrow_\w+)\s+(?:PUBLIC|PRIVATE)(.*?)\)",
+                     cmake, re.S):
+    name = m.group(1)
+    if name not in externals:
+        problems.append(f"CMakeLists.txt: target_link_libraries of unknown layer {name}")
+        continue
+    for w in m.group(2).split():
+        ext = external_name(w)
+        if ext is None:
+            problems.append(f"CMakeLists.txt: {name} links '{w}', unknown to this test")
+        else:
+            externals[name].add(ext)
 
 apps = read("apps/CMakeLists.txt")
 APP_IDS = {"furrow": "furrow_app", "furrow-controller": "furrow_controller_app"}

@@ -101,6 +101,8 @@ struct RunOutcome {
   std::string status = "ok";  ///< "ok", "failed" (solver) or "load_error".
   std::string message;
   MetricMap metrics;
+  /// The run's wall time: RunStudy's measure of the call, unless the run
+  /// function reports a positive one (measured where the run ran).
   double wall_time_s = 0.0;
   std::vector<std::pair<double, double>> path;  ///< Decimated x, y (m).
   /// A picture's data (JSON text, or empty): the first instance's run of a

@@ -97,6 +97,19 @@ class StudyJournal : public RunObserver {
   std::chrono::steady_clock::time_point last_sync_;
 };
 
+/// What the runs of `study` depend on beyond their keys, the text of
+/// study_fingerprint.txt: the base scenario and the content hash (FNV-1a
+/// 64) of every file it reads, the 'set' fields, and the settings of every
+/// design and test value.
+std::string StudyFingerprint(const Study& study);
+
+/// "" when the fingerprints are equal; else the first difference, for a
+/// process comparing its own (`here`) with rank 0's (`reference`): "file
+/// 'PATH' has content hash H1 here but H0 on rank 0", or the first
+/// differing line of both.
+std::string DescribeFingerprintDifference(const std::string& reference,
+                                          const std::string& here);
+
 /// The header of runs.csv for this study: run_id, candidate, instance,
 /// evaluation, the design and test parameters, seed, status, message, the
 /// metrics, cost, viable, wall_time_s.
