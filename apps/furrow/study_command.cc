@@ -329,6 +329,12 @@ int StudyCommand(const StudyArgs& a, furrow::MpiSession* mpi) {
                         " runs already done)")
                            .c_str());
   }
+  if (slots > furrow::TaskPool::kMaxThreads) {
+    std::fprintf(stderr,
+                 "note: %d run slots over the ranks, but rank 0 keeps at most %d runs in "
+                 "flight (one waiting thread each): %d slots stay idle\n",
+                 slots, furrow::TaskPool::kMaxThreads, slots - furrow::TaskPool::kMaxThreads);
+  }
   ProgressJournal progress(journal.get(), estimate, a.quiet);
   furrow::StudyOptions opt;
   // Every slot, on any rank, is a thread of RunStudy waiting for its run.
@@ -369,6 +375,8 @@ int StudyCommand(const StudyArgs& a, furrow::MpiSession* mpi) {
                      r.host.c_str(), r.jobs, r.jobs == 1 ? "" : "s", r.runs,
                      capacity > 0.0 ? 100.0 * r.busy_s / capacity : 0.0);
       }
+      std::fprintf(stderr, "  dispatch: %.3f ms per run made on another rank\n",
+                   1e3 * dispatcher->DispatchSecondsPerRun());
     }
   }
   if (!a.quiet && progress.journalled_runs() > 0) {

@@ -82,6 +82,7 @@ int MpiDispatcher::slots() const { return 0; }
 RunOutcome MpiDispatcher::Run(const RunRequest&) { NoMpi(); }
 void MpiDispatcher::Stop() {}
 std::vector<RankLoad> MpiDispatcher::Loads(double*) const { return {}; }
+double MpiDispatcher::DispatchSecondsPerRun() const { return 0.0; }
 void ServeMpiWorker(MpiSession*, int, const RunFunction&) { NoMpi(); }
 
 #else  // FURROW_HAVE_MPI
@@ -284,6 +285,8 @@ struct MpiDispatcher::State {
   int next_rank = 1;
   bool stopping = false;
   std::string failure;            // the dispatcher thread's error
+  double dispatch_s = 0.0;        // rank 0's time in messages of remote runs
+  long remote_runs = 0;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point end{};
   std::thread thread;
@@ -302,9 +305,11 @@ void MpiDispatcher::State::Loop() {
       bool busy = sends.Progress();
       int from = -1, tag = -1;
       std::string bytes;
+      const auto r0 = std::chrono::steady_clock::now();
       if (Receive(comm, MPI_ANY_SOURCE, &from, &tag, &bytes)) {
         busy = true;
         std::lock_guard<std::mutex> g(mutex);
+        dispatch_s += Seconds(r0, std::chrono::steady_clock::now());
         if (tag == kTagResult) {
           const std::uint64_t id = GetU64(bytes, 0);
           const auto it = in_flight.find(id);
@@ -340,12 +345,15 @@ void MpiDispatcher::State::Loop() {
             --free_slots[static_cast<std::size_t>(chosen)];
             next_rank = chosen % workers + 1;
             lock.unlock();
+            const auto s0 = std::chrono::steady_clock::now();
             std::string msg;
             PutU64(&msg, id);
             msg += EncodeRunRequest(*t->request);
             sends.Post(std::move(msg), chosen, kTagRequest);
             busy = true;
+            const double took = Seconds(s0, std::chrono::steady_clock::now());
             lock.lock();
+            dispatch_s += took;
           }
         }
         if (stopping && !stop_sent && pending.empty() && in_flight.empty()) {
@@ -436,7 +444,13 @@ RunOutcome MpiDispatcher::Run(const RunRequest& request) {
   s.wake.notify_all();
   s.done.wait(lock, [&t] { return t.done; });
   if (!t.error.empty()) throw std::runtime_error("the MPI dispatcher stopped: " + t.error);
+  lock.unlock();
+  const auto d0 = std::chrono::steady_clock::now();
   RunOutcome out = DecodeRunOutcome(t.result);
+  const double decode_s = Seconds(d0, std::chrono::steady_clock::now());
+  lock.lock();
+  s.dispatch_s += decode_s;
+  ++s.remote_runs;
   RankLoad& load = s.ranks[static_cast<std::size_t>(t.rank)];
   ++load.runs;
   load.busy_s += out.wall_time_s;
@@ -451,6 +465,12 @@ void MpiDispatcher::Stop() {
   }
   s.wake.notify_all();
   if (s.thread.joinable()) s.thread.join();
+}
+
+double MpiDispatcher::DispatchSecondsPerRun() const {
+  std::lock_guard<std::mutex> g(state_->mutex);
+  return state_->remote_runs > 0 ? state_->dispatch_s / static_cast<double>(state_->remote_runs)
+                                 : 0.0;
 }
 
 std::vector<RankLoad> MpiDispatcher::Loads(double* elapsed_s) const {

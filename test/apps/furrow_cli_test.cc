@@ -175,7 +175,10 @@ class FurrowCliTest : public ::testing::Test {
 TEST_F(FurrowCliTest, VersionPrintsVersion) {
   const CliResult r = Cli({"--version"});
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.out, "furrow 0.1.0\n");
+  // The version, then whether `mpirun -n N furrow study` is built in.
+  EXPECT_TRUE(r.out == "furrow 0.1.0\nMPI studies: no (built without FURROW_WITH_MPI)\n" ||
+              r.out.rfind("furrow 0.1.0\nMPI studies: yes (", 0) == 0)
+      << r.out;
   EXPECT_EQ(r.err, "");
 }
 

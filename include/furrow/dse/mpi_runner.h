@@ -121,6 +121,10 @@ class MpiDispatcher {
   void Stop();
   /// Every rank's load, by rank, and the seconds since construction.
   std::vector<RankLoad> Loads(double* elapsed_s = nullptr) const;
+  /// Rank 0's own time per run made elsewhere: receiving and decoding its
+  /// outcome, encoding and sending its request (the dispatcher's cost, to
+  /// set beside the journal's).
+  double DispatchSecondsPerRun() const;
 
  private:
   struct State;
