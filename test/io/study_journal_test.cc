@@ -350,5 +350,42 @@ TEST_F(StudyJournalTest, AJournalThatCannotStartLeavesNothingToRefuse) {
   EXPECT_EQ(r.executed, static_cast<int>(r.runs.size()));
 }
 
+// Pins how a process tells its study files from rank 0's: the same
+// fingerprint is no difference; an edited file is named with both hashes;
+// any other difference quotes the first differing line of both.
+TEST(FingerprintDifference, NamesTheEditedFileOrTheFirstDifferingLine) {
+  const std::string ref =
+      "scenario s.yaml\nfile s.yaml 00000000000000aa\nfile v.yaml 00000000000000bb\nset\n";
+  EXPECT_EQ(DescribeFingerprintDifference(ref, ref), "");
+  std::string edited = ref;
+  edited.replace(edited.find("bb"), 2, "cc");
+  EXPECT_EQ(DescribeFingerprintDifference(ref, edited),
+            "file 'v.yaml' has content hash 00000000000000cc here but 00000000000000bb on "
+            "rank 0");
+  const std::string other = "scenario t.yaml\nfile t.yaml 00000000000000aa\n";
+  EXPECT_EQ(DescribeFingerprintDifference(ref, other),
+            "line 1 of the study's fingerprint is 'scenario t.yaml' here but 'scenario "
+            "s.yaml' on rank 0");
+  EXPECT_THAT(DescribeFingerprintDifference(ref, ref + "  x = 1\n"), HasSubstr("line 5"));
+}
+
+// Pins that the fingerprint holds each base-scenario file's content hash,
+// so that a worker can tell an edited copy: a copy of the scenario with one
+// comment added is named as the file that differs.
+TEST_F(StudyJournalTest, TheFingerprintTellsAnEditedScenarioCopy) {
+  Study st = study_.study;
+  const fs::path copy = dir_ / "scenario_copy.yaml";
+  std::string text = ReadFile(st.scenario_path);
+  const std::string from = "../vehicles/";
+  text.replace(text.find(from), from.size(), std::string(FURROW_SOURCE_DIR) + "/config/vehicles/");
+  std::ofstream(copy) << text;
+  st.scenario_path = copy.string();
+  const std::string before = StudyFingerprint(st);
+  EXPECT_EQ(before, StudyFingerprint(st));
+  std::ofstream(copy, std::ios::app) << "# edited\n";
+  EXPECT_THAT(DescribeFingerprintDifference(before, StudyFingerprint(st)),
+              HasSubstr("file '" + copy.string() + "' has content hash "));
+}
+
 }  // namespace
 }  // namespace furrow
