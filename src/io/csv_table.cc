@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string_view>
 #include <system_error>
 #include <utility>
@@ -21,39 +22,178 @@ namespace {
 struct Cell {
   std::string text;
   int column = 0;
+  int line = 0;         ///< 1-based line the cell starts on.
+  bool quoted = false;  ///< Written between '"'.
 };
 
 bool IsBlank(char c) { return c == ' ' || c == '\t'; }
 
-/// True if the line is empty or only blanks, or its first non-blank
-/// character is '#'.
-bool IsSkipped(std::string_view line) {
-  for (char c : line) {
-    if (IsBlank(c)) continue;
-    return c == '#';
-  }
-  return true;
-}
-
-/// Splits on ',' (no quoting) and trims blanks around each cell.
-std::vector<Cell> SplitCells(std::string_view line) {
+/// One record (row) of CSV text: its cells, the 1-based line it starts
+/// on, and one past the last character of the line it ends on.
+struct Record {
   std::vector<Cell> cells;
-  std::size_t start = 0;
-  while (true) {
-    std::size_t end = line.find(',', start);
-    if (end == std::string_view::npos) end = line.size();
-    std::size_t b = start;
-    while (b < end && IsBlank(line[b])) ++b;
-    std::size_t e = end;
-    while (e > b && IsBlank(line[e - 1])) --e;
-    Cell cell;
-    cell.text = std::string(line.substr(b, e - b));
-    cell.column = static_cast<int>((b < end ? b : start) + 1);
-    cells.push_back(std::move(cell));
-    if (end == line.size()) break;
-    start = end + 1;
+  int line = 0;
+  int end_column = 1;
+};
+
+/// How Tokenize reads. Both readers of the project use it: LoadCsvTable
+/// (trimmed, '#' comments, errors located) and ParseCsvRecords (cells
+/// verbatim, never throws).
+struct TokenizeOptions {
+  bool trim = false;      ///< Drop blanks around cells (quoted ones too).
+  bool comments = false;  ///< Skip lines whose first non-blank is '#'.
+  bool strict = false;    ///< Record the first quoting error (see Tokens).
+  /// Return a last record that no line break ends (a file without a final
+  /// newline); else it is torn and left out.
+  bool keep_unended = false;
+};
+
+struct Tokens {
+  std::vector<Record> records;
+  std::size_t complete_bytes = 0;  ///< Just after the last ended record.
+  /// strict: the first quoting error, where it is, or empty.
+  std::string error;
+  int error_line = 0, error_column = 0;
+};
+
+/// Splits CSV text into records (RFC 4180): cells separated by ','; a
+/// record ends at "\n", "\r\n" or "\r" outside quotes; a cell whose first
+/// character (after blanks, when trimming) is '"' is quoted: it runs to the
+/// next lone '"', may hold ',', '""' (a '"') and line breaks. Empty lines
+/// are no record. Text after a closing quote is appended to the cell (an
+/// error when strict); an unclosed quote ends the text (an error when
+/// strict; else the record is torn).
+Tokens Tokenize(std::string_view text, const TokenizeOptions& opt) {
+  Tokens out;
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  int line = 1;
+  std::size_t line_start = 0;
+  auto col = [&line_start](std::size_t at) { return static_cast<int>(at - line_start + 1); };
+  auto fail = [&out, &opt](int l, int c, const std::string& why) {
+    if (opt.strict && out.error.empty()) {
+      out.error = why;
+      out.error_line = l;
+      out.error_column = c;
+    }
+  };
+  auto break_at = [&text, n](std::size_t at) {
+    return text[at] == '\n' || text[at] == '\r';
+  };
+  // Consumes the line break at i; returns false at the end of the text.
+  auto consume_break = [&]() {
+    if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
+    ++i;
+    ++line;
+    line_start = i;
+  };
+  while (i < n) {
+    if (opt.comments) {
+      std::size_t b = i;
+      while (b < n && IsBlank(text[b])) ++b;
+      if (b < n && text[b] == '#') {
+        while (b < n && !break_at(b)) ++b;
+        i = b;
+        if (i < n) consume_break();
+        out.complete_bytes = i;
+        continue;
+      }
+    }
+    if (break_at(i)) {  // an empty line: no record
+      consume_break();
+      out.complete_bytes = i;
+      continue;
+    }
+    Record rec;
+    rec.line = line;
+    bool ended = false;
+    bool torn = false;
+    for (;;) {  // one cell per pass
+      Cell cell;
+      const std::size_t cell_start = i;
+      int cell_line = line;
+      std::size_t b = i;
+      if (opt.trim) {
+        while (b < n && IsBlank(text[b])) ++b;
+      }
+      if (b < n && text[b] == '"') {
+        cell.column = col(b);
+        cell.line = line;
+        cell.quoted = true;
+        i = b + 1;
+        bool closed = false;
+        while (i < n) {
+          const char c = text[i];
+          if (c == '"') {
+            if (i + 1 < n && text[i + 1] == '"') {
+              cell.text += '"';
+              i += 2;
+              continue;
+            }
+            ++i;
+            closed = true;
+            break;
+          }
+          if (c == '\n' || (c == '\r' && !(i + 1 < n && text[i + 1] == '\n'))) {
+            cell.text += c;
+            ++i;
+            ++line;
+            line_start = i;
+            continue;
+          }
+          cell.text += c;
+          ++i;
+        }
+        if (!closed) {
+          fail(cell_line, cell.column, "the quoted cell that starts here is not closed; "
+                                       "expected a closing '\"'");
+          torn = true;
+          i = n;
+        } else {
+          // After the closing quote: blanks (when trimming), then ',' or the
+          // end of the record.
+          std::size_t a = i;
+          if (opt.trim) {
+            while (a < n && IsBlank(text[a])) ++a;
+          }
+          if (a < n && text[a] != ',' && !break_at(a)) {
+            fail(line, col(a), "text after the closing quote of a quoted cell; expected ',' "
+                               "or the end of the line");
+            while (a < n && text[a] != ',' && !break_at(a)) cell.text += text[a++];
+          }
+          i = a;
+        }
+      } else {
+        std::size_t e = b;
+        while (e < n && text[e] != ',' && !break_at(e)) ++e;
+        std::size_t te = e;
+        if (opt.trim) {
+          while (te > b && IsBlank(text[te - 1])) --te;
+        }
+        cell.text = std::string(text.substr(opt.trim ? b : cell_start,
+                                            te - (opt.trim ? b : cell_start)));
+        cell.column = col(opt.trim && b < e ? b : cell_start);
+        cell.line = line;
+        i = e;
+      }
+      rec.cells.push_back(std::move(cell));
+      if (torn) break;
+      if (i < n && text[i] == ',') {
+        ++i;
+        continue;
+      }
+      rec.end_column = col(i);
+      if (i < n) {  // a line break ends the record
+        consume_break();
+        ended = true;
+      }
+      break;
+    }
+    if (ended) out.complete_bytes = i;
+    if (ended || (opt.keep_unended && !torn)) out.records.push_back(std::move(rec));
+    if (torn) break;
   }
-  return cells;
+  return out;
 }
 
 std::string Join(const std::vector<std::string>& words,
@@ -134,6 +274,39 @@ CsvTable LoadCsvTable(const std::string& path,
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, 0, 0, "", "cannot open file for reading");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) Fail(path, 0, 0, "", "read error");
+
+  // Every line must be UTF-8 (the message names the first bad byte).
+  {
+    std::size_t at = 0;
+    int line_no = 0;
+    while (at <= text.size()) {
+      const std::size_t nl = text.find('\n', at);
+      std::string raw = text.substr(at, nl == std::string::npos ? std::string::npos : nl - at);
+      ++line_no;
+      if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+      if (const std::size_t bad = FirstInvalidUtf8(raw); bad != std::string::npos) {
+        Fail(path, line_no, PositionOfByte(raw, bad).column, "",
+             InvalidUtf8Problem(static_cast<unsigned char>(raw[bad])));
+      }
+      if (nl == std::string::npos) break;
+      at = nl + 1;
+    }
+  }
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the
+  // first cell, and positions on line 1 do not count it: an editor does not
+  // show it.
+  const std::size_t bom = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  TokenizeOptions topt;
+  topt.trim = true;
+  topt.comments = true;
+  topt.strict = true;
+  topt.keep_unended = true;
+  const Tokens tokens = Tokenize(std::string_view(text).substr(bom), topt);
+  if (!tokens.error.empty()) {
+    Fail(path, tokens.error_line, tokens.error_column, "", tokens.error);
+  }
 
   // Allowed columns: t, then required, then optional, without repeats.
   std::vector<std::string> allowed{"t"};
@@ -150,32 +323,30 @@ CsvTable LoadCsvTable(const std::string& path,
   CsvTable table;
   table.path = path;
   int header_line = 0;
+  // pandas' to_csv() writes the row index first, under an empty header
+  // cell: such a first column is read as an index and dropped.
+  bool index_column = false;
   std::string previous_t_text;
   int previous_t_line = 0;
 
-  std::string raw;
-  int line_no = 0;
-  while (std::getline(in, raw)) {
-    ++line_no;
-    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
-    if (const std::size_t bad = FirstInvalidUtf8(raw); bad != std::string::npos) {
-      Fail(path, line_no, PositionOfByte(raw, bad).column, "",
-           InvalidUtf8Problem(static_cast<unsigned char>(raw[bad])));
-    }
-    std::string_view line = raw;
-    if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") {
-      line.remove_prefix(3);
-    }
-    if (IsSkipped(line)) continue;
-    const std::vector<Cell> cells = SplitCells(line);
+  for (Record rec : tokens.records) {
+    const int line_no = rec.line;
+    // A line of blanks only.
+    if (rec.cells.size() == 1 && rec.cells[0].text.empty() && !rec.cells[0].quoted) continue;
+    std::vector<Cell> cells = std::move(rec.cells);
 
     if (header_line == 0) {
       header_line = line_no;
+      if (cells.size() > 1 && cells[0].text.empty()) {
+        index_column = true;
+        cells.erase(cells.begin());
+      }
       for (std::size_t j = 0; j < cells.size(); ++j) {
         const Cell& c = cells[j];
         if (c.text.empty()) {
-          Fail(path, line_no, c.column, "",
-               "header cell " + std::to_string(j + 1) +
+          Fail(path, line_no, c.column,
+               "",
+               "header cell " + std::to_string(j + 1 + (index_column ? 1 : 0)) +
                    " is empty; expected a column name");
         }
         for (std::size_t k = 0; k < j; ++k) {
@@ -189,7 +360,10 @@ CsvTable LoadCsvTable(const std::string& path,
       }
       if (cells[0].text != "t") {
         Fail(path, line_no, cells[0].column, cells[0].text,
-             "first column is '" + cells[0].text + "'; expected 't' (time, s)");
+             "first column is '" + cells[0].text + "'; expected 't' (time, s)" +
+                 (index_column ? " (the empty first header cell is read as the row "
+                                 "index pandas writes)"
+                               : ""));
       }
       for (const Cell& c : cells) {
         bool known = false;
@@ -212,6 +386,18 @@ CsvTable LoadCsvTable(const std::string& path,
       continue;
     }
 
+    if (index_column) {
+      const Cell& ix = cells[0];
+      const bool integer = !ix.text.empty() &&
+                           ix.text.find_first_not_of("0123456789") == std::string::npos;
+      if (!integer) {
+        Fail(path, line_no, ix.column, "",
+             "index value '" + ix.text +
+                 "' is not a row number; the header's empty first cell makes column 1 the "
+                 "row index (as pandas' to_csv writes it): expected an integer >= 0");
+      }
+      cells.erase(cells.begin());
+    }
     const std::size_t n = table.columns.size();
     if (cells.size() != n) {
       const std::string problem =
@@ -220,14 +406,13 @@ CsvTable LoadCsvTable(const std::string& path,
       if (cells.size() > n) {
         Fail(path, line_no, cells[n].column, "", problem);
       }
-      Fail(path, line_no, static_cast<int>(line.size() + 1),
-           table.columns[cells.size()], problem);
+      Fail(path, line_no, rec.end_column, table.columns[cells.size()], problem);
     }
     std::vector<double> row(n);
     for (std::size_t j = 0; j < n; ++j) {
       std::string problem;
       if (!ParseFinite(cells[j].text, &row[j], &problem)) {
-        Fail(path, line_no, cells[j].column, table.columns[j], problem);
+        Fail(path, cells[j].line, cells[j].column, table.columns[j], problem);
       }
     }
     const std::string& t_text = cells[0].text;
@@ -249,7 +434,6 @@ CsvTable LoadCsvTable(const std::string& path,
     for (std::size_t j = 0; j < n; ++j) at[j] = cells[j].column;
     table.cell_columns.push_back(std::move(at));
   }
-  if (in.bad()) Fail(path, 0, 0, "", "read error");
 
   if (header_line == 0) {
     Fail(path, 0, 0, "",
@@ -263,50 +447,17 @@ CsvTable LoadCsvTable(const std::string& path,
 }
 
 CsvRecords ParseCsvRecords(std::string_view text) {
+  // Cells verbatim, never an error: what Furrow wrote reads back exactly,
+  // and a torn last record (no line break yet) is left out.
+  const Tokens tokens = Tokenize(text, TokenizeOptions{});
   CsvRecords out;
-  std::vector<std::string> row;
-  std::string cell;
-  bool quoted = false, in_quotes = false, any = false;
-  int line = 1, row_line = 1;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_quotes) {
-      if (c == '\n') ++line;
-      if (c == '"') {
-        if (i + 1 < text.size() && text[i + 1] == '"') {
-          cell += '"';
-          ++i;
-        } else {
-          in_quotes = false;
-        }
-      } else {
-        cell += c;
-      }
-      continue;
-    }
-    if (c == '"' && cell.empty() && !quoted) {
-      in_quotes = quoted = any = true;
-    } else if (c == ',') {
-      row.push_back(cell);
-      cell.clear();
-      quoted = false;
-      any = true;
-    } else if (c == '\n' || c == '\r') {
-      if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-      if (any || !cell.empty()) {
-        row.push_back(cell);
-        out.rows.push_back(row);
-        out.lines.push_back(row_line);
-      }
-      row.clear();
-      cell.clear();
-      quoted = any = false;
-      out.complete_bytes = i + 1;
-      row_line = ++line;
-    } else {
-      cell += c;
-      any = true;
-    }
+  out.complete_bytes = tokens.complete_bytes;
+  for (const Record& r : tokens.records) {
+    std::vector<std::string> row;
+    row.reserve(r.cells.size());
+    for (const Cell& c : r.cells) row.push_back(c.text);
+    out.rows.push_back(std::move(row));
+    out.lines.push_back(r.line);
   }
   return out;
 }

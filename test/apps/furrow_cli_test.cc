@@ -648,4 +648,56 @@ TEST_F(FurrowCliTest, ValidateRejectsWhatRunRejects) {
   }
 }
 
+// The asubot open-loop command file as pandas' DataFrame.to_csv() writes it
+// on Windows (the row index under an empty header cell, CRLF), and as a
+// spreadsheet exports it (a BOM, every cell quoted): both play back to the
+// trace of the original file, byte for byte.
+TEST_F(FurrowCliTest, CommandFilesFromPandasAndSpreadsheetsPlayBack) {
+  const std::string src = std::string(FURROW_SOURCE_DIR) + "/config/scenarios/";
+  std::vector<std::vector<std::string>> rows;  // t, speed, steer
+  {
+    std::istringstream in(ReadFile(src + "data/asubot_commands.csv"));
+    std::string line;
+    bool header = true;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (header) {
+        ASSERT_EQ(line, "t,speed,steer");
+        header = false;
+        continue;
+      }
+      std::vector<std::string> cells;
+      std::stringstream cs(line);
+      for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+      ASSERT_EQ(cells.size(), 3u) << line;
+      rows.push_back(cells);
+    }
+  }
+  ASSERT_GT(rows.size(), 2u);
+  std::string pandas = ",t,speed,steer\r\n", sheet = "\xEF\xBB\xBF\"t\",\"speed\",\"steer\"\r\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    pandas += std::to_string(i) + "," + rows[i][0] + "," + rows[i][1] + "," + rows[i][2] + "\r\n";
+    sheet += "\"" + rows[i][0] + "\",\"" + rows[i][1] + "\",\"" + rows[i][2] + "\"\r\n";
+  }
+  std::string scenario = ReadFile(src + "asubot_open_loop.yaml");
+  const std::string vehicle = "../vehicles/";
+  scenario.replace(scenario.find(vehicle), vehicle.size(), src + "../vehicles/");
+  const std::string commands = "data/asubot_commands.csv";
+  const auto at = scenario.find(commands);
+  ASSERT_NE(at, std::string::npos);
+  const CliResult ref = Cli({"run", src + "asubot_open_loop.yaml", "--out", Path("ref"),
+                             "--quiet"});
+  ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"pandas", pandas},
+                                   {"sheet", sheet}}) {
+    Write(name + ".csv", text);
+    std::string s = scenario;
+    s.replace(at, commands.size(), Path(name + ".csv"));
+    const std::string path = Write(name + ".yaml", s);
+    const CliResult r = Cli({"run", path, "--out", Path(name), "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    EXPECT_EQ(ReadFile(Path(name) + "/trace.csv"), ReadFile(Path("ref") + "/trace.csv")) << name;
+  }
+}
+
 }  // namespace

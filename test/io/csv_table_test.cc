@@ -239,6 +239,77 @@ TEST_F(CsvTableTest, EmptyHeaderCellIsAnError) {
 }
 
 // ---------------------------------------------------------------------------
+// Files other tools write: pandas' to_csv() (an index column under an empty
+// header cell, on Windows CRLF), spreadsheets (a BOM, every cell quoted).
+
+TEST_F(CsvTableTest, ReadsWhatPandasToCsvWritesByDefault) {
+  // df = pd.DataFrame({"t": [0.0, 0.1], "speed": [0.5, 0.5], "steer": [0.0, 0.01]})
+  // df.to_csv("cmd.csv")
+  const CsvTable t = LoadCsvTable(Write(",t,speed,steer\n0,0.0,0.5,0.0\n1,0.1,0.5,0.01\n"),
+                                  kRequired, kOptional);
+  EXPECT_EQ(t.columns, (std::vector<std::string>{"t", "speed", "steer"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[1], (std::vector<double>{0.1, 0.5, 0.01}));
+  // Positions stay those of the file: row 2's t is at character 3.
+  EXPECT_EQ(t.cell_columns[1][0], 3);
+}
+
+TEST_F(CsvTableTest, ReadsASpreadsheetsQuotedCellsCrlfAndBom) {
+  const CsvTable t = LoadCsvTable(
+      Write("\xEF\xBB\xBF\"t\",\"speed\", \"steer\"\r\n\"0\",\"0.5\",\"-0.1\"\r\n"
+            "\"1.5\",\"0.5\",\"0.2\"\r\n"),
+      kRequired, kOptional);
+  EXPECT_EQ(t.columns, (std::vector<std::string>{"t", "speed", "steer"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0], (std::vector<double>{0.0, 0.5, -0.1}));
+  EXPECT_EQ(t.rows[1][0], 1.5);
+}
+
+TEST_F(CsvTableTest, AnIndexThatIsNotARowNumberIsNamed) {
+  //                                         1234
+  const InputError e = Error(",t,speed,steer\n0,0,1,2\nx,1,1,2\n");
+  EXPECT_LOCATED(e, path_, 3, 1, "");
+  EXPECT_THAT(e.problem(), HasSubstr("index value 'x' is not a row number"));
+  EXPECT_THAT(e.problem(), HasSubstr("as pandas' to_csv writes it"));
+}
+
+TEST_F(CsvTableTest, AnIndexColumnBeforeAnotherFirstColumnStillNeedsT) {
+  const InputError e = Error(",time,speed,steer\n0,0,1,2\n");
+  EXPECT_LOCATED(e, path_, 1, 2, "time");
+  EXPECT_THAT(e.problem(), HasSubstr("first column is 'time'; expected 't' (time, s) (the "
+                                     "empty first header cell"));
+}
+
+TEST_F(CsvTableTest, AnUnclosedQuoteIsLocatedAtItsOpening) {
+  //                                        1234567
+  const InputError e = Error("t,speed,steer\n0,\"1,2\n1,1,2\n");
+  EXPECT_LOCATED(e, path_, 2, 3, "");
+  EXPECT_THAT(e.problem(), HasSubstr("quoted cell that starts here is not closed"));
+}
+
+TEST_F(CsvTableTest, TextAfterAClosingQuoteIsAnError) {
+  //                                        123456
+  const InputError e = Error("t,speed,steer\n0,\"1\"x,2\n");
+  EXPECT_LOCATED(e, path_, 2, 6, "");
+  EXPECT_THAT(e.problem(), HasSubstr("text after the closing quote"));
+}
+
+TEST_F(CsvTableTest, AQuotedWordIsStillNotANumber) {
+  //                                        12345
+  const InputError e = Error("t,speed,steer\n0,\"fast\",2\n");
+  EXPECT_LOCATED(e, path_, 2, 3, "speed");
+  EXPECT_THAT(e.problem(), HasSubstr("value 'fast' is not a number"));
+}
+
+TEST_F(CsvTableTest, ABomDoesNotCountInLineOnePositions) {
+  // The BOM is three bytes an editor does not show: the empty fourth cell is
+  // at character 15, as without it.
+  const InputError e = Error("\xEF\xBB\xBFt,speed,steer,\n0,1,2,3\n");
+  EXPECT_LOCATED(e, path_, 1, 15, "");
+  EXPECT_EQ(e.problem(), "header cell 4 is empty; expected a column name");
+}
+
+// ---------------------------------------------------------------------------
 // Row errors.
 
 TEST_F(CsvTableTest, NonNumberCellNamesItsColumnAndValue) {

@@ -36,19 +36,27 @@ struct CsvTable {
 
 /// Reads a numeric CSV file.
 ///
-/// Format:
-/// - Lines are split on '\n'; a trailing '\r' (CRLF) is dropped, as is a
-///   UTF-8 byte-order mark at the start of the file.
+/// Format (the same tokenizer as ParseCsvRecords, trimming blanks):
+/// - Records end at '\n', "\r\n" or '\r' outside quotes; a UTF-8
+///   byte-order mark at the start of the file is dropped (line 1's
+///   positions do not count it).
 /// - Blank lines (empty or only spaces/tabs) and comment lines (first
 ///   non-blank character '#') are skipped anywhere in the file.
-/// - The first other line is the header: column names separated by ','.
-///   Spaces and tabs around every cell are ignored.
-/// - Every following line is a data row with one cell per column, each a
+/// - Cells are separated by ','; spaces and tabs around every cell are
+///   ignored. A cell may be quoted (RFC 4180: '"' ... '"', with '""' for a
+///   quote, ',' and line breaks allowed inside).
+/// - The first other record is the header: column names. An empty first
+///   header cell (pandas' to_csv() writes the row index so) makes column 1
+///   an index: dropped, each of its cells an integer >= 0.
+/// - Every following record is a data row with one cell per column, each a
 ///   finite decimal number (optional sign, digits, '.', exponent; no hex,
 ///   inf or nan).
 ///
 /// Checks, each throwing InputError:
 /// - the file can be opened and has a header (location: the file only);
+/// - every quote is closed and followed by ',' or the end of the record
+///   (location: the opening quote, or the text after the closing one);
+/// - an index column holds integers (location: the cell);
 /// - header names are non-empty and not repeated (field: the name);
 /// - the first column is `t` (`t` is always required, listed or not);
 /// - every column is in `required` or `optional` (or is `t`): the message
