@@ -36,6 +36,7 @@
 #include "integer_option.h"
 #include "spy_command.h"
 #include "furrow/dse/mpi_runner.h"
+#include "furrow/io/study_loader.h"
 #include "study_command.h"
 
 namespace {
@@ -76,10 +77,57 @@ class LcmStateObserver final : public furrow::ObserverTask {
   furrow_lcm::vehicle_state_t msg_{};
 };
 
-int Validate(const std::string& path) {
+// The overrides of `--set PATH=VALUE` options (PATH a dotted scenario field
+// path, VALUE YAML text). Returns false, having printed what is wrong.
+bool ParseSets(const std::vector<std::string>& sets,
+               std::vector<furrow::ScenarioOverride>* out) {
+  for (const auto& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == s.size()) {
+      std::fprintf(stderr,
+                   "error: --set '%s': expected PATH=VALUE, a dotted scenario field and "
+                   "its YAML value (e.g. --set controller.cruise_speed_mps=1.2)\n",
+                   s.c_str());
+      return false;
+    }
+    out->push_back({s.substr(0, eq), s.substr(eq + 1), "--set " + s});
+  }
+  return true;
+}
+
+// `furrow validate STUDY.yaml`: every check `furrow study` makes before its
+// first run, and the run count, without running anything.
+int ValidateStudy(const std::string& path) {
+  try {
+    const furrow::LoadedStudy st = furrow::LoadStudy(path);
+    st.study.Check();
+    const furrow::RunCount count = furrow::CountRuns(st.study);
+    std::printf("%s: ok (study '%s', %s over %s; %s)\n", path.c_str(),
+                st.study.name.c_str(), furrow::SearchMethodName(st.study.search.method),
+                st.study.scenario_path.c_str(), count.explanation.c_str());
+    return kExitOk;
+  } catch (const furrow::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  } catch (const furrow::ArgumentError& e) {
+    std::fprintf(stderr, "error: %s: %s\n", path.c_str(), e.what());
+  }
+  return kExitBadInput;
+}
+
+int Validate(const std::string& path, const std::vector<std::string>& sets) {
+  if (furrow::IsStudyFile(path)) {
+    if (!sets.empty()) {
+      std::fprintf(stderr, "error: --set applies to a scenario; %s is a study (its 'set' "
+                           "section sets fields for every run)\n", path.c_str());
+      return kExitBadInput;
+    }
+    return ValidateStudy(path);
+  }
+  std::vector<furrow::ScenarioOverride> overrides;
+  if (!ParseSets(sets, &overrides)) return kExitBadInput;
   try {
     // LoadScenario makes every check `run` makes before its first step.
-    const furrow::LoadedScenario s = furrow::LoadScenario(path);
+    const furrow::LoadedScenario s = furrow::LoadScenario(path, overrides);
     const double length =
         s.scenario.mission.waypoints.size() >= 2
             ? furrow::Polyline(s.scenario.mission.waypoints).length_m()
@@ -114,7 +162,10 @@ struct RunArgs {
   double controller_wait_s = 30.0;
   std::optional<std::string> lcm_log;
   bool quiet = false;
+  /// --set PATH=VALUE, in order: the overrides a study applies.
+  std::vector<std::string> sets;
 };
+
 
 // The real-time factor of `--realtime [FACTOR]`: a finite number > 0, 1 when
 // omitted. Returns false, having printed the value and what was expected.
@@ -140,8 +191,10 @@ bool ParseRealtime(const std::string& text, double* factor) {
 
 int Run(const RunArgs& a) {
   furrow::LoadedScenario loaded;
+  std::vector<furrow::ScenarioOverride> overrides;
+  if (!ParseSets(a.sets, &overrides)) return kExitBadInput;
   try {
-    loaded = furrow::LoadScenario(a.scenario);
+    loaded = furrow::LoadScenario(a.scenario, overrides);
     if (a.duration_s) {
       if (!(*a.duration_s > 0.0) || !std::isfinite(*a.duration_s) ||
           *a.duration_s > 1e7) {
@@ -487,11 +540,23 @@ int main(int argc, char** argv) {
       "Write the run's LCM messages (contract stream and vehicle state) to "
       "this LCM event log, stamped with simulated time");
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
+  run->add_option("--set", run_args.sets,
+                  "Replace a scenario field, PATH=VALUE (repeatable; the overrides a study "
+                  "applies, e.g. --set controller.cruise_speed_mps=1.2); recorded in "
+                  "summary.json")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   std::string validate_path;
-  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file");
-  validate->add_option("scenario", validate_path, "Scenario YAML file")
+  std::vector<std::string> validate_sets;
+  CLI::App* validate =
+      app.add_subcommand("validate", "Check a scenario or a study file without running it");
+  validate->add_option("file", validate_path, "Scenario or study YAML file")
       ->required();
+  validate->add_option("--set", validate_sets,
+                       "Replace a scenario field, PATH=VALUE (repeatable), as `run --set`")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   furrow_cli::StudyArgs study_args;
   CLI::App* study = app.add_subcommand(
@@ -593,7 +658,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run) return Run(run_args);
-    if (*validate) return Validate(validate_path);
+    if (*validate) return Validate(validate_path, validate_sets);
     if (*study) return furrow_cli::StudyCommand(study_args);
     if (*plot) return furrow_cli::PlotCommand(plot_args);
     if (*spy) return furrow_cli::SpyCommand(spy_args);

@@ -136,6 +136,16 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   j["message"] = s.message;
   j["scenario"] = sc.name;
   j["scenario_file"] = loaded.scenario_path;
+  // The fields replaced at load (`furrow run --set`), in order: with the
+  // file, what this run ran.
+  Json overrides = Json::array();
+  for (const auto& o : loaded.overrides) {
+    Json e = Json::object();
+    e["path"] = o.path;
+    e["value"] = o.yaml;
+    overrides.push_back(std::move(e));
+  }
+  j["overrides"] = std::move(overrides);
   j["seed"] = sc.seed;
   j["vehicle"] = sc.vehicle.name;
   j["model"] = VehicleModelName(sc.vehicle.model);

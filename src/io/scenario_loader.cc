@@ -350,7 +350,9 @@ LoadedScenario LoadScenario(const std::string& path,
   // One set per load: the loads of several threads share nothing.
   const auto set = std::make_shared<io::OverrideSet>();
   try {
-    return LoadScenarioTree(path, overrides, set);
+    LoadedScenario out = LoadScenarioTree(path, overrides, set);
+    out.overrides = overrides;
+    return out;
   } catch (const InputError& e) {
     if (set->blamed()) throw;
     // Not on an overridden value, but perhaps because of one (a limit

@@ -10,6 +10,7 @@
 #include "furrow/io/study_loader.h"
 #include "furrow/io/study_runner.h"
 #include "config/yaml_reader.h"
+#include <yaml-cpp/yaml.h>
 
 namespace furrow {
 namespace {
@@ -633,6 +634,19 @@ LoadedStudy LoadStudy(const std::string& path, const StudyLoadOptions& options) 
     for (const auto& v : p.values) CheckValue(st.scenario_path, st.fixed, v);
   }
   return out;
+}
+
+bool IsStudyFile(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) return false;
+    for (const char* key : {"design", "test_set", "criterion", "search"}) {
+      if (root[key].IsDefined()) return true;
+    }
+  } catch (const std::exception&) {
+    // Not YAML, or not readable: the scenario reader says why.
+  }
+  return false;
 }
 
 }  // namespace furrow

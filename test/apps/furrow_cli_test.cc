@@ -188,7 +188,7 @@ TEST_F(FurrowCliTest, HelpListsSubcommands) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_THAT(r.out, HasSubstr("Usage:"));
   EXPECT_THAT(r.out, ContainsRegex("\n +run +Run a scenario"));
-  EXPECT_THAT(r.out, ContainsRegex("\n +validate +Check a scenario file"));
+  EXPECT_THAT(r.out, ContainsRegex("\n +validate +Check a scenario or a study file"));
   EXPECT_THAT(r.out, HasSubstr("--version"));
 }
 
@@ -698,6 +698,77 @@ TEST_F(FurrowCliTest, CommandFilesFromPandasAndSpreadsheetsPlayBack) {
     ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
     EXPECT_EQ(ReadFile(Path(name) + "/trace.csv"), ReadFile(Path("ref") + "/trace.csv")) << name;
   }
+}
+
+// Pins `run --set`: the run equals a run of the scenario file edited the
+// same way (trace byte for byte), and summary.json records the overrides in
+// order; a misspelt path gets the loader's "did you mean", a malformed
+// option says what it expects, and nothing is written for either.
+TEST_F(FurrowCliTest, RunSetIsAnEditedScenarioAndIsRecorded) {
+  const std::string src = std::string(FURROW_SOURCE_DIR) + "/config/scenarios/";
+  std::string text = ReadFile(src + "asubot_route.yaml");
+  auto replace = [&text](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("../vehicles/", src + "../vehicles/");
+  replace("cruise_speed_mps: 1.5", "cruise_speed_mps: 1.2");
+  replace("duration_s: 200", "duration_s: 25");
+  const std::string edited = Write("edited.yaml", text);
+  ASSERT_EQ(Cli({"run", edited, "--out", Path("edited"), "--quiet"}).exit_code, 0);
+  const CliResult r = Cli({"run", src + "asubot_route.yaml", "--out", Path("set"), "--set",
+                           "controller.cruise_speed_mps=1.2", "--set",
+                           "simulation.duration_s=25", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile(Path("set") + "/trace.csv"), ReadFile(Path("edited") + "/trace.csv"));
+  const std::string summary = ReadFile(Path("set") + "/summary.json");
+  EXPECT_THAT(summary, ContainsRegex("\"overrides\": \\[\\s*\\{\\s*\"path\": "
+                                     "\"controller.cruise_speed_mps\",\\s*\"value\": "
+                                     "\"1.2\"\\s*\\},\\s*\\{\\s*\"path\": "
+                                     "\"simulation.duration_s\",\\s*\"value\": \"25\""));
+  EXPECT_THAT(ReadFile(Path("edited") + "/summary.json"),
+              ContainsRegex("\"overrides\": \\[\\s*\\]"));
+
+  const CliResult typo = Cli({"run", src + "asubot_route.yaml", "--out", Path("typo"), "--set",
+                              "controller.cruise_sped_mps=1.2"});
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_THAT(typo.err, HasSubstr("unknown key 'cruise_sped_mps'; did you mean "
+                                  "'cruise_speed_mps'?"));
+  EXPECT_THAT(typo.err, HasSubstr("from --set controller.cruise_sped_mps=1.2"));
+  EXPECT_FALSE(fs::exists(Path("typo")));
+  for (const char* bad : {"nothing", "=1", "controller.cruise_speed_mps="}) {
+    const CliResult m = Cli({"run", src + "asubot_route.yaml", "--out", Path("bad"), "--set",
+                             bad});
+    EXPECT_EQ(m.exit_code, 2) << bad;
+    EXPECT_THAT(m.err, HasSubstr("--set '" + std::string(bad) + "': expected PATH=VALUE"));
+    EXPECT_FALSE(fs::exists(Path("bad"))) << bad;
+  }
+}
+
+// Pins `validate` on study files: every bundled study is ok with its run
+// count; a study whose design sets a misspelt field is refused at the
+// study's line, exit 2, as `furrow study` would refuse it.
+TEST_F(FurrowCliTest, ValidateChecksAStudyWithoutRunningIt) {
+  const std::string dir = std::string(FURROW_SOURCE_DIR) + "/config/studies/";
+  for (const char* f : {"asubot_speed_cg.yaml", "mink_tag_spacing_quick.yaml",
+                        "mink_feeding_arms.yaml"}) {
+    const CliResult r = Cli({"validate", dir + f});
+    EXPECT_EQ(r.exit_code, 0) << f << r.err;
+    EXPECT_THAT(r.out, HasSubstr(": ok (study '")) << f;
+    EXPECT_THAT(r.out, ContainsRegex("= (at most )?[0-9]+ runs\\)")) << f;
+  }
+  const std::string bad = Write(
+      "bad_study.yaml",
+      "name: x\nscenario: " + std::string(FURROW_SOURCE_DIR) +
+          "/config/scenarios/asubot_route.yaml\ndesign:\n"
+          "  - {name: s, path: controller.cruise_sped_mps, values: [1]}\n"
+          "test_set: {product: [{name: f, path: terrain.default_friction, values: [0.5]}]}\n"
+          "criterion: {cost: {metric: xte_max_m}}\n");
+  const CliResult r = Cli({"validate", bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("did you mean 'cruise_speed_mps'?"));
+  EXPECT_THAT(r.err, HasSubstr(bad + ":4:5 design parameter 's'"));
 }
 
 }  // namespace

@@ -539,8 +539,10 @@ TEST_F(DeployCliTest, WatchdogStopsAndResumesTheControllerAcrossProcesses) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(gap_stop->report.text, m, stop_text))
       << gap_stop->report.text;
+  // The text prints the age to the millisecond: an age just above the
+  // limit reads "0.300" (the exact age, report.value, is checked > 0.3).
   const double age_s = std::stod(m[1].str());
-  EXPECT_GT(age_s, 0.3);
+  EXPECT_GE(age_s, 0.3);
   EXPECT_LT(age_s, 1.5);
   EXPECT_GT(gap_stop->report.value, 0.3);
   EXPECT_NEAR(gap_stop->report.value, age_s, 0.0005 + 1e-9);

@@ -25,24 +25,6 @@ struct LcmSettings {
   double rate_hz = 20.0;                 ///< Publishing rate, > 0.
 };
 
-/// A loaded scenario and where its parts came from.
-struct LoadedScenario {
-  Scenario scenario;
-  LcmSettings lcm;
-  std::string scenario_path;
-  std::string vehicle_path;  ///< Vehicle YAML (empty if inline).
-  std::string urdf_path;
-  UrdfVehicle urdf;
-  double wheel_radius_m = 0.0;      ///< Rear wheel radius from the URDF.
-  double mass_kg = 0.0;             ///< Vehicle mass from the URDF.
-  std::string commands_path;        ///< Playback command file, if any.
-  std::string recorded_path_file;   ///< Recorded path file, if any.
-  std::optional<RecordedPath> recorded_path;  ///< For model validation.
-};
-
-/// Loads and checks a scenario file. Throws InputError.
-LoadedScenario LoadScenario(const std::string& path);
-
 /// One replaced field of a scenario: `path` is dotted keys from the scenario
 /// root ("controller.cruise_speed_mps", "world.cage_row.tag_spacing_m",
 /// "sensors.tag_readers.0.half_length_m": an integer segment indexes a
@@ -56,6 +38,28 @@ struct ScenarioOverride {
   std::string yaml;
   std::string origin;
 };
+
+/// A loaded scenario and where its parts came from.
+struct LoadedScenario {
+  Scenario scenario;
+  LcmSettings lcm;
+  std::string scenario_path;
+  std::string vehicle_path;  ///< Vehicle YAML (empty if inline).
+  std::string urdf_path;
+  UrdfVehicle urdf;
+  double wheel_radius_m = 0.0;      ///< Rear wheel radius from the URDF.
+  double mass_kg = 0.0;             ///< Vehicle mass from the URDF.
+  std::string commands_path;        ///< Playback command file, if any.
+  std::string recorded_path_file;   ///< Recorded path file, if any.
+  std::optional<RecordedPath> recorded_path;  ///< For model validation.
+  /// The overrides it was loaded with (LoadScenario(path, overrides)), in
+  /// order; summary.json records them.
+  std::vector<ScenarioOverride> overrides;
+};
+
+/// Loads and checks a scenario file. Throws InputError.
+LoadedScenario LoadScenario(const std::string& path);
+
 
 /// Loads a scenario with some fields replaced: the overrides are applied, in
 /// order, to freshly parsed YAML trees (the files are not changed) before the

@@ -49,4 +49,10 @@ struct StudyLoadOptions {
 /// InputError.
 LoadedStudy LoadStudy(const std::string& path, const StudyLoadOptions& options = {});
 
+/// True when `path` reads as a YAML mapping with a study's own top-level
+/// keys (`design`, `test_set`, `criterion` or `search`), false for anything
+/// else (a scenario, an unreadable or malformed file): how `furrow
+/// validate` tells a study from a scenario. Never throws.
+bool IsStudyFile(const std::string& path);
+
 }  // namespace furrow
