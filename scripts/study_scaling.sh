@@ -40,7 +40,8 @@ for n in "${counts[@]}" "threads"; do
   same="reference"
   if [ "$n" != "${counts[0]}" ]; then
     same="identical"
-    for f in candidates.csv summary.json paths.csv; do
+    for f in candidates.csv summary.json paths.csv searches.csv; do
+      [ -e "$work/n${counts[0]}/$f" ] || continue
       cmp -s "$out/$f" "$work/n${counts[0]}/$f" || same="DIFFERENT ($f)"
     done
   fi

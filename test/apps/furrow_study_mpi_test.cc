@@ -145,6 +145,8 @@ class FurrowStudyMpiTest : public ::testing::Test {
     std::vector<std::string> files = {"candidates.csv", "summary.json", "paths.csv",
                                       "route.csv"};
     if (tables) files.push_back("speed_schedule.yaml");
+    // Searches write each search's outcome too.
+    if (fs::exists(a / "searches.csv")) files.push_back("searches.csv");
     for (const auto& f : files) {
       EXPECT_FALSE(ReadFile(a / f).empty()) << f;
       EXPECT_EQ(ReadFile(a / f), ReadFile(b / f)) << f;
@@ -172,6 +174,7 @@ TEST_P(MethodTest, ThreeProcessesWriteWhatOneThreadWrites) {
   const Cli r3 = Mpi(3, {"study", study.string(), "--out", three.string()});
   ASSERT_EQ(r3.exit_code, 0) << r3.out << r3.err;
   ExpectSameOutputs(one, three, method == "grid" || method == "refine");
+  EXPECT_EQ(fs::exists(one / "searches.csv"), method == "golden_section" || method == "nlopt");
   // Rank 0 says how the work was shared, rank by rank, and what the
   // journal cost.
   EXPECT_THAT(r3.err, HasSubstr("on 3 MPI processes"));
