@@ -1,5 +1,6 @@
 #include "furrow/io/outputs.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -81,14 +82,17 @@ void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
   std::size_t k = 0;
   out += '\n';
   out.reserve(r.trace.size() * 200 + 100);
+  // The shortest text that reads back to exactly v (std::to_chars):
+  // "0.2", not "0.20000000000000001".
   auto num = [&out](double v) {
     char b[32];
     if (std::isfinite(v)) {
-      std::snprintf(b, sizeof(b), "%.17g,", v);
+      const auto res = std::to_chars(b, b + sizeof(b) - 1, v);
+      *res.ptr = ',';
+      out.append(b, static_cast<std::size_t>(res.ptr + 1 - b));
     } else {
-      std::snprintf(b, sizeof(b), "nan,");
+      out += "nan,";
     }
-    out += b;
   };
   for (const TraceRow& row : r.trace) {
     num(row.t_s);

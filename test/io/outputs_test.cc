@@ -79,11 +79,13 @@ TEST(TraceCsvTest, HeaderAndRowsAreExact) {
   const std::vector<std::string> lines = Lines(text);
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], kExpectedHeader);
-  // %.17g of each value: 0.3, 0.2 and 0.21 are not exact binary fractions,
-  // so they show their 17 digits; the segment is an integer.
+  // The shortest text that reads back exactly: 0.3, 0.2 and 0.21 are not
+  // exact binary fractions, yet need no more digits to round-trip (the
+  // DoublesRoundTripExactly test reads awkward values back bit for bit);
+  // the segment is an integer.
   EXPECT_EQ(lines[1],
-            "0.5,1.25,-2,0.125,0.25,-0.0625,0.5,0.29999999999999999,0,10,2,"
-            "0,0.5,0,120,20,3,4,0.20000000000000001,0.20999999999999999");
+            "0.5,1.25,-2,0.125,0.25,-0.0625,0.5,0.3,0,10,2,"
+            "0,0.5,0,120,20,3,4,0.2,0.21");
   EXPECT_EQ(lines[2].substr(0, 2), "1,");
 }
 

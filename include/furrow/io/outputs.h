@@ -40,8 +40,9 @@ std::string SceneJson(const ScenarioResult& result);
 void WriteSceneJson(const std::string& path, const ScenarioResult& result);
 
 /// Writes the trace as CSV with the kTraceHeader header row (and the
-/// columns above, where they apply). Doubles are
-/// written with 17 significant digits, so the file round-trips exactly.
+/// columns above, where they apply). Each double is written as the
+/// shortest text that reads back to it exactly (std::to_chars), non-finite
+/// ones as "nan".
 /// Throws std::runtime_error naming the path if it cannot be written.
 void WriteTraceCsv(const std::string& path, const ScenarioResult& result);
 
