@@ -509,18 +509,7 @@ void ServeMpiWorker(MpiSession* session, int jobs, const RunFunction& run) {
       ++running;
       lock.unlock();
       const auto t0 = std::chrono::steady_clock::now();
-      RunOutcome out;
-      try {
-        out = run(DecodeRunRequest(w.bytes));
-      } catch (const std::exception& e) {
-        out = RunOutcome{};
-        out.status = "failed";
-        out.message = e.what();
-      } catch (...) {
-        out = RunOutcome{};
-        out.status = "failed";
-        out.message = "unknown exception (not a std::exception)";
-      }
+      RunOutcome out = OutcomeOrFailure([&run, &w] { return run(DecodeRunRequest(w.bytes)); });
       out.wall_time_s = Seconds(t0, std::chrono::steady_clock::now());
       std::string msg;
       PutU64(&msg, w.id);

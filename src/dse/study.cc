@@ -292,18 +292,7 @@ class Engine {
     rec.cached = have;
     if (!have) {
       const auto t0 = std::chrono::steady_clock::now();
-      try {
-        rec.outcome = run_(r);
-      } catch (const std::exception& e) {
-        rec.outcome = RunOutcome{};
-        rec.outcome.status = "failed";
-        rec.outcome.message = e.what();
-      } catch (...) {
-        // Anything thrown is a failed run, never the end of the study.
-        rec.outcome = RunOutcome{};
-        rec.outcome.status = "failed";
-        rec.outcome.message = "unknown exception (not a std::exception)";
-      }
+      rec.outcome = OutcomeOrFailure([this, &r] { return run_(r); });
       // A run function that measured its run where it ran (another
       // process) keeps its own figure; else the time of the call.
       if (!(rec.outcome.wall_time_s > 0.0)) {
@@ -648,6 +637,23 @@ StudyResult RunSearch(const Study& st, Engine* eng) {
 }
 
 }  // namespace
+
+RunOutcome OutcomeOrFailure(const std::function<RunOutcome()>& call) {
+  RunOutcome out;
+  try {
+    out = call();
+  } catch (const std::exception& e) {
+    out = RunOutcome{};
+    out.status = "failed";
+    out.message = e.what();
+  } catch (...) {
+    // Anything thrown is a failed run, never the end of the study.
+    out = RunOutcome{};
+    out.status = "failed";
+    out.message = "unknown exception (not a std::exception)";
+  }
+  return out;
+}
 
 std::string RunKey(const std::vector<std::string>& design_labels,
                    const std::vector<std::string>& test_labels, std::uint64_t seed) {

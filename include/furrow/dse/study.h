@@ -126,6 +126,12 @@ struct RunRecord {
 /// failed run with the exception's message, never stops the study.
 using RunFunction = std::function<RunOutcome(const RunRequest&)>;
 
+/// Calls `call` and returns its outcome; anything it throws becomes a
+/// failed outcome (status "failed", the exception's message), as RunStudy
+/// records a run that throws. The MPI workers use it too, so a run that
+/// throws on another process is recorded exactly as here.
+RunOutcome OutcomeOrFailure(const std::function<RunOutcome()>& call);
+
 /// Per-candidate summary over its test-set runs.
 struct CandidateSummary {
   std::size_t index = 0;
