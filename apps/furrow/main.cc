@@ -158,6 +158,7 @@ struct RunArgs {
   /// --realtime's value as given ("" for the flag alone: factor 1).
   std::optional<std::string> realtime;
   std::string controller = "in-process";  ///< or "lcm"
+  bool force = false;  ///< --force: a non-empty --out is fine.
   double controller_timeout_s = 5.0;
   double controller_wait_s = 30.0;
   std::optional<std::string> lcm_log;
@@ -227,6 +228,28 @@ int Run(const RunArgs& a) {
   }
 
   std::error_code ec;
+  // An earlier run's files are never overwritten by accident: a non-empty
+  // --out needs --force, which then removes the files a run writes (so no
+  // stale coverage.json or feeding.csv of another scenario stays beside
+  // the new trace) and leaves everything else.
+  if (std::filesystem::is_directory(a.out_dir, ec) &&
+      !std::filesystem::is_empty(a.out_dir, ec)) {
+    if (!a.force) {
+      std::fprintf(stderr,
+                   "error: --out %s: the directory is not empty; pass --force to replace "
+                   "the run files in it, or choose another --out directory\n",
+                   a.out_dir.c_str());
+      return kExitBadInput;
+    }
+    for (const char* name : furrow::kRunFileNames) {
+      std::filesystem::remove(std::filesystem::path(a.out_dir) / name, ec);
+      if (ec) {
+        std::fprintf(stderr, "error: --out %s: cannot remove the earlier %s: %s\n",
+                     a.out_dir.c_str(), name, ec.message().c_str());
+        return kExitBadInput;
+      }
+    }
+  }
   std::filesystem::create_directories(a.out_dir, ec);
   if (ec) {
     std::fprintf(stderr, "error: --out %s: cannot create the directory: %s\n",
@@ -358,18 +381,14 @@ int Run(const RunArgs& a) {
     }
   }
 
-  const std::string trace = (std::filesystem::path(a.out_dir) / "trace.csv").string();
-  const std::string summary =
-      (std::filesystem::path(a.out_dir) / "summary.json").string();
   std::optional<furrow::PathComparison> validation;
   if (loaded.recorded_path && !result.trace.empty()) {
     validation = furrow::ComparePaths(result.trace, *loaded.recorded_path);
   }
   const furrow::PathComparison* val = validation ? &*validation : nullptr;
+  std::vector<std::string> written;
   try {
-    furrow::WriteTraceCsv(trace, result);
-    furrow::WriteSummaryJson(summary, loaded, result, val);
-    furrow::WriteSceneJson((std::filesystem::path(a.out_dir) / "scene.json").string(), result);
+    written = furrow::WriteRunFiles(a.out_dir, loaded, result, val);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitSimFailed;
@@ -399,7 +418,9 @@ int Run(const RunArgs& a) {
       std::printf("lcm log       %s: %lld events\n", a.lcm_log->c_str(),
                   static_cast<long long>(log->events_written()));
     }
-    std::printf("outputs       %s, %s\n", trace.c_str(), summary.c_str());
+    std::string files;
+    for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
+    std::printf("outputs       %s\n", files.c_str());
   }
   if (!result.run.ok()) {
     std::fprintf(stderr, "error: simulation failed: %s\n",
@@ -540,6 +561,8 @@ int main(int argc, char** argv) {
       "Write the run's LCM messages (contract stream and vehicle state) to "
       "this LCM event log, stamped with simulated time");
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
+  run->add_flag("--force", run_args.force,
+                "Write into a non-empty --out, replacing an earlier run's files there");
   run->add_option("--set", run_args.sets,
                   "Replace a scenario field, PATH=VALUE (repeatable; the overrides a study "
                   "applies, e.g. --set controller.cruise_speed_mps=1.2); recorded in "

@@ -333,4 +333,20 @@ CoverageMetrics CoverageMeter::metrics() const {
   return m;
 }
 
+CoverageGrid CoverageMeter::grid() const {
+  CoverageGrid g;
+  g.origin = origin_;
+  g.cell_m = cell_;
+  g.nx = nx_;
+  g.ny = ny_;
+  g.cells.resize(inside_.size(), CoverageGrid::kOutside);
+  for (std::size_t k = 0; k < inside_.size(); ++k) {
+    if (!inside_[k]) continue;
+    g.cells[k] = overlapped_[k]        ? CoverageGrid::kOverlapped
+                 : first_pass_[k] >= 0 ? CoverageGrid::kWorked
+                                       : CoverageGrid::kMissed;
+  }
+  return g;
+}
+
 }  // namespace furrow

@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <iterator>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -66,64 +68,200 @@ void WriteSceneJson(const std::string& path, const ScenarioResult& r) {
   if (!text.empty()) WriteFile(path, text);
 }
 
-void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
-  std::string out = kTraceHeader;
-  // With collision checks: the contacts begun so far and the clearance,
-  // and with arms the true joint positions (kTraceCollisionColumns).
-  const bool extra = r.has_collision && r.collision_trace.size() == r.trace.size();
-  bool arms = false;
-  if (extra) {
-    for (const CollisionTraceRow& c : r.collision_trace) {
-      for (double q : c.arm_q) arms = arms || q != 0.0;
-    }
-    out += kTraceCollisionColumns;
-    if (arms) out += kTraceArmColumns;
+namespace {
+
+// The columns of trace.csv, group by group, each with its unit and meaning;
+// TraceColumns and WriteTraceCsv walk the same groups in the same order.
+constexpr TraceColumn kBaseColumns[] = {
+    {"t", "s", "time"},
+    {"x", "m", "reference point x (world frame)"},
+    {"y", "m", "reference point y (world frame)"},
+    {"yaw", "rad", "heading, (-pi, pi]"},
+    {"speed", "m/s", "longitudinal speed"},
+    {"steer", "rad", "road-wheel steer angle, + left"},
+    {"xte", "m", "cross-track error against the route, + left; nan without a route"},
+    {"speed_cmd", "m/s", "speed demand"},
+    {"steer_cmd", "rad", "steer demand"},
+    {"distance", "m", "distance travelled"},
+    {"segment", "1", "route element the xte is measured against (-1 without a route)"},
+    {"lateral_speed", "m/s", "lateral speed v (0 for kinematic models)"},
+    {"yaw_rate", "rad/s", "yaw rate"},
+    {"roll", "rad", "body roll"},
+    {"mass", "kg", "vehicle mass with payload"},
+    {"payload", "kg", "payload carried"},
+    {"rear_left_wheel_angle", "rad", "rear left wheel rotation angle"},
+    {"rear_right_wheel_angle", "rad", "rear right wheel rotation angle"},
+    {"rear_left_radius", "m", "rear left effective rolling radius (true)"},
+    {"rear_right_radius", "m", "rear right effective rolling radius (true)"},
+};
+constexpr TraceColumn kCollisionColumns[] = {
+    {"contacts", "1", "collision contacts begun so far"},
+    {"clearance", "m", "least clearance of the body and arm links to the world's objects"},
+};
+constexpr TraceColumn kArmColumns[] = {
+    {"arm_a_q1", "m or rad", "arm A inner joint, true position (m prismatic, rad revolute)"},
+    {"arm_a_q2", "m or rad", "arm A outer joint, true position"},
+    {"arm_b_q1", "m or rad", "arm B inner joint, true position"},
+    {"arm_b_q2", "m or rad", "arm B outer joint, true position"},
+};
+constexpr TraceColumn kEstimateColumns[] = {
+    {"est_x", "m", "EKF estimate of x"},
+    {"est_y", "m", "EKF estimate of y"},
+    {"est_yaw", "rad", "EKF estimate of yaw"},
+    {"est_var_x", "m^2", "EKF covariance, x variance"},
+    {"est_var_y", "m^2", "EKF covariance, y variance"},
+    {"est_var_yaw", "rad^2", "EKF covariance, yaw variance"},
+    {"est_cov_xy", "m^2", "EKF covariance, x-y term"},
+    {"radius_used", "m", "wheel radius the odometry uses"},
+    {"radius_sigma", "m", "dual-tag radius estimate's standard deviation (0 before one)"},
+    {"radius_passes", "1", "dual-tag passes used by the radius estimate so far"},
+    {"landmark_updates", "1", "vision landmark corrections so far"},
+    {"wall_updates", "1", "side wall corrections so far"},
+    {"tag_updates", "1", "tag edge corrections so far"},
+    {"gnss_updates", "1", "GNSS fix corrections so far"},
+    {"rejected", "1", "measurements rejected by the gate so far"},
+};
+constexpr TraceColumn kFeedingColumns[] = {
+    {"feeding_phase", "", "feeding sequence phase: approach, deploying, feeding, retracting or done"},
+    {"feeding_target", "1", "index of the next cage to feed (= number of cages when all are fed)"},
+};
+
+const char* PhaseName(FeedingPhase p) {
+  switch (p) {
+    case FeedingPhase::kApproach: return "approach";
+    case FeedingPhase::kDeploying: return "deploying";
+    case FeedingPhase::kFeeding: return "feeding";
+    case FeedingPhase::kRetracting: return "retracting";
+    case FeedingPhase::kDone: return "done";
   }
-  std::size_t k = 0;
-  out += '\n';
-  out.reserve(r.trace.size() * 200 + 100);
-  // The shortest text that reads back to exactly v (std::to_chars):
-  // "0.2", not "0.20000000000000001".
-  auto num = [&out](double v) {
-    char b[32];
-    if (std::isfinite(v)) {
-      const auto res = std::to_chars(b, b + sizeof(b) - 1, v);
-      *res.ptr = ',';
-      out.append(b, static_cast<std::size_t>(res.ptr + 1 - b));
-    } else {
-      out += "nan,";
+  return "unknown";
+}
+
+// Which column groups a run's trace has.
+struct TraceGroups {
+  bool collision = false, arms = false, estimate = false, feeding = false;
+};
+
+TraceGroups GroupsOf(const ScenarioResult& r) {
+  TraceGroups g;
+  g.collision = r.has_collision && r.collision_trace.size() == r.trace.size();
+  if (g.collision) {
+    for (const CollisionTraceRow& c : r.collision_trace) {
+      for (double q : c.arm_q) g.arms = g.arms || q != 0.0;
     }
-  };
-  for (const TraceRow& row : r.trace) {
-    num(row.t_s);
-    num(row.x_m);
-    num(row.y_m);
-    num(row.yaw_rad);
-    num(row.speed_mps);
-    num(row.steer_rad);
-    num(row.xte_m);
-    num(row.speed_cmd_mps);
-    num(row.steer_cmd_rad);
-    num(row.distance_m);
-    out += std::to_string(row.segment) + ",";
-    num(row.lateral_speed_mps);
-    num(row.yaw_rate_radps);
-    num(row.roll_rad);
-    num(row.mass_kg);
-    num(row.payload_kg);
-    num(row.rear_left_wheel_rad);
-    num(row.rear_right_wheel_rad);
-    num(row.rear_left_radius_m);
-    num(row.rear_right_radius_m);
-    if (extra) {
+  }
+  if (r.mission_trace.size() == r.trace.size()) {
+    for (const MissionReport& m : r.mission_trace) {
+      g.estimate = g.estimate || m.has_estimate;
+      g.feeding = g.feeding || m.has_feeding;
+    }
+  }
+  return g;
+}
+
+template <std::size_t N>
+void Append(std::vector<TraceColumn>* out, const TraceColumn (&cols)[N]) {
+  out->insert(out->end(), cols, cols + N);
+}
+
+// The shortest text that reads back to exactly v (std::to_chars): "0.2",
+// not "0.20000000000000001"; "nan" for a non-finite value. Then a comma.
+void AppendNumber(std::string* out, double v) {
+  char b[32];
+  if (std::isfinite(v)) {
+    const auto res = std::to_chars(b, b + sizeof(b) - 1, v);
+    *res.ptr = ',';
+    out->append(b, static_cast<std::size_t>(res.ptr + 1 - b));
+  } else {
+    *out += "nan,";
+  }
+}
+
+void AppendInteger(std::string* out, long v) {
+  *out += std::to_string(v);
+  *out += ',';
+}
+
+}  // namespace
+
+std::vector<TraceColumn> TraceColumns(const ScenarioResult& r) {
+  const TraceGroups g = GroupsOf(r);
+  std::vector<TraceColumn> c;
+  Append(&c, kBaseColumns);
+  if (g.collision) Append(&c, kCollisionColumns);
+  if (g.arms) Append(&c, kArmColumns);
+  if (g.estimate) Append(&c, kEstimateColumns);
+  if (g.feeding) Append(&c, kFeedingColumns);
+  return c;
+}
+
+void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
+  const TraceGroups g = GroupsOf(r);
+  std::string out;
+  for (const TraceColumn& c : TraceColumns(r)) {
+    out += out.empty() ? "" : ",";
+    out += c.name;
+  }
+  out += '\n';
+  out.reserve(r.trace.size() * 400 + out.size());
+  std::string* o = &out;
+  for (std::size_t k = 0; k < r.trace.size(); ++k) {
+    const TraceRow& row = r.trace[k];
+    AppendNumber(o, row.t_s);
+    AppendNumber(o, row.x_m);
+    AppendNumber(o, row.y_m);
+    AppendNumber(o, row.yaw_rad);
+    AppendNumber(o, row.speed_mps);
+    AppendNumber(o, row.steer_rad);
+    AppendNumber(o, row.xte_m);
+    AppendNumber(o, row.speed_cmd_mps);
+    AppendNumber(o, row.steer_cmd_rad);
+    AppendNumber(o, row.distance_m);
+    AppendInteger(o, row.segment);
+    AppendNumber(o, row.lateral_speed_mps);
+    AppendNumber(o, row.yaw_rate_radps);
+    AppendNumber(o, row.roll_rad);
+    AppendNumber(o, row.mass_kg);
+    AppendNumber(o, row.payload_kg);
+    AppendNumber(o, row.rear_left_wheel_rad);
+    AppendNumber(o, row.rear_right_wheel_rad);
+    AppendNumber(o, row.rear_left_radius_m);
+    AppendNumber(o, row.rear_right_radius_m);
+    if (g.collision) {
       const CollisionTraceRow& c = r.collision_trace[k];
-      out += std::to_string(c.contacts) + ",";
-      num(c.clearance_m);
-      if (arms) {
-        for (double q : c.arm_q) num(q);
+      AppendInteger(o, c.contacts);
+      AppendNumber(o, c.clearance_m);
+      if (g.arms) {
+        for (double q : c.arm_q) AppendNumber(o, q);
       }
     }
-    ++k;
+    if (g.estimate || g.feeding) {
+      const MissionReport& m = r.mission_trace[k];
+      if (g.estimate) {
+        constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+        const bool e = m.has_estimate;
+        AppendNumber(o, e ? m.estimate.x_m : nan);
+        AppendNumber(o, e ? m.estimate.y_m : nan);
+        AppendNumber(o, e ? m.estimate.yaw_rad : nan);
+        AppendNumber(o, e ? m.var_x_m2 : nan);
+        AppendNumber(o, e ? m.var_y_m2 : nan);
+        AppendNumber(o, e ? m.var_yaw_rad2 : nan);
+        AppendNumber(o, e ? m.cov_xy_m2 : nan);
+        AppendNumber(o, e ? m.wheel_radius_m : nan);
+        AppendNumber(o, e ? m.wheel_radius_sigma_m : nan);
+        AppendInteger(o, m.radius_passes);
+        AppendInteger(o, m.stats.landmark_updates);
+        AppendInteger(o, m.stats.wall_updates);
+        AppendInteger(o, m.stats.tag_updates);
+        AppendInteger(o, m.stats.gnss_updates);
+        AppendInteger(o, m.stats.rejected);
+      }
+      if (g.feeding) {
+        out += m.has_feeding ? PhaseName(m.feeding_phase) : "";
+        out += ',';
+        AppendInteger(o, static_cast<long>(m.next_target));
+      }
+    }
     out.back() = '\n';
   }
   WriteFile(path, out);
@@ -462,6 +600,164 @@ std::string HumanSummary(const LoadedScenario& loaded,
     out += buf;
   }
   return out;
+}
+
+namespace {
+
+constexpr TraceColumn kRouteColumns[] = {
+    {"s_m", "m", "arc length from the route's start"},
+    {"x_m", "m", "route point x (world frame)"},
+    {"y_m", "m", "route point y (world frame)"},
+    {"heading_rad", "rad", "route heading there"},
+    {"segment", "1", "route element (trace.csv's segment)"},
+};
+constexpr TraceColumn kFeedingCsvColumns[] = {
+    {"portion", "1", "portion (cage) index, in driving order"},
+    {"row", "1", "cage row: 0 right of the lane, 1 left"},
+    {"target_s_m", "m", "placement area's centre along the row"},
+    {"landed_s_m", "m", "landed fodder's mass-weighted position along the row (nan if none landed)"},
+    {"error_m", "m", "landed_s_m - target_s_m"},
+    {"mass_kg", "kg", "fodder landed"},
+    {"portion_kg", "kg", "portion asked for"},
+    {"tolerance_m", "m", "largest |error_m| that succeeds"},
+    {"success", "1", "1 when |error_m| <= tolerance_m and at least 99 % of the portion landed"},
+};
+
+std::string Header(const TraceColumn* begin, const TraceColumn* end) {
+  std::string h;
+  for (const TraceColumn* c = begin; c != end; ++c) {
+    h += h.empty() ? "" : ",";
+    h += c->name;
+  }
+  return h + "\n";
+}
+
+// {name: {"unit", "meaning"}} for each column.
+io::Json ColumnsObject(const std::vector<TraceColumn>& cols) {
+  io::Json o = io::Json::object();
+  for (const TraceColumn& c : cols) o[c.name] = {{"unit", c.unit}, {"meaning", c.meaning}};
+  return o;
+}
+
+template <std::size_t N>
+io::Json ColumnsObject(const TraceColumn (&cols)[N]) {
+  return ColumnsObject(std::vector<TraceColumn>(cols, cols + N));
+}
+
+}  // namespace
+
+void WriteRouteCsv(const std::string& path, const Route& route) {
+  std::string out = Header(std::begin(kRouteColumns), std::end(kRouteColumns));
+  std::string* o = &out;
+  const auto& elements = route.elements();
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const RouteElement& e = elements[i];
+    const double length = e.length_m();
+    // Lines by their ends; arcs every 2 degrees or 0.1 m, whichever is
+    // finer, so a plot of the points draws the arc.
+    std::size_t n = 1;
+    if (e.kind == RouteElement::Kind::kArc) {
+      const double pieces = std::max(e.sweep_rad / (kPi / 90.0), length / 0.1);
+      n = static_cast<std::size_t>(std::min(std::ceil(pieces), 1e5));
+      n = std::max<std::size_t>(n, 1);
+    }
+    for (std::size_t k = 0; k <= n; ++k) {
+      const double s = k == n ? length : length * static_cast<double>(k) / static_cast<double>(n);
+      const Vec2 p = k == 0 ? e.start : k == n ? e.stop : e.PointAt(s);
+      AppendNumber(o, route.start_s(i) + s);
+      AppendNumber(o, p.x());
+      AppendNumber(o, p.y());
+      AppendNumber(o, e.HeadingAt(s));
+      AppendInteger(o, static_cast<long>(i));
+      out.back() = '\n';
+    }
+  }
+  WriteFile(path, out);
+}
+
+void WriteCoverageJson(const std::string& path, const ScenarioResult& r) {
+  if (!r.has_coverage) return;
+  const CoverageGrid& g = r.coverage_grid;
+  io::Json j = io::Json::object();
+  j["origin_m"] = {g.origin.x(), g.origin.y()};
+  j["cell_m"] = g.cell_m;
+  j["nx"] = g.nx;
+  j["ny"] = g.ny;
+  j["legend"] = {{"0", "outside"}, {"1", "missed"}, {"2", "worked"}, {"3", "overlapped"}};
+  io::Json rows = io::Json::array();
+  std::string row;
+  for (int y = 0; y < g.ny; ++y) {
+    row.assign(static_cast<std::size_t>(g.nx), '0');
+    for (int x = 0; x < g.nx; ++x) {
+      row[static_cast<std::size_t>(x)] =
+          static_cast<char>('0' + g.cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.nx) +
+                                          static_cast<std::size_t>(x)]);
+    }
+    rows.push_back(row);
+  }
+  j["rows"] = std::move(rows);
+  WriteFile(path, io::DumpJson(j));
+}
+
+void WriteFeedingCsv(const std::string& path, const ScenarioResult& r) {
+  if (!r.has_feeding) return;
+  const FeedingMetrics& f = r.feeding;
+  std::string out = Header(std::begin(kFeedingCsvColumns), std::end(kFeedingCsvColumns));
+  std::string* o = &out;
+  for (std::size_t i = 0; i < f.landing_error_m.size(); ++i) {
+    const double err = f.landing_error_m[i];
+    const bool ok = std::isfinite(err) && std::fabs(err) <= f.tolerance_m &&
+                    f.landed_portion_kg[i] >= 0.99 * f.portion_kg[i];
+    AppendInteger(o, static_cast<long>(i));
+    AppendInteger(o, f.landing_row[i]);
+    AppendNumber(o, f.target_s_m[i]);
+    AppendNumber(o, f.landed_s_m[i]);
+    AppendNumber(o, err);
+    AppendNumber(o, f.landed_portion_kg[i]);
+    AppendNumber(o, f.portion_kg[i]);
+    AppendNumber(o, f.tolerance_m);
+    AppendInteger(o, ok ? 1 : 0);
+    out.back() = '\n';
+  }
+  WriteFile(path, out);
+}
+
+std::string ColumnsJson(const ScenarioResult& r, bool has_route) {
+  io::Json j = io::Json::object();
+  j["trace.csv"] = ColumnsObject(TraceColumns(r));
+  if (has_route) j["route.csv"] = ColumnsObject(kRouteColumns);
+  if (r.has_feeding) j["feeding.csv"] = ColumnsObject(kFeedingCsvColumns);
+  return io::DumpJson(j);
+}
+
+std::vector<std::string> WriteRunFiles(const std::string& dir, const LoadedScenario& loaded,
+                                       const ScenarioResult& r,
+                                       const PathComparison* validation) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> written;
+  auto file = [&dir](const char* name) { return (fs::path(dir) / name).string(); };
+  auto add = [&](const char* name) {
+    if (fs::exists(file(name))) written.push_back(file(name));
+  };
+  const Scenario& sc = loaded.scenario;
+  const bool has_route = !sc.mission.waypoints.empty() || !sc.mission.route_elements.empty();
+  WriteTraceCsv(file("trace.csv"), r);
+  add("trace.csv");
+  WriteSummaryJson(file("summary.json"), loaded, r, validation);
+  add("summary.json");
+  if (has_route) {
+    WriteRouteCsv(file("route.csv"), ScenarioRoute(sc));
+    add("route.csv");
+  }
+  WriteFile(file("columns.json"), ColumnsJson(r, has_route));
+  add("columns.json");
+  WriteSceneJson(file("scene.json"), r);
+  add("scene.json");
+  WriteCoverageJson(file("coverage.json"), r);
+  add("coverage.json");
+  WriteFeedingCsv(file("feeding.csv"), r);
+  add("feeding.csv");
+  return written;
 }
 
 }  // namespace furrow

@@ -161,11 +161,16 @@ class FeedingRecorder final : public ObserverTask {
       f.landed_kg += mass_[i];
       const FeedingTarget& tg = sc_.mission.feeding.targets[i];
       f.landing_row.push_back(tg.row);
+      f.target_s_m.push_back(tg.centre_s_m);
+      f.landed_portion_kg.push_back(mass_[i]);
+      f.portion_kg.push_back(tg.portion_kg);
       if (mass_[i] <= 0.0) {
         f.landing_error_m.push_back(std::numeric_limits<double>::quiet_NaN());
+        f.landed_s_m.push_back(std::numeric_limits<double>::quiet_NaN());
         continue;
       }
       const double err = moment_[i] / mass_[i] - tg.centre_s_m;
+      f.landed_s_m.push_back(moment_[i] / mass_[i]);
       f.landing_error_m.push_back(err);
       f.max_placement_error_m = std::max(f.max_placement_error_m, std::fabs(err));
       if (std::fabs(err) <= sc_.feeding_check.tolerance_m &&
@@ -173,6 +178,7 @@ class FeedingRecorder final : public ObserverTask {
         ++f.b_suc;
       }
     }
+    f.tolerance_m = sc_.feeding_check.tolerance_m;
     f.cost = f.b_tot > 0 ? -static_cast<double>(f.b_suc) * f.b_suc / f.b_tot : 0.0;
     f.collisions = collisions;
     if (!std::isnan(t_deploy_) && !std::isnan(t_done_)) {
@@ -368,6 +374,26 @@ class TagReaderPoll final : public SensorTask {
   int reader_;
 };
 
+// The mission controller's report at every log instant, for the trace.
+class MissionReportRecorder final : public ObserverTask {
+ public:
+  MissionReportRecorder(const MissionTask* task, std::size_t rows) : task_(task) {
+    trace_.reserve(rows);
+  }
+  void Observe(const Snapshot&) override { trace_.push_back(task_->report()); }
+  /// The reports, or none when no row has an estimate or a feeding phase.
+  std::vector<MissionReport> trace() const {
+    for (const MissionReport& r : trace_) {
+      if (r.has_estimate || r.has_feeding) return trace_;
+    }
+    return {};
+  }
+
+ private:
+  const MissionTask* task_;
+  std::vector<MissionReport> trace_;
+};
+
 class LocalizationRecorder final : public ObserverTask {
  public:
   explicit LocalizationRecorder(const MissionTask* task) : task_(task) {}
@@ -411,6 +437,7 @@ class CoverageRecorder final : public ObserverTask {
     meter_.Add(ToSeconds(s.t_ns), p, static_cast<int>(pr.element), working);
   }
   CoverageMetrics metrics() const { return meter_.metrics(); }
+  CoverageGrid grid() const { return meter_.grid(); }
 
  private:
   CoverageMeter meter_;
@@ -660,6 +687,14 @@ ScenarioResult RunScenario(const Scenario& sc,
       "tracking_recorder",
       std::make_unique<TrackingRecorder>(route ? &*route : nullptr, rows),
       log_ns));
+  // Same period and registration right after the tracking recorder: one
+  // report per trace row.
+  MissionReportRecorder* reports = nullptr;
+  if (mission_task != nullptr) {
+    reports = static_cast<MissionReportRecorder*>(sim.AddObserver(
+        "mission_report_recorder",
+        std::make_unique<MissionReportRecorder>(mission_task, rows), log_ns));
+  }
   CoverageRecorder* cov = nullptr;
   if (route && !sc.coverage.field.empty()) {
     cov = static_cast<CoverageRecorder*>(sim.AddObserver(
@@ -727,6 +762,7 @@ ScenarioResult RunScenario(const Scenario& sc,
   if (cov != nullptr) {
     r.has_coverage = true;
     r.coverage = cov->metrics();
+    r.coverage_grid = cov->grid();
   }
   if (loc != nullptr) {
     r.has_localization = true;
@@ -734,6 +770,7 @@ ScenarioResult RunScenario(const Scenario& sc,
   }
   r.route_length_m = route ? route->length_m() : 0.0;
   r.trace = rec->trace();
+  if (reports != nullptr) r.mission_trace = reports->trace();
   return r;
 }
 

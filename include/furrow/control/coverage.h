@@ -13,6 +13,7 @@
 /// Coverage metrics over a trace: worked, overlapped and missed area of the
 /// field (on a grid of cells), non-working distance and operational time.
 
+#include <cstdint>
 #include <vector>
 
 #include "furrow/control/route.h"
@@ -56,6 +57,17 @@ struct CoverageMetrics {
   double operational_time_s = 0.0;
 };
 
+/// The coverage grid's cells, for pictures: cell (i, j), with centre
+/// origin + ((i + 0.5) cell_m, (j + 0.5) cell_m), is cells[j * nx + i].
+struct CoverageGrid {
+  /// A cell's state.
+  enum Cell : std::uint8_t { kOutside = 0, kMissed = 1, kWorked = 2, kOverlapped = 3 };
+  Vec2 origin{0.0, 0.0};  ///< Lower-left corner of the field's bounding box.
+  double cell_m = 0.0;    ///< Side of a cell.
+  int nx = 0, ny = 0;     ///< Cells along x and y.
+  std::vector<std::uint8_t> cells;  ///< nx * ny Cell values, row by row.
+};
+
 /// Accumulates coverage from successive implement positions: while working,
 /// the swath of width w centred on the path between two positions covers
 /// the cells whose centres it contains. Cells of `cell_m` side over the
@@ -75,6 +87,10 @@ class CoverageMeter {
   /// not.
   void Add(double t_s, const Vec2& p, int element, bool working);
   CoverageMetrics metrics() const;
+  /// Every cell's state so far: outside the field, missed, worked by one
+  /// pass, or overlapped (the areas of metrics() are these counts times
+  /// cell_m^2).
+  CoverageGrid grid() const;
 
  private:
   std::vector<Vec2> field_;

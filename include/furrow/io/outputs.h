@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "furrow/io/scenario_loader.h"
 #include "furrow/sim/path_comparison.h"
@@ -39,12 +40,63 @@ std::string SceneJson(const ScenarioResult& result);
 /// std::runtime_error naming the path if it cannot be written.
 void WriteSceneJson(const std::string& path, const ScenarioResult& result);
 
-/// Writes the trace as CSV with the kTraceHeader header row (and the
-/// columns above, where they apply). Each double is written as the
+/// One column of a run's CSV files: its header name, its unit ("1" for a
+/// count or an index, "" for text) and what it holds.
+struct TraceColumn {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+
+/// The columns of this run's trace.csv, in order: kTraceHeader's, then
+/// with collision checks `contacts, clearance` and, where the arms moved,
+/// the joint positions; with an estimator (EKF controller) its estimate,
+/// covariance diagonal and x-y term, the odometry's wheel radius with its
+/// sigma and dual-tag passes, and the cumulative corrections by kind
+/// (landmark, wall, tag, GNSS, rejected); with a feeding sequence its
+/// phase (text) and next cage.
+std::vector<TraceColumn> TraceColumns(const ScenarioResult& result);
+
+/// Writes the trace as CSV with the TraceColumns(result) header row. Each double is written as the
 /// shortest text that reads back to it exactly (std::to_chars), non-finite
 /// ones as "nan".
 /// Throws std::runtime_error naming the path if it cannot be written.
 void WriteTraceCsv(const std::string& path, const ScenarioResult& result);
+
+/// Writes the planned route as CSV (`s_m,x_m,y_m,heading_rad,segment`):
+/// each line element by its two ends, each arc every 2 degrees or 0.1 m,
+/// whichever is finer; a point shared by two elements appears once for
+/// each. Throws std::runtime_error naming the path if it cannot be written.
+void WriteRouteCsv(const std::string& path, const Route& route);
+
+/// Writes the coverage grid (has_coverage; else nothing) as JSON:
+/// {"origin_m": [x, y], "cell_m", "nx", "ny", "legend": {"0": "outside",
+/// "1": "missed", "2": "worked", "3": "overlapped"}, "rows": [ny strings of
+/// nx digits]}; rows[j][i] is the cell with centre origin + ((i + 0.5)
+/// cell_m, (j + 0.5) cell_m) (CoverageGrid).
+void WriteCoverageJson(const std::string& path, const ScenarioResult& result);
+
+/// Writes one row per feeding portion (has_feeding; else nothing):
+/// `portion,row,target_s_m,landed_s_m,error_m,mass_kg,portion_kg,tolerance_m,success`.
+void WriteFeedingCsv(const std::string& path, const ScenarioResult& result);
+
+/// columns.json: {"trace.csv": {column: {"unit", "meaning"}}, and the same
+/// for route.csv (when the run has a route) and feeding.csv (has_feeding)}.
+std::string ColumnsJson(const ScenarioResult& result, bool has_route);
+
+/// The names of every file WriteRunFiles may write, and of the report
+/// and plots made from them (`furrow run --force` removes these).
+inline constexpr const char* kRunFileNames[] = {
+    "trace.csv",   "summary.json",  "columns.json", "route.csv",
+    "scene.json",  "coverage.json", "feeding.csv",  "report.html"};
+
+/// Writes every file of a run directory `dir` (which must exist):
+/// trace.csv, summary.json, columns.json, and where the run has them
+/// route.csv, scene.json, coverage.json and feeding.csv. Returns the paths
+/// written. Throws std::runtime_error naming the file that failed.
+std::vector<std::string> WriteRunFiles(const std::string& dir, const LoadedScenario& loaded,
+                                       const ScenarioResult& result,
+                                       const PathComparison* validation = nullptr);
 
 /// Writes summary.json. Throws std::runtime_error naming the path on failure.
 /// A paced run (RunSummary::pacing) adds "pacing": {target_factor,

@@ -125,6 +125,11 @@ struct FeedingMetrics {
   int collisions = 0;
   std::vector<double> landing_error_m;  ///< Per portion (NaN if none).
   std::vector<int> landing_row;         ///< Per portion: its row.
+  /// Per portion: the placement area's centre along its row, the landed
+  /// fodder's mass-weighted row coordinate (NaN if none landed), the mass
+  /// landed and the portion asked for.
+  std::vector<double> target_s_m, landed_s_m, landed_portion_kg, portion_kg;
+  double tolerance_m = 0.0;             ///< |error| that still succeeds.
   double feeding_time_s = std::numeric_limits<double>::quiet_NaN();
   double feeding_time_per_cage_s = std::numeric_limits<double>::quiet_NaN();
   double deploy_time_s = std::numeric_limits<double>::quiet_NaN();  ///< Stop to feeding.
@@ -190,6 +195,7 @@ struct ScenarioResult {
   LocalizationStats localization;
   bool has_coverage = false;
   CoverageMetrics coverage;
+  CoverageGrid coverage_grid;  ///< The cells at the end (has_coverage).
   bool has_feeding = false;
   FeedingMetrics feeding;
   bool has_wheel_radius = false;
@@ -204,6 +210,9 @@ struct ScenarioResult {
   double feeding_pose_t_s = std::numeric_limits<double>::quiet_NaN();
   /// Reader-health warnings raised by the EKF controller, in time order.
   std::vector<HealthWarning> warnings;
+  /// The mission controller's report at every trace row (aligned with
+  /// trace), when it reports an estimate or a feeding phase; else empty.
+  std::vector<MissionReport> mission_trace;
 };
 
 /// An extra observer for a run.
