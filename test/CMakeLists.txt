@@ -79,7 +79,7 @@ add_test(NAME lcm_spy_script_missing_jar
           ${PROJECT_SOURCE_DIR}/scripts/lcm_spy.sh --dry-run)
 set_tests_properties(lcm_spy_script_missing_jar PROPERTIES
   PASS_REGULAR_EXPRESSION "no Furrow types jar at /nonexistent/x.jar")
-furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
+furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io nlohmann_json::nlohmann_json)
 add_dependencies(apps_furrow_cli_test furrow)
 furrow_add_test(apps_validate_run_agreement_test apps/validate_run_agreement_test.cc LIBS furrow::io)
 add_dependencies(apps_validate_run_agreement_test furrow)
@@ -222,3 +222,4 @@ furrow_add_test(estimation_reader_health_test
 furrow_add_test(deploy_software_in_the_loop_test
   deploy/software_in_the_loop_test.cc LIBS furrow::sil)
 furrow_add_test(io_outputs_test io/outputs_test.cc LIBS furrow::io)
+furrow_add_test(io_run_files_test io/run_files_test.cc LIBS furrow::io nlohmann_json::nlohmann_json)

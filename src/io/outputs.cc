@@ -12,6 +12,7 @@
 
 #include "furrow/core/angles.h"
 #include "json_text.h"
+#include "study_files.h"
 
 namespace furrow {
 namespace {
@@ -21,12 +22,10 @@ using io::Json;
 // A number, or null for NaN and infinities (which JSON cannot hold).
 Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
+// Whole or not at all (a full disk leaves the earlier file, not a torn
+// one); throws std::runtime_error naming the file and the reason.
 void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot open '" + path + "' for writing");
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error("failed writing '" + path + "'");
+  io::WriteFileText(path, text);
 }
 
 }  // namespace

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "furrow/io/csv_table.h"
+#include "furrow/io/outputs.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/io/study_journal.h"
 #include "json_text.h"
@@ -170,18 +172,18 @@ std::vector<std::string> WriteStudyOutputs(const LoadedStudy& study, const Study
   }
 
   // route.csv
+  std::optional<LoadedScenario> base;
   try {
-    const LoadedScenario base = LoadScenario(st.scenario_path);
-    if (base.scenario.mission.waypoints.size() >= 2) {
-      std::string text = "x_m,y_m\n";
-      for (const auto& p : base.scenario.mission.waypoints) {
-        text += FormatExact(p.x()) + ',' + FormatExact(p.y()) + '\n';
-      }
-      io::WriteFileText(path_of("route.csv"), text);
-      written.push_back(path_of("route.csv"));
-    }
+    base = LoadScenario(st.scenario_path);
   } catch (const std::exception&) {
     // The base scenario loaded when the study did; nothing to add here.
+  }
+  if (base && (base->scenario.mission.waypoints.size() >= 2 ||
+               !base->scenario.mission.route_elements.empty())) {
+    // The same file as a run's: arcs drawn, not just their waypoints. A
+    // write that fails is an error, as for every other output.
+    WriteRouteCsv(path_of("route.csv"), ScenarioRoute(base->scenario));
+    written.push_back(path_of("route.csv"));
   }
 
   // Tables.

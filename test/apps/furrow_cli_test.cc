@@ -14,6 +14,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -769,6 +772,158 @@ TEST_F(FurrowCliTest, ValidateChecksAStudyWithoutRunningIt) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("did you mean 'cruise_speed_mps'?"));
   EXPECT_THAT(r.err, HasSubstr(bad + ":4:5 design parameter 's'"));
+}
+
+// A CSV file written by furrow, as columns by header name (cells as text).
+std::map<std::string, std::vector<std::string>> CsvColumns(const std::string& path) {
+  std::map<std::string, std::vector<std::string>> cols;
+  const std::vector<std::string> lines = Lines(ReadFile(path));
+  if (lines.empty()) {
+    ADD_FAILURE() << path << " is empty";
+    return cols;
+  }
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream s(line);
+    for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+    if (!line.empty() && line.back() == ',') out.emplace_back();
+    return out;
+  };
+  const std::vector<std::string> names = cells(lines[0]);
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const std::vector<std::string> c = cells(lines[k]);
+    if (c.size() != names.size()) {
+      ADD_FAILURE() << path << ":" << k + 1 << ": " << c.size() << " cells for "
+                    << names.size() << " columns";
+      return {};
+    }
+    for (std::size_t i = 0; i < c.size(); ++i) cols[names[i]].push_back(c[i]);
+  }
+  return cols;
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) {
+  try {
+    return nlohmann::json::parse(ReadFile(path));
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << path << ": not JSON: " << e.what();
+    return nullptr;
+  }
+}
+
+// Pins the run directory of an EKF feeding run against the run's own
+// summary, recomputed from the files: the trace's estimate against the
+// truth gives summary.json's localization error (mean and max over the
+// same instants), its cumulative correction counters end at the summary's,
+// its odometry radius at the summary's final one, and its feeding phase
+// starts approaching and ends done; feeding.csv's successes are b_suc and
+// its errors the placement errors; route.csv ends at the route's length;
+// columns.json describes every trace column.
+TEST_F(FurrowCliTest, RunDirectoryHoldsWhatTheRunKnows) {
+  const std::string out = Path("feeding");
+  const CliResult r = Cli({"run", kSourceDir + "/config/scenarios/mink_feeding.yaml", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"trace.csv", "summary.json", "columns.json", "route.csv", "feeding.csv",
+                        "scene.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+    EXPECT_THAT(r.out, HasSubstr((fs::path(out) / f).string())) << f;
+  }
+  EXPECT_FALSE(fs::exists(fs::path(out) / "coverage.json"));
+  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
+  auto trace = CsvColumns(out + "/trace.csv");
+  ASSERT_FALSE(trace.empty());
+  const std::size_t n = trace["t"].size();
+  ASSERT_EQ(n, s["localization"]["samples"].get<std::size_t>());
+  double sum = 0.0, max = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = std::hypot(std::stod(trace["est_x"][k]) - std::stod(trace["x"][k]),
+                                std::stod(trace["est_y"][k]) - std::stod(trace["y"][k]));
+    sum += d;
+    max = std::max(max, d);
+    EXPECT_GE(std::stod(trace["est_var_x"][k]), 0.0);
+  }
+  EXPECT_NEAR(sum / static_cast<double>(n), s["localization"]["error_mean_m"].get<double>(), 1e-12);
+  EXPECT_EQ(max, s["localization"]["error_max_m"].get<double>());
+  for (const char* c : {"landmark_updates", "wall_updates", "tag_updates", "gnss_updates",
+                        "rejected"}) {
+    EXPECT_EQ(std::stol(trace[c].back()), s["localization"][c].get<long>()) << c;
+    EXPECT_EQ(trace[c].front(), "0") << c;
+  }
+  EXPECT_EQ(std::stod(trace["radius_used"].back()), s["wheel_radius"]["final_used_m"].get<double>());
+  EXPECT_EQ(trace["feeding_phase"].front(), "approach");
+  EXPECT_EQ(trace["feeding_phase"].back(), "done");
+  const std::set<std::string> phases(trace["feeding_phase"].begin(), trace["feeding_phase"].end());
+  EXPECT_EQ(phases, (std::set<std::string>{"approach", "deploying", "feeding", "retracting", "done"}));
+  EXPECT_EQ(std::stol(trace["feeding_target"].back()), s["feeding"]["b_tot"].get<long>());
+
+  auto feeding = CsvColumns(out + "/feeding.csv");
+  ASSERT_EQ(feeding["success"].size(), s["feeding"]["b_tot"].get<std::size_t>());
+  long successes = 0;
+  for (std::size_t k = 0; k < feeding["success"].size(); ++k) {
+    successes += std::stol(feeding["success"][k]);
+    EXPECT_EQ(std::stod(feeding["error_m"][k]), s["feeding"]["placement_error_m"][k].get<double>());
+  }
+  EXPECT_EQ(successes, s["feeding"]["b_suc"].get<long>());
+
+  auto route = CsvColumns(out + "/route.csv");
+  ASSERT_FALSE(route["s_m"].empty());
+  EXPECT_NEAR(std::stod(route["s_m"].back()), s["route_length_m"].get<double>(), 1e-9);
+
+  const nlohmann::json columns = ReadJsonFile(out + "/columns.json");
+  EXPECT_EQ(columns["trace.csv"].size(), trace.size());
+  for (const auto& [name, cells] : trace) {
+    EXPECT_TRUE(columns["trace.csv"].contains(name)) << name;
+  }
+}
+
+// Pins coverage.json of lego_coverage against summary.json's coverage:
+// the cells counted by state, times the cell's area, are the worked,
+// overlapped and missed areas.
+TEST_F(FurrowCliTest, CoverageCellsAreTheSummarysAreas) {
+  const std::string out = Path("coverage");
+  ASSERT_EQ(Cli({"run", kSourceDir + "/config/scenarios/lego_coverage.yaml", "--out", out,
+                 "--quiet"})
+                .exit_code,
+            0);
+  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
+  const nlohmann::json g = ReadJsonFile(out + "/coverage.json");
+  long count[4] = {0, 0, 0, 0};
+  for (const auto& row : g["rows"]) {
+    for (char c : row.get<std::string>()) ++count[c - '0'];
+  }
+  const double cell = g["cell_m"].get<double>();
+  EXPECT_EQ(cell, s["coverage"]["cell_m"].get<double>());
+  const double a = cell * cell;
+  EXPECT_NEAR((count[2] + count[3]) * a, s["coverage"]["worked_area_m2"].get<double>(), 1e-6);
+  EXPECT_NEAR(count[3] * a, s["coverage"]["overlapped_area_m2"].get<double>(), 1e-6);
+  EXPECT_NEAR(count[1] * a, s["coverage"]["missed_area_m2"].get<double>(), 1e-6);
+  EXPECT_NEAR((count[1] + count[2] + count[3]) * a, s["coverage"]["field_area_m2"].get<double>(),
+              1e-6);
+}
+
+// Pins that `run` never overwrites an earlier run by accident: a non-empty
+// --out is refused (exit 2, the earlier files untouched) unless --force,
+// which removes the earlier run's files (no stale coverage.json of another
+// scenario beside the new trace) and keeps everything else; an existing
+// empty directory is fine as it is.
+TEST_F(FurrowCliTest, RunRefusesANonEmptyOutUnlessForced) {
+  const std::string out = Path("d");
+  const std::string coverage = kSourceDir + "/config/scenarios/lego_coverage.yaml";
+  const std::string route = kSourceDir + "/config/scenarios/asubot_route.yaml";
+  fs::create_directories(out);
+  ASSERT_EQ(Cli({"run", coverage, "--out", out, "--duration", "5", "--quiet"}).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out + "/coverage.json"));
+  const std::string first = ReadFile(out + "/trace.csv");
+  const CliResult again = Cli({"run", route, "--out", out, "--duration", "2"});
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_THAT(again.err, HasSubstr("--out " + out + ": the directory is not empty; pass --force"));
+  EXPECT_EQ(ReadFile(out + "/trace.csv"), first);
+  Write("d/notes.txt", "mine\n");
+  const CliResult forced = Cli({"run", route, "--out", out, "--duration", "2", "--force", "--quiet"});
+  ASSERT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_FALSE(fs::exists(out + "/coverage.json"));
+  EXPECT_EQ(ReadFile(out + "/notes.txt"), "mine\n");
+  EXPECT_EQ(ReadJsonFile(out + "/summary.json")["scenario"], "asubot_route");
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ TEST_F(StudyOutputsTest, RunsAndPathsAreRewrittenInRunIdOrder) {
   EXPECT_EQ(ReadFile(Out("runs.csv")), runs);
   EXPECT_EQ(ReadFile(Out("paths.csv")), paths);
   EXPECT_EQ(Lines(ReadFile(Out("paths.csv"))).size(), 1u + 2u * 8u);
-  EXPECT_EQ(Lines(ReadFile(Out("route.csv")))[0], "x_m,y_m");
+  EXPECT_EQ(Lines(ReadFile(Out("route.csv")))[0], "s_m,x_m,y_m,heading_rad,segment");
 }
 
 TEST_F(StudyOutputsTest, TheSummaryDescribesTheStudyAndItsOutcome) {
