@@ -269,6 +269,31 @@ if(FURROW_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 
+# ---- data files under share/furrow: what an installed furrow reads --------
+#   scripts/   the plotting and report scripts `furrow plot` and `furrow
+#              report` run (found beside the executable, ../share/furrow),
+#              the plotting venv's pinned requirements and its setup
+#              script, and lcm_spy.sh
+#   lcmtypes/  the LCM message definitions (for lcm-gen in other languages)
+#   java/      furrow_lcmtypes.jar, the Java types lcm-spy decodes with
+#   config/    the example scenarios, vehicles, studies and their data, in
+#              the source tree's layout (their relative paths still hold)
+if(NOT FURROW_CONTROL_ONLY)
+  set(FURROW_DATA_DESTINATION ${CMAKE_INSTALL_DATADIR}/furrow)
+  install(DIRECTORY scripts/ DESTINATION ${FURROW_DATA_DESTINATION}/scripts
+    FILES_MATCHING PATTERN "plot_*.py" PATTERN "report*.py"
+                   PATTERN "requirements-plot.txt"
+    PATTERN "sanitizers" EXCLUDE)
+  install(PROGRAMS scripts/setup_plot_env.sh scripts/lcm_spy.sh
+    DESTINATION ${FURROW_DATA_DESTINATION}/scripts)
+  install(DIRECTORY lcmtypes/ DESTINATION ${FURROW_DATA_DESTINATION}/lcmtypes
+    FILES_MATCHING PATTERN "*.lcm")
+  if(FURROW_LCMTYPES_JAR)
+    install(FILES ${FURROW_LCMTYPES_JAR} DESTINATION ${FURROW_DATA_DESTINATION}/java)
+  endif()
+  install(DIRECTORY config/ DESTINATION ${FURROW_DATA_DESTINATION}/config)
+endif()
+
 if(FURROW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)

@@ -7,7 +7,8 @@
 # URL defaults to Furrow's udpm://239.255.76.67:7667?ttl=0. The jar of the
 # generated Java types is $FURROW_LCMTYPES_JAR, or else
 # build/lcmtypes/furrow_lcmtypes.jar (built by the default build when a JDK
-# is found). --dry-run prints the java command instead of running it.
+# is found), or share/furrow/java/furrow_lcmtypes.jar beside an installed
+# copy of this script. --dry-run prints the java command instead of running it.
 #
 # Debian's /usr/bin/lcm-spy passes -Xincgc, which Java 17 rejects, so this
 # calls lcm.spy.Spy directly. lcm-spy is a Swing program: it needs a display
@@ -20,7 +21,7 @@ url="udpm://239.255.76.67:7667?ttl=0"
 for arg in "$@"; do
   case "$arg" in
     --dry-run) dry_run=1 ;;
-    -h|--help) sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "lcm_spy: unknown option '$arg' (see --help)" >&2; exit 2 ;;
     *) url="$arg" ;;
   esac
@@ -28,7 +29,10 @@ done
 
 lcm_jar="${LCM_JAR:-/usr/share/java/lcm.jar}"
 jchart_jar="${JCHART2D_JAR:-/usr/share/java/jchart2d.jar}"
-types_jar="${FURROW_LCMTYPES_JAR:-$root/build/lcmtypes/furrow_lcmtypes.jar}"
+# An installed copy (share/furrow/scripts) has the jar in share/furrow/java.
+default_jar="$root/build/lcmtypes/furrow_lcmtypes.jar"
+[ -f "$root/java/furrow_lcmtypes.jar" ] && default_jar="$root/java/furrow_lcmtypes.jar"
+types_jar="${FURROW_LCMTYPES_JAR:-$default_jar}"
 
 fail() { echo "lcm_spy: $*" >&2; exit 1; }
 

@@ -78,3 +78,37 @@ run(${CMAKE_COMMAND} --build ${work}/build_sim)
 run(${work}/build_sim/sim_consumer
     ${SOURCE_DIR}/config/scenarios/lego_tractor.yaml ${work}/sim_consumer.lcmlog)
 message(STATUS "sim consumer: ${last_out}")
+
+# The installed data files (share/furrow): every example scenario and study
+# validates from the prefix with the installed furrow, one runs there, and
+# the message definitions and the lcm-spy jar are in place.
+set(share ${prefix}/share/furrow)
+foreach(f scripts/plot_study.py scripts/requirements-plot.txt scripts/setup_plot_env.sh
+          scripts/lcm_spy.sh lcmtypes/vehicle_state_t.lcm lcmtypes/command_t.lcm
+          config/scenarios/lego_tractor.yaml config/vehicles/lego_nxt.yaml
+          config/studies/asubot_speed_cg.yaml)
+  if(NOT EXISTS ${share}/${f})
+    message(FATAL_ERROR "not installed: ${share}/${f}")
+  endif()
+endforeach()
+file(GLOB installed_configs ${share}/config/scenarios/*.yaml ${share}/config/studies/*.yaml)
+list(LENGTH installed_configs n_configs)
+if(n_configs LESS 10)
+  message(FATAL_ERROR "only ${n_configs} example configs under ${share}/config")
+endif()
+foreach(f ${installed_configs})
+  run(${prefix}/bin/furrow validate ${f})
+endforeach()
+run(${prefix}/bin/furrow run ${share}/config/scenarios/lego_coverage.yaml
+    --out ${work}/installed_run --duration 20 --quiet)
+foreach(f trace.csv summary.json route.csv columns.json coverage.json)
+  if(NOT EXISTS ${work}/installed_run/${f})
+    message(FATAL_ERROR "the installed furrow run wrote no ${f}")
+  endif()
+endforeach()
+run(${share}/scripts/lcm_spy.sh --dry-run)
+string(FIND "${last_out}" "${share}/java/furrow_lcmtypes.jar" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "the installed lcm_spy.sh does not use the installed jar:\n${last_out}")
+endif()
+message(STATUS "share/furrow: ${n_configs} example configs validate; a run from the prefix wrote its files")
