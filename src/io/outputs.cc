@@ -181,6 +181,88 @@ void AppendInteger(std::string* out, long v) {
   *out += ',';
 }
 
+// Hands the cells of trace row k to `v` (Number, Integer, Text), column by
+// column in TraceColumns order: the one place that knows which value each
+// column holds.
+template <class Visitor>
+void VisitTraceRow(const ScenarioResult& r, const TraceGroups& g, std::size_t k, Visitor& v) {
+  const TraceRow& row = r.trace[k];
+  v.Number(row.t_s);
+  v.Number(row.x_m);
+  v.Number(row.y_m);
+  v.Number(row.yaw_rad);
+  v.Number(row.speed_mps);
+  v.Number(row.steer_rad);
+  v.Number(row.xte_m);
+  v.Number(row.speed_cmd_mps);
+  v.Number(row.steer_cmd_rad);
+  v.Number(row.distance_m);
+  v.Integer(row.segment);
+  v.Number(row.lateral_speed_mps);
+  v.Number(row.yaw_rate_radps);
+  v.Number(row.roll_rad);
+  v.Number(row.mass_kg);
+  v.Number(row.payload_kg);
+  v.Number(row.rear_left_wheel_rad);
+  v.Number(row.rear_right_wheel_rad);
+  v.Number(row.rear_left_radius_m);
+  v.Number(row.rear_right_radius_m);
+  if (g.collision) {
+    const CollisionTraceRow& c = r.collision_trace[k];
+    v.Integer(c.contacts);
+    v.Number(c.clearance_m);
+    if (g.arms) {
+      for (double q : c.arm_q) v.Number(q);
+    }
+  }
+  if (g.estimate || g.feeding) {
+    const MissionReport& m = r.mission_trace[k];
+    if (g.estimate) {
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      const bool e = m.has_estimate;
+      v.Number(e ? m.estimate.x_m : nan);
+      v.Number(e ? m.estimate.y_m : nan);
+      v.Number(e ? m.estimate.yaw_rad : nan);
+      v.Number(e ? m.var_x_m2 : nan);
+      v.Number(e ? m.var_y_m2 : nan);
+      v.Number(e ? m.var_yaw_rad2 : nan);
+      v.Number(e ? m.cov_xy_m2 : nan);
+      v.Number(e ? m.wheel_radius_m : nan);
+      v.Number(e ? m.wheel_radius_sigma_m : nan);
+      v.Integer(m.radius_passes);
+      v.Integer(m.stats.landmark_updates);
+      v.Integer(m.stats.wall_updates);
+      v.Integer(m.stats.tag_updates);
+      v.Integer(m.stats.gnss_updates);
+      v.Integer(m.stats.rejected);
+    }
+    if (g.feeding) {
+      v.Text(m.has_feeding ? PhaseName(m.feeding_phase) : "");
+      v.Integer(static_cast<long>(m.next_target));
+    }
+  }
+}
+
+// Cells as CSV text, each followed by a comma.
+struct CsvCells {
+  std::string* out;
+  void Number(double x) { AppendNumber(out, x); }
+  void Integer(long x) { AppendInteger(out, x); }
+  void Text(const char* t) {
+    *out += t;
+    *out += ',';
+  }
+};
+
+// Cells into columns.
+struct ColumnCells {
+  TraceTable* table;
+  std::size_t column = 0;
+  void Number(double x) { table->numbers[column++].push_back(std::isfinite(x) ? x : std::nan("")); }
+  void Integer(long x) { table->numbers[column++].push_back(static_cast<double>(x)); }
+  void Text(const char* t) { table->texts[column++].emplace_back(t); }
+};
+
 }  // namespace
 
 std::vector<TraceColumn> TraceColumns(const ScenarioResult& r) {
@@ -203,64 +285,9 @@ void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
   }
   out += '\n';
   out.reserve(r.trace.size() * 400 + out.size());
-  std::string* o = &out;
+  CsvCells cells{&out};
   for (std::size_t k = 0; k < r.trace.size(); ++k) {
-    const TraceRow& row = r.trace[k];
-    AppendNumber(o, row.t_s);
-    AppendNumber(o, row.x_m);
-    AppendNumber(o, row.y_m);
-    AppendNumber(o, row.yaw_rad);
-    AppendNumber(o, row.speed_mps);
-    AppendNumber(o, row.steer_rad);
-    AppendNumber(o, row.xte_m);
-    AppendNumber(o, row.speed_cmd_mps);
-    AppendNumber(o, row.steer_cmd_rad);
-    AppendNumber(o, row.distance_m);
-    AppendInteger(o, row.segment);
-    AppendNumber(o, row.lateral_speed_mps);
-    AppendNumber(o, row.yaw_rate_radps);
-    AppendNumber(o, row.roll_rad);
-    AppendNumber(o, row.mass_kg);
-    AppendNumber(o, row.payload_kg);
-    AppendNumber(o, row.rear_left_wheel_rad);
-    AppendNumber(o, row.rear_right_wheel_rad);
-    AppendNumber(o, row.rear_left_radius_m);
-    AppendNumber(o, row.rear_right_radius_m);
-    if (g.collision) {
-      const CollisionTraceRow& c = r.collision_trace[k];
-      AppendInteger(o, c.contacts);
-      AppendNumber(o, c.clearance_m);
-      if (g.arms) {
-        for (double q : c.arm_q) AppendNumber(o, q);
-      }
-    }
-    if (g.estimate || g.feeding) {
-      const MissionReport& m = r.mission_trace[k];
-      if (g.estimate) {
-        constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-        const bool e = m.has_estimate;
-        AppendNumber(o, e ? m.estimate.x_m : nan);
-        AppendNumber(o, e ? m.estimate.y_m : nan);
-        AppendNumber(o, e ? m.estimate.yaw_rad : nan);
-        AppendNumber(o, e ? m.var_x_m2 : nan);
-        AppendNumber(o, e ? m.var_y_m2 : nan);
-        AppendNumber(o, e ? m.var_yaw_rad2 : nan);
-        AppendNumber(o, e ? m.cov_xy_m2 : nan);
-        AppendNumber(o, e ? m.wheel_radius_m : nan);
-        AppendNumber(o, e ? m.wheel_radius_sigma_m : nan);
-        AppendInteger(o, m.radius_passes);
-        AppendInteger(o, m.stats.landmark_updates);
-        AppendInteger(o, m.stats.wall_updates);
-        AppendInteger(o, m.stats.tag_updates);
-        AppendInteger(o, m.stats.gnss_updates);
-        AppendInteger(o, m.stats.rejected);
-      }
-      if (g.feeding) {
-        out += m.has_feeding ? PhaseName(m.feeding_phase) : "";
-        out += ',';
-        AppendInteger(o, static_cast<long>(m.next_target));
-      }
-    }
+    VisitTraceRow(r, g, k, cells);
     out.back() = '\n';
   }
   WriteFile(path, out);
@@ -268,6 +295,11 @@ void WriteTraceCsv(const std::string& path, const ScenarioResult& r) {
 
 void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
                       const ScenarioResult& r, const PathComparison* val) {
+  WriteFile(path, SummaryJson(loaded, r, val));
+}
+
+std::string SummaryJson(const LoadedScenario& loaded, const ScenarioResult& r,
+                        const PathComparison* val) {
   const RunSummary& s = r.run;
   const Scenario& sc = loaded.scenario;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -480,7 +512,7 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
   const DesignParameters params = sc.design_parameters();
   for (const auto& [k, v] : params.values()) design[k] = Num(v);
   j["design_parameters"] = std::move(design);
-  WriteFile(path, io::DumpJson(j));
+  return io::DumpJson(j);
 }
 
 std::string HumanSummary(const LoadedScenario& loaded,
@@ -599,6 +631,20 @@ std::string HumanSummary(const LoadedScenario& loaded,
     out += buf;
   }
   return out;
+}
+
+TraceTable TraceAsColumns(const ScenarioResult& r) {
+  const TraceGroups g = GroupsOf(r);
+  TraceTable t;
+  t.columns = TraceColumns(r);
+  t.numbers.resize(t.columns.size());
+  t.texts.resize(t.columns.size());
+  ColumnCells cells{&t};
+  for (std::size_t k = 0; k < r.trace.size(); ++k) {
+    cells.column = 0;
+    VisitTraceRow(r, g, k, cells);
+  }
+  return t;
 }
 
 namespace {

@@ -887,7 +887,7 @@ TEST_F(FurrowCliTest, CoverageCellsAreTheSummarysAreas) {
             0);
   const nlohmann::json s = ReadJsonFile(out + "/summary.json");
   const nlohmann::json g = ReadJsonFile(out + "/coverage.json");
-  long count[4] = {0, 0, 0, 0};
+  double count[4] = {0, 0, 0, 0};
   for (const auto& row : g["rows"]) {
     for (char c : row.get<std::string>()) ++count[c - '0'];
   }

@@ -204,7 +204,7 @@ TEST(RunFilesTest, CoverageJsonCellsAddUpToTheMetersAreas) {
   EXPECT_EQ(j["origin_m"], nlohmann::json::parse("[0.0, 0.0]"));
   EXPECT_EQ(j["legend"]["3"], "overlapped");
   ASSERT_EQ(j["rows"].size(), static_cast<std::size_t>(ny));
-  long count[4] = {0, 0, 0, 0};
+  double count[4] = {0, 0, 0, 0};
   for (const auto& row : j["rows"]) {
     const std::string text = row.get<std::string>();
     ASSERT_EQ(text.size(), static_cast<std::size_t>(nx));

@@ -109,6 +109,21 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
                       const ScenarioResult& result,
                       const PathComparison* validation = nullptr);
 
+/// The text WriteSummaryJson writes.
+std::string SummaryJson(const LoadedScenario& loaded, const ScenarioResult& result,
+                        const PathComparison* validation = nullptr);
+
+/// The trace as columns, in TraceColumns(result) order: for each column
+/// either its numbers (counts and indices as exact doubles, non-finite
+/// values as NaN) or, for a text column (feeding_phase), its texts.
+struct TraceTable {
+  std::vector<TraceColumn> columns;
+  std::vector<std::vector<double>> numbers;     ///< Per column; empty for text.
+  std::vector<std::vector<std::string>> texts;  ///< Per column; empty for numbers.
+};
+/// The values trace.csv holds, as columns (the same cells, unformatted).
+TraceTable TraceAsColumns(const ScenarioResult& result);
+
 /// The short human summary printed by `furrow run` (with a `pacing` line
 /// for a paced run).
 std::string HumanSummary(const LoadedScenario& loaded,
