@@ -878,9 +878,7 @@ def run(argv):
                     f"{study.runs.path}: no metric '{m}' (metrics: {', '.join(available)})")
             study.metric_values(m)  # a text column is an error here, not later
     else:
-        # The study file's plot metrics, else the defaults that are there.
-        wanted = study.plot_metrics or DEFAULT_METRICS
-        metrics = [m for m in wanted if m in study.runs.index]
+        metrics = default_metrics(study)
 
     out = args.out or os.path.join(args.dir, "plots")
     try:
@@ -890,8 +888,21 @@ def run(argv):
     if not os.access(out, os.W_OK):
         raise StudyError(f"{out}: the plot directory is not writable")
 
+    draw_figures(study, out, metrics)
+    return 0
+
+
+def default_metrics(study):
+    """The study file's plot metrics, else the defaults that are there."""
+    wanted = study.plot_metrics or DEFAULT_METRICS
+    return [m for m in wanted if m in study.runs.index]
+
+
+def draw_figures(study, out, metrics):
+    """Every figure of the study into `out`; returns the Plotter (its
+    `written` lists the files)."""
     plotter = Plotter(study, out)
-    scenes = os.path.join(args.dir, "scenes")
+    scenes = os.path.join(study.dir, "scenes")
     if os.path.isdir(scenes):
         labels = {}
         for k in range(len(study.candidates)):
@@ -904,6 +915,8 @@ def run(argv):
                 cid = f[len("candidate_"):-len(".json")]
                 plot_scene(os.path.join(scenes, f), out, f"arm_views_{cid}.png",
                            f"{study.name}: {labels.get(cid, 'candidate ' + cid)}")
+                if os.path.isfile(os.path.join(out, f"arm_views_{cid}.png")):
+                    plotter.written.append(os.path.join(out, f"arm_views_{cid}.png"))
     plotter.paths()
     plotter.viable_map()
     for m in metrics:
@@ -911,10 +924,10 @@ def run(argv):
     if study.searches is not None:
         plotter.best_boxplot()
     elif study.method in SEARCH_METHODS or os.path.exists(
-            os.path.join(args.dir, "searches.csv")):
+            os.path.join(study.dir, "searches.csv")):
         print("plot_study: boxplot_best skipped: summary.json names no search_parameter",
               file=sys.stderr)
-    return 0
+    return plotter
 
 
 def read_scene(path):
