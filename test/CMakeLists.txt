@@ -180,6 +180,13 @@ add_test(NAME scripts.plot_study
     ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_study_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.plot_study PROPERTIES TIMEOUT 300)
+# scripts/plot_run.py (`furrow plot RUN_DIR`) and scripts/report.py
+# (`furrow report`) on synthetic run directories and a synthetic study.
+add_test(NAME scripts.plot_run
+  COMMAND sh -c "if [ -x \"$0\" ]; then exec \"$0\" \"$1\"; fi; echo \"scripts.plot_run: FAILED: no plotting venv (no $0): run scripts/setup_plot_env.sh\" >&2; exit 1"
+    ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_run_test.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.plot_run PROPERTIES TIMEOUT 300)
 
 # furrow study: --jobs independence, kill and resume, recorded failures.
 furrow_add_test(apps_furrow_study_cli_test apps/furrow_study_cli_test.cc LIBS furrow::io)
