@@ -1,5 +1,5 @@
-add_executable(furrow furrow/main.cc furrow/study_command.cc furrow/spy_command.cc
-  furrow/integer_option.cc)
+add_executable(furrow furrow/main.cc furrow/study_command.cc furrow/plot_command.cc
+  furrow/spy_command.cc furrow/integer_option.cc)
 target_link_libraries(furrow PRIVATE furrow::io furrow::lcm furrow::sil
   CLI11::CLI11)
 target_compile_definitions(furrow PRIVATE

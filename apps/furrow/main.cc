@@ -6,9 +6,10 @@
 //   furrow study STUDY.yaml --out DIR [--jobs N] [--max-runs N] [--resume]
 //   mpirun -n N furrow study STUDY.yaml --out DIR [--jobs J]  (MPI builds)
 //   furrow plot DIR [--out PLOTDIR] [--metric NAME]...
+//   furrow report DIR [--out FILE]
 //   furrow spy [URL] [--channels REGEX] [--duration S] [--refresh S] [--once]
 //   furrow replay LOG SCENARIO.yaml [--tolerance X] [--watchdog S]
-// Exit codes: 0 success, 1 the simulation failed, 2 bad input.
+// Exit codes: 0 success, 1 the simulation failed, 2 bad input, 3 internal.
 
 #include <CLI/CLI.hpp>
 
@@ -34,6 +35,7 @@
 #include "furrow/lcm/lcm_bridge.h"
 #include "furrow/sim/scenario_runner.h"
 #include "integer_option.h"
+#include "plot_command.h"
 #include "spy_command.h"
 #include "furrow/dse/mpi_runner.h"
 #include "furrow/io/study_loader.h"
@@ -162,6 +164,8 @@ struct RunArgs {
   double controller_wait_s = 30.0;
   std::optional<std::string> lcm_log;
   bool quiet = false;
+  /// --report: also write DIR/report.html (furrow report DIR).
+  bool report = false;
   /// --set PATH=VALUE, in order: the overrides a study applies.
   std::vector<std::string> sets;
 };
@@ -401,12 +405,14 @@ int Run(const RunArgs& a) {
     }
     std::printf("outputs       %s, %s\n", trace.c_str(), summary.c_str());
   }
+  // The report of a failed run too: it shows where it failed.
+  const int report = a.report ? furrow_cli::ReportCommand({a.out_dir, "", a.quiet}) : kExitOk;
   if (!result.run.ok()) {
     std::fprintf(stderr, "error: simulation failed: %s\n",
                  result.run.message.c_str());
     return kExitSimFailed;
   }
-  return kExitOk;
+  return report;
 }
 
 struct ReplayArgs {
@@ -540,6 +546,8 @@ int main(int argc, char** argv) {
       "Write the run's LCM messages (contract stream and vehicle state) to "
       "this LCM event log, stamped with simulated time");
   run->add_flag("--quiet", run_args.quiet, "Print nothing on success");
+  run->add_flag("--report", run_args.report,
+                "Also write DIR/report.html, as `furrow report DIR` (its path on stdout)");
   run->add_option("--set", run_args.sets,
                   "Replace a scenario field, PATH=VALUE (repeatable; the overrides a study "
                   "applies, e.g. --set controller.cruise_speed_mps=1.2); recorded in "
@@ -582,10 +590,20 @@ int main(int argc, char** argv) {
   study->add_flag("--quiet", study_args.quiet, "No progress and no report");
 
   furrow_cli::PlotArgs plot_args;
-  CLI::App* plot = app.add_subcommand("plot", "Render a study directory's figures (PNG)");
-  plot->add_option("dir", plot_args.dir, "Study directory")->required();
+  CLI::App* plot =
+      app.add_subcommand("plot", "Render a run's or a study directory's figures (PNG)");
+  plot->add_option("dir", plot_args.dir, "Run directory (furrow run --out) or study directory")
+      ->required();
   plot->add_option("--out", plot_args.out_dir, "Figure directory (default DIR/plots)");
-  plot->add_option("--metric", plot_args.metrics, "Metric for the box plots (repeatable)");
+  plot->add_option("--metric", plot_args.metrics,
+                   "Metric for a study's box plots (repeatable)");
+
+  furrow_cli::ReportArgs report_args;
+  CLI::App* report = app.add_subcommand(
+      "report", "Write one self-contained HTML report of a run or a study directory");
+  report->add_option("dir", report_args.dir, "Run directory (furrow run --out) or study directory")
+      ->required();
+  report->add_option("--out", report_args.out_file, "Report file (default DIR/report.html)");
 
   furrow_cli::SpyArgs spy_args;
   CLI::App* spy = furrow_cli::AddSpyCommand(&app, &spy_args);
@@ -661,6 +679,7 @@ int main(int argc, char** argv) {
     if (*validate) return Validate(validate_path, validate_sets);
     if (*study) return furrow_cli::StudyCommand(study_args);
     if (*plot) return furrow_cli::PlotCommand(plot_args);
+    if (*report) return furrow_cli::ReportCommand(report_args);
     if (*spy) return furrow_cli::SpyCommand(spy_args);
     if (*replay) return Replay(replay_args);
   } catch (const furrow::InputError& e) {

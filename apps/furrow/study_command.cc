@@ -1,10 +1,7 @@
-// `furrow study` and `furrow plot`: thin layers over furrow::RunStudy and the
-// plotting script.
+// `furrow study`: a thin layer over furrow::RunStudy.
 
 #include "study_command.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -23,8 +20,6 @@
 #include "furrow/io/study_loader.h"
 #include "furrow/io/study_outputs.h"
 #include "furrow/io/study_runner.h"
-
-extern char** environ;
 
 namespace furrow_cli {
 namespace {
@@ -409,54 +404,6 @@ int StudyCommand(const StudyArgs& a, furrow::MpiSession* mpi) {
     std::printf("outputs: %s\n", a.out_dir.c_str());
   }
   return kExitOk;
-}
-
-int PlotCommand(const PlotArgs& a) {
-  if (!fs::is_directory(a.dir) || !fs::exists(fs::path(a.dir) / "summary.json")) {
-    std::fprintf(stderr, "error: %s: not a finished study directory (no summary.json); "
-                 "run `furrow study STUDY.yaml --out %s` first\n",
-                 a.dir.c_str(), a.dir.c_str());
-    return kExitBadInput;
-  }
-  const char* env_python = std::getenv("FURROW_PLOT_PYTHON");
-  const char* env_venv = std::getenv("FURROW_VENV");
-  std::string python;
-  if (env_python != nullptr && *env_python) {
-    python = env_python;
-  } else {
-    const fs::path venv = env_venv != nullptr && *env_venv
-                              ? fs::path(env_venv)
-                              : fs::path(FURROW_SOURCE_DIR) / ".venv-plot";
-    python = (venv / "bin" / "python").string();
-  }
-  const std::string script = (fs::path(FURROW_SOURCE_DIR) / "scripts" / "plot_study.py").string();
-  if (!fs::exists(python)) {
-    std::fprintf(stderr, "error: no plotting environment at %s; create it with "
-                 "`bash %s/scripts/setup_plot_env.sh` (or set FURROW_PLOT_PYTHON)\n",
-                 python.c_str(), FURROW_SOURCE_DIR);
-    return kExitBadInput;
-  }
-  std::vector<std::string> args = {python, script, a.dir};
-  if (!a.out_dir.empty()) {
-    args.push_back("--out");
-    args.push_back(a.out_dir);
-  }
-  for (const auto& m : a.metrics) {
-    args.push_back("--metric");
-    args.push_back(m);
-  }
-  std::vector<char*> argv;
-  for (auto& s : args) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-    std::fprintf(stderr, "error: cannot start %s\n", python.c_str());
-    return kExitSimFailed;
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) return kExitSimFailed;
-  const int rc = WEXITSTATUS(status);
-  return rc == 0 ? kExitOk : rc == 2 ? kExitBadInput : kExitSimFailed;
 }
 
 }  // namespace furrow_cli

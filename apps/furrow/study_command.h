@@ -1,5 +1,5 @@
 #pragma once
-// `furrow study` and `furrow plot` (see study_command.cc).
+// `furrow study` (see study_command.cc) and the exit codes of every command.
 
 #include <cstdint>
 #include <string>
@@ -35,14 +35,5 @@ struct StudyArgs {
 /// the study and writes DIR, the others serve its runs (mpi_runner.h).
 /// Each worker first checks that its study files hash as rank 0's.
 int StudyCommand(const StudyArgs& args, furrow::MpiSession* mpi = nullptr);
-
-struct PlotArgs {
-  std::string dir;
-  std::string out_dir;  ///< Empty: DIR/plots.
-  std::vector<std::string> metrics;
-};
-
-/// Renders a study directory's figures with scripts/plot_study.py.
-int PlotCommand(const PlotArgs& args);
 
 }  // namespace furrow_cli
