@@ -81,6 +81,9 @@ set_tests_properties(lcm_spy_script_missing_jar PROPERTIES
   PASS_REGULAR_EXPRESSION "no Furrow types jar at /nonexistent/x.jar")
 furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_cli_test furrow)
+# furrow plot and furrow report: bad input, the script lookup, a real run.
+furrow_add_test(apps_furrow_report_cli_test apps/furrow_report_cli_test.cc LIBS furrow::core)
+add_dependencies(apps_furrow_report_cli_test furrow)
 furrow_add_test(apps_validate_run_agreement_test apps/validate_run_agreement_test.cc LIBS furrow::io)
 add_dependencies(apps_validate_run_agreement_test furrow)
 
