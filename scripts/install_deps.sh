@@ -21,6 +21,7 @@ PACKAGES=(
   python3 python3-venv
   iproute2  # ip: the multicast route udpm:// needs on hosts without one
   openmpi-bin libopenmpi-dev  # mpirun and MPI for studies across processes and hosts
+  chromium  # headless: the ctest report_render_chromium opens every furrow report in it
   # The sanitizer and fuzz stages (scripts/sanitize.sh, scripts/fuzz.sh):
   # clang-14 with its sanitizer runtimes, libFuzzer, and the OpenMP that
   # SUNDIALS' CMake package requires of the compiler.

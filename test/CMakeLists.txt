@@ -190,6 +190,17 @@ add_test(NAME scripts.plot_run
     ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_run_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.plot_run PROPERTIES TIMEOUT 300)
+# Every shipped scenario and the ASuBot study through `furrow run`/`study`
+# and `furrow report`, each report.html opened in headless Chromium: no
+# console error, the headings and one inline image per figure, a drawn
+# screenshot (kept in test/report_render/screenshots). Chromium is needed
+# (scripts/install_deps.sh): without it the test fails and says so.
+add_test(NAME report_render_chromium
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/test/scripts/report_render_test.py
+    $<TARGET_FILE:furrow> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/report_render
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 600 PROCESSORS 2
+  ENVIRONMENT "FURROW_VENV=${FURROW_PLOT_VENV}")
 
 # furrow study: --jobs independence, kill and resume, recorded failures.
 furrow_add_test(apps_furrow_study_cli_test apps/furrow_study_cli_test.cc LIBS furrow::io)
