@@ -663,6 +663,7 @@ class Figures:
                            color="tab:red", zorder=3, label=f"row {row}: nothing landed")
         ax.axhline(0.0, color="black", lw=0.6)
         ax.set_ylim(-lim, lim)
+        ax.xaxis.set_major_locator(self.mpl.ticker.MaxNLocator(integer=True))
         ax.set_xlabel("portion")
         ax.set_ylabel("landing error [mm]")
         ax.grid(True, alpha=0.3)

@@ -41,10 +41,10 @@ SKIP = {}
 # Figures each of these scenarios must have, whatever else its data has.
 MUST_HAVE = {
     "lego_tractor": {"path", "time_series"},
-    "lego_coverage": {"path", "time_series"},
+    "lego_coverage": {"path", "time_series", "coverage"},
     "asubot_route": {"path", "time_series"},
-    "mink_feeding": {"path", "time_series", "scene"},
-    "mink_dual_tag": {"path", "time_series", "scene"},
+    "mink_feeding": {"path", "time_series", "ekf", "radius", "feeding", "scene"},
+    "mink_dual_tag": {"path", "time_series", "ekf", "radius", "feeding", "scene"},
 }
 STUDY = "asubot_speed_cg"
 
