@@ -81,6 +81,9 @@ set_tests_properties(lcm_spy_script_missing_jar PROPERTIES
   PASS_REGULAR_EXPRESSION "no Furrow types jar at /nonexistent/x.jar")
 furrow_add_test(apps_furrow_cli_test apps/furrow_cli_test.cc LIBS furrow::io nlohmann_json::nlohmann_json)
 add_dependencies(apps_furrow_cli_test furrow)
+# furrow plot and furrow report: bad input, the script lookup, a real run.
+furrow_add_test(apps_furrow_report_cli_test apps/furrow_report_cli_test.cc LIBS furrow::core)
+add_dependencies(apps_furrow_report_cli_test furrow)
 furrow_add_test(apps_validate_run_agreement_test apps/validate_run_agreement_test.cc LIBS furrow::io)
 add_dependencies(apps_validate_run_agreement_test furrow)
 
@@ -180,6 +183,24 @@ add_test(NAME scripts.plot_study
     ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_study_test.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.plot_study PROPERTIES TIMEOUT 300)
+# scripts/plot_run.py (`furrow plot RUN_DIR`) and scripts/report.py
+# (`furrow report`) on synthetic run directories and a synthetic study.
+add_test(NAME scripts.plot_run
+  COMMAND sh -c "if [ -x \"$0\" ]; then exec \"$0\" \"$1\"; fi; echo \"scripts.plot_run: FAILED: no plotting venv (no $0): run scripts/setup_plot_env.sh\" >&2; exit 1"
+    ${FURROW_PLOT_VENV}/bin/python ${CMAKE_SOURCE_DIR}/test/scripts/plot_run_test.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.plot_run PROPERTIES TIMEOUT 300)
+# Every shipped scenario and the ASuBot study through `furrow run`/`study`
+# and `furrow report`, each report.html opened in headless Chromium: no
+# console error, the headings and one inline image per figure, a drawn
+# screenshot (kept in test/report_render/screenshots). Chromium is needed
+# (scripts/install_deps.sh): without it the test fails and says so.
+add_test(NAME report_render_chromium
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/test/scripts/report_render_test.py
+    $<TARGET_FILE:furrow> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test/report_render
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 600 PROCESSORS 2
+  ENVIRONMENT "FURROW_VENV=${FURROW_PLOT_VENV}")
 
 # furrow study: --jobs independence, kill and resume, recorded failures.
 furrow_add_test(apps_furrow_study_cli_test apps/furrow_study_cli_test.cc LIBS furrow::io)
