@@ -173,7 +173,11 @@ def page(title, meta, sections):
     """sections: [(id, heading, html)]."""
     nav = " ".join(f'<a href="#{esc(i)}">{esc(h)}</a>' for i, h, _ in sections)
     body = "".join(f'<h2 id="{esc(i)}">{esc(h)}</h2>\n{content}\n' for i, h, content in sections)
+    # Which copy of the scripts made the page (the source tree's, or an
+    # installed share/furrow/scripts).
+    generator = "furrow report (" + os.path.abspath(__file__) + ")"
     return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+            f"<meta name=\"generator\" content=\"{esc(generator)}\">\n"
             f"<title>{esc(title)}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n"
             f"<h1>{esc(title)}</h1>\n{meta}\n<nav>{nav}</nav>\n{body}</body>\n</html>\n")
 

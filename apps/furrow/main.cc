@@ -245,6 +245,13 @@ int Run(const RunArgs& a) {
                    a.out_dir.c_str());
       return kExitBadInput;
     }
+    // The figures of `furrow plot` were drawn from the earlier run.
+    std::filesystem::remove_all(std::filesystem::path(a.out_dir) / "plots", ec);
+    if (ec) {
+      std::fprintf(stderr, "error: --out %s: cannot remove the earlier plots/: %s\n",
+                   a.out_dir.c_str(), ec.message().c_str());
+      return kExitBadInput;
+    }
     for (const char* name : furrow::kRunFileNames) {
       std::filesystem::remove(std::filesystem::path(a.out_dir) / name, ec);
       if (ec) {

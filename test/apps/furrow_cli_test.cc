@@ -903,8 +903,8 @@ TEST_F(FurrowCliTest, CoverageCellsAreTheSummarysAreas) {
 
 // Pins that `run` never overwrites an earlier run by accident: a non-empty
 // --out is refused (exit 2, the earlier files untouched) unless --force,
-// which removes the earlier run's files (no stale coverage.json of another
-// scenario beside the new trace) and keeps everything else; an existing
+// which removes the earlier run's files and plots/ (no stale coverage.json
+// of another scenario beside the new trace) and keeps everything else; an existing
 // empty directory is fine as it is.
 TEST_F(FurrowCliTest, RunRefusesANonEmptyOutUnlessForced) {
   const std::string out = Path("d");
@@ -919,9 +919,12 @@ TEST_F(FurrowCliTest, RunRefusesANonEmptyOutUnlessForced) {
   EXPECT_THAT(again.err, HasSubstr("--out " + out + ": the directory is not empty; pass --force"));
   EXPECT_EQ(ReadFile(out + "/trace.csv"), first);
   Write("d/notes.txt", "mine\n");
+  fs::create_directories(out + "/plots");
+  Write("d/plots/path.png", "an earlier run's figure");
   const CliResult forced = Cli({"run", route, "--out", out, "--duration", "2", "--force", "--quiet"});
   ASSERT_EQ(forced.exit_code, 0) << forced.err;
   EXPECT_FALSE(fs::exists(out + "/coverage.json"));
+  EXPECT_FALSE(fs::exists(out + "/plots"));
   EXPECT_EQ(ReadFile(out + "/notes.txt"), "mine\n");
   EXPECT_EQ(ReadJsonFile(out + "/summary.json")["scenario"], "asubot_route");
 }

@@ -112,3 +112,18 @@ if(pos EQUAL -1)
   message(FATAL_ERROR "the installed lcm_spy.sh does not use the installed jar:\n${last_out}")
 endif()
 message(STATUS "share/furrow: ${n_configs} example configs validate; a run from the prefix wrote its files")
+
+# An installed furrow plots and reports with the installed scripts: the
+# report names the copy of report.py that made it.
+unset(ENV{FURROW_DATA_DIR})
+run(${prefix}/bin/furrow report ${work}/installed_run)
+if(NOT EXISTS ${work}/installed_run/report.html)
+  message(FATAL_ERROR "the installed furrow report wrote no report.html")
+endif()
+file(READ ${work}/installed_run/report.html report_html)
+string(FIND "${report_html}" "content=\"furrow report (${share}/scripts/report.py)\"" pos)
+if(pos EQUAL -1)
+  string(REGEX MATCH "<meta name=\"generator\"[^>]*>" generator "${report_html}")
+  message(FATAL_ERROR "the installed furrow report did not use ${share}/scripts/report.py: ${generator}")
+endif()
+message(STATUS "the installed furrow report used ${share}/scripts/report.py")
