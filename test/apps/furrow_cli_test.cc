@@ -11,18 +11,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "../file_text.h"
+#include "../json_file.h"
 #include "../shell_quote.h"
 #include "../temp_dir.h"
 
@@ -97,19 +98,7 @@ std::string BaseWithLine(std::size_t line, const std::string& text) {
 
 using furrow_test::Lines;
 using furrow_test::ReadFile;
-// The number after "key": in a JSON text (a crude reader: no JSON library
-// is available). Records a failure and returns NaN if the key is absent.
-double JsonNumber(const std::string& json, const std::string& key) {
-  std::smatch m;
-  const std::regex re("\"" + key + "\"\\s*:\\s*(-?[0-9][0-9.eE+-]*)");
-  if (!std::regex_search(json, m, re)) {
-    ADD_FAILURE() << "summary.json has no number for key \"" << key
-                  << "\":\n"
-                  << json;
-    return std::nan("");
-  }
-  return std::stod(m[1].str());
-}
+using furrow_test::ReadJson;
 
 using furrow_test::ShellQuote;
 
@@ -231,23 +220,25 @@ TEST_F(FurrowCliTest, RunDefaultScenarioWritesTraceAndSummary) {
   EXPECT_THAT(r.out, HasSubstr(out + "/summary.json"));
 
   ASSERT_TRUE(fs::exists(fs::path(out) / "summary.json"));
-  const std::string json = ReadFile(fs::path(out) / "summary.json");
-  EXPECT_THAT(json, ContainsRegex("\"status\": *\"ok\""));
-  const double sim_time_s = JsonNumber(json, "sim_time_s");
-  EXPECT_GT(JsonNumber(json, "wall_time_s"), 0.0);
-  EXPECT_GT(JsonNumber(json, "realtime_factor"), 0.0);
-  const double distance_m = JsonNumber(json, "distance_m");
-  const double route_length_m = JsonNumber(json, "route_length_m");
-  const double xte_mean_m = JsonNumber(json, "xte_mean_m");
-  const double xte_rms_m = JsonNumber(json, "xte_rms_m");
-  const double xte_max_m = JsonNumber(json, "xte_max_m");
-  EXPECT_THAT(json, ContainsRegex("\"integrator\": *\\{[^}]*\"steps\": *[0-9]+"
-                                  "[^}]*\"rhs_evals\": *[0-9]+"));
-  const double steps = JsonNumber(json, "steps");
-  const double rhs_evals = JsonNumber(json, "rhs_evals");
+  const nlohmann::json s = ReadJson(fs::path(out) / "summary.json");
+  EXPECT_EQ(s.at("status"), "ok");
+  const double sim_time_s = s.at("sim_time_s").get<double>();
+  EXPECT_GT(s.at("wall_time_s").get<double>(), 0.0);
+  EXPECT_GT(s.at("realtime_factor").get<double>(), 0.0);
+  const double distance_m = s.at("distance_m").get<double>();
+  const double route_length_m = s.at("route_length_m").get<double>();
+  const double xte_mean_m = s.at("xte_mean_m").get<double>();
+  const double xte_rms_m = s.at("xte_rms_m").get<double>();
+  const double xte_max_m = s.at("xte_max_m").get<double>();
+  // The integrator's counters are integers in the "integrator" object.
+  const nlohmann::json& integrator = s.at("integrator");
+  EXPECT_TRUE(integrator.at("steps").is_number_integer()) << integrator;
+  EXPECT_TRUE(integrator.at("rhs_evals").is_number_integer()) << integrator;
+  const double steps = integrator.at("steps").get<double>();
+  const double rhs_evals = integrator.at("rhs_evals").get<double>();
 
   // The shipped route is meant to be driven to its end well within 600 s.
-  EXPECT_THAT(json, ContainsRegex("\"route_complete\": *true"));
+  EXPECT_EQ(s.at("route_complete"), true);
   EXPECT_GT(sim_time_s, 0.0);
   EXPECT_LT(sim_time_s, 600.0);
   EXPECT_NEAR(route_length_m, 71.38, 0.01);  // as in the scenario's comment
@@ -284,9 +275,9 @@ TEST_F(FurrowCliTest, DurationOverrideSetsSimTime) {
   const CliResult r =
       Cli({"run", kDefaultScenario, "--out", out, "--duration", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string json = ReadFile(fs::path(out) / "summary.json");
-  EXPECT_EQ(JsonNumber(json, "sim_time_s"), 5.0);
-  EXPECT_THAT(json, ContainsRegex("\"route_complete\": *false"));
+  const nlohmann::json s = ReadJson(fs::path(out) / "summary.json");
+  EXPECT_EQ(s.at("sim_time_s").get<double>(), 5.0);
+  EXPECT_EQ(s.at("route_complete"), false);
   const auto lines = Lines(ReadFile(fs::path(out) / "trace.csv"));
   EXPECT_EQ(lines.size(), 1u + 101u);  // header + rows at 0, 0.05, ..., 5 s
 }
@@ -323,8 +314,9 @@ TEST_F(FurrowCliTest, SameSeedGivesIdenticalTrace) {
   ASSERT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "two runs with --seed 42 differ";
   EXPECT_FALSE(a == c) << "--seed 42 and --seed 43 gave the same trace";
-  EXPECT_EQ(JsonNumber(ReadFile(fs::path(Path("a")) / "summary.json"), "seed"),
-            42.0);
+  const nlohmann::json seed = ReadJson(fs::path(Path("a")) / "summary.json").at("seed");
+  ASSERT_TRUE(seed.is_number_unsigned()) << seed;
+  EXPECT_EQ(seed.get<std::uint64_t>(), 42u);
 }
 
 // Pins that the default scenario's own seed also reproduces exactly.
@@ -531,21 +523,17 @@ TEST_F(FurrowCliTest, LargestSeedIsAccepted) {
   const CliResult r = Cli({"run", kDefaultScenario, "--out", out, "--seed",
                            "9223372036854775807", "--duration", "1", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Written as the integer it is (no exponent, no rounding through a
+  // double), and read back as that integer.
   EXPECT_THAT(ReadFile(fs::path(out) / "summary.json"),
               HasSubstr("\"seed\": 9223372036854775807,"));
+  const nlohmann::json seed = ReadJson(fs::path(out) / "summary.json").at("seed");
+  ASSERT_TRUE(seed.is_number_unsigned()) << seed;
+  EXPECT_EQ(seed.get<std::uint64_t>(), 9223372036854775807u);
 }
 
 // ---------------------------------------------------------------------------
 // --realtime [FACTOR]: real-time pacing.
-
-// The "pacing" object of a summary.json (empty if there is none).
-std::string PacingBlock(const std::string& json) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex("\"pacing\": *\\{([^}]*)\\}"))) {
-    return "";
-  }
-  return m[1].str();
-}
 
 // Pins that `--realtime 20` paces a 2 s run (at least 0.1 s of wall time: a
 // lower bound, safe on a loaded machine) and reports the pacing in
@@ -564,30 +552,34 @@ TEST_F(FurrowCliTest, RealtimeRunIsPacedAndReportsPacing) {
                                    "[0-9.]+ ms, p99 [0-9.]+ ms, max [0-9.]+ ms; "
                                    "[0-9]+ of [0-9]+ instants late by more "
                                    "than 1 ms; achieved x[0-9.]+ overall"));
-  const std::string json = ReadFile(fs::path(out) / "summary.json");
-  EXPECT_EQ(JsonNumber(json, "sim_time_s"), 2.0);
-  EXPECT_GE(JsonNumber(json, "wall_time_s"), 0.1);
-  const std::string pacing = PacingBlock(json);
-  ASSERT_FALSE(pacing.empty()) << json;
-  EXPECT_EQ(JsonNumber(pacing, "target_factor"), 20.0);
-  EXPECT_EQ(JsonNumber(pacing, "deadline_tolerance_s"), 1e-3);
-  EXPECT_EQ(JsonNumber(pacing, "instants"), 41.0);  // every 0.05 s, 0 to 2 s
-  EXPECT_GE(JsonNumber(pacing, "missed_deadlines"), 0.0);
-  const double p50 = JsonNumber(pacing, "lateness_p50_s");
-  const double p99 = JsonNumber(pacing, "lateness_p99_s");
-  const double max = JsonNumber(pacing, "lateness_max_s");
+  const nlohmann::json s = ReadJson(fs::path(out) / "summary.json");
+  EXPECT_EQ(s.at("sim_time_s").get<double>(), 2.0);
+  EXPECT_GE(s.at("wall_time_s").get<double>(), 0.1);
+  ASSERT_TRUE(s.contains("pacing")) << s.dump(2);
+  const nlohmann::json& pacing = s.at("pacing");
+  ASSERT_TRUE(pacing.is_object() && !pacing.empty()) << pacing;
+  EXPECT_EQ(pacing.at("target_factor").get<double>(), 20.0);
+  EXPECT_EQ(pacing.at("deadline_tolerance_s").get<double>(), 1e-3);
+  // Counts are integers: every 0.05 s, 0 to 2 s.
+  ASSERT_TRUE(pacing.at("instants").is_number_integer()) << pacing;
+  EXPECT_EQ(pacing.at("instants").get<long>(), 41);
+  ASSERT_TRUE(pacing.at("missed_deadlines").is_number_integer()) << pacing;
+  EXPECT_GE(pacing.at("missed_deadlines").get<long>(), 0);
+  const double p50 = pacing.at("lateness_p50_s").get<double>();
+  const double p99 = pacing.at("lateness_p99_s").get<double>();
+  const double max = pacing.at("lateness_max_s").get<double>();
   EXPECT_GE(p50, 0.0);
   EXPECT_LE(p50, p99);
   EXPECT_LE(p99, max * (1.0 + 1e-12));
-  EXPECT_GE(JsonNumber(pacing, "lateness_mean_s"), 0.0);
+  EXPECT_GE(pacing.at("lateness_mean_s").get<double>(), 0.0);
   // No instant runs early, so the overall factor cannot exceed the target.
-  const double achieved = JsonNumber(pacing, "achieved_factor");
+  const double achieved = pacing.at("achieved_factor").get<double>();
   EXPECT_GT(achieved, 0.0);
   EXPECT_LE(achieved, 20.0 * (1.0 + 1e-9));
-  EXPECT_EQ(JsonNumber(pacing, "window_s"), 5.0);
-  EXPECT_GT(JsonNumber(pacing, "window_factor"), 0.0);
-  EXPECT_GT(JsonNumber(pacing, "window_factor_min"), 0.0);
-  EXPECT_GE(JsonNumber(pacing, "paced_wall_s"), 0.1);
+  EXPECT_EQ(pacing.at("window_s").get<double>(), 5.0);
+  EXPECT_GT(pacing.at("window_factor").get<double>(), 0.0);
+  EXPECT_GT(pacing.at("window_factor_min").get<double>(), 0.0);
+  EXPECT_GE(pacing.at("paced_wall_s").get<double>(), 0.1);
 }
 
 // Pins that --realtime alone is real time (factor 1) and does not swallow
@@ -602,15 +594,19 @@ TEST_F(FurrowCliTest, RealtimeWithoutValueIsRealTime) {
                                .count();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GE(elapsed_s, 0.3);
-  const std::string json = ReadFile(fs::path(out) / "summary.json");
-  EXPECT_EQ(JsonNumber(PacingBlock(json), "target_factor"), 1.0);
+  const nlohmann::json s = ReadJson(fs::path(out) / "summary.json");
+  EXPECT_EQ(s.at("pacing").at("target_factor").get<double>(), 1.0);
 
   const std::string fast = Path("fast");
   ASSERT_EQ(Cli({"run", kDefaultScenario, "--duration", "0.3", "--out", fast})
                 .exit_code,
             0);
-  const std::string fast_json = ReadFile(fs::path(fast) / "summary.json");
-  EXPECT_THAT(fast_json, ::testing::Not(HasSubstr("\"pacing\"")));
+  const nlohmann::json fast_summary = ReadJson(fs::path(fast) / "summary.json");
+  EXPECT_TRUE(fast_summary.is_object()) << fast_summary;
+  EXPECT_FALSE(fast_summary.contains("pacing")) << fast_summary.at("pacing");
+  // Nor anywhere deeper in the document.
+  EXPECT_THAT(ReadFile(fs::path(fast) / "summary.json"),
+              ::testing::Not(HasSubstr("\"pacing\"")));
 }
 
 // Pins that a --realtime value that is not a positive number is bad input,
@@ -725,13 +721,13 @@ TEST_F(FurrowCliTest, RunSetIsAnEditedScenarioAndIsRecorded) {
                            "simulation.duration_s=25", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ReadFile(Path("set") + "/trace.csv"), ReadFile(Path("edited") + "/trace.csv"));
-  const std::string summary = ReadFile(Path("set") + "/summary.json");
-  EXPECT_THAT(summary, ContainsRegex("\"overrides\": \\[\\s*\\{\\s*\"path\": "
-                                     "\"controller.cruise_speed_mps\",\\s*\"value\": "
-                                     "\"1.2\"\\s*\\},\\s*\\{\\s*\"path\": "
-                                     "\"simulation.duration_s\",\\s*\"value\": \"25\""));
-  EXPECT_THAT(ReadFile(Path("edited") + "/summary.json"),
-              ContainsRegex("\"overrides\": \\[\\s*\\]"));
+  // Exactly the two overrides, in the order given, each value the YAML text
+  // as given (a string, not a number).
+  EXPECT_EQ(ReadJson(Path("set") + "/summary.json").at("overrides"),
+            nlohmann::json::parse(R"([{"path": "controller.cruise_speed_mps", "value": "1.2"},
+                                      {"path": "simulation.duration_s", "value": "25"}])"));
+  EXPECT_EQ(ReadJson(Path("edited") + "/summary.json").at("overrides"),
+            nlohmann::json::array());
 
   const CliResult typo = Cli({"run", src + "asubot_route.yaml", "--out", Path("typo"), "--set",
                               "controller.cruise_sped_mps=1.2"});
