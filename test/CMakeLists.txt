@@ -242,5 +242,5 @@ furrow_add_test(estimation_reader_health_test
   estimation/reader_health_test.cc LIBS furrow::control)
 furrow_add_test(deploy_software_in_the_loop_test
   deploy/software_in_the_loop_test.cc LIBS furrow::sil)
-furrow_add_test(io_outputs_test io/outputs_test.cc LIBS furrow::io)
+furrow_add_test(io_outputs_test io/outputs_test.cc LIBS furrow::io nlohmann_json::nlohmann_json)
 furrow_add_test(io_run_files_test io/run_files_test.cc LIBS furrow::io nlohmann_json::nlohmann_json)

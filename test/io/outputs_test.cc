@@ -1,23 +1,28 @@
 // The run output writers on a small hand-made ScenarioResult: trace.csv's
 // exact header and rows (17 significant digits, so every double reads back
-// bit for bit), and summary.json read back by Python's json module (so it
-// is valid JSON whatever the names hold: quotes, backslashes, control
-// characters) holding the documented fields with the values put in.
+// bit for bit), and summary.json holding the documented fields, at their
+// paths and of their types, with the values put in. summary.json is read
+// both with nlohmann-json and with Python's json module, an independent
+// reader, so that it is valid JSON whatever the names hold: quotes,
+// backslashes, control characters.
 #include "furrow/io/outputs.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "../file_text.h"
+#include "../json_file.h"
 #include "../temp_dir.h"
 #include "furrow/control/mission_controller.h"
 
@@ -26,6 +31,7 @@ namespace {
 
 using furrow_test::Lines;
 using furrow_test::ReadFile;
+using furrow_test::ReadJson;
 using furrow_test::TempDir;
 
 // The columns documented for trace.csv, written out here.
@@ -200,9 +206,9 @@ SmallRun MakeRun() {
   return s;
 }
 
-// Python reads the file and prints the fields; the strings come back in
-// the second file as raw UTF-8, so their escaping is checked by
-// round trip, not by restating it.
+// Python reads the file and writes its strings to the second file as raw
+// UTF-8, so their escaping is checked by an independent reader's round
+// trip, not by restating it.
 constexpr const char* kReadBack = R"py(
 import json, sys
 with open(sys.argv[1], encoding='utf-8') as f:
@@ -210,33 +216,14 @@ with open(sys.argv[1], encoding='utf-8') as f:
 with open(sys.argv[2], 'w', encoding='utf-8', newline='') as f:
     f.write(d['scenario'] + '\0' + d['scenario_file'] + '\0' +
             d['warnings'][0]['message'])
-# Numbers as floats: JSON does not tell 3 from 3.0, neither does the test.
-def norm(v):
-    if isinstance(v, bool) or v is None or isinstance(v, str):
-        return v
-    if isinstance(v, (int, float)):
-        return float(v)
-    if isinstance(v, list):
-        return [norm(x) for x in v]
-    return {k: norm(x) for k, x in v.items()}
-def show(k, v):
-    print(k, json.dumps(norm(v), sort_keys=True))
-for k in ['status', 'end_reason', 'controller', 'seed', 'sim_time_s',
-          'wall_time_s', 'realtime_factor', 'distance_m', 'route_length_m',
-          'route_complete', 'has_route', 'xte_samples', 'xte_mean_m',
-          'xte_max_m', 'final_pose', 'instants']:
-    show(k, d[k])
-show('xte_rms_m', round(d['xte_rms_m'], 12))
-show('xte_per_segment', [sorted(s) for s in d['xte_per_segment']])
-w = d['warnings'][0]
-show('warning', [w['t_s'], w['kind'], w['reader'], w['tag'], w['value']])
-show('integrator', [d['integrator']['method'], d['integrator']['steps'],
-                    d['integrator']['rhs_evals']])
-dp = d['design_parameters']
-show('design', [dp['cruise_speed_mps'], dp['control_period_s'],
-                'lookahead_m' in dp, 'lookahead_time_s' in dp])
-show('pacing', sorted(d['pacing']) if 'pacing' in d else None)
 )py";
+
+// Expects `j` to be an integer (a count, an id: never written as 3.0)
+// equal to `want`.
+void ExpectInteger(const nlohmann::json& j, std::int64_t want) {
+  ASSERT_TRUE(j.is_number_integer()) << j;
+  EXPECT_EQ(j.get<std::int64_t>(), want);
+}
 
 TEST(SummaryJsonTest, IsValidJsonWithTheDocumentedFields) {
   const SmallRun run = MakeRun();
@@ -244,42 +231,67 @@ TEST(SummaryJsonTest, IsValidJsonWithTheDocumentedFields) {
   const std::string json = (dir.path() / "summary.json").string();
   const std::string strings = (dir.path() / "strings.txt").string();
   WriteSummaryJson(json, run.loaded, run.result);
-  const std::string out = Python(kReadBack, json, strings);
-  const std::vector<std::string> expected = {
-      "status \"ok\"",
-      "end_reason \"controllers_done\"",
-      "controller \"path_tracker\"",
-      "seed 7.0",
-      "sim_time_s 12.5",
-      "wall_time_s 0.5",
-      "realtime_factor 25.0",
-      "distance_m 3.25",
-      "route_length_m 3.0",
-      "route_complete true",
-      "has_route true",
-      "xte_samples 2.0",
-      "xte_mean_m 0.2",
-      "xte_max_m 0.3",
-      "final_pose {\"x_m\": 1.25, \"y_m\": -2.0, \"yaw_rad\": 0.125}",
-      "instants 250.0",
-      // sqrt((0.01 + 0.09) / 2)
-      "xte_rms_m 0.22360679775",
-      "xte_per_segment [[\"samples\", \"segment\", \"xte_max_m\", \"xte_mean_m\"]]",
-      "warning [2.0, \"tag_unread\", -1.0, 3.0, 1.0]",
-      "integrator [\"" +
-          std::string(IntegratorMethodName(run.loaded.scenario.sim.integrator.method)) +
-          "\", 42.0, 99.0]",
-      "design [0.35, 0.04, true, true]",
-      "pacing null",
-  };
-  const std::vector<std::string> got = furrow_test::Lines(out);
-  ASSERT_EQ(got.size(), expected.size()) << out;
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    EXPECT_EQ(got[i], expected[i]);
-  }
+  EXPECT_EQ(Python(kReadBack, json, strings), "");
   const std::string back = ReadFile(strings);
   EXPECT_EQ(back, kAwkwardName + '\0' + run.loaded.scenario_path + '\0' +
                       run.result.warnings[0].message);
+
+  const nlohmann::json s = ReadJson(json);
+  EXPECT_EQ(s.at("scenario"), kAwkwardName);
+  EXPECT_EQ(s.at("scenario_file"), run.loaded.scenario_path);
+  EXPECT_EQ(s.at("status"), "ok");
+  EXPECT_EQ(s.at("end_reason"), "controllers_done");
+  EXPECT_EQ(s.at("controller"), "path_tracker");
+  ASSERT_TRUE(s.at("seed").is_number_unsigned()) << s.at("seed");
+  EXPECT_EQ(s.at("seed").get<std::uint64_t>(), 7u);
+  EXPECT_EQ(s.at("sim_time_s").get<double>(), 12.5);
+  EXPECT_EQ(s.at("wall_time_s").get<double>(), 0.5);
+  EXPECT_EQ(s.at("realtime_factor").get<double>(), 25.0);
+  EXPECT_EQ(s.at("distance_m").get<double>(), 3.25);
+  EXPECT_EQ(s.at("route_length_m").get<double>(), 3.0);
+  EXPECT_EQ(s.at("route_complete"), true);
+  EXPECT_EQ(s.at("has_route"), true);
+  ExpectInteger(s.at("xte_samples"), 2);
+  EXPECT_EQ(s.at("xte_mean_m").get<double>(), 0.2);
+  EXPECT_EQ(s.at("xte_max_m").get<double>(), 0.3);
+  // sqrt((0.01 + 0.09) / 2), to 12 decimals.
+  EXPECT_NEAR(s.at("xte_rms_m").get<double>(), 0.22360679775, 5e-13);
+  EXPECT_EQ(s.at("final_pose"),
+            nlohmann::json::parse(R"({"x_m": 1.25, "y_m": -2.0, "yaw_rad": 0.125})"));
+  ExpectInteger(s.at("instants"), 250);
+
+  const nlohmann::json& segments = s.at("xte_per_segment");
+  ASSERT_TRUE(segments.is_array()) << segments;
+  ASSERT_EQ(segments.size(), 1u) << segments;
+  EXPECT_EQ(segments[0], nlohmann::json::parse(R"({"segment": 0, "samples": 2,
+                                                    "xte_mean_m": 0.2, "xte_max_m": 0.3})"));
+  ExpectInteger(segments[0].at("segment"), 0);
+  ExpectInteger(segments[0].at("samples"), 2);
+
+  const nlohmann::json& warnings = s.at("warnings");
+  ASSERT_TRUE(warnings.is_array()) << warnings;
+  ASSERT_EQ(warnings.size(), 1u) << warnings;
+  const nlohmann::json& w = warnings[0];
+  EXPECT_EQ(w.at("t_s").get<double>(), 2.0);
+  EXPECT_EQ(w.at("kind"), "tag_unread");
+  ExpectInteger(w.at("reader"), -1);
+  ExpectInteger(w.at("tag"), 3);
+  EXPECT_EQ(w.at("value").get<double>(), 1.0);
+  EXPECT_EQ(w.at("message"), run.result.warnings[0].message);
+
+  const nlohmann::json& integrator = s.at("integrator");
+  EXPECT_EQ(integrator.at("method"),
+            IntegratorMethodName(run.loaded.scenario.sim.integrator.method));
+  ExpectInteger(integrator.at("steps"), 42);
+  ExpectInteger(integrator.at("rhs_evals"), 99);
+
+  const nlohmann::json& design = s.at("design_parameters");
+  EXPECT_EQ(design.at("cruise_speed_mps").get<double>(), 0.35);
+  EXPECT_EQ(design.at("control_period_s").get<double>(), 0.04);
+  EXPECT_TRUE(design.contains("lookahead_m")) << design;
+  EXPECT_TRUE(design.contains("lookahead_time_s")) << design;
+
+  EXPECT_FALSE(s.contains("pacing")) << s.at("pacing");
 }
 
 // A failed run says "failed"; a paced run adds "pacing" with the
@@ -295,24 +307,20 @@ TEST(SummaryJsonTest, FailedAndPacedRunsAddWhatTheHeaderSays) {
   const TempDir dir;
   const std::string json = (dir.path() / "summary.json").string();
   WriteSummaryJson(json, run.loaded, run.result);
-  const std::string out = Python(
-      "import json, sys\n"
-      "d = json.load(open(sys.argv[1], encoding='utf-8'))\n"
-      "print(d['status'])\n"
-      "print(d['message'])\n"
-      "print(' '.join(sorted(d['pacing'])))\n"
-      "print(float(d['pacing']['target_factor']), float(d['pacing']['instants']))\n",
-      json, (dir.path() / "unused").string());
-  const std::vector<std::string> got = furrow_test::Lines(out);
-  ASSERT_EQ(got.size(), 4u) << out;
-  EXPECT_EQ(got[0], "failed");
-  EXPECT_EQ(got[1], run.result.run.message);
-  EXPECT_EQ(got[2],
-            "achieved_factor deadline_tolerance_s instants lateness_max_s "
-            "lateness_mean_s lateness_p50_s lateness_p99_s missed_deadlines "
-            "paced_wall_s target_factor window_factor window_factor_min "
-            "window_s");
-  EXPECT_EQ(got[3], "1.0 10.0");
+  const nlohmann::json s = ReadJson(json);
+  EXPECT_EQ(s.at("status"), "failed");
+  EXPECT_EQ(s.at("message"), run.result.run.message);
+  const nlohmann::json& pacing = s.at("pacing");
+  ASSERT_TRUE(pacing.is_object()) << pacing;
+  std::vector<std::string> keys;
+  for (const auto& item : pacing.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{
+                      "achieved_factor", "deadline_tolerance_s", "instants", "lateness_max_s",
+                      "lateness_mean_s", "lateness_p50_s", "lateness_p99_s", "missed_deadlines",
+                      "paced_wall_s", "target_factor", "window_factor", "window_factor_min",
+                      "window_s"}));
+  EXPECT_EQ(pacing.at("target_factor").get<double>(), 1.0);
+  ExpectInteger(pacing.at("instants"), 10);
 }
 
 TEST(SummaryJsonTest, AnUnwritablePathThrowsNamingIt) {
