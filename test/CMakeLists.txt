@@ -221,7 +221,7 @@ add_test(NAME slurm_study_script_parses
 # furrow-controller and furrow run --controller lcm, replay and spy as real
 # processes over udpm:// on the loopback (each test on its own port).
 furrow_add_test(apps_furrow_deploy_cli_test apps/furrow_deploy_cli_test.cc
-  LIBS furrow::lcm)
+  LIBS furrow::lcm nlohmann_json::nlohmann_json)
 add_dependencies(apps_furrow_deploy_cli_test furrow furrow-controller)
 target_compile_definitions(apps_furrow_deploy_cli_test PRIVATE
   FURROW_CONTROLLER_CLI="$<TARGET_FILE:furrow-controller>")

@@ -29,6 +29,7 @@
 #include <furrow_lcm/pose_t.hpp>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -40,6 +41,7 @@
 #include "furrow/lcm/event_log.h"
 #include "furrow/lcm/lcm_bridge.h"
 #include "../file_text.h"
+#include "../json_file.h"
 #include "../temp_dir.h"
 
 extern char** environ;
@@ -61,21 +63,19 @@ std::string Scenario(const std::string& file) {
 }
 
 using furrow_test::ReadFile;
+using furrow_test::ReadJson;
 using furrow_test::Lines;
-// summary.json without the lines that measure the run rather than the
-// simulation: wall time, real-time factor and task firings (a software-in-
-// the-loop run fires its mission task differently).
-std::string WithoutTimingLines(const std::string& json) {
-  std::string out;
-  for (const auto& l : Lines(json)) {
-    if (l.find("\"wall_time_s\"") != std::string::npos ||
-        l.find("\"realtime_factor\"") != std::string::npos ||
-        l.find("\"task_firings\"") != std::string::npos) {
-      continue;
-    }
-    out += l + "\n";
+// The summary.json at `path` without the keys that measure the run rather
+// than the simulation: wall time, real-time factor and task firings (a
+// software-in-the-loop run fires its mission task differently). Each must
+// be there, at the top level; a missing one is a test failure.
+nlohmann::json WithoutTimingKeys(const std::string& path) {
+  nlohmann::json s = ReadJson(path);
+  for (const char* key : {"wall_time_s", "realtime_factor", "task_firings"}) {
+    EXPECT_EQ(s.is_object() ? s.erase(key) : 0u, 1u)
+        << path << ": no top-level \"" << key << '"';
   }
-  return out;
+  return s;
 }
 
 // The first line where two texts differ, for a readable failure message
@@ -298,7 +298,7 @@ class DeployCliTest : public ::testing::Test {
 
   // Expects the outputs of two runs (directories with trace.csv and
   // summary.json) to be the same simulation: trace.csv byte for byte,
-  // summary.json apart from its timing lines.
+  // summary.json apart from its timing keys.
   void ExpectSameRun(const std::string& a, const std::string& b,
                      std::size_t min_trace_lines) {
     const std::string trace_a = ReadFile(fs::path(a) / "trace.csv");
@@ -306,13 +306,13 @@ class DeployCliTest : public ::testing::Test {
     EXPECT_GE(Lines(trace_a).size(), min_trace_lines);
     EXPECT_TRUE(trace_a == trace_b)
         << "trace.csv differs, first at " << FirstDifference(trace_a, trace_b);
-    const std::string sum_a =
-        WithoutTimingLines(ReadFile(fs::path(a) / "summary.json"));
-    const std::string sum_b =
-        WithoutTimingLines(ReadFile(fs::path(b) / "summary.json"));
-    EXPECT_THAT(sum_a, HasSubstr("\"status\": \"ok\""));
-    EXPECT_TRUE(sum_a == sum_b)
-        << "summary.json differs, first at " << FirstDifference(sum_a, sum_b);
+    const nlohmann::json sum_a = WithoutTimingKeys(a + "/summary.json");
+    const nlohmann::json sum_b = WithoutTimingKeys(b + "/summary.json");
+    EXPECT_EQ(sum_a.at("status"), "ok");
+    // Compared as the text of the parsed documents, so that 0.0 and -0.0,
+    // or 1 and 1.0, differ too.
+    EXPECT_TRUE(sum_a.dump() == sum_b.dump())
+        << "summary.json differs: " << nlohmann::json::diff(sum_a, sum_b).dump();
   }
 
   furrow_test::TempDir tmp_;
@@ -324,7 +324,7 @@ class DeployCliTest : public ::testing::Test {
 // Pins software in the loop between two processes: furrow-controller
 // --lockstep answering `furrow run --controller lcm` over udpm gives the
 // in-process run's trace.csv byte for byte and its summary.json (timing
-// lines aside) for the whole LEGO coverage mission, and the controller,
+// keys aside) for the whole LEGO coverage mission, and the controller,
 // with --exit-when-done and --quiet, exits 0 by itself once the mission is
 // done, having printed nothing.
 TEST_F(DeployCliTest, LockstepSilOfTheLegoMissionMatchesTheInProcessRun) {
@@ -353,8 +353,7 @@ TEST_F(DeployCliTest, LockstepSilOfTheLegoMissionMatchesTheInProcessRun) {
   ASSERT_EQ(in_process.exit_code, 0) << in_process.err;
   ExpectSameRun(Path("sil"), Path("in_process"),
                 static_cast<std::size_t>(ticks));
-  EXPECT_THAT(ReadFile(Path("sil") + "/summary.json"),
-              HasSubstr("\"route_complete\": true"));
+  EXPECT_EQ(ReadJson(Path("sil") + "/summary.json").at("route_complete"), true);
 
   ASSERT_TRUE(controller->WaitFor(20.0))
       << "furrow-controller --exit-when-done still runs after the mission "
@@ -389,8 +388,7 @@ TEST_F(DeployCliTest, LockstepSilOfAnEkfControllerMatchesTheInProcessRun) {
                                        "--out", Path("in_process"), "--quiet"});
   ASSERT_EQ(in_process.exit_code, 0) << in_process.err;
   ExpectSameRun(Path("sil"), Path("in_process"), 201);
-  EXPECT_THAT(ReadFile(Path("sil") + "/summary.json"),
-              HasSubstr("\"controller\": \"ekf_heading_error\""));
+  EXPECT_EQ(ReadJson(Path("sil") + "/summary.json").at("controller"), "ekf_heading_error");
 
   // Not done at 20 s: still running; SIGINT ends it cleanly.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -610,8 +608,7 @@ TEST_F(DeployCliTest, LockstepRunFailsWhenTheControllerStopsAnswering) {
                                  "not answer control tick [1-9][0-9]* \\(t = "
                                  "[0-9.]+ s\\) within 0\\.500 s"));
   EXPECT_THAT(err, HasSubstr("FURROW_COMMAND"));
-  EXPECT_THAT(ReadFile(Path("run") + "/summary.json"),
-              HasSubstr("\"status\": \"failed\""));
+  EXPECT_EQ(ReadJson(Path("run") + "/summary.json").at("status"), "failed");
 }
 
 // Pins the first tick's wait: with no controller at all, a lockstep run
