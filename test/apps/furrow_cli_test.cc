@@ -798,15 +798,6 @@ std::map<std::string, std::vector<std::string>> CsvColumns(const std::string& pa
   return cols;
 }
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  try {
-    return nlohmann::json::parse(ReadFile(path));
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << path << ": not JSON: " << e.what();
-    return nullptr;
-  }
-}
-
 // Pins the run directory of an EKF feeding run against the run's own
 // summary, recomputed from the files: the trace's estimate against the
 // truth gives summary.json's localization error (mean and max over the
@@ -825,11 +816,11 @@ TEST_F(FurrowCliTest, RunDirectoryHoldsWhatTheRunKnows) {
     EXPECT_THAT(r.out, HasSubstr((fs::path(out) / f).string())) << f;
   }
   EXPECT_FALSE(fs::exists(fs::path(out) / "coverage.json"));
-  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
+  const nlohmann::json s = ReadJson(out + "/summary.json");
   auto trace = CsvColumns(out + "/trace.csv");
   ASSERT_FALSE(trace.empty());
   const std::size_t n = trace["t"].size();
-  ASSERT_EQ(n, s["localization"]["samples"].get<std::size_t>());
+  ASSERT_EQ(n, s.at("localization").at("samples").get<std::size_t>());
   double sum = 0.0, max = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const double d = std::hypot(std::stod(trace["est_x"][k]) - std::stod(trace["x"][k]),
@@ -838,37 +829,40 @@ TEST_F(FurrowCliTest, RunDirectoryHoldsWhatTheRunKnows) {
     max = std::max(max, d);
     EXPECT_GE(std::stod(trace["est_var_x"][k]), 0.0);
   }
-  EXPECT_NEAR(sum / static_cast<double>(n), s["localization"]["error_mean_m"].get<double>(), 1e-12);
-  EXPECT_EQ(max, s["localization"]["error_max_m"].get<double>());
+  EXPECT_NEAR(sum / static_cast<double>(n),
+              s.at("localization").at("error_mean_m").get<double>(), 1e-12);
+  EXPECT_EQ(max, s.at("localization").at("error_max_m").get<double>());
   for (const char* c : {"landmark_updates", "wall_updates", "tag_updates", "gnss_updates",
                         "rejected"}) {
-    EXPECT_EQ(std::stol(trace[c].back()), s["localization"][c].get<long>()) << c;
+    EXPECT_EQ(std::stol(trace[c].back()), s.at("localization").at(c).get<long>()) << c;
     EXPECT_EQ(trace[c].front(), "0") << c;
   }
-  EXPECT_EQ(std::stod(trace["radius_used"].back()), s["wheel_radius"]["final_used_m"].get<double>());
+  EXPECT_EQ(std::stod(trace["radius_used"].back()),
+            s.at("wheel_radius").at("final_used_m").get<double>());
   EXPECT_EQ(trace["feeding_phase"].front(), "approach");
   EXPECT_EQ(trace["feeding_phase"].back(), "done");
   const std::set<std::string> phases(trace["feeding_phase"].begin(), trace["feeding_phase"].end());
   EXPECT_EQ(phases, (std::set<std::string>{"approach", "deploying", "feeding", "retracting", "done"}));
-  EXPECT_EQ(std::stol(trace["feeding_target"].back()), s["feeding"]["b_tot"].get<long>());
+  EXPECT_EQ(std::stol(trace["feeding_target"].back()), s.at("feeding").at("b_tot").get<long>());
 
   auto feeding = CsvColumns(out + "/feeding.csv");
-  ASSERT_EQ(feeding["success"].size(), s["feeding"]["b_tot"].get<std::size_t>());
+  ASSERT_EQ(feeding["success"].size(), s.at("feeding").at("b_tot").get<std::size_t>());
   long successes = 0;
   for (std::size_t k = 0; k < feeding["success"].size(); ++k) {
     successes += std::stol(feeding["success"][k]);
-    EXPECT_EQ(std::stod(feeding["error_m"][k]), s["feeding"]["placement_error_m"][k].get<double>());
+    EXPECT_EQ(std::stod(feeding["error_m"][k]),
+              s.at("feeding").at("placement_error_m").at(k).get<double>());
   }
-  EXPECT_EQ(successes, s["feeding"]["b_suc"].get<long>());
+  EXPECT_EQ(successes, s.at("feeding").at("b_suc").get<long>());
 
   auto route = CsvColumns(out + "/route.csv");
   ASSERT_FALSE(route["s_m"].empty());
-  EXPECT_NEAR(std::stod(route["s_m"].back()), s["route_length_m"].get<double>(), 1e-9);
+  EXPECT_NEAR(std::stod(route["s_m"].back()), s.at("route_length_m").get<double>(), 1e-9);
 
-  const nlohmann::json columns = ReadJsonFile(out + "/columns.json");
-  EXPECT_EQ(columns["trace.csv"].size(), trace.size());
+  const nlohmann::json columns = ReadJson(out + "/columns.json");
+  EXPECT_EQ(columns.at("trace.csv").size(), trace.size());
   for (const auto& [name, cells] : trace) {
-    EXPECT_TRUE(columns["trace.csv"].contains(name)) << name;
+    EXPECT_TRUE(columns.at("trace.csv").contains(name)) << name;
   }
 }
 
@@ -881,20 +875,20 @@ TEST_F(FurrowCliTest, CoverageCellsAreTheSummarysAreas) {
                  "--quiet"})
                 .exit_code,
             0);
-  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
-  const nlohmann::json g = ReadJsonFile(out + "/coverage.json");
+  const nlohmann::json s = ReadJson(out + "/summary.json");
+  const nlohmann::json g = ReadJson(out + "/coverage.json");
   double count[4] = {0, 0, 0, 0};
-  for (const auto& row : g["rows"]) {
+  for (const auto& row : g.at("rows")) {
     for (char c : row.get<std::string>()) ++count[c - '0'];
   }
-  const double cell = g["cell_m"].get<double>();
-  EXPECT_EQ(cell, s["coverage"]["cell_m"].get<double>());
+  const double cell = g.at("cell_m").get<double>();
+  EXPECT_EQ(cell, s.at("coverage").at("cell_m").get<double>());
   const double a = cell * cell;
-  EXPECT_NEAR((count[2] + count[3]) * a, s["coverage"]["worked_area_m2"].get<double>(), 1e-6);
-  EXPECT_NEAR(count[3] * a, s["coverage"]["overlapped_area_m2"].get<double>(), 1e-6);
-  EXPECT_NEAR(count[1] * a, s["coverage"]["missed_area_m2"].get<double>(), 1e-6);
-  EXPECT_NEAR((count[1] + count[2] + count[3]) * a, s["coverage"]["field_area_m2"].get<double>(),
-              1e-6);
+  EXPECT_NEAR((count[2] + count[3]) * a, s.at("coverage").at("worked_area_m2").get<double>(), 1e-6);
+  EXPECT_NEAR(count[3] * a, s.at("coverage").at("overlapped_area_m2").get<double>(), 1e-6);
+  EXPECT_NEAR(count[1] * a, s.at("coverage").at("missed_area_m2").get<double>(), 1e-6);
+  EXPECT_NEAR((count[1] + count[2] + count[3]) * a,
+              s.at("coverage").at("field_area_m2").get<double>(), 1e-6);
 }
 
 // Pins that `run` never overwrites an earlier run by accident: a non-empty
@@ -922,7 +916,7 @@ TEST_F(FurrowCliTest, RunRefusesANonEmptyOutUnlessForced) {
   EXPECT_FALSE(fs::exists(out + "/coverage.json"));
   EXPECT_FALSE(fs::exists(out + "/plots"));
   EXPECT_EQ(ReadFile(out + "/notes.txt"), "mine\n");
-  EXPECT_EQ(ReadJsonFile(out + "/summary.json")["scenario"], "asubot_route");
+  EXPECT_EQ(ReadJson(out + "/summary.json").at("scenario"), "asubot_route");
 }
 
 }  // namespace
