@@ -13,6 +13,9 @@ cmake_dependent_option(FURROW_BUILD_TESTS "Build the tests" ON
 cmake_dependent_option(FURROW_BUILD_APPS "Build the executables" ON
   "NOT FURROW_CONTROL_ONLY" OFF)
 option(FURROW_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# The Python package (python/; pybind11 and the Python headers). `pip
+# install .` turns it on (pyproject.toml); the C++ build leaves it off.
+option(FURROW_BUILD_PYTHON "Build the Python module furrow._core" OFF)
 
 # FURROW_SANITIZE builds everything (libraries, apps, tests) with the
 # sanitizers listed, for example "address,undefined" or "thread"
@@ -267,6 +270,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/furrowConfig.cmake
 
 if(FURROW_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+
+if(FURROW_BUILD_PYTHON AND NOT FURROW_CONTROL_ONLY)
+  add_subdirectory(python)
 endif()
 
 # ---- data files under share/furrow: what an installed furrow reads --------

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package Furrow needs to build, test and run,
-# then the Python venv for plotting studies (scripts/setup_plot_env.sh).
+# then the Python venv for plotting studies (scripts/setup_plot_env.sh) and
+# the project venv with the Python package furrow (scripts/setup_python.sh).
 # Idempotent and non-interactive: safe to re-run. Needs root (or sudo).
 set -euo pipefail
 
@@ -19,6 +20,7 @@ PACKAGES=(
   libjchart2d-java default-jre-headless
   default-jdk-headless  # javac, jar: the Java LCM types jar for lcm-spy
   python3 python3-venv
+  python3-dev  # the Python package furrow (python/, scripts/setup_python.sh)
   iproute2  # ip: the multicast route udpm:// needs on hosts without one
   openmpi-bin libopenmpi-dev  # mpirun and MPI for studies across processes and hosts
   chromium  # headless: the ctest report_render_chromium opens every furrow report in it
@@ -58,4 +60,14 @@ if [ "$(id -u)" -eq 0 ] && [ -n "${SUDO_USER:-}" ] && [ "$SUDO_USER" != root ]; 
     ${FURROW_PYTHON:+FURROW_PYTHON="$FURROW_PYTHON"} bash "$plot_env"
 else
   bash "$plot_env"
+fi
+
+# The Python package furrow in the project's venv (.venv): builds the C++
+# core with the bindings in build-python/; a no-op when nothing changed.
+py_env="$(dirname "${BASH_SOURCE[0]}")/setup_python.sh"
+if [ "$(id -u)" -eq 0 ] && [ -n "${SUDO_USER:-}" ] && [ "$SUDO_USER" != root ]; then
+  sudo -u "$SUDO_USER" env ${FURROW_PY_VENV:+FURROW_PY_VENV="$FURROW_PY_VENV"} \
+    ${FURROW_PYTHON:+FURROW_PYTHON="$FURROW_PYTHON"} bash "$py_env"
+else
+  bash "$py_env"
 fi

@@ -44,8 +44,11 @@ run_asan() {
   cmake --build build-asan -j2
   t1=$SECONDS
   furrow_sanitizer_env
+  # The Python package's tests (python.*) compare the venv's GCC-built
+  # module with the furrow under test bit for bit; they run in the main
+  # stage (scripts/test.sh), not against this clang build.
   (cd build-asan && ctest --output-on-failure -j2 --timeout 3000 \
-    -E '^cmake_(find_package_consumer|control_only_build)$')
+    -E '^(cmake_(find_package_consumer|control_only_build)|python\..*)$')
   t2=$SECONDS
   echo "sanitize asan: build $(minutes $((t1 - t0))), ctest $(minutes $((t2 - t1)))"
 }

@@ -202,6 +202,29 @@ add_test(NAME report_render_chromium
 set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 600 PROCESSORS 2
   ENVIRONMENT "FURROW_VENV=${FURROW_PLOT_VENV}")
 
+# The Python package furrow (python/) in the project's venv, made by
+# scripts/setup_python.sh (install_deps.sh runs it): the package against
+# the command line and analytic results, then the examples. A missing venv
+# fails the test and says how to make it.
+if(DEFINED ENV{FURROW_PY_VENV} AND NOT "$ENV{FURROW_PY_VENV}" STREQUAL "")
+  set(FURROW_PY_VENV_DIR "$ENV{FURROW_PY_VENV}")
+else()
+  set(FURROW_PY_VENV_DIR "${PROJECT_SOURCE_DIR}/.venv")
+endif()
+set(furrow_py_missing "echo \"no furrow venv (no $0): run scripts/setup_python.sh\" >&2; exit 1")
+add_test(NAME python.furrow_package
+  COMMAND sh -c "if [ -x \"$0\" ]; then exec \"$0\" \"$1\" \"$2\" \"$3\"; fi; ${furrow_py_missing}"
+    ${FURROW_PY_VENV_DIR}/bin/python ${CMAKE_SOURCE_DIR}/test/python/furrow_package_test.py
+    $<TARGET_FILE:furrow> ${PROJECT_SOURCE_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(python.furrow_package PROPERTIES TIMEOUT 300)
+add_test(NAME python.examples
+  COMMAND sh -c "if [ -x \"$0\" ]; then exec \"$0\" \"$1\" \"$2\" \"$3\"; fi; ${furrow_py_missing}"
+    ${FURROW_PY_VENV_DIR}/bin/python ${CMAKE_SOURCE_DIR}/test/python/examples_test.py
+    $<TARGET_FILE:furrow> ${PROJECT_SOURCE_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(python.examples PROPERTIES TIMEOUT 300)
+
 # furrow study: --jobs independence, kill and resume, recorded failures.
 furrow_add_test(apps_furrow_study_cli_test apps/furrow_study_cli_test.cc LIBS furrow::io)
 add_dependencies(apps_furrow_study_cli_test furrow)
