@@ -51,23 +51,21 @@ else
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# The Python venv of `furrow plot` (pinned matplotlib from PyPI); a no-op
-# when it is up to date. Under sudo it is made as the invoking user, so the
-# venv in the work tree is not root's.
-plot_env="$(dirname "${BASH_SOURCE[0]}")/setup_plot_env.sh"
-if [ "$(id -u)" -eq 0 ] && [ -n "${SUDO_USER:-}" ] && [ "$SUDO_USER" != root ]; then
-  sudo -u "$SUDO_USER" env ${FURROW_VENV:+FURROW_VENV="$FURROW_VENV"} \
-    ${FURROW_PYTHON:+FURROW_PYTHON="$FURROW_PYTHON"} bash "$plot_env"
-else
-  bash "$plot_env"
-fi
-
+# The two Python venvs, each a no-op when it is up to date. Under sudo
+# they are made as the invoking user, so the venvs in the work tree are
+# not root's.
+as_user() {
+  if [ "$(id -u)" -eq 0 ] && [ -n "${SUDO_USER:-}" ] && [ "$SUDO_USER" != root ]; then
+    sudo -u "$SUDO_USER" env ${FURROW_VENV:+FURROW_VENV="$FURROW_VENV"} \
+      ${FURROW_PY_VENV:+FURROW_PY_VENV="$FURROW_PY_VENV"} \
+      ${FURROW_PYTHON:+FURROW_PYTHON="$FURROW_PYTHON"} bash "$@"
+  else
+    bash "$@"
+  fi
+}
+here="$(dirname "${BASH_SOURCE[0]}")"
+# `furrow plot` and `furrow report`: pinned matplotlib from PyPI.
+as_user "$here/setup_plot_env.sh"
 # The Python package furrow in the project's venv (.venv): builds the C++
-# core with the bindings in build-python/; a no-op when nothing changed.
-py_env="$(dirname "${BASH_SOURCE[0]}")/setup_python.sh"
-if [ "$(id -u)" -eq 0 ] && [ -n "${SUDO_USER:-}" ] && [ "$SUDO_USER" != root ]; then
-  sudo -u "$SUDO_USER" env ${FURROW_PY_VENV:+FURROW_PY_VENV="$FURROW_PY_VENV"} \
-    ${FURROW_PYTHON:+FURROW_PYTHON="$FURROW_PYTHON"} bash "$py_env"
-else
-  bash "$py_env"
-fi
+# core with the bindings in build-python/.
+as_user "$here/setup_python.sh"

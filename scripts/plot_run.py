@@ -46,7 +46,7 @@ import traceback
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from plot_study import (DPI, StudyError, import_plotting, plot_scene,  # noqa: E402
-                        read_csv, shorten)
+                        read_csv, read_json, shorten)
 
 EXIT_USER_ERROR = 2
 EXIT_INTERNAL = 3
@@ -121,19 +121,6 @@ def classify_directory(directory):
         f"`furrow run SCENARIO --out DIR`) nor a study directory (looked for "
         f"{', '.join(STUDY_FILES)}, written by `furrow study STUDY --out DIR`); it holds "
         + (shorten(", ".join(found), 200) if found else "nothing"))
-
-
-def read_json(path, expect=dict):
-    try:
-        with open(path, encoding="utf-8") as f:
-            value = json.load(f)
-    except json.JSONDecodeError as e:
-        raise StudyError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise StudyError(f"{path}: cannot read: {e}") from None
-    if not isinstance(value, expect):
-        raise StudyError(f"{path}: expected a JSON {expect.__name__ if expect is not dict else 'object'}")
-    return value
 
 
 class Run:

@@ -200,6 +200,21 @@ class Table:
         return out
 
 
+def read_json(path, expect=dict):
+    """The JSON document at path, which must be of type `expect` (an object
+    by default); StudyError naming the file, line and column otherwise."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            value = json.load(f)
+    except json.JSONDecodeError as e:
+        raise StudyError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise StudyError(f"{path}: cannot read: {e}") from None
+    if not isinstance(value, expect):
+        raise StudyError(f"{path}: expected a JSON {expect.__name__ if expect is not dict else 'object'}")
+    return value
+
+
 def read_csv(path, required=()):
     """Reads a comma-separated file with a header row (RFC 4180 quoting)."""
     if not os.path.isfile(path):
@@ -279,15 +294,7 @@ class Study:
         if not os.path.isfile(path):
             raise StudyError(f"{path}: missing (is {self.dir} a study directory "
                              "written by `furrow study`?)")
-        try:
-            with open(path, encoding="utf-8") as f:
-                s = json.load(f)
-        except json.JSONDecodeError as e:
-            raise StudyError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
-        except (OSError, UnicodeDecodeError) as e:
-            raise StudyError(f"{path}: cannot read: {e}") from None
-        if not isinstance(s, dict):
-            raise StudyError(f"{path}: expected a JSON object")
+        s = read_json(path)
 
         def get(key, types, default=None, required=False):
             if key not in s or s[key] is None:
