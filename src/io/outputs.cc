@@ -23,9 +23,10 @@ using io::Json;
 Json Num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 // Whole or not at all (a full disk leaves the earlier file, not a torn
-// one); throws std::runtime_error naming the file and the reason.
+// one); throws std::runtime_error naming the file and the reason. Not
+// fsync'd: a run is made again in milliseconds (io::Durability).
 void WriteFile(const std::string& path, const std::string& text) {
-  io::WriteFileText(path, text);
+  io::WriteFileText(path, text, io::Durability::kAtomic);
 }
 
 }  // namespace

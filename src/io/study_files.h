@@ -56,15 +56,27 @@ inline std::string CannotWrite(const std::string& path) {
   return "cannot write '" + path + "': " + std::strerror(errno);
 }
 
-/// Writes `text` to `path` whole or not at all: to path + ".tmp", fsync'd
-/// and closed (every step checked), then renamed over `path`. On failure
-/// the temporary file is removed, `path` is unchanged, and
-/// std::runtime_error names the file and the system's reason.
-inline void WriteFileText(const std::string& path, const std::string& text) {
+/// How WriteFileText ends a file before renaming it into place.
+enum class Durability {
+  kSynced,   ///< fsync'd: on disk before it replaces the old file (studies).
+  kAtomic,   ///< Not fsync'd: readers see the old file or the whole new
+             ///< one, but a power cut may lose it (a run's files, cheap to
+             ///< make again; an fsync costs milliseconds, a run's 7 of them
+             ///< several times the simulation).
+};
+
+/// Writes `text` to `path` whole or not at all: to path + ".tmp", written
+/// and closed (every step checked; fsync'd for kSynced), then renamed over
+/// `path`. On failure (a full disk, a file-size limit) the temporary file
+/// is removed, `path` is unchanged, and std::runtime_error names the file
+/// and the system's reason.
+inline void WriteFileText(const std::string& path, const std::string& text,
+                          Durability durability = Durability::kSynced) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(CannotWrite(tmp));
-  if (!WriteAll(fd, text.data(), text.size()) || ::fsync(fd) != 0) {
+  if (!WriteAll(fd, text.data(), text.size()) ||
+      (durability == Durability::kSynced && ::fsync(fd) != 0)) {
     const std::string why = CannotWrite(tmp);
     ::close(fd);
     ::unlink(tmp.c_str());
