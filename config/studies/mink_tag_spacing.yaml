@@ -8,8 +8,8 @@
 # {0.3, 0.5, 0.7} x initial pose x {-0.5, 0, 0.5} m, y {-0.1, 0, 0.1} m,
 # yaw {-15, 0, 15} deg about the nominal start (3^5 = 243 instances). The box
 # plots of the best d_t per configuration are the thesis' result figure.
-# This is 32 076 runs (about 16 minutes on two cores: README, "The thesis'
-# mink-feeding tag-spacing study");
+# This is 32 076 runs (about 12 minutes on two cores: docs/studies.md, "The
+# thesis' mink-feeding tag-spacing study");
 # mink_tag_spacing_quick.yaml runs a 27-instance subset.
 name: mink_tag_spacing
 scenario: ../scenarios/mink_feeding.yaml
