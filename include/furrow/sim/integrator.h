@@ -85,7 +85,7 @@ struct IntegratorOptions {
                ///< one-step, L-stable: stiff).
   };
   /// The method; Furrow's Dormand-Prince by default (chosen by
-  /// measurement: README, "Performance"). Stiff models: kRos34pw2.
+  /// measurement: docs/performance.md). Stiff models: kRos34pw2.
   Method method = Method::kDopri5;
   /// Relative tolerance, > 0.
   double rel_tol = 1e-6;
