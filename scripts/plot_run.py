@@ -475,13 +475,19 @@ class Figures:
         for col, what, marker, colour in CORRECTIONS:
             if not r.trace.has(col):
                 continue
-            ks = increases(np, r.col(col))
-            events.append((what, marker, colour, ks))
+            counter = r.col(col)
+            ks = increases(np, counter)
+            # The counter is sampled at the log instants: several
+            # corrections may fall between two of them.
+            finite = counter[np.isfinite(counter)]
+            total = int(finite[-1] - finite[0]) if finite.size else int(ks.size)
+            events.append((what, marker, colour, ks, total))
             if ks.size:
+                where = f"{total} at {ks.size} log instants"
                 ax.scatter(ex[ks], ey[ks], marker=marker, s=14, color=colour, alpha=0.7,
                            linewidths=0.8 if marker == "x" else 0, zorder=6,
-                           label=f"{what} correction ({ks.size})" if what != "rejected"
-                           else f"rejected measurement ({ks.size})")
+                           label=f"{what} corrections ({where})" if what != "rejected"
+                           else f"rejected measurements ({where})")
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel(r.label("x"))
         ax.set_ylabel(r.label("y"))
@@ -501,8 +507,8 @@ class Figures:
         plt.setp(ax_err.get_xticklabels(), visible=True)
 
         names = []
-        for row, (what, marker, colour, ks) in enumerate(events):
-            names.append(f"{what} ({ks.size})")
+        for row, (what, marker, colour, ks, total) in enumerate(events):
+            names.append(f"{what} ({total})")
             if ks.size:
                 ax_ev.scatter(t[ks], np.full(ks.size, row), marker="|" if marker != "x" else "x",
                               s=60, color=colour, linewidths=1.0)
