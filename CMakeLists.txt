@@ -104,7 +104,8 @@ furrow_add_library(control
   SOURCES src/control/route_manager.cc src/control/heading_error_tracker.cc
           src/estimation/ekf_localizer.cc src/control/ekf_tracker_controller.cc
           src/control/route.cc src/control/path_trackers.cc
-          src/control/coverage.cc src/control/speed_control.cc
+          src/control/coverage.cc src/control/field.cc
+          src/control/cell_decomposition.cc src/control/speed_control.cc
           src/control/feeding.cc src/estimation/wheel_radius_estimator.cc
           src/estimation/reader_health.cc src/control/mission_controller.cc
           src/control/arm_ik.cc

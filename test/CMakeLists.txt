@@ -153,6 +153,9 @@ furrow_add_test(control_route_test control/route_test.cc LIBS furrow::control)
 furrow_add_test(control_path_trackers_test control/path_trackers_test.cc
   LIBS furrow::sim)
 furrow_add_test(control_coverage_test control/coverage_test.cc LIBS furrow::control)
+furrow_add_test(control_field_test control/field_test.cc LIBS furrow::control)
+furrow_add_test(control_cell_decomposition_test control/cell_decomposition_test.cc
+  LIBS furrow::control)
 furrow_add_test(control_arm_ik_test control/arm_ik_test.cc LIBS furrow::control)
 furrow_add_test(control_speed_control_test control/speed_control_test.cc
   LIBS furrow::control)

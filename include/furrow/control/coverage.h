@@ -10,12 +10,19 @@
 /// arcs of radius R (right theta, left pi + 2 theta, right theta for a left
 /// turn) with cos(theta) = 1/2 + w / (4 R), whose middle arc is centred on
 /// the line midway between the passes.
+/// Fields with holes or a non-convex boundary (PlanFieldCoverage) are cut
+/// into cells by a boustrophedon decomposition along the driving direction
+/// (cell_decomposition.h), each covered by the same passes and turns, the
+/// cells and the headland loops joined by transfer paths that keep off the
+/// holes.
 /// Coverage metrics over a trace: worked, overlapped and missed area of the
 /// field (on a grid of cells), non-working distance and operational time.
 
 #include <cstdint>
 #include <vector>
 
+#include "furrow/control/cell_decomposition.h"
+#include "furrow/control/field.h"
 #include "furrow/control/route.h"
 #include "furrow/core/geometry.h"
 
@@ -38,11 +45,50 @@ struct CoveragePlan {
   std::vector<bool> working;
   /// The interior passes as segments (start, stop), in driving order.
   std::vector<std::pair<Vec2, Vec2>> passes;
+  /// PlanFieldCoverage only: the cells of the decomposed headland-free
+  /// area, in the order they are worked.
+  std::vector<FieldCell> cells;
+  /// PlanFieldCoverage only: the transfer paths between cells and to the
+  /// headland loops, each as the route elements [first, second).
+  std::vector<std::pair<std::size_t, std::size_t>> transfers;
 };
 
 /// Plans the coverage route; throws ArgumentError for a non-convex or
 /// degenerate field, or one too small for a pass inside its headland.
 CoveragePlan PlanCoverage(const CoverageParams& params);
+
+/// Parameters of a coverage plan over a field with holes.
+struct FieldCoverageParams {
+  Field field;                      ///< A valid field (CheckField).
+  double working_width_m = 0.25;    ///< w, > 0.
+  double driving_angle_rad = 0.0;   ///< Direction of the passes.
+  int headland_passes = 1;          ///< h, >= 0.
+  double turn_radius_m = 0.3;       ///< R, > 0 (the vehicle's minimum).
+};
+
+/// Plans the coverage of a field with holes and a boundary of any shape:
+///  1. the headland: the outer ring moved in and the holes out by h w
+///     (OffsetRing) bound the inner area;
+///  2. the inner area is decomposed into cells along the driving angle
+///     (DecomposeField);
+///  3. each cell gets passes one w apart across it, as PlanCoverage's, each
+///     spanning the cell's chord along its centre line (so a pass stays
+///     inside the inner area), joined by the same turns, which lie in the
+///     headland: a one-pass headland holds semicircle turns (w >= 2 R);
+///     bulb turns reach R (1 + 2 sin theta) past a pass's end and R - w / 2
+///     beside it, so need h w at least that;
+///  4. cells are worked nearest first (from the end of the last, the
+///     nearest of the next cell's four corner passes to start from);
+///  5. then the headland loops, innermost first, each the outer ring and
+///     every hole at (i + 1/2) w from its edge;
+///  6. transfer paths join the cells and loops: the shortest polyline
+///     inside the field with its outer ring moved in and its holes out by
+///     w / 2 (by nothing without a headland), through the corners of those
+///     rings (a visibility graph), so that the swath of a transfer never
+///     reaches into a hole.
+/// Throws ArgumentError for an invalid field (CheckField's message), one
+/// too narrow for its headland, or one with no pass inside its headland.
+CoveragePlan PlanFieldCoverage(const FieldCoverageParams& params);
 
 /// Coverage measures (thesis: worked, overlapped and missed area,
 /// non-working distance, operational time).
@@ -83,6 +129,11 @@ class CoverageMeter {
 
   CoverageMeter(const std::vector<Vec2>& field, double working_width_m,
                 double cell_m);
+  /// Over a field with holes: a cell is field when its centre is inside
+  /// the outer ring and in no hole (InsideField; a hole's cells count as
+  /// outside: neither field, worked nor missed area). Without holes and
+  /// with a convex outer ring, the same cells as the constructor above.
+  CoverageMeter(const Field& field, double working_width_m, double cell_m);
   /// The implement at p at time t, on route element `element`, working or
   /// not.
   void Add(double t_s, const Vec2& p, int element, bool working);
@@ -93,7 +144,6 @@ class CoverageMeter {
   CoverageGrid grid() const;
 
  private:
-  std::vector<Vec2> field_;
   double w_, cell_;
   Vec2 origin_;
   int nx_ = 0, ny_ = 0;
