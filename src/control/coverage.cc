@@ -374,15 +374,29 @@ CoveragePlan PlanFieldCoverage(const FieldCoverageParams& pr) {
   CoveragePlan plan;
   std::vector<RouteElement> el;
   Vec2 p(0.0, 0.0);
+  double heading = 0.0;  // of the last pass
   bool started = false;
-  auto transfer = [&](const Vec2& to) {
+  // A transfer ends with a lead-in: a straight stretch along the element it
+  // joins (up to 2 R, as far as the headland has room), so the vehicle
+  // meets a pass heading along it rather than across the passes next to it.
+  const double lead_max = hp > 0 ? std::min(2.0 * R, (hp - 0.5) * w) : 0.0;
+  auto transfer = [&](const Vec2& to, const Vec2& dir) {
     if (!started) {
       p = to;
       started = true;
       return;
     }
+    Vec2 via = to;
+    for (double L = lead_max; L > 0.1 * w; L *= 0.5) {
+      const Vec2 q = to - L * dir;
+      if (SegmentInField(region, q, to) && (InsideField(region, q) || DistanceToBoundary(region, q) < 1e-7)) {
+        via = q;
+        break;
+      }
+    }
     const std::size_t first = el.size();
-    const std::vector<Vec2> path = paths.Path(p, to);
+    std::vector<Vec2> path = paths.Path(p, via);
+    if (via != to) path.push_back(to);
     for (std::size_t i = 1; i < path.size(); ++i) {
       if ((path[i] - p).norm() < 1e-9) continue;
       el.push_back(RouteElement::Line(p, path[i]));
@@ -414,7 +428,27 @@ CoveragePlan PlanFieldCoverage(const FieldCoverageParams& pr) {
     if (bc == SIZE_MAX) break;
     worked[bc] = 1;
     plan.cells.push_back(cells[bc]);
-    transfer(bs.passes.front().first);
+    const Vec2 s_first = bs.passes.front().first;
+    const Vec2 d_first = (bs.passes.front().second - s_first).normalized();
+    const Vec2 hc(std::cos(heading), std::sin(heading)), nc(-hc.y(), hc.x());
+    const double lat = (s_first - p).dot(nc), along = (s_first - p).dot(hc);
+    // A next cell whose first pass runs back beside the last one, a row or
+    // two over: the same turn as between passes (a transfer would have to
+    // reverse in the space of a lead-in).
+    if (started && hc.dot(d_first) < -0.999 && std::fabs(lat) > 0.1 * w &&
+        std::fabs(lat) <= 2.5 * w && std::fabs(along) <= 3.0 * w &&
+        SegmentInField(region, p, p + std::max(along, 0.0) * hc)) {
+      if (along > 1e-6) {
+        el.push_back(RouteElement::Line(p, p + along * hc));
+        plan.working.push_back(false);
+        p = el.back().stop;
+      }
+      double hh = heading;
+      AppendTurn(&el, &p, &hh, std::fabs(lat), R, lat > 0.0);
+      while (plan.working.size() < el.size()) plan.working.push_back(false);
+    } else {
+      transfer(s_first, d_first);
+    }
     const bool up = bs.passes.size() < 2 || bs.passes[1].first.y() > bs.passes[0].first.y();
     for (std::size_t k = 0; k < bs.passes.size(); ++k) {
       const Vec2 s0 = bs.passes[k].first, s1 = bs.passes[k].second;
@@ -435,6 +469,7 @@ CoveragePlan PlanFieldCoverage(const FieldCoverageParams& pr) {
         p = el.back().stop;
       }
       plan.passes.push_back({s0, s1});
+      heading = h;
       if (k + 1 < bs.passes.size()) {
         const double ext = (bs.passes[k + 1].first - p).dot(dir);
         if (ext > 1e-6) {
@@ -476,7 +511,7 @@ CoveragePlan PlanFieldCoverage(const FieldCoverageParams& pr) {
       }
       used[br] = 1;
       const Ring& loop = rings[br];
-      transfer(loop[bv]);
+      transfer(loop[bv], (loop[(bv + 1) % loop.size()] - loop[bv]).normalized());
       for (std::size_t j = 1; j <= loop.size(); ++j) {
         const Vec2 q = loop[(bv + j) % loop.size()];
         if ((q - p).norm() < 1e-9) continue;

@@ -48,8 +48,9 @@ struct CoveragePlan {
   /// PlanFieldCoverage only: the cells of the decomposed headland-free
   /// area, in the order they are worked.
   std::vector<FieldCell> cells;
-  /// PlanFieldCoverage only: the transfer paths between cells and to the
-  /// headland loops, each as the route elements [first, second).
+  /// PlanFieldCoverage only: the transfer paths (line elements) between
+  /// cells and to the headland loops, each as the route elements
+  /// [first, second).
   std::vector<std::pair<std::size_t, std::size_t>> transfers;
 };
 
@@ -78,14 +79,19 @@ struct FieldCoverageParams {
 ///     bulb turns reach R (1 + 2 sin theta) past a pass's end and R - w / 2
 ///     beside it, so need h w at least that;
 ///  4. cells are worked nearest first (from the end of the last, the
-///     nearest of the next cell's four corner passes to start from);
+///     nearest of the next cell's four corner passes to start from); a
+///     next cell whose first pass runs back beside the last pass, within
+///     2.5 w across and 3 w along, is joined by a turn like those between
+///     passes (a semicircle or a bulb of that width), not a transfer;
 ///  5. then the headland loops, innermost first, each the outer ring and
 ///     every hole at (i + 1/2) w from its edge;
 ///  6. transfer paths join the cells and loops: the shortest polyline
 ///     inside the field with its outer ring moved in and its holes out by
 ///     w / 2 (by nothing without a headland), through the corners of those
 ///     rings (a visibility graph), so that the swath of a transfer never
-///     reaches into a hole.
+///     reaches into a hole; each ends with a lead-in along the pass or
+///     loop it joins (up to 2 R, as the headland has room), so a vehicle
+///     meets a pass heading along it, not across its neighbours.
 /// Throws ArgumentError for an invalid field (CheckField's message), one
 /// too narrow for its headland, or one with no pass inside its headland.
 CoveragePlan PlanFieldCoverage(const FieldCoverageParams& params);
