@@ -71,6 +71,8 @@ if(NOT FURROW_CONTROL_ONLY)
   find_package(fcl 0.7 REQUIRED)
   find_package(yaml-cpp REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
+  # GeoJSON fields in WGS84 or a named CRS, to the local ENU frame (config).
+  find_package(PROJ CONFIG REQUIRED)
   find_package(LCM REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(Threads REQUIRED)
@@ -130,7 +132,7 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/world/world.cc
     PUBLIC_LINKS furrow::core)
 
-  # ---- control-side configuration (control, world, yaml-cpp) ---------------
+  # ---- control-side configuration (control, world, yaml-cpp, PROJ, JSON) ----
   # The scenario's controller, route and map sections read into a
   # MissionConfig, with the vehicle facts a controller knows (the URDF read
   # without urdfdom; the simulator's io shares that math): what
@@ -139,9 +141,9 @@ if(NOT FURROW_CONTROL_ONLY)
     SOURCES src/config/yaml_reader.cc src/config/urdf_description.cc
             src/config/controller_reader.cc src/config/world_reader.cc
             src/config/route_reader.cc src/config/mission_loader.cc
-            src/config/urdf_arms.cc
+            src/config/urdf_arms.cc src/config/geojson_field.cc
     PUBLIC_LINKS furrow::control furrow::world
-    PRIVATE_LINKS yaml-cpp)
+    PRIVATE_LINKS yaml-cpp PROJ::proj nlohmann_json::nlohmann_json)
   target_include_directories(furrow_config PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
   # ---- layer: plant, sensors (core, world) ---------------------------------

@@ -14,6 +14,7 @@ PACKAGES=(
   libfcl-dev  # collision checking of the body and arm links (plant)
   libyaml-cpp-dev
   nlohmann-json3-dev  # summary.json is written with nlohmann-json
+  libproj-dev  # GeoJSON fields: WGS84 or a named CRS to the local ENU frame
   liblcm-dev liblcm-bin liblcm-java
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
   libjchart2d-java default-jre-headless

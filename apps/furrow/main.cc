@@ -138,6 +138,13 @@ int Validate(const std::string& path, const std::vector<std::string>& sets) {
                 s.scenario.vehicle.name.c_str(),
                 furrow::VehicleModelName(s.scenario.vehicle.model),
                 s.scenario.mission.waypoints.size(), length);
+    if (s.coverage_field) {
+      const furrow::GeoFieldSource& g = *s.coverage_field;
+      std::printf("  field: %s (%s, %s, %zu holes), local ENU origin lon %.8f, lat %.8f deg (%s)\n",
+                  g.file.c_str(), g.feature.c_str(), g.crs.c_str(),
+                  s.scenario.coverage.holes.size(), g.origin.lon_deg, g.origin.lat_deg,
+                  g.origin_given ? "from the scenario" : "the bounding box centre");
+    }
     return kExitOk;
   } catch (const furrow::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

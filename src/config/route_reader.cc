@@ -114,6 +114,49 @@ void ReadRouteElements(const Value& start_v, double heading, const Value& list,
   mc->waypoints = SampleWaypoints(mc->route_elements);
 }
 
+// The keys of a coverage field given as a file.
+const std::vector<std::string> kFieldKeys{"geojson", "feature", "crs", "origin"};
+
+// `field: {geojson: FILE, feature: NAME | INDEX, crs: CRS, origin: [lon, lat]}`.
+GeoJsonField ReadGeoJsonFieldKey(const Value& fv) {
+  MapReader m(fv, kFieldKeys);
+  const Value file = m.Required("geojson");
+  const std::string path = Resolve(fv.file(), file.AsString());
+  GeoJsonFieldOptions opt;
+  const std::optional<Value> feature = m.Optional("feature");
+  if (feature) {
+    const std::string s = feature->AsString();
+    const bool digits = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+      return c >= '0' && c <= '9';
+    });
+    if (digits && feature->node().Tag() != "!") {
+      opt.feature_index = feature->AsInt(0, 1000000000);
+    } else {
+      opt.feature_name = s;
+    }
+  }
+  const std::optional<Value> crs = m.Optional("crs");
+  if (crs) opt.crs = crs->AsString();
+  const std::optional<Value> origin = m.Optional("origin");
+  if (origin) {
+    const std::vector<Value> o = origin->AsSequence(2, 2);
+    opt.origin = GeoPoint{o[0].AsDouble(Range::Closed(-180, 180)),
+                          o[1].AsDouble(Range::Closed(-90, 90))};
+  }
+  try {
+    return ReadGeoJsonField(path, opt);
+  } catch (const ArgumentError& e) {
+    const std::string what = e.what();
+    const std::size_t colon = what.find(": ");
+    const std::string key = colon == std::string::npos ? "" : what.substr(0, colon);
+    const std::string problem = colon == std::string::npos ? what : what.substr(colon + 2);
+    if (key == "crs" && crs) crs->Fail(problem);
+    if (key == "origin" && origin) origin->Fail(problem);
+    if (key == "feature" && feature) feature->Fail(problem);
+    file.Fail(what);
+  }
+}
+
 }  // namespace
 
 void ReadRoute(const std::optional<Value>& rv, const Value& root,
@@ -131,7 +174,13 @@ void ReadRoute(const std::optional<Value>& rv, const Value& root,
                            "headland_passes", "turn_radius_m"});
       CoverageParams cp;
       const Value fv = cm2.Required("field");
-      cp.field = ReadPoints(fv, 3, true);
+      std::optional<GeoJsonField> geo;
+      if (fv.IsMap()) {
+        geo = ReadGeoJsonFieldKey(fv);
+        cp.field = geo->field.outer;
+      } else {
+        cp.field = ReadPoints(fv, 3, true);
+      }
       cp.working_width_m = cm2.Double("working_width_m", Range::Positive());
       cp.driving_angle_rad =
           DegToRad(cm2.Double("driving_angle_deg", Range::Closed(-360, 360), 0.0));
@@ -160,7 +209,17 @@ void ReadRoute(const std::optional<Value>& rv, const Value& root,
       }
       CoveragePlan plan;
       try {
-        plan = PlanCoverage(cp);
+        if (geo) {
+          FieldCoverageParams fp;
+          fp.field = geo->field;
+          fp.working_width_m = cp.working_width_m;
+          fp.driving_angle_rad = cp.driving_angle_rad;
+          fp.headland_passes = cp.headland_passes;
+          fp.turn_radius_m = cp.turn_radius_m;
+          plan = PlanFieldCoverage(fp);
+        } else {
+          plan = PlanCoverage(cp);
+        }
       } catch (const ArgumentError& e) {
         fv.Fail(e.what());
       }
@@ -168,6 +227,13 @@ void ReadRoute(const std::optional<Value>& rv, const Value& root,
       coverage->element_working = plan.working;
       coverage->field = cp.field;
       coverage->working_width_m = cp.working_width_m;
+      if (geo) {
+        coverage->holes = geo->field.holes;
+        MapReader gm(fv, kFieldKeys);
+        coverage->source = GeoFieldSource{Resolve(fv.file(), gm.String("geojson")),
+                                               geo->feature, geo->crs, geo->origin,
+                                               geo->origin_given};
+      }
       mc->element_methods.assign(mc->route_elements.size(), mc->tracker_method);
       mc->waypoints = SampleWaypoints(mc->route_elements);
     }

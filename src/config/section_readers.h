@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "config/yaml_reader.h"
+#include "furrow/config/geojson_field.h"
 #include "furrow/config/mission_loader.h"
 #include "furrow/control/coverage.h"
 #include "furrow/control/mission_controller.h"
@@ -86,8 +87,11 @@ ControllerSection ReadController(const Value& cv, const ControllerContext& ctx);
 /// The coverage task a `route.coverage` plan gives (empty field: none).
 struct RouteCoverage {
   std::vector<Vec2> field;
+  std::vector<std::vector<Vec2>> holes;  ///< Areas inside not to be worked.
   double working_width_m = 0.0;
   std::vector<bool> element_working;
+  /// A field read from GeoJSON: its file, feature, CRS and origin.
+  std::optional<GeoFieldSource> source;
 };
 
 /// Reads the `route` section into the mission's waypoints, elements and

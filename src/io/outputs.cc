@@ -409,6 +409,19 @@ void WriteSummaryJson(const std::string& path, const LoadedScenario& loaded,
     e["non_working_distance_m"] = Num(c.non_working_distance_m);
     e["operational_time_s"] = Num(c.operational_time_s);
     e["cell_m"] = Num(c.cell_m);
+    if (loaded.coverage_field) {
+      // The GeoJSON field and the local frame its metres are in.
+      const GeoFieldSource& g = *loaded.coverage_field;
+      Json fj = Json::object();
+      fj["file"] = g.file;
+      fj["feature"] = g.feature;
+      fj["crs"] = g.crs;
+      fj["origin_lon_lat_deg"] = Json::array({g.origin.lon_deg, g.origin.lat_deg});
+      fj["origin_from"] = g.origin_given ? "scenario" : "bounding box centre";
+      fj["frame"] = "local ENU: x east, y north, metres";
+      fj["holes"] = sc.coverage.holes.size();
+      e["field"] = std::move(fj);
+    }
     j["coverage"] = std::move(e);
   }
   if (r.has_localization) {

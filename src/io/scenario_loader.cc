@@ -257,6 +257,8 @@ LoadedScenario LoadScenarioTree(const std::string& path,
     RouteCoverage coverage;
     io::ReadRoute(m.Optional("route"), root, &sc.mission, &coverage);
     sc.coverage.field = std::move(coverage.field);
+    sc.coverage.holes = std::move(coverage.holes);
+    out.coverage_field = std::move(coverage.source);
     sc.coverage.working_width_m = coverage.working_width_m;
     sc.coverage.element_working = std::move(coverage.element_working);
   }

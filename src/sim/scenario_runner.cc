@@ -427,7 +427,7 @@ class LocalizationRecorder final : public ObserverTask {
 class CoverageRecorder final : public ObserverTask {
  public:
   CoverageRecorder(const Scenario& sc, const Route& route)
-      : meter_(sc.coverage.field, sc.coverage.working_width_m,
+      : meter_(Field{sc.coverage.field, sc.coverage.holes}, sc.coverage.working_width_m,
                std::max(sc.coverage.working_width_m / 10.0, 0.005)),
         follower_(route), working_(sc.coverage.element_working) {}
   void Observe(const Snapshot& s) override {

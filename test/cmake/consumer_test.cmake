@@ -52,7 +52,8 @@ run(${work}/build_deploy/deploy_consumer)
 message(STATUS "deploy consumer: ${last_out}")
 
 # The installed furrow-controller: the deployable process links the
-# controller library, LCM and yaml-cpp (its scenario reader), and none of
+# controller library, LCM, yaml-cpp (its scenario reader) and PROJ (a
+# GeoJSON field in WGS84 or another CRS to the local frame), and none of
 # the simulator's libraries.
 find_program(READELF readelf REQUIRED)
 run(${READELF} -d ${prefix}/bin/furrow-controller)
@@ -63,13 +64,13 @@ foreach(dep sundials nlopt urdfdom console_bridge tinyxml)
     message(FATAL_ERROR "furrow-controller links '${dep}':\n${needed}")
   endif()
 endforeach()
-foreach(dep liblcm libyaml-cpp)
+foreach(dep liblcm libyaml-cpp libproj)
   string(FIND "${needed}" "${dep}" pos)
   if(pos EQUAL -1)
     message(FATAL_ERROR "furrow-controller does not link '${dep}':\n${needed}")
   endif()
 endforeach()
-message(STATUS "furrow-controller links control + LCM + yaml-cpp only")
+message(STATUS "furrow-controller links control + LCM + yaml-cpp + PROJ only")
 
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/test/cmake/consumer_sim
     -B ${work}/build_sim -DCMAKE_PREFIX_PATH=${prefix}

@@ -29,7 +29,7 @@ EXTERNAL = {
     "Eigen3::Eigen": "Eigen", "Ceres::ceres": "Ceres", "yaml-cpp": "yaml-cpp",
     "NLopt::nlopt_cxx": "NLopt", "Threads::Threads": "Threads",
     "urdfdom::urdfdom_model": "urdfdom", "LCM::lcm": "LCM", "fcl": "FCL",
-    "nlohmann_json::nlohmann_json": "nlohmann-json",
+    "nlohmann_json::nlohmann_json": "nlohmann-json", "PROJ::proj": "PROJ",
     # Linked only when the build has it (FURROW_WITH_MPI).
     "MPI::MPI_CXX": "MPI (optional)",
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "furrow/config/geojson_field.h"
 #include "furrow/config/mission_loader.h"
 #include "furrow/io/urdf_vehicle.h"
 #include "furrow/sim/path_comparison.h"
@@ -55,6 +56,9 @@ struct LoadedScenario {
   /// The overrides it was loaded with (LoadScenario(path, overrides)), in
   /// order; summary.json records them.
   std::vector<ScenarioOverride> overrides;
+  /// A coverage field read from GeoJSON (route.coverage.field.geojson):
+  /// its file, feature, CRS and the local frame's origin.
+  std::optional<GeoFieldSource> coverage_field;
 };
 
 /// Loads and checks a scenario file. Throws InputError.

@@ -77,6 +77,7 @@ struct LocalizationStats {
 /// Empty field: no coverage metrics.
 struct CoverageTask {
   std::vector<Vec2> field;
+  std::vector<std::vector<Vec2>> holes;  ///< Inside the field, not to be worked.
   double working_width_m = 0.0;
   std::vector<bool> element_working;
 };
