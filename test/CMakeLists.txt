@@ -154,6 +154,8 @@ furrow_add_test(control_path_trackers_test control/path_trackers_test.cc
   LIBS furrow::sim)
 furrow_add_test(control_coverage_test control/coverage_test.cc LIBS furrow::control)
 furrow_add_test(control_field_test control/field_test.cc LIBS furrow::control)
+furrow_add_test(config_geojson_field_test config/geojson_field_test.cc
+  LIBS furrow::config)
 furrow_add_test(control_cell_decomposition_test control/cell_decomposition_test.cc
   LIBS furrow::control)
 furrow_add_test(control_arm_ik_test control/arm_ik_test.cc LIBS furrow::control)

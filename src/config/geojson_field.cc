@@ -219,6 +219,13 @@ Document Parse(const std::string& path) {
     const std::size_t colon = col == std::string::npos ? std::string::npos : what.find(": ", col);
     if (colon != std::string::npos) what = what.substr(colon + 2);
     throw InputError(d.At(e.byte == 0 ? 0 : e.byte - 1), "", "invalid JSON: " + what);
+  } catch (const Json::out_of_range& e) {
+    // A number too large for a double (1e999): where the parser stopped.
+    std::string what = e.what();
+    const std::size_t close = what.find("] ");
+    if (close != std::string::npos) what = what.substr(close + 2);
+    throw InputError(d.At(read == 0 ? 0 : read - 1), "",
+                     "invalid JSON: " + what + "; expected finite numbers");
   }
   return d;
 }

@@ -901,6 +901,74 @@ TEST_F(FurrowCliTest, CoverageCellsAreTheSummarysAreas) {
               1e-6);
 }
 
+// The shipped GeoJSON field (a WGS84 polygon with a pond) runs to the end
+// of its route; summary.json records the field's source and the local
+// frame's origin, and the field area leaves the pond out.
+TEST_F(FurrowCliTest, GeoJsonFieldScenarioCompletes) {
+  const std::string out = Path("skovgaard");
+  const CliResult r = Cli({"run", kSourceDir + "/config/scenarios/skovgaard_coverage.yaml",
+                           "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_TRUE(s["route_complete"].get<bool>());
+  const nlohmann::json& c = s["coverage"];
+  EXPECT_EQ(c["field"]["crs"], "OGC:CRS84");
+  EXPECT_EQ(c["field"]["feature"], "feature 'Skovgaard mark 7'");
+  EXPECT_EQ(c["field"]["holes"], 1);
+  EXPECT_EQ(c["field"]["origin_from"], "bounding box centre");
+  EXPECT_NEAR(c["field"]["origin_lon_lat_deg"][0].get<double>(), 10.1343, 1e-3);
+  EXPECT_NEAR(c["field"]["origin_lon_lat_deg"][1].get<double>(), 56.2220, 1e-3);
+  // The field less the pond (about 18,100 m^2 less 700 m^2), to the grid.
+  EXPECT_NEAR(c["field_area_m2"].get<double>(), 18104.0, 60.0);
+  EXPECT_LT(c["missed_area_m2"].get<double>(), 0.05 * c["field_area_m2"].get<double>());
+  const CliResult v =
+      Cli({"validate", kSourceDir + "/config/scenarios/skovgaard_coverage.yaml"});
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NE(v.out.find("local ENU origin lon 10.134"), std::string::npos) << v.out;
+}
+
+// A broken GeoJSON field is bad input (exit 2) for validate and run, named
+// at its file, line and column; a CRS the scenario names that PROJ does
+// not know is named at the scenario's key.
+TEST_F(FurrowCliTest, BadGeoJsonFieldIsALocatedError) {
+  const std::string field = Write("bad.geojson", R"({"type": "Feature", "properties": {"name": "east"},
+ "geometry": {"type": "Polygon", "coordinates": [
+  [[10.13, 56.22], [10.131, 56.221], [10.131, 56.22], [10.13, 56.221], [10.13, 56.22]]]}})");
+  std::string yaml = ReadFile(kSourceDir + "/config/scenarios/skovgaard_coverage.yaml");
+  yaml.replace(yaml.find("../vehicles/"), 12, kSourceDir + "/config/vehicles/");
+  yaml.replace(yaml.find("geojson: ../fields/skovgaard.geojson"),
+               std::string("geojson: ../fields/skovgaard.geojson").size(), "geojson: bad.geojson");
+  yaml.replace(yaml.find("      feature: Skovgaard mark 7\n"),
+               std::string("      feature: Skovgaard mark 7\n").size(), "");
+  const std::string scenario = Write("bad_field.yaml", yaml);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"validate", scenario},
+        std::vector<std::string>{"run", scenario, "--out", Path("o"), "--quiet"}}) {
+    const std::string& cmd = args[0];
+    const CliResult r = Cli(args);
+    EXPECT_EQ(r.exit_code, 2) << cmd;
+    EXPECT_NE(r.err.find(field + ":3:4: field 'geometry.coordinates[0][0]': feature 'east': the "
+                                 "outer ring at position 0 is self-intersecting: edge 0-1 meets "
+                                 "edge 2-3"),
+              std::string::npos)
+        << cmd << ": " << r.err;
+  }
+  std::string with_crs = yaml;
+  with_crs.replace(with_crs.find("geojson: bad.geojson"), std::string("geojson: bad.geojson").size(),
+                   "geojson: bad.geojson\n      crs: EPSG:999999");
+  const CliResult r = Cli({"validate", Write("bad_crs.yaml", with_crs)});
+  const std::string line = std::to_string(
+      1 + std::count(with_crs.begin(), with_crs.begin() + static_cast<std::ptrdiff_t>(
+                                                              with_crs.find("crs: EPSG:999999")),
+                     '\n'));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad_crs.yaml:" + line + ":12: field 'route.coverage.field.crs': 'EPSG:999999' is "
+                       "not a CRS PROJ knows"),
+            std::string::npos)
+      << r.err;
+}
+
 // Pins that `run` never overwrites an earlier run by accident: a non-empty
 // --out is refused (exit 2, the earlier files untouched) unless --force,
 // which removes the earlier run's files (no stale coverage.json of another

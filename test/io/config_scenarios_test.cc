@@ -42,7 +42,8 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ConfigScenarioTest,
                                          "mink_feeding", "asubot_route",
                                          "lego_coverage", "mink_dual_tag",
                                          "mink_barn_dual_tag",
-                                         "mink_feeding_arms"));
+                                         "mink_feeding_arms",
+                                         "skovgaard_coverage"));
 
 // Every scenario file in the folder is in the list above.
 TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
@@ -50,7 +51,7 @@ TEST(ConfigScenarioFolderTest, EveryScenarioIsCovered) {
       "lego_tractor", "lego_open_loop", "asubot_open_loop",
       "mink_feeder_open_loop", "field_robot_dd_open_loop", "mink_feeding",
       "asubot_route", "lego_coverage", "mink_dual_tag", "mink_barn_dual_tag",
-      "mink_feeding_arms"};
+      "mink_feeding_arms", "skovgaard_coverage"};
   for (const auto& e : std::filesystem::directory_iterator(
            std::string(FURROW_SOURCE_DIR) + "/config/scenarios")) {
     if (e.path().extension() != ".yaml") continue;
@@ -137,6 +138,24 @@ TEST(ConfigScenarioCaseTest, LegoCoverageMeasures) {
   EXPECT_GT(c.worked_area_m2, 0.9 * c.field_area_m2);
   EXPECT_GT(c.non_working_distance_m, 0.0);
   EXPECT_NEAR(c.operational_time_s, ToSeconds(r.run.end_time_ns), 0.06);
+}
+
+// A GeoJSON field with a pond: the plan is driven to its end, the pond is
+// not field area (the meter's field is the polygon's area less the pond's,
+// to the 0.3 m cells), and almost all of it is worked.
+TEST(ConfigScenarioCaseTest, SkovgaardCoverageLeavesThePondOut) {
+  const LoadedScenario loaded = LoadScenario(ScenarioPath("skovgaard_coverage"));
+  ASSERT_EQ(loaded.scenario.coverage.holes.size(), 1u);
+  const Field field{loaded.scenario.coverage.field, loaded.scenario.coverage.holes};
+  const ScenarioResult r = RunScenario(loaded.scenario);
+  ASSERT_TRUE(r.run.ok()) << r.run.message;
+  ASSERT_TRUE(r.has_coverage);
+  EXPECT_TRUE(r.route_complete);
+  const CoverageMetrics& c = r.coverage;
+  EXPECT_NEAR(c.field_area_m2, FieldArea(field), 0.3 * 600.0);  // cell x perimeter
+  EXPECT_LT(FieldArea(field), FieldArea(Field{field.outer, {}}) - 600.0);
+  EXPECT_NEAR(c.worked_area_m2 + c.missed_area_m2, c.field_area_m2, 1e-6);
+  EXPECT_GT(c.worked_area_m2, 0.95 * c.field_area_m2);
 }
 
 // The feeding sequence on the EKF estimate: every portion lands within
