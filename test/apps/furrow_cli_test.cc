@@ -899,19 +899,19 @@ TEST_F(FurrowCliTest, GeoJsonFieldScenarioCompletes) {
   const CliResult r = Cli({"run", kSourceDir + "/config/scenarios/skovgaard_coverage.yaml",
                            "--out", out, "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json s = ReadJsonFile(out + "/summary.json");
-  EXPECT_EQ(s["status"], "ok");
-  EXPECT_TRUE(s["route_complete"].get<bool>());
-  const nlohmann::json& c = s["coverage"];
-  EXPECT_EQ(c["field"]["crs"], "OGC:CRS84");
-  EXPECT_EQ(c["field"]["feature"], "feature 'Skovgaard mark 7'");
-  EXPECT_EQ(c["field"]["holes"], 1);
-  EXPECT_EQ(c["field"]["origin_from"], "bounding box centre");
-  EXPECT_NEAR(c["field"]["origin_lon_lat_deg"][0].get<double>(), 10.1343, 1e-3);
-  EXPECT_NEAR(c["field"]["origin_lon_lat_deg"][1].get<double>(), 56.2220, 1e-3);
+  const nlohmann::json s = ReadJson(fs::path(out) / "summary.json");
+  EXPECT_EQ(s.at("status"), "ok");
+  EXPECT_TRUE(s.at("route_complete").get<bool>());
+  const nlohmann::json& c = s.at("coverage");
+  EXPECT_EQ(c.at("field").at("crs"), "OGC:CRS84");
+  EXPECT_EQ(c.at("field").at("feature"), "feature 'Skovgaard mark 7'");
+  EXPECT_EQ(c.at("field").at("holes"), 1);
+  EXPECT_EQ(c.at("field").at("origin_from"), "bounding box centre");
+  EXPECT_NEAR(c.at("field").at("origin_lon_lat_deg").at(0).get<double>(), 10.1343, 1e-3);
+  EXPECT_NEAR(c.at("field").at("origin_lon_lat_deg").at(1).get<double>(), 56.2220, 1e-3);
   // The field less the pond (about 18,100 m^2 less 700 m^2), to the grid.
-  EXPECT_NEAR(c["field_area_m2"].get<double>(), 18104.0, 60.0);
-  EXPECT_LT(c["missed_area_m2"].get<double>(), 0.05 * c["field_area_m2"].get<double>());
+  EXPECT_NEAR(c.at("field_area_m2").get<double>(), 18104.0, 60.0);
+  EXPECT_LT(c.at("missed_area_m2").get<double>(), 0.05 * c.at("field_area_m2").get<double>());
   const CliResult v =
       Cli({"validate", kSourceDir + "/config/scenarios/skovgaard_coverage.yaml"});
   EXPECT_EQ(v.exit_code, 0) << v.err;
