@@ -601,8 +601,14 @@ class Figures:
                           y0 + image.shape[0] * factor * c],
                   interpolation="nearest", aspect="equal")
         ax.plot(r.col("x"), r.col("y"), color="black", lw=0.4, alpha=0.6)
-        handles = [Patch(facecolor=COVERAGE_COLOURS[v], edgecolor="0.3",
-                         label=f"{names[v]}: {counts[v] * c * c:.2f} m²")
+        # summary.json's worked area counts the overlapped cells too: the
+        # legend says "worked once" for the cells of one pass only.
+        area = {v: counts[v] * c * c for v in range(len(counts))}
+        label = {2: f"{names[2]} once: {area.get(2, 0.0):.2f} m² (worked in all: "
+                    f"{area.get(2, 0.0) + area.get(3, 0.0):.2f} m²)",
+                 3: f"{names[3]}: {area.get(3, 0.0):.2f} m²",
+                 1: f"{names[1]}: {area.get(1, 0.0):.2f} m²"}
+        handles = [Patch(facecolor=COVERAGE_COLOURS[v], edgecolor="0.3", label=label[v])
                    for v in (2, 3, 1) if v < len(counts)]
         handles.append(self.mpl.lines.Line2D([], [], color="black", lw=0.6, label="path"))
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
@@ -612,8 +618,9 @@ class Figures:
         sub = f", shown at {factor} × {factor} cells a pixel (most frequent)" if factor > 1 else ""
         ax.set_title(r.title(f"coverage ({nx} × {ny} cells of {c * 100:g} cm{sub})"))
         self.save(fig, "coverage.png",
-                  f"Coverage cells: worked {counts[2] * c * c:.2f} m², overlapped "
-                  f"{counts[3] * c * c:.2f} m², missed {counts[1] * c * c:.2f} m².")
+                  f"Coverage cells: worked {(counts[2] + counts[3]) * c * c:.2f} m² (once "
+                  f"{counts[2] * c * c:.2f} m²), overlapped {counts[3] * c * c:.2f} m², "
+                  f"missed {counts[1] * c * c:.2f} m².")
 
     # -- feeding.png --
 
