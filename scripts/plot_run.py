@@ -45,8 +45,8 @@ import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from plot_study import (DPI, StudyError, import_plotting, plot_scene,  # noqa: E402
-                        read_csv, read_json, shorten)
+from plot_study import (StudyError, import_plotting, plot_scene,  # noqa: E402
+                        read_csv, read_json, save_figure, shorten)
 
 EXIT_USER_ERROR = 2
 EXIT_INTERNAL = 3
@@ -293,12 +293,7 @@ class Figures:
 
     def save(self, fig, name, caption):
         path = os.path.join(self.out, name)
-        try:
-            fig.savefig(path, dpi=DPI, bbox_inches="tight")
-        except OSError as e:
-            raise StudyError(f"{path}: cannot write: {e.strerror or e}") from None
-        finally:
-            self.plt.close(fig)
+        save_figure(self.plt, fig, path)
         self.written.append((path, caption))
         if self.echo:
             print(path, flush=True)

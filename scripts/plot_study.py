@@ -200,6 +200,17 @@ class Table:
         return out
 
 
+def save_figure(plt, fig, path):
+    """Writes the figure as a PNG and closes it; StudyError naming the file
+    if it cannot be written."""
+    try:
+        fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    except OSError as e:
+        raise StudyError(f"{path}: cannot write: {e.strerror or e}") from None
+    finally:
+        plt.close(fig)
+
+
 def read_json(path, expect=dict):
     """The JSON document at path, which must be of type `expect` (an object
     by default); StudyError naming the file, line and column otherwise."""
@@ -519,12 +530,7 @@ class Plotter:
 
     def save(self, fig, name):
         path = os.path.join(self.out, name)
-        try:
-            fig.savefig(path, dpi=DPI, bbox_inches="tight")
-        except OSError as e:
-            raise StudyError(f"{path}: cannot write: {e.strerror or e}") from None
-        finally:
-            self.plt.close(fig)
+        save_figure(self.plt, fig, path)
         self.written.append(path)
         print(path, flush=True)
 
