@@ -381,10 +381,11 @@ class MissionReportRecorder final : public ObserverTask {
     trace_.reserve(rows);
   }
   void Observe(const Snapshot&) override { trace_.push_back(task_->report()); }
-  /// The reports, or none when no row has an estimate or a feeding phase.
-  std::vector<MissionReport> trace() const {
+  /// Moves the reports out, or none when no row has an estimate or a
+  /// feeding phase.
+  std::vector<MissionReport> TakeTrace() {
     for (const MissionReport& r : trace_) {
-      if (r.has_estimate || r.has_feeding) return trace_;
+      if (r.has_estimate || r.has_feeding) return std::move(trace_);
     }
     return {};
   }
@@ -688,9 +689,10 @@ ScenarioResult RunScenario(const Scenario& sc,
       std::make_unique<TrackingRecorder>(route ? &*route : nullptr, rows),
       log_ns));
   // Same period and registration right after the tracking recorder: one
-  // report per trace row.
+  // report per trace row. Only the EKF mission reports an estimate or a
+  // feeding phase (MissionReport), so only its reports are kept.
   MissionReportRecorder* reports = nullptr;
-  if (mission_task != nullptr) {
+  if (ekf) {
     reports = static_cast<MissionReportRecorder*>(sim.AddObserver(
         "mission_report_recorder",
         std::make_unique<MissionReportRecorder>(mission_task, rows), log_ns));
@@ -769,8 +771,8 @@ ScenarioResult RunScenario(const Scenario& sc,
     r.localization = loc->stats();
   }
   r.route_length_m = route ? route->length_m() : 0.0;
-  r.trace = rec->trace();
-  if (reports != nullptr) r.mission_trace = reports->trace();
+  r.trace = rec->TakeTrace();
+  if (reports != nullptr) r.mission_trace = reports->TakeTrace();
   return r;
 }
 

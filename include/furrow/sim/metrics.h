@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "furrow/control/route.h"
@@ -67,6 +68,8 @@ class TrackingRecorder final : public ObserverTask {
   /// Cross-track statistics per route element.
   const std::vector<XteStats>& xte_per_element() const { return per_element_; }
   const std::vector<TraceRow>& trace() const { return trace_; }
+  /// Moves the trace out (trace() is empty afterwards).
+  std::vector<TraceRow> TakeTrace() { return std::move(trace_); }
   /// Distance travelled at the last sample, m.
   double distance_m() const { return distance_m_; }
 
