@@ -135,22 +135,45 @@ TagReaders::TagReaders(std::vector<TagReaderParams> readers,
   }
 }
 
-double TagReaders::Zone(int r, int j, const Pose2& pose) const {
-  const TagReaderParams& p = readers_[static_cast<std::size_t>(r)];
-  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
-  const Vec2 centre(pose.x_m + c * p.mount_offset_m.x() - s * p.mount_offset_m.y(),
-                    pose.y_m + s * p.mount_offset_m.x() + c * p.mount_offset_m.y());
-  const Vec2 d = tags_[static_cast<std::size_t>(j)].position - centre;
+namespace {
+
+// The zone function of a tag at `tag` for a reader whose zone centre is
+// `centre` and whose axes are (c, s) and (-s, c): < 0 inside, 0 on the edge.
+double ZoneValue(const TagReaderParams& p, const Vec2& centre, double c, double s,
+                 const Vec2& tag) {
+  const Vec2 d = tag - centre;
   const double dx = (c * d.x() + s * d.y()) / p.half_length_m;
   const double dy = (-s * d.x() + c * d.y()) / p.half_width_m;
   if (p.shape == ZoneShape::kEllipse) return std::hypot(dx, dy) - 1.0;
   return std::max(std::fabs(dx), std::fabs(dy)) - 1.0;
 }
 
+Vec2 ZoneCentre(const TagReaderParams& p, const Pose2& pose, double c, double s) {
+  return Vec2(pose.x_m + c * p.mount_offset_m.x() - s * p.mount_offset_m.y(),
+              pose.y_m + s * p.mount_offset_m.x() + c * p.mount_offset_m.y());
+}
+
+}  // namespace
+
+double TagReaders::Zone(int r, int j, const Pose2& pose) const {
+  const TagReaderParams& p = readers_[static_cast<std::size_t>(r)];
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  return ZoneValue(p, ZoneCentre(p, pose, c, s), c, s,
+                   tags_[static_cast<std::size_t>(j)].position);
+}
+
 void TagReaders::Roots(const Pose2& pose, double* g) const {
+  // The heading's cosine and sine and each zone's centre once per call, not
+  // once per tag: the same values Zone() computes.
   const int nt = static_cast<int>(tags_.size());
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
   for (int r = 0; r < num_readers(); ++r) {
-    for (int j = 0; j < nt; ++j) g[r * nt + j] = Zone(r, j, pose);
+    const TagReaderParams& p = readers_[static_cast<std::size_t>(r)];
+    const Vec2 centre = ZoneCentre(p, pose, c, s);
+    for (int j = 0; j < nt; ++j) {
+      g[r * nt + j] =
+          ZoneValue(p, centre, c, s, tags_[static_cast<std::size_t>(j)].position);
+    }
   }
 }
 
