@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <utility>
 
 #include <fcl/fcl.h>
@@ -123,18 +125,26 @@ CollisionCheck CollisionWorld::Check(const std::vector<CollisionShape>& robot,
   // than the arms' clearance) cannot lower it: FCL is asked only about the
   // others, and the answer is the one over every pair.
   std::vector<Aabb> boxes(robot.size());
-  std::vector<fcl::CollisionObjectd> shapes;
-  shapes.reserve(robot.size());
   for (std::size_t i = 0; i < robot.size(); ++i) {
+    CheckSize(robot[i]);
     boxes[i] = AabbOf(robot[i]);
-    shapes.emplace_back(MakeGeometry(robot[i]), ToFcl(robot[i].pose));
   }
+  // FCL objects are made for the robot shapes a pair actually tests.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> shapes(robot.size());
+  auto shape = [&](std::size_t i) -> const fcl::CollisionObjectd& {
+    if (!shapes[i]) {
+      shapes[i] = std::make_unique<fcl::CollisionObjectd>(MakeGeometry(robot[i]),
+                                                          ToFcl(robot[i].pose));
+    }
+    return *shapes[i];
+  };
   struct Pair {
     double gap;
     std::size_t robot, object;
     bool operator<(const Pair& o) const {
       return gap != o.gap ? gap < o.gap : robot != o.robot ? robot < o.robot : object < o.object;
     }
+    bool operator>(const Pair& o) const { return o < *this; }
   };
   std::vector<Pair> pairs;
   pairs.reserve(robot.size() * objects_.size());
@@ -143,14 +153,24 @@ CollisionCheck CollisionWorld::Check(const std::vector<CollisionShape>& robot,
       pairs.push_back({AabbGap(boxes[i], object_boxes_[k]), i, k});
     }
   }
-  std::sort(pairs.begin(), pairs.end());
-  for (const Pair& p : pairs) {
+  // Visited in ascending (gap, robot, object) order, a strict total order,
+  // through a min-heap: the loop usually stops after a few pairs, so the
+  // rest are never sorted.
+  const bool has_arm = first_arm < robot.size();
+  std::make_heap(pairs.begin(), pairs.end(), std::greater<>());
+  auto end = pairs.end();
+  while (end != pairs.begin()) {
+    std::pop_heap(pairs.begin(), end, std::greater<>());
+    --end;
+    const Pair p = *end;
     const bool arm = p.robot >= first_arm;
     if (p.gap > 0.0 && p.gap >= out.clearance_m && (!arm || p.gap >= out.arm_clearance_m)) {
-      if (p.gap >= std::max(out.clearance_m, out.arm_clearance_m)) break;
+      // Every later pair is at least as far: none can lower the clearance,
+      // nor the arms' (when there are arm shapes at all).
+      if (p.gap >= out.clearance_m && (!has_arm || p.gap >= out.arm_clearance_m)) break;
       continue;
     }
-    const fcl::CollisionObjectd& r = shapes[p.robot];
+    const fcl::CollisionObjectd& r = shape(p.robot);
     if (p.gap <= 0.0) {
       fcl::CollisionResultd cres;
       fcl::collide(&r, &impl_->objects[p.object], creq, cres);
