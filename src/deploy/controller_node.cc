@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
@@ -42,16 +43,14 @@ bool ControllerNodeOptions::IsValid(std::string* error) const {
     std::snprintf(buf, sizeof buf,
                   "control_period_s = %g, expected a period in (0, 3600] s",
                   control_period_s);
-    if (error != nullptr) *error = buf;
-    return false;
+    return Invalid(error, buf);
   }
   if (!(watchdog_max_age_s >= 0.0) || !std::isfinite(watchdog_max_age_s)) {
     std::snprintf(buf, sizeof buf,
                   "watchdog_max_age_s = %g, expected a finite age >= 0 s "
                   "(0 disables the watchdog)",
                   watchdog_max_age_s);
-    if (error != nullptr) *error = buf;
-    return false;
+    return Invalid(error, buf);
   }
   return true;
 }

@@ -7,22 +7,19 @@
 #include <utility>
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 bool RemoteMissionOptions::IsValid(std::string* error) const {
-  auto bad = [error](const char* field, double v) {
-    if (error != nullptr) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%s = %g, expected seconds in (0, 1e6]",
-                    field, v);
-      *error = buf;
-    }
-    return false;
-  };
   for (auto [name, v] : {std::pair{"timeout_s", timeout_s},
                          std::pair{"first_timeout_s", first_timeout_s},
                          std::pair{"resend_s", resend_s}}) {
-    if (!(v > 0.0) || !std::isfinite(v) || v > 1e6) return bad(name, v);
+    if (!(v > 0.0) || !std::isfinite(v) || v > 1e6) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s = %g, expected seconds in (0, 1e6]",
+                    name, v);
+      return Invalid(error, buf);
+    }
   }
   return true;
 }

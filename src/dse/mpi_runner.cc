@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "furrow/core/error.h"
 #include "furrow/dse/run_codec.h"
 
 #if FURROW_HAVE_MPI
@@ -391,10 +392,10 @@ void MpiDispatcher::State::Loop() {
 MpiDispatcher::MpiDispatcher(MpiSession* session, std::vector<RankLoad> ranks, RunFunction local)
     : state_(std::make_unique<State>()) {
   if (session == nullptr || session->rank() != 0) {
-    throw std::invalid_argument("MpiDispatcher runs on rank 0");
+    throw ArgumentError("MpiDispatcher runs on rank 0");
   }
   if (ranks.size() != static_cast<std::size_t>(session->size())) {
-    throw std::invalid_argument("MpiDispatcher needs one RankLoad per rank");
+    throw ArgumentError("MpiDispatcher needs one RankLoad per rank");
   }
   State& s = *state_;
   s.session = session;

@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 namespace {
@@ -29,11 +30,6 @@ std::string Indexed(const char* name, std::size_t i) {
   s += std::to_string(i);
   s += ']';
   return s;
-}
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error != nullptr) *error = message;
-  return false;
 }
 
 /// Evaluations and final bracket width of a golden-section search: after
@@ -155,21 +151,21 @@ double NloptObjective(unsigned n, const double* x, double* /*grad*/,
 
 bool GoldenSectionOptions::IsValid(std::string* error) const {
   if (!std::isfinite(lower)) {
-    return Fail(error, "lower = " + Num(lower) + ", expected finite");
+    return Invalid(error, "lower = " + Num(lower) + ", expected finite");
   }
   if (!std::isfinite(upper)) {
-    return Fail(error, "upper = " + Num(upper) + ", expected finite");
+    return Invalid(error, "upper = " + Num(upper) + ", expected finite");
   }
   if (!(upper > lower)) {
-    return Fail(error, "upper = " + Num(upper) + ", expected > lower = " +
+    return Invalid(error, "upper = " + Num(upper) + ", expected > lower = " +
                            Num(lower));
   }
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-    return Fail(error,
+    return Invalid(error,
                 "tolerance = " + Num(tolerance) + ", expected finite and > 0");
   }
   if (max_evaluations < 3) {
-    return Fail(error, "max_evaluations = " + std::to_string(max_evaluations) +
+    return Invalid(error, "max_evaluations = " + std::to_string(max_evaluations) +
                            ", expected >= 3");
   }
   return true;
@@ -280,20 +276,20 @@ bool IsGlobal(NloptAlgorithm a) {
 
 bool NloptOptions::IsValid(std::string* error) const {
   if (!ToNlopt(algorithm)) {
-    return Fail(error, "algorithm = " +
+    return Invalid(error, "algorithm = " +
                            std::to_string(static_cast<int>(algorithm)) +
                            ", expected an NloptAlgorithm enumerator");
   }
   if (lower.empty()) {
-    return Fail(error, "lower has size 0, expected >= 1");
+    return Invalid(error, "lower has size 0, expected >= 1");
   }
   if (upper.size() != lower.size()) {
-    return Fail(error, "upper has size " + std::to_string(upper.size()) +
+    return Invalid(error, "upper has size " + std::to_string(upper.size()) +
                            ", expected the size of lower (" +
                            std::to_string(lower.size()) + ")");
   }
   if (!initial.empty() && initial.size() != lower.size()) {
-    return Fail(error, "initial has size " + std::to_string(initial.size()) +
+    return Invalid(error, "initial has size " + std::to_string(initial.size()) +
                            ", expected 0 or the size of lower (" +
                            std::to_string(lower.size()) + ")");
   }
@@ -301,36 +297,36 @@ bool NloptOptions::IsValid(std::string* error) const {
     const std::string lo = Indexed("lower", i);
     const std::string up = Indexed("upper", i);
     if (!std::isfinite(lower[i])) {
-      return Fail(error, lo + " = " + Num(lower[i]) + ", expected finite");
+      return Invalid(error, lo + " = " + Num(lower[i]) + ", expected finite");
     }
     if (!std::isfinite(upper[i])) {
-      return Fail(error, up + " = " + Num(upper[i]) + ", expected finite");
+      return Invalid(error, up + " = " + Num(upper[i]) + ", expected finite");
     }
     if (!(upper[i] > lower[i])) {
-      return Fail(error, up + " = " + Num(upper[i]) + ", expected > " + lo +
+      return Invalid(error, up + " = " + Num(upper[i]) + ", expected > " + lo +
                              " = " + Num(lower[i]));
     }
     if (!initial.empty() &&
         !(initial[i] >= lower[i] && initial[i] <= upper[i])) {
-      return Fail(error, Indexed("initial", i) + " = " + Num(initial[i]) +
+      return Invalid(error, Indexed("initial", i) + " = " + Num(initial[i]) +
                              ", expected in [" + lo + ", " + up + "] = [" +
                              Num(lower[i]) + ", " + Num(upper[i]) + "]");
     }
   }
   if (!(xtol_rel >= 0.0) || !std::isfinite(xtol_rel)) {
-    return Fail(error,
+    return Invalid(error,
                 "xtol_rel = " + Num(xtol_rel) + ", expected finite and >= 0");
   }
   if (!(ftol_abs >= 0.0) || !std::isfinite(ftol_abs)) {
-    return Fail(error,
+    return Invalid(error,
                 "ftol_abs = " + Num(ftol_abs) + ", expected finite and >= 0");
   }
   if (max_evaluations < 1) {
-    return Fail(error, "max_evaluations = " + std::to_string(max_evaluations) +
+    return Invalid(error, "max_evaluations = " + std::to_string(max_evaluations) +
                            ", expected >= 1");
   }
   if (!std::isfinite(nonfinite_value)) {
-    return Fail(error, "nonfinite_value = " + Num(nonfinite_value) +
+    return Invalid(error, "nonfinite_value = " + Num(nonfinite_value) +
                            ", expected finite");
   }
   return true;

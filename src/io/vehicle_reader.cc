@@ -48,10 +48,8 @@ void ReadTyre(const Value& v, const std::string& model, TyreParams* t,
   *radius_change = rc;
 }
 
-// radius_change_full_load_m -> k_z: with R_e = R0 - Fz / (3 k_z) per tyre,
-// R_e(empty) - R_e(full) = (Fz_full - Fz_empty) / (3 k_z) = change, so
-// k_z = (Fz_full - Fz_empty) / (3 change), Fz the tyre's static load (half
-// its axle's) at payload 0 and payload.max_mass_kg.
+// radius_change_full_load_m -> k_z, by the plant's calibration
+// (FourWheelRadiusChangeCalibration), with the errors at the key.
 void ResolveRadiusChange(const Value& vehicle, const std::optional<Value>& front_rc,
                          const std::optional<Value>& rear_rc, FourWheelParams* p) {
   if (!front_rc && !rear_rc) return;
@@ -67,31 +65,30 @@ void ResolveRadiusChange(const Value& vehicle, const std::optional<Value>& front
   if (rear_rc) p->rear_tyre.vertical_stiffness_n_per_m = 1.0;
   std::string why;
   if (!p->IsValid(&why)) vehicle.Fail("vehicle: " + why);
-  const StaticWheels empty = FourWheelStaticWheels(*p, 0.0);
-  const StaticWheels full = FourWheelStaticWheels(*p, p->payload_max_kg);
-  auto resolve = [&](const Value& rc, int left, int right, TyreParams* t,
-                     const char* axle) {
+  // Both axles from the placeholders, before either stiffness is set.
+  const FourWheelParams placeholders = *p;
+  auto resolve = [&](const Value& rc, bool rear, TyreParams* t, const char* axle) {
     const double change = rc.AsDouble(Range::Positive());
-    const double fz0 = 0.5 * (empty.fz_n[left] + empty.fz_n[right]);
-    const double fz1 = 0.5 * (full.fz_n[left] + full.fz_n[right]);
-    if (!(fz1 > fz0)) {
+    const RadiusChangeCalibration c =
+        FourWheelRadiusChangeCalibration(placeholders, rear, change);
+    const double fz0 = c.fz_empty_n, fz1 = c.fz_full_n;
+    if (!c.loaded) {
       rc.Fail(std::string("the payload does not load the ") + axle +
               " tyres (" + Fmt(fz0) + " N empty, " + Fmt(fz1) +
               " N full); give vertical_stiffness_n_per_m");
     }
-    const double kz = (fz1 - fz0) / (3.0 * change);
-    const double r_full = t->unloaded_radius_m - fz1 / (3.0 * kz);
-    if (!(r_full > 0.0)) {
+    const double kz = c.vertical_stiffness_n_per_m;
+    if (!(c.radius_full_m > 0.0)) {
       rc.Fail("value " + Fmt(change) + " gives the " + axle +
               " tyres k_z = " + Fmt(kz) + " N/m and an effective radius of " +
-              Fmt(r_full) + " m at full load (R0 " + Fmt(t->unloaded_radius_m) +
-              " m, " + Fmt(fz0) + " N empty, " + Fmt(fz1) +
-              " N full); expected a radius > 0");
+              Fmt(c.radius_full_m) + " m at full load (R0 " +
+              Fmt(t->unloaded_radius_m) + " m, " + Fmt(fz0) + " N empty, " +
+              Fmt(fz1) + " N full); expected a radius > 0");
     }
     t->vertical_stiffness_n_per_m = kz;
   };
-  if (front_rc) resolve(*front_rc, kFrontLeft, kFrontRight, &p->front_tyre, "front");
-  if (rear_rc) resolve(*rear_rc, kRearLeft, kRearRight, &p->rear_tyre, "rear");
+  if (front_rc) resolve(*front_rc, false, &p->front_tyre, "front");
+  if (rear_rc) resolve(*rear_rc, true, &p->rear_tyre, "rear");
 }
 
 // What the model needs from the URDF, with an error at the urdf key.

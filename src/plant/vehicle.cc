@@ -1,6 +1,7 @@
 #include "furrow/plant/vehicle.h"
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 #include "furrow/plant/arm_plant.h"
 
 namespace furrow {
@@ -75,8 +76,7 @@ double VehicleSpec::mass_kg() const {
 
 bool VehicleSpec::IsValid(std::string* error) const {
   if (steer_dead_time_ns < 0 || drive_dead_time_ns < 0) {
-    if (error != nullptr) *error = "actuator dead time must be >= 0";
-    return false;
+    return Invalid(error, "actuator dead time must be >= 0");
   }
   switch (model) {
     case VehicleModel::kKinematicBicycle: return kinematic.IsValid(error);
@@ -179,6 +179,24 @@ double FourWheelStaticRearRadius(const FourWheelParams& params,
                                  double payload_kg) {
   const StaticWheels s = FourWheelStaticWheels(params, payload_kg);
   return 0.5 * (s.radius_m[kRearLeft] + s.radius_m[kRearRight]);
+}
+
+RadiusChangeCalibration FourWheelRadiusChangeCalibration(
+    const FourWheelParams& params, bool rear_axle, double change_m) {
+  const StaticWheels empty = FourWheelStaticWheels(params, 0.0);
+  const StaticWheels full = FourWheelStaticWheels(params, params.payload_max_kg);
+  const int left = rear_axle ? kRearLeft : kFrontLeft;
+  const int right = rear_axle ? kRearRight : kFrontRight;
+  RadiusChangeCalibration c;
+  c.fz_empty_n = 0.5 * (empty.fz_n[left] + empty.fz_n[right]);
+  c.fz_full_n = 0.5 * (full.fz_n[left] + full.fz_n[right]);
+  c.loaded = c.fz_full_n > c.fz_empty_n;
+  if (!c.loaded) return c;
+  c.vertical_stiffness_n_per_m = (c.fz_full_n - c.fz_empty_n) / (3.0 * change_m);
+  TyreParams t = rear_axle ? params.rear_tyre : params.front_tyre;
+  t.vertical_stiffness_n_per_m = c.vertical_stiffness_n_per_m;
+  c.radius_full_m = EffectiveRollingRadius(t, c.fz_full_n);
+  return c;
 }
 
 }  // namespace furrow

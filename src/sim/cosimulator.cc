@@ -6,48 +6,37 @@
 #include <utility>
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 
 bool CoSimOptions::IsValid(std::string* error) const {
   if (steer_dead_time_ns < 0 || drive_dead_time_ns < 0) {
-    if (error != nullptr) {
-      *error = "dead time = " +
-               std::to_string(ToSeconds(std::min(steer_dead_time_ns,
-                                                 drive_dead_time_ns))) +
-               " s, expected >= 0";
-    }
-    return false;
+    return Invalid(error, "dead time = " +
+                              std::to_string(ToSeconds(std::min(
+                                  steer_dead_time_ns, drive_dead_time_ns))) +
+                              " s, expected >= 0");
   }
   if (duration_ns <= 0) {
-    if (error != nullptr) {
-      *error = "duration = " + std::to_string(ToSeconds(duration_ns)) +
-               " s, expected > 0";
-    }
-    return false;
+    return Invalid(error, "duration = " + std::to_string(ToSeconds(duration_ns)) +
+                              " s, expected > 0");
   }
   if (!std::isfinite(realtime_factor) || realtime_factor < 0.0) {
-    if (error != nullptr) {
-      char buf[160];
-      std::snprintf(buf, sizeof(buf),
-                    "realtime_factor = %g, expected a finite number >= 0 "
-                    "(0: as fast as possible)",
-                    realtime_factor);
-      *error = buf;
-    }
-    return false;
+    char buf[160];
+    std::snprintf(buf, sizeof(buf),
+                  "realtime_factor = %g, expected a finite number >= 0 "
+                  "(0: as fast as possible)",
+                  realtime_factor);
+    return Invalid(error, buf);
   }
   if (!std::isfinite(deadline_tolerance_s) || !(deadline_tolerance_s > 0.0) ||
       deadline_tolerance_s > 1e6) {
-    if (error != nullptr) {
-      char buf[160];
-      std::snprintf(buf, sizeof(buf),
-                    "deadline_tolerance_s = %g, expected a finite number of "
-                    "seconds in (0, 1e6]",
-                    deadline_tolerance_s);
-      *error = buf;
-    }
-    return false;
+    char buf[160];
+    std::snprintf(buf, sizeof(buf),
+                  "deadline_tolerance_s = %g, expected a finite number of "
+                  "seconds in (0, 1e6]",
+                  deadline_tolerance_s);
+    return Invalid(error, buf);
   }
   return integrator.IsValid(error);
 }

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "furrow/core/error.h"
+#include "furrow/core/validity.h"
 
 namespace furrow {
 namespace {
@@ -44,11 +45,9 @@ std::string Fmt(const char* format, double v) {
 bool CheckPositive(const char* field, double v, double max,
                    std::string* error) {
   if (std::isfinite(v) && v > 0.0 && v <= max) return true;
-  if (error != nullptr) {
-    *error = std::string(field) + " = " + Fmt("%g", v) +
-             ", expected a finite number in (0, " + Fmt("%g", max) + "]";
-  }
-  return false;
+  return Invalid(error, std::string(field) + " = " + Fmt("%g", v) +
+                            ", expected a finite number in (0, " + Fmt("%g", max) +
+                            "]");
 }
 
 }  // namespace
@@ -83,11 +82,8 @@ bool PacerOptions::IsValid(std::string* error) const {
     return false;
   }
   if (window_s < 1e-3) {
-    if (error != nullptr) {
-      *error =
-          "window_s = " + Fmt("%g", window_s) + ", expected at least 0.001 s";
-    }
-    return false;
+    return Invalid(error, "window_s = " + Fmt("%g", window_s) +
+                              ", expected at least 0.001 s");
   }
   return true;
 }

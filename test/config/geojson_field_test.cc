@@ -13,6 +13,7 @@
 
 #include "../argument_error_message.h"
 #include "../input_error_message.h"
+#include "../temp_dir.h"
 
 namespace furrow {
 namespace {
@@ -74,14 +75,11 @@ TEST(EnuFrameTest, RoundTrips) {
 
 class GeoJsonFieldTest : public ::testing::Test {
  protected:
+  // In the test's own scratch directory (furrow_test::TempDir).
   std::string Write(const std::string& name, const std::string& text) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                      ("furrow_geojson_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    const std::string path = (dir / name).string();
-    std::ofstream(path) << text;
-    return path;
+    return dir_.Write(name, text);
   }
+  furrow_test::TempDir dir_;
 };
 
 // A 100 x 60 m rectangle with a 20 x 20 m square hole, in lon/lat near

@@ -18,6 +18,7 @@
 #include "furrow/core/error.h"
 #include "furrow/io/urdf_vehicle.h"
 #include "../input_error_message.h"
+#include "../temp_dir.h"
 
 #include "../urdf_test_texts.h"
 
@@ -30,14 +31,14 @@ const std::string kVehicles = std::string(FURROW_SOURCE_DIR) + "/config/vehicles
 
 // Each text gets its own file name: LoadUrdfVehicle caches by path, size
 // and modification time.
-std::string WriteUrdf(const std::string& name, const std::string& text) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / "furrow_urdf_description_test";
-  std::filesystem::create_directories(dir);
-  const auto path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
+class UrdfDescriptionTest : public ::testing::Test {
+ protected:
+  // In the test's own scratch directory (furrow_test::TempDir).
+  std::string WriteUrdf(const std::string& name, const std::string& text) {
+    return dir_.Write(name, text);
+  }
+  furrow_test::TempDir dir_;
+};
 
 // Every field equal, doubles with == (bit-identical up to the sign of 0).
 void ExpectSameVehicle(const UrdfVehicle& a, const UrdfVehicle& b) {
@@ -101,7 +102,7 @@ using furrow_test::UrdfText;
 // ---------------------------------------------------------------------------
 // The same vehicle from both readers.
 
-TEST(UrdfDescriptionTest, EveryShippedUrdfGivesTheSameVehicleFromBothReaders) {
+TEST_F(UrdfDescriptionTest, EveryShippedUrdfGivesTheSameVehicleFromBothReaders) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kVehicles)) {
     if (entry.path().extension() != ".urdf") continue;
@@ -113,7 +114,7 @@ TEST(UrdfDescriptionTest, EveryShippedUrdfGivesTheSameVehicleFromBothReaders) {
   EXPECT_GE(count, 4);
 }
 
-TEST(UrdfDescriptionTest, TheIoTestTextsGiveTheSameResultFromBothReaders) {
+TEST_F(UrdfDescriptionTest, TheIoTestTextsGiveTheSameResultFromBothReaders) {
   ExpectSameFromBoth(WriteUrdf("four.urdf", FourWheeler(true)));
   ExpectSameFromBoth(WriteUrdf("skid.urdf", FourWheeler(false)));
   ExpectSameFromBoth(WriteUrdf("spec.urdf", UrdfText(UrdfSpec{})));
@@ -173,7 +174,7 @@ TEST(UrdfDescriptionTest, TheIoTestTextsGiveTheSameResultFromBothReaders) {
 // turn again; the steering knuckles hang under a pitched mount; inertial
 // and collision origins are rotated too. Both readers compose the same
 // quaternions in the same order, so every number matches bit for bit.
-TEST(UrdfDescriptionTest, RpyChainsGiveTheSameResultFromBothReaders) {
+TEST_F(UrdfDescriptionTest, RpyChainsGiveTheSameResultFromBothReaders) {
   auto inertial = [](const std::string& xyz, const std::string& rpy,
                      const std::string& mass) {
     return "<inertial><origin xyz='" + xyz + "' rpy='" + rpy +
@@ -238,7 +239,7 @@ TEST(UrdfDescriptionTest, RpyChainsGiveTheSameResultFromBothReaders) {
 // Random rotations and numbers written with 17 significant digits: the
 // quaternions and the numbers read match urdfdom's bit for bit (the CG and
 // the inertias depend on every one of them).
-TEST(UrdfDescriptionTest, RandomRotationsGiveTheSameResultFromBothReaders) {
+TEST_F(UrdfDescriptionTest, RandomRotationsGiveTheSameResultFromBothReaders) {
   std::mt19937 rng(20240611);
   std::uniform_real_distribution<double> angle(-3.2, 3.2), pos(-1.0, 1.0),
       mass(0.1, 20.0);
@@ -280,7 +281,7 @@ TEST(UrdfDescriptionTest, RandomRotationsGiveTheSameResultFromBothReaders) {
 
 // The reader's XML: single and double quotes, entities, comments,
 // processing instructions, self-closing tags and ignored text.
-TEST(UrdfDescriptionTest, ReadsTheXmlSubsetOfUrdf) {
+TEST_F(UrdfDescriptionTest, ReadsTheXmlSubsetOfUrdf) {
   const std::string text =
       "\xEF\xBB\xBF<?xml version=\"1.0\"?>\n"
       "<!-- a comment with <tags> & ampersands -->\n"
@@ -323,7 +324,7 @@ TEST(UrdfDescriptionTest, ReadsTheXmlSubsetOfUrdf) {
 
 // The rotation of an rpy origin: urdfdom's formula (a quarter turn in yaw
 // is the quaternion (0, 0, sin(pi/4), cos(pi/4))).
-TEST(UrdfDescriptionTest, QuaternionFromRpy) {
+TEST_F(UrdfDescriptionTest, QuaternionFromRpy) {
   const auto q = UrdfQuaternionFromRpy(0.0, 0.0, 1.5707963267948966);
   EXPECT_DOUBLE_EQ(q[0], 0.0);
   EXPECT_DOUBLE_EQ(q[1], 0.0);
@@ -338,7 +339,7 @@ TEST(UrdfDescriptionTest, QuaternionFromRpy) {
 
 // Pins that a number with a decimal comma is rejected at its line and
 // column, naming the element, the attribute, the link and the value.
-TEST(UrdfDescriptionTest, DecimalCommaIsRejectedNamingLineElementAndAttribute) {
+TEST_F(UrdfDescriptionTest, DecimalCommaIsRejectedNamingLineElementAndAttribute) {
   std::string text = UrdfText(UrdfSpec{});
   text.replace(text.find("value=\"2.5\""), 11, "value=\"165,0\"");
   const InputError e = ParseError(text);
@@ -352,7 +353,7 @@ TEST(UrdfDescriptionTest, DecimalCommaIsRejectedNamingLineElementAndAttribute) {
 }
 
 // Pins that a word in a vector is rejected, naming the joint.
-TEST(UrdfDescriptionTest, WordInANumberIsRejected) {
+TEST_F(UrdfDescriptionTest, WordInANumberIsRejected) {
   UrdfSpec spec;
   spec.steer_origin = "0.6 abc 0";
   const InputError e = ParseError(UrdfText(spec));
@@ -382,7 +383,7 @@ TEST(UrdfDescriptionTest, WordInANumberIsRejected) {
 }
 
 // Pins that malformed XML is reported at the line of the fault.
-TEST(UrdfDescriptionTest, MalformedXmlIsLocated) {
+TEST_F(UrdfDescriptionTest, MalformedXmlIsLocated) {
   struct Case {
     std::string text;
     int line;
@@ -419,7 +420,7 @@ TEST(UrdfDescriptionTest, MalformedXmlIsLocated) {
 }
 
 // Pins the URDF-level errors of the reader: located at the element.
-TEST(UrdfDescriptionTest, UrdfStructureErrorsAreLocated) {
+TEST_F(UrdfDescriptionTest, UrdfStructureErrorsAreLocated) {
   struct Case {
     std::string text;
     int line;
@@ -471,7 +472,7 @@ TEST(UrdfDescriptionTest, UrdfStructureErrorsAreLocated) {
 }
 
 // Pins that ReadUrdfVehicle names the file when it cannot be read.
-TEST(UrdfDescriptionTest, MissingFileIsNamed) {
+TEST_F(UrdfDescriptionTest, MissingFileIsNamed) {
   const std::string path = WriteUrdf("gone.urdf", "") + ".absent";
   const InputError e = CatchInputError([&] { ReadUrdfVehicle(path); });
   EXPECT_EQ(e.where().file, path);
@@ -481,7 +482,7 @@ TEST(UrdfDescriptionTest, MissingFileIsNamed) {
 
 // Pins that DescribeUrdfVehicle checks the tree it is given (a tree built
 // by hand, not by a reader).
-TEST(UrdfDescriptionTest, DescribeRejectsATreeWithoutOneRoot) {
+TEST_F(UrdfDescriptionTest, DescribeRejectsATreeWithoutOneRoot) {
   UrdfTree t;
   t.name = "t";
   t.links.push_back(UrdfLink{});

@@ -20,17 +20,18 @@
 namespace furrow {
 namespace {
 
-std::string WriteUrdf(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "furrow_urdf_test";
-  std::filesystem::create_directories(dir);
-  const auto path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
+class UrdfVehicleTest : public ::testing::Test {
+ protected:
+  // In the test's own scratch directory (furrow_test::TempDir).
+  std::string WriteUrdf(const std::string& name, const std::string& text) {
+    return dir_.Write(name, text);
+  }
+  furrow_test::TempDir dir_;
+};
 
 using furrow_test::FourWheeler;
 
-TEST(UrdfVehicleTest, MassPropertiesAboutTheCombinedCg) {
+TEST_F(UrdfVehicleTest, MassPropertiesAboutTheCombinedCg) {
   const UrdfVehicle v = LoadUrdfVehicle(WriteUrdf("four.urdf", FourWheeler(true)));
   // M = 8 + 4 = 12 kg; x_cg = (8 * 0.6 + 2 * 1.2) / 12 = 0.6;
   // z_cg = 8 * 0.4 / 12 = 0.2667.
@@ -58,7 +59,7 @@ TEST(UrdfVehicleTest, MassPropertiesAboutTheCombinedCg) {
 
 // Without steering joints every wheel is unsteered (a skid-steer vehicle):
 // no wheelbase, and all four wheels listed with their positions.
-TEST(UrdfVehicleTest, UnsteeredVehicleHasAllWheelsRear) {
+TEST_F(UrdfVehicleTest, UnsteeredVehicleHasAllWheelsRear) {
   const UrdfVehicle v =
       LoadUrdfVehicle(WriteUrdf("skid.urdf", FourWheeler(false)));
   EXPECT_EQ(v.num_steer_joints, 0);
@@ -110,7 +111,7 @@ LoadFailure LoadError(const furrow_test::TempDir& dir, const std::string& name,
   return {path, CatchInputError([&] { LoadUrdfVehicle(path); })};
 }
 
-TEST(UrdfVehicleTest, TheSkidTextLoads) {
+TEST_F(UrdfVehicleTest, TheSkidTextLoads) {
   const furrow_test::TempDir dir;
   const UrdfVehicle v = LoadUrdfVehicle(dir.Write("ok.urdf", Skid("165")));
   EXPECT_DOUBLE_EQ(v.mass_kg, 167.0);
@@ -118,7 +119,7 @@ TEST(UrdfVehicleTest, TheSkidTextLoads) {
 
 // Values urdfdom would read leniently (a decimal comma, a word, NaN) are
 // rejected by the strict reader at their line, naming the link.
-TEST(UrdfVehicleTest, NonNumbersAreErrorsAtTheirLine) {
+TEST_F(UrdfVehicleTest, NonNumbersAreErrorsAtTheirLine) {
   const furrow_test::TempDir dir;
   struct Case {
     const char* name;
@@ -143,7 +144,7 @@ TEST(UrdfVehicleTest, NonNumbersAreErrorsAtTheirLine) {
 
 // Numbers that are numbers but not physical: the range checks of
 // DescribeUrdfVehicle, at the link's line.
-TEST(UrdfVehicleTest, UnphysicalValuesAreErrorsAtTheLinkLine) {
+TEST_F(UrdfVehicleTest, UnphysicalValuesAreErrorsAtTheLinkLine) {
   const furrow_test::TempDir dir;
   {
     const LoadFailure f = LoadError(dir, "radius.urdf", Skid("165", "1", "0", "-0.3"));
@@ -182,7 +183,7 @@ TEST(UrdfVehicleTest, UnphysicalValuesAreErrorsAtTheLinkLine) {
 
 // An <inertial> urdfdom cannot parse (no <inertia>) is an error naming the
 // file, with urdfdom's message naming the link and our reader's line.
-TEST(UrdfVehicleTest, AnInertialUrdfdomCannotParseIsAnError) {
+TEST_F(UrdfVehicleTest, AnInertialUrdfdomCannotParseIsAnError) {
   const furrow_test::TempDir dir;
   const LoadFailure f = LoadError(
       dir, "noinertia.urdf",
@@ -196,7 +197,7 @@ TEST(UrdfVehicleTest, AnInertialUrdfdomCannotParseIsAnError) {
 
 // The range checks on a tree built by hand (as from urdfdom's model): a NaN
 // mass and joint limits the other way round, named with the tree's lines.
-TEST(UrdfVehicleTest, DescribeChecksTheTreesNumbers) {
+TEST_F(UrdfVehicleTest, DescribeChecksTheTreesNumbers) {
   UrdfTree tree;
   UrdfLink base;
   base.name = "base_link";

@@ -339,9 +339,8 @@ TEST(LcmBridgeTest, HandleForReturnsAfterItsDuration) {
 // lcm::LogFile, to the same decoded values on the same channels.
 TEST(LcmBridgeTest, LogWrittenThroughTheBridgeReadsBack) {
   namespace fs = std::filesystem;
-  const fs::path log =
-      fs::temp_directory_path() / "furrow_lcm_bridge_log_test.lcmlog";
-  fs::remove(log);
+  const furrow_test::TempDir dir;
+  const fs::path log = dir.path() / "bridge.lcmlog";
   Values v(11);
   const ContractChannels ch;
   std::vector<std::vector<std::uint8_t>> sent;
@@ -391,7 +390,6 @@ TEST(LcmBridgeTest, LogWrittenThroughTheBridgeReadsBack) {
     ++i;
   }
   EXPECT_EQ(i, sent.size());
-  fs::remove(log);
 }
 
 }  // namespace

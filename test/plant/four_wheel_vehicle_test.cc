@@ -4,6 +4,7 @@
 // kinematics (distance = R_e x angle), Ackermann geometry, the open
 // differential's wheel speeds in a turn, and mirror symmetry.
 #include "furrow/plant/four_wheel_vehicle.h"
+#include "furrow/plant/vehicle.h"
 
 #include <gtest/gtest.h>
 
@@ -60,6 +61,56 @@ TEST(FourWheelVehicleTest, LoadsAtRestSumToTheWeight) {
                 0.2 - w.fz[kRearLeft] / (3.0 * 120000.0), 1e-15);
     EXPECT_DOUBLE_EQ(y.mass_kg, M);
   }
+}
+
+// radius_change_full_load_m's calibration: the k_z it returns makes the
+// plant's own rear radius at rest fall by exactly the change from the empty
+// to the full tank, and k_z = (Fz_full - Fz_empty) / (3 change) with the
+// loads from the CG definitions, for either axle.
+TEST(FourWheelVehicleTest, RadiusChangeCalibrationGivesTheChangeInThePlant) {
+  for (double change : {0.001, 0.02, 0.04}) {
+    FourWheelParams p = Feeder();
+    const RadiusChangeCalibration c =
+        FourWheelRadiusChangeCalibration(p, /*rear_axle=*/true, change);
+    ASSERT_TRUE(c.loaded);
+    auto rear_fz = [&](double mp) {
+      const double M = p.mass_kg + mp;
+      const double xcg = (p.mass_kg * p.cg_x_m + mp * p.payload_cg_x_m) / M;
+      return 0.5 * M * kGravity * (1.0 - xcg / p.wheelbase_m);
+    };
+    EXPECT_NEAR(c.fz_empty_n, rear_fz(0.0), 1e-9 * c.fz_empty_n);
+    EXPECT_NEAR(c.fz_full_n, rear_fz(p.payload_max_kg), 1e-9 * c.fz_full_n);
+    EXPECT_NEAR(c.vertical_stiffness_n_per_m,
+                (rear_fz(p.payload_max_kg) - rear_fz(0.0)) / (3.0 * change),
+                1e-6 * c.vertical_stiffness_n_per_m);
+    p.rear_tyre.vertical_stiffness_n_per_m = c.vertical_stiffness_n_per_m;
+    auto rear_radius = [&](double mp) {
+      FourWheelParams q = p;
+      q.payload_initial_kg = mp;
+      V car(q);
+      std::vector<double> x(V::kNumStates);
+      car.InitialState(x.data());
+      PlantOutputs y;
+      car.Outputs(0.0, x.data(), &y);
+      return 0.5 * (y.wheel_radius_m[kRearLeft] + y.wheel_radius_m[kRearRight]);
+    };
+    EXPECT_NEAR(rear_radius(0.0) - rear_radius(p.payload_max_kg), change, 1e-12)
+        << change;
+    EXPECT_NEAR(rear_radius(p.payload_max_kg), c.radius_full_m, 1e-12);
+  }
+  // The front axle likewise: its loads from the CG definitions.
+  FourWheelParams p = Feeder();
+  const RadiusChangeCalibration f =
+      FourWheelRadiusChangeCalibration(p, /*rear_axle=*/false, 0.01);
+  ASSERT_TRUE(f.loaded);
+  auto front_fz = [&](double mp) {
+    const double M = p.mass_kg + mp;
+    const double xcg = (p.mass_kg * p.cg_x_m + mp * p.payload_cg_x_m) / M;
+    return 0.5 * M * kGravity * xcg / p.wheelbase_m;
+  };
+  EXPECT_NEAR(f.vertical_stiffness_n_per_m,
+              (front_fz(p.payload_max_kg) - front_fz(0.0)) / (3.0 * 0.01),
+              1e-6 * f.vertical_stiffness_n_per_m);
 }
 
 // Dispensing at q kg/s for t seconds removes q t kg (mass balance), and the

@@ -11,6 +11,7 @@
 #include "furrow/core/error.h"
 #include "furrow/io/scenario_loader.h"
 #include "furrow/sim/scenario_runner.h"
+#include "../input_error_message.h"
 
 namespace furrow {
 namespace {
@@ -27,14 +28,9 @@ LoadedScenario Load(const std::vector<ScenarioOverride>& ov) {
   return LoadScenario(ScenarioPath(), ov);
 }
 
-// The error LoadScenario throws for `ov`, or "" if it loads.
+// The error LoadScenario throws for `ov` (a test failure if it loads).
 std::string LoadError(const std::vector<ScenarioOverride>& ov) {
-  try {
-    Load(ov);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return InputErrorMessage([&] { Load(ov); });
 }
 
 // A double-sided robot feeds both rows in one pass: twice the portions of a

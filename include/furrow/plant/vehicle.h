@@ -102,4 +102,25 @@ StaticWheels FourWheelStaticWheels(const FourWheelParams& params,
 double FourWheelStaticRearRadius(const FourWheelParams& params,
                                  double payload_kg);
 
+/// The calibration behind a vehicle file's `radius_change_full_load_m`:
+/// the vertical stiffness k_z of one axle's tyres whose effective radius
+/// (EffectiveRollingRadius, R_e = R_0 - F_z / (3 k_z)) falls by `change_m`
+/// between payload 0 and params.payload_max_kg. With F_z0 and F_z1 the
+/// tyre's static load (the mean of its axle's two wheels) empty and full,
+///   R_e(F_z0) - R_e(F_z1) = (F_z1 - F_z0) / (3 k_z) = change_m,
+///   k_z = (F_z1 - F_z0) / (3 change_m).
+/// The static loads do not depend on k_z, so `params` may hold any valid
+/// placeholder stiffness. When the payload does not load the axle
+/// (F_z1 <= F_z0) there is no such k_z: `loaded` is false and the other
+/// results are not meaningful; the caller reports it.
+struct RadiusChangeCalibration {
+  bool loaded = false;                     ///< F_z1 > F_z0.
+  double fz_empty_n = 0.0;                 ///< F_z0, N.
+  double fz_full_n = 0.0;                  ///< F_z1, N.
+  double vertical_stiffness_n_per_m = 0.0; ///< k_z, N/m.
+  double radius_full_m = 0.0;              ///< R_e(F_z1) with that k_z, m.
+};
+RadiusChangeCalibration FourWheelRadiusChangeCalibration(
+    const FourWheelParams& params, bool rear_axle, double change_m);
+
 }  // namespace furrow
