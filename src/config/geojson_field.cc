@@ -165,6 +165,7 @@ std::string Dotted(const std::string& pointer) {
 }
 
 Document Parse(const std::string& path) {
+  constexpr std::size_t kMaxDepth = 64;
   Document d;
   d.path = path;
   std::ifstream in(path, std::ios::binary);
@@ -192,6 +193,16 @@ Document Parse(const std::string& path) {
     switch (ev) {
       case Json::parse_event_t::object_start:
       case Json::parse_event_t::array_start:
+        // A field nests a few levels (collection, feature, geometry,
+        // coordinates, ring, point); the bound keeps a broken file from
+        // costing time and memory in the square of its depth (here()).
+        if (stack.size() >= kMaxDepth) {
+          throw InputError(d.At(read == 0 ? 0 : read - 1), "",
+                           "invalid JSON for a field: arrays and objects nested more than " +
+                               std::to_string(kMaxDepth) +
+                               " deep; expected a GeoJSON Feature, FeatureCollection "
+                               "or geometry (a few levels)");
+        }
         d.offsets[here()] = read == 0 ? 0 : read - 1;
         stack.push_back({ev == Json::parse_event_t::array_start, 0, ""});
         break;

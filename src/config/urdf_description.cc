@@ -618,12 +618,20 @@ class XmlReader {
     }
   }
 
+  static constexpr int kMaxDepth = kMaxUrdfXmlDepth;
+
   // At '<' of a start tag: the element, its attributes and its children,
-  // through its end tag.
-  XmlElement ReadElement() {
+  // through its end tag. `depth` is 1 for the root element.
+  XmlElement ReadElement(int depth = 1) {
     XmlElement e;
     e.line = line_;
     e.column = column_;
+    if (depth > kMaxDepth) {
+      ErrorAt(e.line, e.column,
+              "elements nested more than " + std::to_string(kMaxDepth) +
+                  " deep; expected a URDF robot (a few levels: robot, link, "
+                  "collision, geometry, shape)");
+    }
     Advance();  // '<'
     e.name = ReadName("an element name after '<'");
     for (;;) {
@@ -705,7 +713,7 @@ class XmlReader {
         return e;
       }
       if (SkipMarkup()) continue;
-      e.children.push_back(ReadElement());
+      e.children.push_back(ReadElement(depth + 1));
     }
   }
 
@@ -1027,6 +1035,71 @@ class UrdfBuilder {
 };
 
 }  // namespace
+
+void CheckUrdfXmlDepth(const std::string& xml_text, const std::string& file) {
+  // Start tags open a level and end tags close one; empty-element tags,
+  // comments, CDATA sections, processing instructions and declarations do
+  // neither. Quoted attribute values may hold '>' and are skipped whole.
+  // Malformed text is left to the readers: this only bounds the nesting.
+  const std::size_t n = xml_text.size();
+  int depth = 0, line = 1, column = 1;
+  std::size_t i = 0;
+  auto step = [&] {
+    if (xml_text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;  // in bytes, as the reader counts them
+    }
+    ++i;
+  };
+  auto skip_past = [&](const char* end) {
+    const std::size_t len = std::char_traits<char>::length(end);
+    while (i < n && xml_text.compare(i, len, end) != 0) step();
+    for (std::size_t k = 0; k < len && i < n; ++k) step();
+  };
+  while (i < n) {
+    if (xml_text[i] != '<') {
+      step();
+      continue;
+    }
+    if (xml_text.compare(i, 4, "<!--") == 0) {
+      skip_past("-->");
+    } else if (xml_text.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>");
+    } else if (xml_text.compare(i, 2, "<?") == 0) {
+      skip_past("?>");
+    } else if (xml_text.compare(i, 2, "<!") == 0) {
+      skip_past(">");
+    } else if (xml_text.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_past(">");
+    } else {
+      const int tag_line = line, tag_column = column;
+      bool empty = false;
+      step();  // '<'
+      while (i < n && xml_text[i] != '>') {
+        if (xml_text[i] == '"' || xml_text[i] == '\'') {
+          const char quote = xml_text[i];
+          step();
+          while (i < n && xml_text[i] != quote) step();
+        }
+        if (i < n) {
+          empty = xml_text[i] == '/';
+          step();
+        }
+      }
+      if (i < n) step();  // '>'
+      if (!empty && ++depth > kMaxUrdfXmlDepth) {
+        throw InputError(SourceLocation{file, tag_line, tag_column}, "",
+                         "malformed XML: elements nested more than " +
+                             std::to_string(kMaxUrdfXmlDepth) +
+                             " deep; expected a URDF robot (a few levels: "
+                             "robot, link, collision, geometry, shape)");
+      }
+    }
+  }
+}
 
 UrdfTree ParseUrdfXml(const std::string& xml_text, const std::string& file) {
   RequireUtf8(xml_text, file);

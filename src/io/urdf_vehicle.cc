@@ -166,6 +166,7 @@ UrdfVehicle ParseUrdfVehicle(const std::string& path) {
   buf << in.rdbuf();
   const std::string text = buf.str();
   RequireUtf8(text, path);
+  CheckUrdfXmlDepth(text, path);  // before urdfdom's recursive TinyXML
 
   urdf::ModelInterfaceSharedPtr model;
   CaptureHandler capture;

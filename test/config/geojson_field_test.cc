@@ -212,6 +212,10 @@ TEST_F(GeoJsonFieldTest, BadInputIsALocatedError) {
   [[10.1314, 56.2201], [10.1320, 56.2201], [10.1320, 56.2203], [10.1314, 56.2201]]]}})",
        "3:4: field 'geometry.coordinates[1][0]': feature 'north': hole 1 at position 0 crosses "
        "the field's boundary: its edge 0-1 meets the outer ring's edge 1-2"},
+      {"deep", "{\"type\": \"Polygon\", \"coordinates\": " + std::string(100000, '[') +
+                   std::string(100000, ']') + "}",
+       "1:99: invalid JSON for a field: arrays and objects nested more than 64 deep; expected "
+       "a GeoJSON Feature, FeatureCollection or geometry (a few levels)"},
       {"unknown_crs",
        R"({"type": "Polygon", "crs": {"type": "name", "properties": {"name": "EPSG:999999"}}, "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]})",
        "1:28: field 'crs': 'EPSG:999999' is not a CRS PROJ knows; expected e.g. EPSG:32632 (UTM "

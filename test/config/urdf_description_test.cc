@@ -495,5 +495,43 @@ TEST_F(UrdfDescriptionTest, DescribeRejectsATreeWithoutOneRoot) {
   EXPECT_THAT(e.what(), HasSubstr("two root links found: 'a' and 'b'"));
 }
 
+// Nesting is bounded before any recursive reader sees the text: 64 levels
+// pass, the 65th start tag is an error at its line and column. Empty-element
+// tags, comments, CDATA, declarations and a '>' in a quoted value open
+// nothing.
+TEST_F(UrdfDescriptionTest, NestingDeeperThanTheBoundIsALocatedError) {
+  auto nested = [](int levels) {
+    std::string t = "<?xml version='1.0'?>\n<!DOCTYPE robot>\n";
+    for (int k = 0; k < levels; ++k) {
+      t += "<e a='>' b=\"/>\"><!-- <c> --><![CDATA[<d>]]><f/>\n";
+    }
+    for (int k = 0; k < levels; ++k) t += "</e>";
+    return t;
+  };
+  EXPECT_NO_THROW(CheckUrdfXmlDepth(nested(kMaxUrdfXmlDepth), "ok.urdf"));
+  const InputError e =
+      CatchInputError([&] { CheckUrdfXmlDepth(nested(kMaxUrdfXmlDepth + 1), "deep.urdf"); });
+  EXPECT_EQ(e.where().file, "deep.urdf");
+  EXPECT_EQ(e.where().line, kMaxUrdfXmlDepth + 3);  // two header lines
+  EXPECT_EQ(e.where().column, 1);
+  EXPECT_THAT(e.what(), HasSubstr("nested more than 64 deep"));
+  // The reader itself and the urdfdom path (whose TinyXML recursion would
+  // overflow the stack at a few hundred thousand levels) both refuse it.
+  std::string deep = FourWheeler(true);
+  const std::size_t end = deep.rfind("</robot>");
+  deep.insert(end, std::string(200000 * 3, ' '));
+  for (std::size_t k = 0; k < 200000; ++k) deep.replace(end + 3 * k, 3, "<a>");
+  deep.insert(end + 3 * 200000, [] {
+    std::string c;
+    for (int k = 0; k < 200000; ++k) c += "</a>";
+    return c;
+  }());
+  const std::string path = WriteUrdf("deep.urdf", deep);
+  EXPECT_THAT(InputErrorMessage([&] { ParseUrdfXml(deep, path); }),
+              HasSubstr("nested more than 64 deep"));
+  EXPECT_THAT(InputErrorMessage([&] { LoadUrdfVehicle(path); }),
+              HasSubstr("nested more than 64 deep"));
+}
+
 }  // namespace
 }  // namespace furrow

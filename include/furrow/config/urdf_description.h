@@ -232,6 +232,17 @@ UrdfVehicle DescribeUrdfVehicle(const UrdfTree& tree, const std::string& file);
 /// unknown link, or not exactly one root link.
 UrdfTree ParseUrdfXml(const std::string& xml_text, const std::string& file);
 
+/// How deep the elements of a URDF file may nest. A robot nests four or
+/// five levels (robot, link, collision, geometry, box); the bound keeps a
+/// broken or hostile file from exhausting the stack of a recursive XML
+/// reader (ours, or urdfdom's TinyXML).
+inline constexpr int kMaxUrdfXmlDepth = 64;
+
+/// Throws InputError at the start tag (file, line, column) that nests
+/// elements deeper than kMaxUrdfXmlDepth; does nothing otherwise. A scan of
+/// the tags only, for use before any recursive reader sees the text.
+void CheckUrdfXmlDepth(const std::string& xml_text, const std::string& file);
+
 /// Reads a URDF file: ParseUrdfXml then DescribeUrdfVehicle. Throws
 /// InputError naming `path` if the file cannot be read ("cannot open the
 /// URDF file for reading") or either step fails.
