@@ -143,8 +143,8 @@ void CheckShape(const UrdfShape& s, const std::string& path, int line,
 }
 
 // Throws unless the link's inertial is physical: a finite origin; a finite
-// mass >= 0 (0: a massless frame); a finite inertia tensor that is positive
-// definite for a mass > 0 (positive semi-definite for 0), whose diagonal
+// mass >= 0 (0: a massless frame, whose inertia must then be zero); a finite
+// inertia tensor that is positive definite for a mass > 0, whose diagonal
 // satisfies the triangle inequalities I_xx + I_yy >= I_zz (and cyclic),
 // which hold in any axes since I_xx + I_yy - I_zz = 2 sum m z^2 >= 0.
 void CheckInertial(const UrdfLink& link, const std::string& path) {
@@ -164,6 +164,13 @@ void CheckInertial(const UrdfLink& link, const std::string& path) {
       Num(e[5]) + ")";
   for (double x : e) {
     if (!std::isfinite(x)) FailAt(path, link.line, owner + ": " + tensor + " is not finite");
+  }
+  // A massless frame has no inertia: mass 0 beside a non-zero tensor is a
+  // mass left out or mistyped, and would silently lighten the vehicle.
+  if (i.mass_kg == 0.0 && std::any_of(std::begin(e), std::end(e), [](double x) { return x != 0.0; })) {
+    FailAt(path, link.line,
+           owner + ": mass 0 with " + tensor +
+               "; expected a mass > 0 (a massless frame has a zero inertia)");
   }
   Eigen::Matrix3d I;
   I << e[0], e[1], e[2], e[1], e[3], e[4], e[2], e[4], e[5];

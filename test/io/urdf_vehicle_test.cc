@@ -178,6 +178,16 @@ TEST_F(UrdfVehicleTest, UnphysicalValuesAreErrorsAtTheLinkLine) {
     EXPECT_THAT(f.error.what(),
                 ::testing::HasSubstr("link 'base_link': mass -165.000000 is "
                                      "invalid; expected >= 0"));
+  }  {
+    // A chassis whose mass is 0 but whose inertia is not: a mass left out,
+    // which would silently lighten the vehicle by the chassis' mass.
+    const LoadFailure f = LoadError(dir, "zeromass.urdf", Skid("0"));
+    EXPECT_EQ(f.error.where().line, 3);
+    EXPECT_THAT(f.error.what(),
+                ::testing::HasSubstr("link 'base_link': mass 0 with inertia (ixx "
+                                     "1, ixy 0, ixz 0, iyy 1, iyz 0, izz 1); "
+                                     "expected a mass > 0 (a massless frame has "
+                                     "a zero inertia)"));
   }
 }
 
