@@ -504,6 +504,14 @@ int Replay(const ReplayArgs& a) {
   if (!r.log_complete) {
     std::fprintf(stderr, "error: %s\n", r.log_error.c_str());
   }
+  if (r.damaged_without_difference() && r.log_complete) {
+    // Records that did not decode: what they held was not compared.
+    std::fprintf(stderr,
+                 "error: %s: damaged log: %ld contract records did not decode "
+                 "and were not compared; the %ld commands compared agree\n",
+                 a.log.c_str(), r.undecodable, r.compared);
+    return kExitBadInput;
+  }
   if (r.damaged_without_difference()) {
     // Not "commands differ": what could be read agrees, the rest is unread.
     std::fprintf(stderr,

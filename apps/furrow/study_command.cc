@@ -10,6 +10,7 @@
 #include <memory>
 #include <filesystem>
 #include <string>
+#include <new>
 #include <system_error>
 #include <vector>
 
@@ -355,7 +356,25 @@ int StudyCommand(const StudyArgs& a, furrow::MpiSession* mpi) {
   } catch (const std::system_error& e) {
     // The pool could not start its threads (the process's thread limit):
     // nothing ran; fewer jobs may work.
-    std::fprintf(stderr, "error: %s (try a smaller --jobs)\n", e.what());
+    progress.Abort();
+    std::fprintf(stderr,
+                 "error: %s (try a smaller --jobs)\n"
+                 "  on disk: %s holds the study's journal with %zu runs\n"
+                 "  to go on: `%s` with a smaller --jobs\n",
+                 e.what(), a.out_dir.c_str(), journal->journalled(), resume_command.c_str());
+    return kExitSimFailed;
+  } catch (const std::bad_alloc&) {
+    // Each run's record stays in memory until the outputs are written
+    // (docs: --max-runs); the journal holds every run finished so far.
+    progress.Abort();
+    std::fprintf(stderr,
+                 "error: out of memory after %zu runs: a study keeps every run's record "
+                 "in memory until it writes its outputs\n"
+                 "  on disk: %s/runs.csv keeps the %zu runs journalled\n"
+                 "  to go on: `%s` on a machine with more memory, or split the study "
+                 "(fewer values per parameter)\n",
+                 journal->journalled(), a.out_dir.c_str(), journal->journalled(),
+                 resume_command.c_str());
     return kExitSimFailed;
   }
   progress.Finish();

@@ -42,7 +42,7 @@ std::vector<Vec2> ReadPoints(const Value& v, std::size_t min_len,
   std::vector<Vec2> pts;
   for (const Value& w : v.AsSequence(min_len)) {
     const auto xy = w.AsSequence(2, 2);
-    pts.emplace_back(xy[0].AsDouble(), xy[1].AsDouble());
+    pts.emplace_back(ReadMapCoordinate(xy[0]), ReadMapCoordinate(xy[1]));
     if (distinct_consecutive && pts.size() >= 2 &&
         (pts.back() - pts[pts.size() - 2]).norm() <= 0.0) {
       w.Fail("waypoint repeats the previous one; consecutive waypoints "
@@ -66,8 +66,8 @@ Pose2 ReadInitialPose(const std::optional<Value>& ip) {
   Pose2 pose;
   if (ip) {
     MapReader pm(*ip, {"x_m", "y_m", "yaw_deg"});
-    pose.x_m = pm.Double("x_m", Range::Any(), 0.0);
-    pose.y_m = pm.Double("y_m", Range::Any(), 0.0);
+    if (auto x = pm.Optional("x_m")) pose.x_m = ReadMapCoordinate(*x);
+    if (auto y = pm.Optional("y_m")) pose.y_m = ReadMapCoordinate(*y);
     pose.yaw_rad =
         DegToRad(pm.Double("yaw_deg", Range::Closed(-360.0, 360.0), 0.0));
   }

@@ -31,9 +31,8 @@ std::vector<Vec2> SampleWaypoints(const std::vector<RouteElement>& elements) {
 // A route of elements, each starting where (and heading the way) the
 // previous one stops: {line_m: L} or {arc: {radius_m, sweep_deg, turn}},
 // each with an optional tracker method.
-// Route geometry within 10,000 km of the origin: far beyond any field, and
-// well inside where a double still resolves millimetres.
-constexpr double kMaxRouteCoordinateM = 1e7;
+// Route geometry within 10,000 km of the origin, like every map coordinate.
+constexpr double kMaxRouteCoordinateM = kMaxMapCoordinateM;
 // The most passes a coverage plan may have: each pass adds a few route
 // elements and about twenty waypoints, and ten thousand passes cover 2.5 km
 // at a 0.25 m working width or 120 km at a 12 m boom.

@@ -32,8 +32,23 @@ std::string Resolve(const std::string& base_file, const std::string& rel);
 /// [x, y].
 Vec2 ReadVec2(const Value& v);
 
-/// A sequence of at least min_len [x, y] points; with distinct_consecutive
-/// a point may not repeat the one before it.
+/// Map coordinates (waypoints, field and zone corners, the initial pose)
+/// within 10,000 km of the origin: far beyond any field, and well inside
+/// where a double still resolves millimetres.
+inline constexpr double kMaxMapCoordinateM = 1e7;
+inline Range MapCoordinate() {
+  return Range::Closed(-kMaxMapCoordinateM, kMaxMapCoordinateM);
+}
+/// A map coordinate: a finite number (that message first), then within
+/// MapCoordinate().
+inline double ReadMapCoordinate(const Value& v) {
+  v.AsDouble();
+  return v.AsDouble(MapCoordinate());
+}
+
+/// A sequence of at least min_len [x, y] points, each coordinate a
+/// MapCoordinate(); with distinct_consecutive a point may not repeat the
+/// one before it.
 std::vector<Vec2> ReadPoints(const Value& v, std::size_t min_len,
                              bool distinct_consecutive);
 

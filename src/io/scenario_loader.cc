@@ -43,7 +43,14 @@ void ReadIntegrator(const Value& v, CoSimOptions* sim) {
   }
   o->rel_tol = m.Double("rel_tol", Range::Open(0.0, 1.0), o->rel_tol);
   o->abs_tol = m.Double("abs_tol", Range::Open(0.0, 1.0), o->abs_tol);
-  o->max_step_s = m.Double("max_step_s", Range::NonNegative(), o->max_step_s);
+  if (auto ms = m.Optional("max_step_s")) {
+    o->max_step_s = ms->AsDouble(Range::NonNegative());
+    if (o->max_step_s != 0.0 && o->max_step_s < IntegratorOptions::kMinMaxStepS) {
+      ms->Fail("value " + Fmt(o->max_step_s) + " s is below " +
+               Fmt(IntegratorOptions::kMinMaxStepS) +
+               " s; expected 0 (no limit) or a step of at least a microsecond");
+    }
+  }
   if (auto n = m.Optional("max_num_steps")) {
     o->max_num_steps = static_cast<long>(n->AsInt(1, 1000000000));
   }

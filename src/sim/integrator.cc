@@ -41,9 +41,10 @@ bool IntegratorOptions::IsValid(std::string* error) const {
   if (!(abs_tol > 0.0) || !std::isfinite(abs_tol)) {
     return InvalidField(error, "abs_tol", abs_tol, "> 0");
   }
-  if (!(max_step_s >= 0.0) || !std::isfinite(max_step_s)) {
+  if (!(max_step_s >= 0.0) || !std::isfinite(max_step_s) ||
+      (max_step_s != 0.0 && max_step_s < kMinMaxStepS)) {
     return InvalidField(error, "max_step_s", max_step_s,
-                        ">= 0 (0 for no limit)");
+                        "0 (no limit) or >= 1e-6 s");
   }
   if (max_num_steps <= 0) {
     return Invalid(error, "max_num_steps = " + std::to_string(max_num_steps) +

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <furrow_lcm/command_t.hpp>
 #include <furrow_lcm/event_t.hpp>
@@ -686,6 +687,31 @@ TEST_F(DeployCliTest, ReplayOfADamagedLogIsBadInputUnlessThePartReadDiffers) {
                                      "commands compared in the [1-9][0-9]* "
                                      "events before byte [1-9][0-9]* agree"));
     EXPECT_THAT(r.out, HasSubstr("compared only the part before the damage"));
+    EXPECT_THAT(r.out, Not(HasSubstr("same decisions")));
+  }
+  {
+    // Flipped bytes inside a record: the framing holds, but the first
+    // logged command past the middle no longer decodes (its type
+    // fingerprint, the first 8 bytes of its data, is changed). The rest
+    // agrees, yet the comparison is incomplete: exit 2, not a pass.
+    std::ifstream in(log, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string channel = "FURROW_COMMAND";
+    std::size_t at = bytes.find(channel, bytes.size() / 2);
+    ASSERT_NE(at, std::string::npos);
+    // Event header: sync, event number (8), timestamp (8), channel length
+    // (4), data length (4), then the channel and the data.
+    ASSERT_EQ(bytes.compare(at - 28, 4, "\xED\xA1\xDA\x01"), 0);
+    bytes[at + channel.size()] ^= 0x5A;
+    bytes[at + channel.size() + 1] ^= 0x5A;
+    const std::string flipped = Path("flipped.lcmlog");
+    std::ofstream(flipped, std::ios::binary) << bytes;
+    const CliResult r = Furrow({"replay", flipped, Scenario("mink_feeding.yaml")});
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_THAT(r.err, ContainsRegex(flipped + ": damaged log: 1 contract records did not "
+                                     "decode and were not compared; the [1-9][0-9]* "
+                                     "commands compared agree"));
+    EXPECT_THAT(r.out, HasSubstr("1 undecodable records ignored"));
     EXPECT_THAT(r.out, Not(HasSubstr("same decisions")));
   }
   // The garbage-tailed log holds the whole run, past the dual-tag

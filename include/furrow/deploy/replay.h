@@ -71,16 +71,17 @@ struct ReplayReport {
   /// log is complete. `records` counts the events read before it.
   std::int64_t damage_offset_bytes = -1;
 
-  /// Every compared command agrees, at least one was compared, and the log
-  /// is complete.
+  /// Every compared command agrees, at least one was compared, the log is
+  /// complete and every contract record in it decoded.
   bool same() const {
-    return compared > 0 && differing == 0 && log_complete;
+    return compared > 0 && differing == 0 && log_complete && undecodable == 0;
   }
-  /// The log is damaged and the part before the damage shows no
+  /// The log is damaged (cut short, or with contract records that do not
+  /// decode, e.g. flipped bytes) and what was compared shows no
   /// difference: the comparison is incomplete, not failed (the CLI exits
   /// 2, bad input, rather than 1, "commands differ").
   bool damaged_without_difference() const {
-    return !log_complete && differing == 0;
+    return (!log_complete || undecodable > 0) && differing == 0;
   }
   /// A few lines: what was compared, and the first differences.
   std::string BriefReport() const;

@@ -91,8 +91,11 @@ struct IntegratorOptions {
   double rel_tol = 1e-6;
   /// Absolute tolerance (scalar, every state), > 0.
   double abs_tol = 1e-9;
-  /// Largest internal step in seconds; 0 for no limit.
+  /// Largest internal step in seconds: 0 for no limit, else at least
+  /// kMinMaxStepS (a smaller bound cannot reach a control tick within
+  /// max_num_steps, and approaches the steps the solvers refuse).
   double max_step_s = 0.0;
+  static constexpr double kMinMaxStepS = 1e-6;
   /// Maximum number of internal steps per AdvanceTo call, > 0.
   long max_num_steps = 100000;
   /// After a re-initialisation, try the last accepted step size first
