@@ -21,7 +21,9 @@ furrow_add_fuzzer(command_csv_fuzz LIBS furrow::io)
 furrow_add_fuzzer(urdf_reader_fuzz LIBS furrow::io furrow::config)
 furrow_add_fuzzer(lcm_decoders_fuzz LIBS furrow::lcm)
 furrow_add_fuzzer(event_log_fuzz LIBS furrow::deploy furrow::config)
+furrow_add_fuzzer(geojson_field_fuzz LIBS furrow::config)
 
 # The harnesses on their own, without the tests: cmake --build . -t fuzzers
 add_custom_target(fuzzers DEPENDS scenario_loader_fuzz study_loader_fuzz
-  command_csv_fuzz urdf_reader_fuzz lcm_decoders_fuzz event_log_fuzz)
+  command_csv_fuzz urdf_reader_fuzz lcm_decoders_fuzz event_log_fuzz
+  geojson_field_fuzz)

@@ -5,7 +5,8 @@
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]
 #   SECONDS  per target, default 600 (CI runs 30)
 #   TARGET   some of: scenario_loader_fuzz study_loader_fuzz command_csv_fuzz
-#            urdf_reader_fuzz lcm_decoders_fuzz event_log_fuzz (default all)
+#            urdf_reader_fuzz lcm_decoders_fuzz event_log_fuzz
+#            geojson_field_fuzz (default all)
 #
 # The harnesses are built in build-asan (clang-14, ASan + UBSan, FURROW_FUZZ;
 # scripts/sanitizer_build.sh), configured here if needed. Each target's
@@ -27,7 +28,7 @@ if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
 fi
 shift $(( $# > 0 ? 1 : 0 ))
 ALL=(scenario_loader_fuzz study_loader_fuzz command_csv_fuzz urdf_reader_fuzz
-  lcm_decoders_fuzz event_log_fuzz)
+  lcm_decoders_fuzz event_log_fuzz geojson_field_fuzz)
 targets=("$@")
 if [ "${#targets[@]}" -eq 0 ]; then targets=("${ALL[@]}"); fi
 for t in "${targets[@]}"; do
@@ -51,12 +52,13 @@ echo "fuzz.sh: harnesses built in $((SECONDS - t_build)) s"
 # ---- seeds --------------------------------------------------------------
 seeds="$work/seeds"
 rm -rf "$seeds"
-mkdir -p "$seeds"/{scenario_loader_fuzz,study_loader_fuzz,command_csv_fuzz,urdf_reader_fuzz,lcm_decoders_fuzz,event_log_fuzz}
+mkdir -p "$seeds"/{scenario_loader_fuzz,study_loader_fuzz,command_csv_fuzz,urdf_reader_fuzz,lcm_decoders_fuzz,event_log_fuzz,geojson_field_fuzz}
 cp config/scenarios/*.yaml "$seeds/scenario_loader_fuzz/"
 cp config/vehicles/*.yaml "$seeds/scenario_loader_fuzz/"
 cp config/studies/*.yaml "$seeds/study_loader_fuzz/"
 cp config/scenarios/data/*.csv "$seeds/command_csv_fuzz/"
 cp config/vehicles/*.urdf "$seeds/urdf_reader_fuzz/"
+cp config/fields/*.geojson "$seeds/geojson_field_fuzz/"
 # Short recorded runs: in-process controllers, every contract channel the
 # scenario uses (poses, encoders, tag edges, vision, ticks, commands,
 # estimates, events).
@@ -76,6 +78,8 @@ grep -ohE '^[ -]*[a-z_0-9]+:' config/scenarios/*.yaml config/vehicles/*.yaml \
   awk '{ printf "\"%s\"\n", $0 }' > "$dicts/yaml.dict"
 grep -ohE '<[a-z_]+|[a-z_]+="' config/vehicles/*.urdf | sort -u |
   sed 's/"/\\"/g' | awk '{ printf "\"%s\"\n", $0 }' > "$dicts/urdf.dict"
+printf '"type"\n"Feature"\n"FeatureCollection"\n"features"\n"geometry"\n"Polygon"\n"coordinates"\n"properties"\n"name"\n"crs"\n"EPSG:25832"\n"EPSG:4326"\n"["\n"]"\n"{"\n"}"\n' \
+  > "$dicts/json.dict"
 printf '"t"\n"speed"\n"steer"\n"left_speed"\n"right_speed"\n"dispense_rate"\n"torque"\n","\n"\\x0a"\n"\\x22"\n"nan"\n"inf"\n"1e308"\n' \
   > "$dicts/csv.dict"
 
@@ -84,6 +88,7 @@ dict_of() {
     scenario_loader_fuzz|study_loader_fuzz) echo "-dict=$dicts/yaml.dict" ;;
     urdf_reader_fuzz) echo "-dict=$dicts/urdf.dict" ;;
     command_csv_fuzz) echo "-dict=$dicts/csv.dict" ;;
+    geojson_field_fuzz) echo "-dict=$dicts/json.dict" ;;
   esac
 }
 
