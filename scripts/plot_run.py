@@ -58,7 +58,7 @@ TRACE_UNITS = {
     "xte": "m", "speed_cmd": "m/s", "steer_cmd": "rad", "distance": "m",
     "lateral_speed": "m/s", "yaw_rate": "rad/s", "roll": "rad", "mass": "kg",
     "payload": "kg", "rear_left_wheel_angle": "rad", "rear_right_wheel_angle": "rad",
-    "rear_left_radius": "m", "rear_right_radius": "m", "clearance": "m",
+    "rear_left_radius": "m", "rear_right_radius": "m", "clearance": "m", "penetration": "m",
     "est_x": "m", "est_y": "m", "est_yaw": "rad", "est_var_x": "m²",
     "est_var_y": "m²", "est_var_yaw": "rad²", "est_cov_xy": "m²",
     "radius_used": "m", "radius_sigma": "m",

@@ -97,6 +97,8 @@ constexpr TraceColumn kBaseColumns[] = {
 constexpr TraceColumn kCollisionColumns[] = {
     {"contacts", "1", "collision contacts begun so far"},
     {"clearance", "m", "least clearance of the body and arm links to the world's objects"},
+    {"penetration", "m",
+     "deepest penetration of the body or an arm link into an object at this instant (0: none)"},
 };
 constexpr TraceColumn kArmColumns[] = {
     {"arm_a_q1", "m or rad", "arm A inner joint, true position (m prismatic, rad revolute)"},
@@ -212,6 +214,7 @@ void VisitTraceRow(const ScenarioResult& r, const TraceGroups& g, std::size_t k,
     const CollisionTraceRow& c = r.collision_trace[k];
     v.Integer(c.contacts);
     v.Number(c.clearance_m);
+    v.Number(c.penetration_m);
     if (g.arms) {
       for (double q : c.arm_q) v.Number(q);
     }

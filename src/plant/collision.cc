@@ -224,39 +224,66 @@ CollisionSweep CollisionWorld::Sweep(const std::vector<CollisionShape>& from,
   // used.)
   CollisionSweep out;
   fcl::CollisionRequestd creq;
+  // The pairs that can touch: the motion stays within the two ends'
+  // bounding boxes grown by what the turn can add (the angle times the
+  // shape's half diagonal); an object whose box is apart from that cannot
+  // be touched.
+  struct Candidate {
+    std::size_t robot, object;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<Geometry> geometry(from.size());
   for (std::size_t i = 0; i < from.size(); ++i) {
-    const Geometry g = MakeGeometry(from[i]);
-    // The motion stays within the two ends' bounding boxes grown by what
-    // the turn can add (the angle times the shape's half diagonal): an
-    // object whose box is apart from that cannot be touched.
+    geometry[i] = MakeGeometry(from[i]);
     const Aabb a = AabbOf(from[i]), b = AabbOf(to[i]);
     const double turn =
         Eigen::AngleAxisd(from[i].pose.linear().transpose() * to[i].pose.linear()).angle();
     const double grow = std::fabs(turn) * 0.5 * from[i].size.norm();
     const Aabb swept{a.lo.cwiseMin(b.lo).array() - grow, a.hi.cwiseMax(b.hi).array() + grow};
     for (std::size_t k = 0; k < impl_->objects.size(); ++k) {
-      if (AabbGap(swept, object_boxes_[k]) > 0.0) continue;
-      const fcl::CollisionObjectd& o = impl_->objects[k];
-      auto touches = [&](double t) {
-        const fcl::CollisionObjectd r(g, ToFcl(Between(from[i].pose, to[i].pose, t)));
-        fcl::CollisionResultd res;
-        fcl::collide(&r, &o, creq, res);
-        return res.isCollision();
-      };
+      if (AabbGap(swept, object_boxes_[k]) <= 0.0) candidates.push_back({i, k});
+    }
+  }
+  auto placed = [&](std::size_t i, double t) {
+    return fcl::CollisionObjectd(geometry[i], ToFcl(Between(from[i].pose, to[i].pose, t)));
+  };
+  for (const Candidate& c : candidates) {
+    const fcl::CollisionObjectd& o = impl_->objects[c.object];
+    auto touches = [&](double t) {
+      const fcl::CollisionObjectd r = placed(c.robot, t);
+      fcl::CollisionResultd res;
+      fcl::collide(&r, &o, creq, res);
+      return res.isCollision();
+    };
+    for (int j = 0; j < steps; ++j) {
+      const double t = static_cast<double>(j) / (steps - 1);
+      if (out.contact && t >= out.time_fraction) break;
+      if (!touches(t)) continue;
+      double lo = j > 0 ? static_cast<double>(j - 1) / (steps - 1) : 0.0, hi = t;
+      for (int it = 0; it < 20 && j > 0; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (touches(mid) ? hi : lo) = mid;
+      }
+      out.contact = true;
+      out.time_fraction = hi;
+      out.robot = c.robot;
+      out.object = c.object;
+      break;
+    }
+  }
+  // With a contact, the deepest penetration at the checked instants (a
+  // shape that passes through an object is deepest in between, where no
+  // instant of the run looks).
+  if (out.contact) {
+    const fcl::CollisionRequestd dreq(1, true);
+    for (const Candidate& c : candidates) {
       for (int j = 0; j < steps; ++j) {
-        const double t = static_cast<double>(j) / (steps - 1);
-        if (out.contact && t >= out.time_fraction) break;
-        if (!touches(t)) continue;
-        double lo = j > 0 ? static_cast<double>(j - 1) / (steps - 1) : 0.0, hi = t;
-        for (int it = 0; it < 20 && j > 0; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (touches(mid) ? hi : lo) = mid;
+        const fcl::CollisionObjectd r = placed(c.robot, static_cast<double>(j) / (steps - 1));
+        fcl::CollisionResultd res;
+        fcl::collide(&r, &impl_->objects[c.object], dreq, res);
+        for (std::size_t n = 0; n < res.numContacts(); ++n) {
+          out.max_depth_m = std::max(out.max_depth_m, res.getContact(n).penetration_depth);
         }
-        out.contact = true;
-        out.time_fraction = hi;
-        out.robot = i;
-        out.object = k;
-        break;
       }
     }
   }

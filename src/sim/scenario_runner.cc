@@ -251,6 +251,7 @@ class CollisionRecorder final : public ObserverTask {
         const CollisionSweep sw = world_.Sweep(prev_, now_, steps);
         if (sw.contact) {
           ++m_.contacts;
+          m_.max_penetration_m = std::max(m_.max_penetration_m, sw.max_depth_m);
           if (std::isnan(m_.first_contact_t_s)) {
             m_.first_contact_t_s = prev_t_ + sw.time_fraction * (t - prev_t_);
             m_.first_contact_link = now_[sw.robot].name;
@@ -282,7 +283,7 @@ class CollisionRecorder final : public ObserverTask {
       m_.min_clearance_object = world_.objects()[c.clearance_object].name;
     }
     m_.min_arm_clearance_m = std::min(m_.min_arm_clearance_m, c.arm_clearance_m);
-    trace_.push_back({m_.contacts, c.clearance_m, y.arm_q});
+    trace_.push_back({m_.contacts, c.clearance_m, c.max_depth_m(), y.arm_q});
     const MissionReport& rep = task_ != nullptr ? task_->report() : no_report_;
     if (rep.has_feeding && rep.feeding_phase == FeedingPhase::kFeeding && feeding_pose_.empty()) {
       feeding_pose_ = now_;

@@ -70,7 +70,8 @@ TEST(CollisionTest, CylinderBoxClearanceAndDepth) {
 
 // A 0.1 m link moving 1 m in one interval passes through a 0.02 m plate:
 // clear at both instants, caught by the sweep at the time its leading face
-// meets the plate, (0.49 - 0.05) / 1 of the way.
+// meets the plate, (0.49 - 0.05) / 1 of the way, with the depth it reaches
+// on the way.
 TEST(CollisionTest, ASweptLinkIsCaughtBetweenInstants) {
   const CollisionWorld world({CollisionShape::Box("plate", {0.02, 1, 1}, At(0.5, 0, 0))});
   const std::vector<CollisionShape> from = {
@@ -83,6 +84,10 @@ TEST(CollisionTest, ASweptLinkIsCaughtBetweenInstants) {
   EXPECT_TRUE(s.contact);
   EXPECT_NEAR(s.time_fraction, 0.44, 0.01);
   EXPECT_EQ(s.object, 0u);
+  // Deepest when the cube is centred on the plate: the cube's 0.1 m less
+  // the plate's 0.02 m, halved, plus the plate (0.06 m to push it out
+  // along x); the instants checked are 1/199 m apart.
+  EXPECT_NEAR(s.max_depth_m, 0.06, 0.005);
   // Moving alongside the plate instead: no contact.
   const std::vector<CollisionShape> beside = {
       CollisionShape::Box("outlet", {0.1, 0.1, 0.1}, At(1, 0, 0.8))};

@@ -82,6 +82,9 @@ struct CollisionSweep {
   double time_fraction = 1.0;  ///< First contact, in [0, 1] of the motion.
   std::size_t robot = 0;     ///< The shape of the first contact.
   std::size_t object = 0;    ///< The object of the first contact.
+  /// With a contact: the deepest penetration (m) of any shape into any
+  /// object at the `steps` instants checked.
+  double max_depth_m = 0.0;
 };
 
 /// The world's fixed objects, ready for checks. Throws ArgumentError for a

@@ -164,6 +164,7 @@ struct CollisionMetrics {
 struct CollisionTraceRow {
   int contacts = 0;
   double clearance_m = 0.0;
+  double penetration_m = 0.0;  ///< Deepest contact at the instant (0: none).
   std::array<double, 4> arm_q{};
 };
 
