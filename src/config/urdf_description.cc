@@ -111,6 +111,16 @@ void CheckPose(const UrdfPose& p, const std::string& path, int line,
                Num(p.rpy_rad[1]) + " " + Num(p.rpy_rad[2]) +
                ") is not finite");
   }
+  // A vehicle's parts lie within metres of each other; a kilometre is far
+  // beyond any, and keeps the sums of the mass properties meaningful.
+  constexpr double kMaxOffsetM = 1000.0;
+  for (double x : p.xyz_m) {
+    if (std::fabs(x) > kMaxOffsetM) {
+      FailAt(path, line,
+             owner + ": origin xyz (" + Num(p.xyz_m[0]) + " " + Num(p.xyz_m[1]) + " " +
+                 Num(p.xyz_m[2]) + ") m; expected offsets within +/- 1000 m (check the units)");
+    }
+  }
 }
 
 // Throws unless the shape's dimensions are finite and > 0: a sphere's or
