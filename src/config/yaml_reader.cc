@@ -528,8 +528,11 @@ Value LoadYamlFile(const std::string& path) {
   }
   std::stringstream buf;
   buf << in.rdbuf();
-  const std::string text = buf.str();
+  std::string text = buf.str();
   RequireUtf8(text, path);
+  // A UTF-8 byte-order mark (Windows editors write one) is not content,
+  // and the columns of line 1 are counted as an editor shows them.
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
   try {
     CheckOneDocument(text, path);
     CheckQuotesClosed(text, path);

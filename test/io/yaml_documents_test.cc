@@ -99,5 +99,19 @@ TEST(YamlDocumentsTest, ClosedQuotesBlockScalarsApostrophesAndCommentsAreFine) {
   EXPECT_EQ(LoadScenario(m).scenario.name, "lego tractor");
 }
 
+// A byte-order mark (Windows editors write one) is not content: the file
+// loads, and an error on its first line is at the column an editor shows.
+TEST(YamlDocumentsTest, AByteOrderMarkIsNotContent) {
+  furrow_test::TempDir dir;
+  const std::string text = furrow_test::ReadFile(Lego(dir, "name: lego_tractor", "name: lego"));
+  const std::string p = dir.Write("bom.yaml", "\xEF\xBB\xBF" + text);
+  EXPECT_EQ(LoadScenario(p).scenario.name, "lego");
+  const std::string q = dir.Write("bom_bad.yaml", "\xEF\xBB\xBFnames: x\n" + text);
+  const InputError e = CatchInputError([&] { LoadScenario(q); });
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_EQ(e.where().column, 1);
+  EXPECT_NE(std::string(e.what()).find("unknown key 'names'"), std::string::npos) << e.what();
+}
+
 }  // namespace
 }  // namespace furrow
