@@ -455,9 +455,9 @@ CoveragePlan PlanFieldCoverage(const FieldCoverageParams& pr) {
       const double h = s1.x() > s0.x() ? 0.0 : kPi;
       const Vec2 dir(std::cos(h), std::sin(h));
       if (k > 0) {
-        const double along = (s0 - p).dot(dir);
-        if (along > 1e-6) {
-          el.push_back(RouteElement::Line(p, p + along * dir));
+        const double ahead = (s0 - p).dot(dir);
+        if (ahead > 1e-6) {
+          el.push_back(RouteElement::Line(p, p + ahead * dir));
           plan.working.push_back(false);
           p = el.back().stop;
         }

@@ -77,7 +77,7 @@ Tokens Tokenize(std::string_view text, const TokenizeOptions& opt) {
       out.error_column = c;
     }
   };
-  auto break_at = [&text, n](std::size_t at) {
+  auto break_at = [&text](std::size_t at) {
     return text[at] == '\n' || text[at] == '\r';
   };
   // Consumes the line break at i; returns false at the end of the text.
