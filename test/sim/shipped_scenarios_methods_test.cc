@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "furrow/io/scenario_loader.h"
 #include "furrow/sim/scenario_runner.h"
@@ -17,10 +19,15 @@
 namespace furrow {
 namespace {
 
-const char* const kShipped[] = {
-    "lego_tractor",  "lego_coverage",         "lego_open_loop",
-    "asubot_route",  "asubot_open_loop",      "mink_feeding",
-    "mink_dual_tag", "mink_feeder_open_loop", "field_robot_dd_open_loop"};
+// Every scenario in config/scenarios, so that a new one is compared too.
+std::vector<std::string> Shipped() {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(FURROW_SOURCE_DIR "/config/scenarios")) {
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 Scenario Reference(Scenario s) {
   IntegratorOptions& o = s.sim.integrator;
@@ -32,7 +39,7 @@ Scenario Reference(Scenario s) {
   return s;
 }
 
-class ShippedScenarioTest : public testing::TestWithParam<const char*> {};
+class ShippedScenarioTest : public testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedScenarioTest, DefaultsMatchTheBdfReference) {
   const Scenario shipped =
@@ -79,10 +86,8 @@ TEST_P(ShippedScenarioTest, DefaultsMatchTheBdfReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Shipped, ShippedScenarioTest, testing::ValuesIn(kShipped),
-    [](const testing::TestParamInfo<const char*>& i) {
-      return std::string(i.param);
-    });
+    Shipped, ShippedScenarioTest, testing::ValuesIn(Shipped()),
+    [](const testing::TestParamInfo<std::string>& i) { return i.param; });
 
 }  // namespace
 }  // namespace furrow
