@@ -127,11 +127,16 @@ void BM_Scenario(benchmark::State& state, const std::string& name,
   state.counters["ticks"] = ticks;
 }
 
-const char* const kShippedScenarios[] = {
-    "lego_tractor",          "lego_coverage",      "lego_open_loop",
-    "asubot_route",          "asubot_open_loop",   "mink_feeding",
-    "mink_dual_tag",         "mink_feeder_open_loop",
-    "field_robot_dd_open_loop"};
+// Every scenario in config/scenarios, in name order.
+std::vector<std::string> ShippedScenarios() {
+  std::vector<std::string> names;
+  for (const auto& e :
+       std::filesystem::directory_iterator(FURROW_SOURCE_DIR "/config/scenarios")) {
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 }  // namespace
 void RegisterScenarioBenchmarks();
@@ -164,7 +169,7 @@ void RegisterScenarioBenchmarks() {
           ->Unit(benchmark::kMicrosecond);
     }
   }
-  for (const char* name : kShippedScenarios) {
+  for (const std::string& name : ShippedScenarios()) {
     for (MethodChoice c :
          {MethodChoice::kScenario, MethodChoice::kReference,
           MethodChoice::kDopri5, MethodChoice::kRos34pw2, MethodChoice::kErk,
