@@ -7,7 +7,10 @@
 #
 #   bash scripts/bench.sh [--build DIR] [--repetitions N] [--no-study]
 #
-# Run it on a quiet machine: the figures are wall-clock medians.
+# Run it on a quiet machine: the figures are wall-clock medians. The
+# repetitions of all benchmarks are interleaved in random order, so that a
+# burst of load on a shared host slows one repetition of several
+# benchmarks rather than every repetition of one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build
@@ -35,6 +38,7 @@ trap 'rm -f "$json"' EXIT
 "$build/bench/furrow_bench" \
   --benchmark_filter='BM_Scenario/.*/(default|reference_bdf)' \
   --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
+  --benchmark_enable_random_interleaving=true \
   --benchmark_format=json --benchmark_out="$json" >/dev/null
 
 python3 - "$json" <<'EOF'
@@ -48,7 +52,7 @@ for b in data["benchmarks"]:
     rows.setdefault(scenario, {})[choice] = b
 print("| scenario | integrator | real-time factor | vs reference | steps/tick | rhs/tick | stops/tick | wall ms |")
 print("|---|---|---:|---:|---:|---:|---:|---:|")
-for scenario, r in rows.items():
+for scenario, r in sorted(rows.items()):
     ref = r.get("reference_bdf")
     for choice in ("default", "reference_bdf"):
         b = r.get(choice)
