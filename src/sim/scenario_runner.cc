@@ -295,7 +295,8 @@ class CollisionRecorder final : public ObserverTask {
     prev_clear_ = c.contacts.empty();
   }
   const CollisionMetrics& metrics() const { return m_; }
-  const std::vector<CollisionTraceRow>& trace() const { return trace_; }
+  /// Moves the trace out, as the tracking recorder's is.
+  std::vector<CollisionTraceRow> TakeTrace() { return std::move(trace_); }
   const std::vector<CollisionShape>& feeding_pose() const { return feeding_pose_; }
   double feeding_t() const { return feeding_t_; }
   const std::vector<CollisionShape>& objects() const { return world_.objects(); }
@@ -753,7 +754,7 @@ ScenarioResult RunScenario(const Scenario& sc,
   if (col != nullptr) {
     r.has_collision = true;
     r.collision = col->metrics();
-    r.collision_trace = col->trace();
+    r.collision_trace = col->TakeTrace();
     r.feeding_pose_shapes = col->feeding_pose();
     r.feeding_pose_t_s = col->feeding_t();
     r.world_objects = col->objects();

@@ -67,8 +67,7 @@ class TrackingRecorder final : public ObserverTask {
   const XteStats& xte() const { return stats_; }
   /// Cross-track statistics per route element.
   const std::vector<XteStats>& xte_per_element() const { return per_element_; }
-  const std::vector<TraceRow>& trace() const { return trace_; }
-  /// Moves the trace out (trace() is empty afterwards).
+  /// Moves the trace out (the recorder's is empty afterwards).
   std::vector<TraceRow> TakeTrace() { return std::move(trace_); }
   /// Distance travelled at the last sample, m.
   double distance_m() const { return distance_m_; }
